@@ -1,0 +1,1 @@
+//! Theory of the indented pressurized shell (see `../shared/paper`).
