@@ -1,0 +1,444 @@
+//! Gaussian elimination with partial pivoting for the collocation Jacobian, in `O(m n³)`.
+//!
+//! # The matrix
+//!
+//! Unknowns are ordered node by node, then the parameters:
+//! `z = (y_0, y_1, …, y_{m-1}, p)`, `y_i ∈ ℝⁿ`, `p ∈ ℝᵏ`, so `mn + k` unknowns. The rows are
+//! the `m - 1` collocation residuals (`n` rows each), then the `n + k` boundary residuals. Row
+//! block `i` of the collocation part touches only `y_i`, `y_{i+1}` and `p`:
+//!
+//! ```text
+//!            y_0   y_1   y_2  …  y_{m-2} y_{m-1}   p
+//!   col_0  [ A_0   C_0                             P_0 ]
+//!   col_1  [       A_1   C_1                       P_1 ]
+//!    …     [              …     …                   …  ]
+//!   col_m-2[                     A_m-2   C_m-2     P_m-2]
+//!   bc     [ Ba                          Bb        Bp  ]
+//! ```
+//!
+//! # The elimination
+//!
+//! Take the *border* `w = (y_{m-1}, p)` (`n + k` columns) apart and put the boundary rows
+//! first. Eliminating the columns of `y_0` then involves only the `n + k` boundary rows and
+//! the `n` rows of `col_0`: a window of `2n + k` rows. Partial pivoting picks `n` pivot rows
+//! from the window; the `n + k` rows left over now carry fill in the columns of `y_1` (and the
+//! border) only, and join the rows of `col_1` in the next window, and so on. Because the rows
+//! outside the window have zeros in the columns being eliminated, this *is* Gaussian
+//! elimination with row partial pivoting of the whole matrix, hence as stable, while the
+//! work is `O(m n³)` and the storage `O(m n²)`. The last `n + k` rows left over form a
+//! dense system for the border, solved with partial pivoting; back substitution then
+//! recovers `y_{m-2}, …, y_0`.
+//!
+//! The factorization is kept so that further right-hand sides (the damped Newton method
+//! re-uses one Jacobian for several residuals) cost `O(m n²)`.
+
+/// One window's record: its row swaps, multipliers and pivot rows.
+#[derive(Debug, Clone)]
+struct WindowFactor {
+    /// Row swapped with pivot row `j` (window numbering), for `j in 0..n`.
+    swaps: Vec<usize>,
+    /// Multipliers `l[r][j]` of elimination step `j` for the row then at position `r > j`,
+    /// row-major `rows × n` (not permuted by later swaps: solves replay swap and elimination
+    /// step by step).
+    lower: Vec<f64>,
+    /// The `n` pivot rows over the window's columns (`cur | next | border`), row-major.
+    upper: Vec<f64>,
+    /// Whether the window has its own `next` block (false for the last one, whose next
+    /// node belongs to the border).
+    has_next: bool,
+}
+
+/// A factorized collocation Jacobian.
+#[derive(Debug, Clone)]
+pub struct Factorization {
+    n: usize,
+    k: usize,
+    m: usize,
+    windows: Vec<WindowFactor>,
+    /// LU of the final border system, `(n+k) × (n+k)`, with its row permutation.
+    border_lu: Vec<f64>,
+    border_perm: Vec<usize>,
+}
+
+/// The collocation Jacobian in block form; see the module documentation.
+#[derive(Debug, Clone)]
+pub struct BlockJacobian {
+    pub n: usize,
+    pub k: usize,
+    pub m: usize,
+    /// `A_i`, `m - 1` blocks of `n × n`.
+    pub a: Vec<f64>,
+    /// `C_i`, `m - 1` blocks of `n × n`.
+    pub c: Vec<f64>,
+    /// `P_i`, `m - 1` blocks of `n × k`.
+    pub p: Vec<f64>,
+    /// `Ba`, `Bb` (`(n+k) × n`) and `Bp` (`(n+k) × k`).
+    pub ba: Vec<f64>,
+    pub bb: Vec<f64>,
+    pub bp: Vec<f64>,
+}
+
+impl BlockJacobian {
+    pub fn zeros(n: usize, k: usize, m: usize) -> Self {
+        let q = m - 1;
+        BlockJacobian {
+            n,
+            k,
+            m,
+            a: vec![0.0; q * n * n],
+            c: vec![0.0; q * n * n],
+            p: vec![0.0; q * n * k],
+            ba: vec![0.0; (n + k) * n],
+            bb: vec![0.0; (n + k) * n],
+            bp: vec![0.0; (n + k) * k],
+        }
+    }
+
+    /// The matrix as dense rows (for tests only: `O(m² n²)` memory).
+    pub fn to_dense(&self) -> Vec<Vec<f64>> {
+        let (n, k, m) = (self.n, self.k, self.m);
+        let size = m * n + k;
+        let mut d = vec![vec![0.0; size]; size];
+        for i in 0..m - 1 {
+            for r in 0..n {
+                let row = &mut d[i * n + r];
+                for c in 0..n {
+                    row[i * n + c] = self.a[(i * n + r) * n + c];
+                    row[(i + 1) * n + c] = self.c[(i * n + r) * n + c];
+                }
+                for c in 0..k {
+                    row[m * n + c] = self.p[(i * n + r) * k + c];
+                }
+            }
+        }
+        for r in 0..n + k {
+            let row = &mut d[(m - 1) * n + r];
+            for c in 0..n {
+                row[c] = self.ba[r * n + c];
+                row[(m - 1) * n + c] = self.bb[r * n + c];
+            }
+            for c in 0..k {
+                row[m * n + c] = self.bp[r * k + c];
+            }
+        }
+        d
+    }
+}
+
+/// The matrix is singular to working precision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Singular;
+
+/// Relative size below which a pivot counts as zero.
+const PIVOT_TOL: f64 = 1e-13;
+
+impl Factorization {
+    /// Factorize `J` by windowed Gaussian elimination with partial pivoting.
+    pub fn new(j: &BlockJacobian) -> Result<Self, Singular> {
+        let (n, k, m) = (j.n, j.k, j.m);
+        let nb = n + k; // border width = rows carried from window to window
+        let rows = nb + n;
+        let mut windows = Vec::with_capacity(m - 1);
+        // Carried rows over (cur | border): start with the boundary rows.
+        let mut carried_cur = j.ba.clone(); // nb × n
+        let mut carried_border = vec![0.0; nb * nb];
+        for r in 0..nb {
+            carried_border[r * nb..r * nb + n].copy_from_slice(&j.bb[r * n..(r + 1) * n]);
+            carried_border[r * nb + n..(r + 1) * nb].copy_from_slice(&j.bp[r * k..(r + 1) * k]);
+        }
+        for i in 0..m - 1 {
+            let has_next = i + 1 < m - 1;
+            let width = n + if has_next { n } else { 0 } + nb;
+            let off_border = n + if has_next { n } else { 0 };
+            // Assemble the window, row-major rows × width.
+            let mut w = vec![0.0; rows * width];
+            for r in 0..nb {
+                w[r * width..r * width + n].copy_from_slice(&carried_cur[r * n..(r + 1) * n]);
+                w[r * width + off_border..(r + 1) * width]
+                    .copy_from_slice(&carried_border[r * nb..(r + 1) * nb]);
+            }
+            for r in 0..n {
+                let wr = (nb + r) * width;
+                let src = (i * n + r) * n;
+                w[wr..wr + n].copy_from_slice(&j.a[src..src + n]);
+                if has_next {
+                    w[wr + n..wr + 2 * n].copy_from_slice(&j.c[src..src + n]);
+                } else {
+                    // y_{m-1} is the first part of the border.
+                    w[wr + off_border..wr + off_border + n].copy_from_slice(&j.c[src..src + n]);
+                }
+                let psrc = (i * n + r) * k;
+                w[wr + off_border + n..wr + off_border + nb].copy_from_slice(&j.p[psrc..psrc + k]);
+            }
+            // Each column's scale before elimination: a pivot that has shrunk below
+            // PIVOT_TOL times it is roundoff, and the matrix singular to working precision.
+            let col_scale: Vec<f64> = (0..n)
+                .map(|c| {
+                    (0..rows)
+                        .map(|r| w[r * width + c].abs())
+                        .fold(0.0, f64::max)
+                })
+                .collect();
+            let mut swaps = vec![0; n];
+            let mut lower = vec![0.0; rows * n];
+            for col in 0..n {
+                let mut best = col;
+                let mut best_val = w[col * width + col].abs();
+                for r in col + 1..rows {
+                    let v = w[r * width + col].abs();
+                    if v > best_val {
+                        best_val = v;
+                        best = r;
+                    }
+                }
+                if !(best_val > PIVOT_TOL * col_scale[col]) || !best_val.is_finite() {
+                    return Err(Singular);
+                }
+                swaps[col] = best;
+                if best != col {
+                    for c in 0..width {
+                        w.swap(col * width + c, best * width + c);
+                    }
+                }
+                let piv = w[col * width + col];
+                for r in col + 1..rows {
+                    let factor = w[r * width + col] / piv;
+                    lower[r * n + col] = factor;
+                    if factor != 0.0 {
+                        w[r * width + col] = 0.0;
+                        for c in col + 1..width {
+                            w[r * width + c] -= factor * w[col * width + c];
+                        }
+                    }
+                }
+            }
+            // Carry the leftover rows to the next window.
+            for r in 0..nb {
+                let src = (n + r) * width;
+                if has_next {
+                    carried_cur[r * n..(r + 1) * n].copy_from_slice(&w[src + n..src + 2 * n]);
+                }
+                carried_border[r * nb..(r + 1) * nb]
+                    .copy_from_slice(&w[src + off_border..src + width]);
+            }
+            let upper = w[..n * width].to_vec();
+            windows.push(WindowFactor {
+                swaps,
+                lower,
+                upper,
+                has_next,
+            });
+        }
+        // The border system.
+        let mut lu = carried_border;
+        let mut perm: Vec<usize> = (0..nb).collect();
+        // Scales of the border columns in the original matrix.
+        let col_scale: Vec<f64> = (0..nb)
+            .map(|c| {
+                if c < n {
+                    let last = (m - 2) * n * n;
+                    (0..nb)
+                        .map(|r| j.bb[r * n + c].abs())
+                        .chain((0..n).map(|r| j.c[last + r * n + c].abs()))
+                        .fold(0.0, f64::max)
+                } else {
+                    let q = c - n;
+                    (0..nb)
+                        .map(|r| j.bp[r * k + q].abs())
+                        .chain((0..(m - 1) * n).map(|r| j.p[r * k + q].abs()))
+                        .fold(0.0, f64::max)
+                }
+            })
+            .collect();
+        for col in 0..nb {
+            let mut best = col;
+            let mut best_val = lu[col * nb + col].abs();
+            for r in col + 1..nb {
+                let v = lu[r * nb + col].abs();
+                if v > best_val {
+                    best_val = v;
+                    best = r;
+                }
+            }
+            if !(best_val > PIVOT_TOL * col_scale[col]) || !best_val.is_finite() {
+                return Err(Singular);
+            }
+            if best != col {
+                for c in 0..nb {
+                    lu.swap(col * nb + c, best * nb + c);
+                }
+                perm.swap(col, best);
+            }
+            let piv = lu[col * nb + col];
+            for r in col + 1..nb {
+                let factor = lu[r * nb + col] / piv;
+                lu[r * nb + col] = factor;
+                for c in col + 1..nb {
+                    lu[r * nb + c] -= factor * lu[col * nb + c];
+                }
+            }
+        }
+        Ok(Factorization {
+            n,
+            k,
+            m,
+            windows,
+            border_lu: lu,
+            border_perm: perm,
+        })
+    }
+
+    /// Solve `J z = rhs`, with `rhs` ordered as the rows of `J` (collocation rows, then the
+    /// boundary rows) and `z` as its unknowns (`y_0, …, y_{m-1}, p`).
+    pub fn solve(&self, rhs: &[f64]) -> Vec<f64> {
+        let (n, k, m) = (self.n, self.k, self.m);
+        let nb = n + k;
+        let rows = nb + n;
+        // Forward elimination, window by window.
+        let mut carried: Vec<f64> = rhs[(m - 1) * n..].to_vec();
+        let mut pivot_rhs = vec![0.0; (m - 1) * n];
+        let mut wr = vec![0.0; rows];
+        for (i, win) in self.windows.iter().enumerate() {
+            wr[..nb].copy_from_slice(&carried);
+            wr[nb..].copy_from_slice(&rhs[i * n..(i + 1) * n]);
+            for col in 0..n {
+                wr.swap(col, win.swaps[col]);
+                let v = wr[col];
+                if v != 0.0 {
+                    for r in col + 1..rows {
+                        wr[r] -= win.lower[r * n + col] * v;
+                    }
+                }
+            }
+            pivot_rhs[i * n..(i + 1) * n].copy_from_slice(&wr[..n]);
+            carried.copy_from_slice(&wr[n..]);
+        }
+        // Border system.
+        let lu = &self.border_lu;
+        let mut w: Vec<f64> = self.border_perm.iter().map(|&r| carried[r]).collect();
+        for r in 0..nb {
+            let mut s = w[r];
+            for c in 0..r {
+                s -= lu[r * nb + c] * w[c];
+            }
+            w[r] = s;
+        }
+        for r in (0..nb).rev() {
+            let mut s = w[r];
+            for c in r + 1..nb {
+                s -= lu[r * nb + c] * w[c];
+            }
+            w[r] = s / lu[r * nb + r];
+        }
+        let mut z = vec![0.0; m * n + k];
+        z[(m - 1) * n..].copy_from_slice(&w);
+        // Back substitution.
+        for (i, win) in self.windows.iter().enumerate().rev() {
+            let width = n + if win.has_next { n } else { 0 } + nb;
+            let off_border = width - nb;
+            for r in (0..n).rev() {
+                let row = &win.upper[r * width..(r + 1) * width];
+                let mut s = pivot_rhs[i * n + r];
+                for c in r + 1..n {
+                    s -= row[c] * z[i * n + c];
+                }
+                if win.has_next {
+                    for c in 0..n {
+                        s -= row[n + c] * z[(i + 1) * n + c];
+                    }
+                }
+                for c in 0..nb {
+                    s -= row[off_border + c] * w[c];
+                }
+                z[i * n + r] = s / row[r];
+            }
+        }
+        z
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic pseudo-random generator (no dependency needed).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+    }
+
+    fn random_jacobian(n: usize, k: usize, m: usize, seed: u64) -> BlockJacobian {
+        let mut g = Lcg(seed);
+        let mut j = BlockJacobian::zeros(n, k, m);
+        for v in j.a.iter_mut().chain(j.c.iter_mut()).chain(j.p.iter_mut()) {
+            *v = g.next();
+        }
+        for v in
+            j.ba.iter_mut()
+                .chain(j.bb.iter_mut())
+                .chain(j.bp.iter_mut())
+        {
+            *v = g.next();
+        }
+        j
+    }
+
+    fn dense_matvec(d: &[Vec<f64>], z: &[f64]) -> Vec<f64> {
+        d.iter()
+            .map(|row| row.iter().zip(z).map(|(a, b)| a * b).sum())
+            .collect()
+    }
+
+    #[test]
+    fn solves_random_bordered_systems() {
+        for &(n, k, m) in &[(1, 0, 2), (2, 1, 5), (3, 2, 7), (4, 0, 3), (2, 3, 9)] {
+            let j = random_jacobian(n, k, m, (n * 100 + k * 10 + m) as u64);
+            let d = j.to_dense();
+            let mut g = Lcg(7);
+            let z_true: Vec<f64> = (0..m * n + k).map(|_| g.next()).collect();
+            let rhs = dense_matvec(&d, &z_true);
+            let f = Factorization::new(&j).expect("random matrices are regular");
+            let z = f.solve(&rhs);
+            for (a, b) in z.iter().zip(&z_true) {
+                assert!((a - b).abs() < 1e-9, "n={n} k={k} m={m}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn pivoting_handles_a_zero_leading_block() {
+        // A_0 = 0 forces the pivots of y_0 to come from the boundary rows.
+        let (n, k, m) = (2, 0, 4);
+        let mut j = random_jacobian(n, k, m, 3);
+        for v in &mut j.a[..n * n] {
+            *v = 0.0;
+        }
+        let d = j.to_dense();
+        let z_true: Vec<f64> = (0..m * n + k).map(|i| i as f64 - 2.5).collect();
+        let rhs = dense_matvec(&d, &z_true);
+        let z = Factorization::new(&j).expect("regular").solve(&rhs);
+        for (a, b) in z.iter().zip(&z_true) {
+            assert!((a - b).abs() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn detects_singular_matrix() {
+        let (n, k, m) = (1, 0, 3);
+        let mut j = BlockJacobian::zeros(n, k, m);
+        // y' = 0 with the single condition y(a) - y(b) = 0: constants are a null space.
+        for i in 0..m - 1 {
+            j.a[i] = -1.0;
+            j.c[i] = 1.0;
+        }
+        j.ba[0] = 1.0;
+        j.bb[0] = -1.0;
+        assert_eq!(Factorization::new(&j).err(), Some(Singular));
+    }
+}

@@ -1,0 +1,78 @@
+//! The C¹ piecewise-cubic (Hermite) solution that collocation produces.
+
+/// A piecewise cubic Hermite interpolant through `(x_i, y_i, y'_i)`.
+///
+/// Between nodes it is the cubic whose values and slopes match at both ends, the solution
+/// of the collocation method itself (fourth-order accurate in `y`, third in `y'`). Outside
+/// `[x_0, x_{m-1}]` the end cubics are extended.
+#[derive(Debug, Clone)]
+pub struct Interpolant {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    yp: Vec<f64>,
+    n: usize,
+}
+
+impl Interpolant {
+    /// From node-major values and slopes (`y[i * n + j]`).
+    pub fn new(x: Vec<f64>, y: Vec<f64>, yp: Vec<f64>, n: usize) -> Self {
+        Interpolant { x, y, yp, n }
+    }
+
+    /// Number of components.
+    pub fn dimension(&self) -> usize {
+        self.n
+    }
+
+    /// The interval `[a, b]`.
+    pub fn domain(&self) -> (f64, f64) {
+        (self.x[0], self.x[self.x.len() - 1])
+    }
+
+    /// The index `i` of the interval `[x_i, x_{i+1}]` holding `t` (clamped at the ends).
+    pub fn interval(&self, t: f64) -> usize {
+        let m = self.x.len();
+        let i = self.x.partition_point(|&v| v <= t);
+        i.saturating_sub(1).min(m - 2)
+    }
+
+    /// Values and derivatives at `t` on interval `i`.
+    pub fn eval_interval(&self, i: usize, t: f64, y: &mut [f64], dy: &mut [f64]) {
+        let n = self.n;
+        let (x0, x1) = (self.x[i], self.x[i + 1]);
+        let h = x1 - x0;
+        let s = (t - x0) / h;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+        let h10 = s3 - 2.0 * s2 + s;
+        let h01 = -2.0 * s3 + 3.0 * s2;
+        let h11 = s3 - s2;
+        let d00 = (6.0 * s2 - 6.0 * s) / h;
+        let d10 = 3.0 * s2 - 4.0 * s + 1.0;
+        let d01 = (-6.0 * s2 + 6.0 * s) / h;
+        let d11 = 3.0 * s2 - 2.0 * s;
+        for j in 0..n {
+            let (ya, yb) = (self.y[i * n + j], self.y[(i + 1) * n + j]);
+            let (pa, pb) = (self.yp[i * n + j], self.yp[(i + 1) * n + j]);
+            y[j] = h00 * ya + h10 * h * pa + h01 * yb + h11 * h * pb;
+            dy[j] = d00 * ya + d10 * pa + d01 * yb + d11 * pb;
+        }
+    }
+
+    /// Values at `t`.
+    pub fn eval(&self, t: f64) -> Vec<f64> {
+        let mut y = vec![0.0; self.n];
+        let mut d = vec![0.0; self.n];
+        self.eval_interval(self.interval(t), t, &mut y, &mut d);
+        y
+    }
+
+    /// Derivatives at `t`.
+    pub fn derivative(&self, t: f64) -> Vec<f64> {
+        let mut y = vec![0.0; self.n];
+        let mut d = vec![0.0; self.n];
+        self.eval_interval(self.interval(t), t, &mut y, &mut d);
+        d
+    }
+}

@@ -1,0 +1,232 @@
+//! Multipoint problems: several regions joined at interior points, which may be unknowns.
+//!
+//! Region `r` lives on `[x_r, x_{r+1}]`, with `x_0 < x_1 < … < x_R` given by
+//! [`MultipointProblem::breakpoints`] as functions of the parameters `p` (a free boundary is
+//! simply a breakpoint that is a parameter). Each region is mapped onto `s ∈ [0, 1]` by
+//! `x = x_r + s (x_{r+1} - x_r)`, so that with `L_r = x_{r+1} - x_r`
+//!
+//! ```text
+//!   d y_r / ds = L_r f_r(x_r + s L_r, y_r, p),
+//! ```
+//!
+//! and all regions become one two-point problem on `[0, 1]` for the stacked unknown
+//! `Y = (y_0, y_1, …, y_{R-1})` of dimension `Σ n_r`. Its boundary conditions see every
+//! region's values at both of its ends, so interface conditions such as
+//! `y_0(x_1⁻) = y_1(x_1⁺)` are ordinary boundary conditions of the stacked problem.
+//! A singular term `S y / (x - x_0)` of the first region maps to `S y_0 / s` unchanged.
+
+use crate::{BvpProblem, Guess, Solution};
+
+/// A problem posed on several regions.
+pub trait MultipointProblem {
+    /// The number of regions `R`.
+    fn regions(&self) -> usize;
+    /// The dimension `n_r` of region `r`.
+    fn dimension(&self, region: usize) -> usize;
+    /// The number of unknown parameters (breakpoints that are free count among them).
+    fn parameters(&self) -> usize {
+        0
+    }
+    /// The `R + 1` breakpoints `x_0 < … < x_R` for parameters `p`.
+    fn breakpoints(&self, p: &[f64], x: &mut [f64]);
+    /// The right-hand side of region `r` in the physical variable `x`.
+    fn rhs(&self, region: usize, x: f64, y: &[f64], p: &[f64], f: &mut [f64]);
+    /// The Jacobians `∂f_r/∂y` (`n_r × n_r`) and `∂f_r/∂p` (`n_r × k`) of region `r`, row-major;
+    /// `false` (the default) for finite differences.
+    fn rhs_jacobian(
+        &self,
+        _region: usize,
+        _x: f64,
+        _y: &[f64],
+        _p: &[f64],
+        _dfdy: &mut [f64],
+        _dfdp: &mut [f64],
+    ) -> bool {
+        false
+    }
+    /// The `Σ n_r + k` boundary and interface residuals; `left[r]` and `right[r]` are region
+    /// `r`'s values at `x_r` and `x_{r+1}`.
+    fn bc(&self, left: &[&[f64]], right: &[&[f64]], p: &[f64], g: &mut [f64]);
+    /// The singular term `S` (`n_0 × n_0`) of the first region at `x_0`, if any.
+    fn singular_term(&self) -> Option<Vec<f64>> {
+        None
+    }
+}
+
+/// The stacked two-point problem on `[0, 1]` of a [`MultipointProblem`].
+pub struct Multipoint<'a, M: MultipointProblem + ?Sized> {
+    pub problem: &'a M,
+    offsets: Vec<usize>,
+}
+
+impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
+    pub fn new(problem: &'a M) -> Self {
+        let mut offsets = vec![0];
+        for r in 0..problem.regions() {
+            offsets.push(offsets[r] + problem.dimension(r));
+        }
+        Multipoint { problem, offsets }
+    }
+
+    /// Where region `r`'s components sit in the stacked vector.
+    pub fn range(&self, region: usize) -> std::ops::Range<usize> {
+        self.offsets[region]..self.offsets[region + 1]
+    }
+
+    fn breaks(&self, p: &[f64]) -> Vec<f64> {
+        let mut x = vec![0.0; self.problem.regions() + 1];
+        self.problem.breakpoints(p, &mut x);
+        x
+    }
+
+    /// A stacked initial guess on the mesh `s` of `[0, 1]` from a function of the region and the
+    /// physical position.
+    pub fn guess(
+        &self,
+        s: Vec<f64>,
+        p: Vec<f64>,
+        mut y: impl FnMut(usize, f64) -> Vec<f64>,
+    ) -> Guess {
+        let xb = self.breaks(&p);
+        let mut vals = Vec::with_capacity(s.len() * self.offsets[self.offsets.len() - 1]);
+        for &si in &s {
+            for r in 0..self.problem.regions() {
+                let x = xb[r] + si * (xb[r + 1] - xb[r]);
+                vals.extend(y(r, x));
+            }
+        }
+        Guess { x: s, y: vals, p }
+    }
+
+    /// Region `r` of a solution: the physical positions of the mesh nodes and the values there.
+    pub fn region(&self, sol: &Solution, region: usize) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let xb = self.breaks(&sol.p);
+        let n = self.offsets[self.offsets.len() - 1];
+        let rg = self.range(region);
+        let x = sol
+            .x
+            .iter()
+            .map(|s| xb[region] + s * (xb[region + 1] - xb[region]))
+            .collect();
+        let y = (0..sol.x.len())
+            .map(|i| sol.y[i * n + rg.start..i * n + rg.end].to_vec())
+            .collect();
+        (x, y)
+    }
+
+    /// The solution at a physical position `x`: the region holding it (the first, at a
+    /// breakpoint) and the values there.
+    pub fn eval(&self, sol: &Solution, x: f64) -> (usize, Vec<f64>) {
+        let xb = self.breaks(&sol.p);
+        let r = (0..self.problem.regions())
+            .find(|&r| x <= xb[r + 1])
+            .unwrap_or(self.problem.regions() - 1);
+        let s = (x - xb[r]) / (xb[r + 1] - xb[r]);
+        let all = sol.eval(s);
+        (r, all[self.range(r)].to_vec())
+    }
+}
+
+impl<M: MultipointProblem + ?Sized> BvpProblem for Multipoint<'_, M> {
+    fn dimension(&self) -> usize {
+        self.offsets[self.offsets.len() - 1]
+    }
+    fn parameters(&self) -> usize {
+        self.problem.parameters()
+    }
+    fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
+        let xb = self.breaks(p);
+        for r in 0..self.problem.regions() {
+            let len = xb[r + 1] - xb[r];
+            let rg = self.range(r);
+            let x = xb[r] + s * len;
+            self.problem
+                .rhs(r, x, &y[rg.clone()], p, &mut f[rg.clone()]);
+            for v in &mut f[rg] {
+                *v *= len;
+            }
+        }
+    }
+    fn rhs_jacobian(
+        &self,
+        s: f64,
+        y: &[f64],
+        p: &[f64],
+        dfdy: &mut [f64],
+        dfdp: &mut [f64],
+    ) -> bool {
+        let n = self.dimension();
+        let k = self.parameters();
+        let xb = self.breaks(p);
+        dfdy.iter_mut().for_each(|v| *v = 0.0);
+        for r in 0..self.problem.regions() {
+            let rg = self.range(r);
+            let nr = rg.len();
+            let mut jy = vec![0.0; nr * nr];
+            let mut jp = vec![0.0; nr * k];
+            let len = xb[r + 1] - xb[r];
+            let x = xb[r] + s * len;
+            if !self
+                .problem
+                .rhs_jacobian(r, x, &y[rg.clone()], p, &mut jy, &mut jp)
+            {
+                return false;
+            }
+            for i in 0..nr {
+                for j in 0..nr {
+                    dfdy[(rg.start + i) * n + rg.start + j] = len * jy[i * nr + j];
+                }
+            }
+            if k > 0 {
+                // d/dp [L f(x(s, p), y, p)] = L' f + L (f_x x' + f_p); breakpoint derivatives
+                // and f_x by central differences.
+                let mut f0 = vec![0.0; nr];
+                self.problem.rhs(r, x, &y[rg.clone()], p, &mut f0);
+                let hx = 1e-6 * (1.0 + x.abs());
+                let mut fp = vec![0.0; nr];
+                let mut fm = vec![0.0; nr];
+                self.problem.rhs(r, x + hx, &y[rg.clone()], p, &mut fp);
+                self.problem.rhs(r, x - hx, &y[rg.clone()], p, &mut fm);
+                let fx: Vec<f64> = fp
+                    .iter()
+                    .zip(&fm)
+                    .map(|(a, b)| (a - b) / (2.0 * hx))
+                    .collect();
+                for c in 0..k {
+                    let hp = 1e-6 * (1.0 + p[c].abs());
+                    let mut pp = p.to_vec();
+                    pp[c] += hp;
+                    let bp = self.breaks(&pp);
+                    pp[c] -= 2.0 * hp;
+                    let bm = self.breaks(&pp);
+                    let dx0 = (bp[r] - bm[r]) / (2.0 * hp);
+                    let dlen = ((bp[r + 1] - bp[r]) - (bm[r + 1] - bm[r])) / (2.0 * hp);
+                    let dx = dx0 + s * dlen;
+                    for i in 0..nr {
+                        dfdp[(rg.start + i) * k + c] =
+                            dlen * f0[i] + len * (fx[i] * dx + jp[i * k + c]);
+                    }
+                }
+            }
+        }
+        true
+    }
+    fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
+        let regions = self.problem.regions();
+        let left: Vec<&[f64]> = (0..regions).map(|r| &ya[self.range(r)]).collect();
+        let right: Vec<&[f64]> = (0..regions).map(|r| &yb[self.range(r)]).collect();
+        self.problem.bc(&left, &right, p, g);
+    }
+    fn singular_term(&self) -> Option<Vec<f64>> {
+        let s0 = self.problem.singular_term()?;
+        let n = self.dimension();
+        let n0 = self.problem.dimension(0);
+        let mut s = vec![0.0; n * n];
+        for i in 0..n0 {
+            for j in 0..n0 {
+                s[i * n + j] = s0[i * n0 + j];
+            }
+        }
+        Some(s)
+    }
+}

@@ -1,0 +1,615 @@
+//! The driver: damped Newton on the collocation equations, residual control, mesh refinement.
+//!
+//! The algorithm is that of Kierzenka & Shampine (2001, *ACM TOMS* 27, 299), as implemented
+//! in MATLAB's `bvp4c` and scipy's `solve_bvp`:
+//!
+//! 1. Solve the collocation equations ([`crate::collocation`]) by a damped Newton method with
+//!    an affine-invariant test: a step `Δ = J⁻¹ r` is accepted with the largest
+//!    `α ∈ {1, ½, ¼, …}` for which `|J⁻¹ r(z - αΔ)|² < (1 - 2ασ)|Δ|²` (σ = 0.2), the same
+//!    factorized `J` being kept while full steps are taken.
+//! 2. Measure on each interval the RMS of the relative residual `(S'(x) - F(x, S)) / (1 + |F|)`
+//!    of the C¹ cubic `S`, by 5-point Lobatto quadrature (the residual vanishes at the ends and
+//!    the midpoint is already known, so 2 new evaluations at `x_{i+½} ± h/2 √(3/7)`).
+//! 3. Where it exceeds `tol`, insert one node (two, where it exceeds `100 tol`) and go to 1
+//!    with the interpolated solution as the guess; stop when every interval passes and the
+//!    boundary residuals are below `bc_tol`.
+
+use crate::almost_block_diagonal::{BlockJacobian, Factorization};
+use crate::collocation::{jacobian_blocks, residuals, Boundary, Rhs};
+use crate::problem::BvpProblem;
+use crate::{BvpError, Interpolant};
+
+/// Options of [`solve`]; [`Options::default`] matches scipy's defaults except `max_nodes`.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Tolerance on the RMS relative residual of each interval (scipy's `tol`, default 1e-3).
+    pub tol: f64,
+    /// Tolerance on the boundary residuals (default: `tol`).
+    pub bc_tol: Option<f64>,
+    /// Largest mesh allowed (default 100 000 nodes).
+    pub max_nodes: usize,
+    /// Largest number of mesh-refinement rounds before giving up (default 100).
+    pub max_rounds: usize,
+    /// Solve the collocation equations on the given mesh only, without measuring the
+    /// residual or refining (for convergence studies; default false). The status is then
+    /// `Converged` when Newton's method converged and the boundary residuals are below
+    /// `bc_tol`, whatever the RMS residual.
+    pub fixed_mesh: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            tol: 1e-3,
+            bc_tol: None,
+            max_nodes: 100_000,
+            max_rounds: 100,
+            fixed_mesh: false,
+        }
+    }
+}
+
+impl Options {
+    /// Options with the given tolerance and the other fields at their defaults.
+    pub fn with_tol(tol: f64) -> Self {
+        Options {
+            tol,
+            ..Default::default()
+        }
+    }
+}
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Every interval's residual is below `tol` and the boundary residuals below `bc_tol`.
+    Converged,
+    /// Refinement would have exceeded `max_nodes`.
+    TooManyNodes,
+    /// The collocation Jacobian is singular to working precision.
+    SingularJacobian,
+    /// Newton's method failed to reduce the residuals, or the rounds ran out.
+    NoConvergence,
+}
+
+/// Counters of one solve.
+#[derive(Debug, Clone, Default)]
+pub struct Stats {
+    /// Newton iterations over all rounds.
+    pub newton_iterations: usize,
+    /// Rounds of mesh refinement (Newton solves).
+    pub rounds: usize,
+    /// Factorizations of the collocation Jacobian.
+    pub factorizations: usize,
+    /// Evaluations of the right-hand side `f` (including those for difference Jacobians).
+    pub function_evaluations: usize,
+    /// Evaluations of the Jacobian of `f` (analytic, or one difference quotient set).
+    pub jacobian_evaluations: usize,
+    /// Nodes of the final mesh.
+    pub nodes: usize,
+    /// Largest RMS relative residual over the intervals of the final mesh.
+    pub max_rms_residual: f64,
+    /// Largest absolute boundary residual.
+    pub max_bc_residual: f64,
+}
+
+/// The outcome of [`solve`]: always returned, converged or not.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    pub status: Status,
+    /// A human-readable account of the status.
+    pub message: String,
+    pub stats: Stats,
+    /// The final mesh.
+    pub x: Vec<f64>,
+    /// Values at the mesh nodes, node-major (`y[i * n + j]`).
+    pub y: Vec<f64>,
+    /// Derivatives `y'` at the nodes (the singular term included), node-major.
+    pub yp: Vec<f64>,
+    /// The parameters.
+    pub p: Vec<f64>,
+    /// RMS relative residual on each interval.
+    pub rms_residuals: Vec<f64>,
+    /// The C¹ cubic solution, to evaluate anywhere on `[a, b]`.
+    pub interpolant: Interpolant,
+}
+
+impl Solution {
+    pub fn converged(&self) -> bool {
+        self.status == Status::Converged
+    }
+    /// Number of components `n`.
+    pub fn dimension(&self) -> usize {
+        self.interpolant.dimension()
+    }
+    /// Component `j` at every node.
+    pub fn component(&self, j: usize) -> Vec<f64> {
+        let n = self.dimension();
+        self.y.iter().skip(j).step_by(n).copied().collect()
+    }
+    /// Values at `x` from the interpolant.
+    pub fn eval(&self, x: f64) -> Vec<f64> {
+        self.interpolant.eval(x)
+    }
+}
+
+/// The starting point of a solve: a mesh, values on it and parameter values.
+#[derive(Debug, Clone)]
+pub struct Guess {
+    pub x: Vec<f64>,
+    /// Node-major values, `x.len() × n`.
+    pub y: Vec<f64>,
+    pub p: Vec<f64>,
+}
+
+impl Guess {
+    /// A guess from a function of `x`.
+    pub fn from_fn(x: Vec<f64>, p: Vec<f64>, mut y: impl FnMut(f64) -> Vec<f64>) -> Self {
+        let vals = x.iter().flat_map(|&xi| y(xi)).collect();
+        Guess { x, y: vals, p }
+    }
+}
+
+impl From<&Solution> for Guess {
+    /// Continuation: a previous solution is the next problem's initial guess.
+    fn from(s: &Solution) -> Self {
+        Guess {
+            x: s.x.clone(),
+            y: s.y.clone(),
+            p: s.p.clone(),
+        }
+    }
+}
+
+fn validate<P: BvpProblem + ?Sized>(problem: &P, g: &Guess, opt: &Options) -> Result<(), BvpError> {
+    let n = problem.dimension();
+    let k = problem.parameters();
+    if n == 0 {
+        return Err(BvpError::Dimension {
+            what: "problem dimension n",
+            expected: 1,
+            got: 0,
+        });
+    }
+    if !(opt.tol > 0.0) || !opt.tol.is_finite() {
+        return Err(BvpError::Tolerance {
+            name: "tol",
+            value: opt.tol,
+        });
+    }
+    if opt.tol < 100.0 * f64::EPSILON {
+        return Err(BvpError::Tolerance {
+            name: "tol (must be ≥ 100 ε ≈ 2.2e-14)",
+            value: opt.tol,
+        });
+    }
+    if let Some(b) = opt.bc_tol {
+        if !(b > 0.0) || !b.is_finite() {
+            return Err(BvpError::Tolerance {
+                name: "bc_tol",
+                value: b,
+            });
+        }
+    }
+    let m = g.x.len();
+    if m < 2 {
+        return Err(BvpError::Dimension {
+            what: "mesh nodes (at least 2)",
+            expected: 2,
+            got: m,
+        });
+    }
+    if g.y.len() != m * n {
+        return Err(BvpError::Dimension {
+            what: "initial values (nodes × n)",
+            expected: m * n,
+            got: g.y.len(),
+        });
+    }
+    if g.p.len() != k {
+        return Err(BvpError::Dimension {
+            what: "parameter guess",
+            expected: k,
+            got: g.p.len(),
+        });
+    }
+    if let Some(i) = g.x.iter().position(|v| !v.is_finite()) {
+        return Err(BvpError::NonFinite {
+            what: "mesh",
+            index: i,
+            value: g.x[i],
+        });
+    }
+    if !(g.x[0] < g.x[m - 1]) {
+        return Err(BvpError::Interval {
+            a: g.x[0],
+            b: g.x[m - 1],
+        });
+    }
+    for i in 0..m - 1 {
+        if !(g.x[i + 1] > g.x[i]) {
+            return Err(BvpError::MeshNotIncreasing {
+                index: i + 1,
+                previous: g.x[i],
+                value: g.x[i + 1],
+            });
+        }
+    }
+    if let Some(i) = g.y.iter().position(|v| !v.is_finite()) {
+        return Err(BvpError::NonFinite {
+            what: "initial values",
+            index: i,
+            value: g.y[i],
+        });
+    }
+    if let Some(i) = g.p.iter().position(|v| !v.is_finite()) {
+        return Err(BvpError::NonFinite {
+            what: "parameter guess",
+            index: i,
+            value: g.p[i],
+        });
+    }
+    if let Some(s) = problem.singular_term() {
+        if s.len() != n * n {
+            return Err(BvpError::Dimension {
+                what: "singular term S (n × n)",
+                expected: n * n,
+                got: s.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Solve a boundary-value problem from an initial guess.
+///
+/// Bad input (lengths, non-finite values, a mesh that does not increase, `tol ≤ 0`) is an
+/// error; everything else, failure included, is a [`Solution`] with a [`Status`].
+pub fn solve<P: BvpProblem + ?Sized>(
+    problem: &P,
+    guess: impl Into<Guess>,
+    opt: &Options,
+) -> Result<Solution, BvpError> {
+    let guess: Guess = guess.into();
+    validate(problem, &guess, opt)?;
+    let n = problem.dimension();
+    let a = guess.x[0];
+    let (s, d) = match problem.singular_term() {
+        Some(s) => {
+            let mut i_minus_s = vec![0.0; n * n];
+            for r in 0..n {
+                for c in 0..n {
+                    i_minus_s[r * n + c] = if r == c { 1.0 } else { 0.0 } - s[r * n + c];
+                }
+            }
+            let d = invert(&i_minus_s, n).ok_or(BvpError::SingularTerm)?;
+            (Some(s), Some(d))
+        }
+        None => (None, None),
+    };
+    let rhs = Rhs::new(problem, a, s, d);
+    let bc = Boundary::new(problem);
+    let tol = opt.tol;
+    let bc_tol = opt.bc_tol.unwrap_or(tol);
+
+    let mut x = guess.x;
+    let mut y = guess.y;
+    let mut p = guess.p;
+    let mut stats = Stats::default();
+    let (status, message);
+    let mut rms;
+    loop {
+        stats.rounds += 1;
+        let outcome = newton(&rhs, &bc, &x, &mut y, &mut p, tol, bc_tol, &mut stats);
+        let singular = outcome == Newton::Singular;
+        let col = residuals(&rhs, &x, &y, &p);
+        let bc_res = bc.eval(&y[..n], &y[(x.len() - 1) * n..], &p);
+        stats.max_bc_residual = bc_res.iter().fold(0.0, |m, v| m.max(v.abs()));
+        let spline = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
+        rms = rms_residuals(&rhs, &spline, &x, &p, &col);
+        stats.max_rms_residual = rms.iter().copied().fold(0.0, f64::max);
+        if !stats.max_rms_residual.is_finite() {
+            stats.max_rms_residual = f64::INFINITY;
+        }
+        let finite = y.iter().chain(&p).all(|v| v.is_finite());
+        if singular {
+            status = Status::SingularJacobian;
+            message = "the collocation Jacobian is singular to working precision".to_string();
+            break;
+        }
+        if !finite {
+            status = Status::NoConvergence;
+            message = "Newton's iterates became non-finite".to_string();
+            break;
+        }
+        if opt.fixed_mesh {
+            if outcome == Newton::Converged && stats.max_bc_residual <= bc_tol {
+                status = Status::Converged;
+                message = "Newton's method converged on the fixed mesh".to_string();
+            } else {
+                status = Status::NoConvergence;
+                message = format!(
+                    "Newton's method did not converge on the fixed mesh of {} nodes (boundary residual {:.3e})",
+                    x.len(),
+                    stats.max_bc_residual
+                );
+            }
+            break;
+        }
+        let mut insert = vec![0u8; x.len() - 1];
+        let mut added = 0;
+        for (i, &r) in rms.iter().enumerate() {
+            if !(r < 100.0 * tol) {
+                insert[i] = 2;
+                added += 2;
+            } else if r > tol {
+                insert[i] = 1;
+                added += 1;
+            }
+        }
+        if x.len() + added > opt.max_nodes {
+            status = Status::TooManyNodes;
+            message = format!(
+                "refining the mesh of {} nodes would exceed max_nodes = {} (max RMS residual {:.3e}, tol {:.1e})",
+                x.len(),
+                opt.max_nodes,
+                stats.max_rms_residual,
+                tol
+            );
+            break;
+        }
+        if added > 0 {
+            if stats.rounds >= opt.max_rounds {
+                status = Status::NoConvergence;
+                message = format!(
+                    "{} rounds of mesh refinement did not bring the residual below tol (max RMS residual {:.3e})",
+                    stats.rounds, stats.max_rms_residual
+                );
+                break;
+            }
+            let mut nx = Vec::with_capacity(x.len() + added);
+            for i in 0..x.len() - 1 {
+                nx.push(x[i]);
+                let h = x[i + 1] - x[i];
+                match insert[i] {
+                    1 => nx.push(x[i] + 0.5 * h),
+                    2 => {
+                        nx.push(x[i] + h / 3.0);
+                        nx.push(x[i] + 2.0 * h / 3.0);
+                    }
+                    _ => {}
+                }
+            }
+            nx.push(x[x.len() - 1]);
+            y = nx.iter().flat_map(|&xi| spline.eval(xi)).collect();
+            x = nx;
+            continue;
+        }
+        if stats.max_bc_residual <= bc_tol {
+            status = Status::Converged;
+            message = "the residuals are below the tolerances".to_string();
+            break;
+        }
+        if stats.rounds >= 10 {
+            status = Status::NoConvergence;
+            message = format!(
+                "the boundary residual {:.3e} stays above bc_tol = {:.1e}",
+                stats.max_bc_residual, bc_tol
+            );
+            break;
+        }
+    }
+    let col = residuals(&rhs, &x, &y, &p);
+    stats.nodes = x.len();
+    stats.function_evaluations = rhs.fevals.get();
+    stats.jacobian_evaluations = rhs.jevals.get();
+    let interpolant = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
+    Ok(Solution {
+        status,
+        message,
+        stats,
+        yp: col.f,
+        x,
+        y,
+        p,
+        rms_residuals: rms,
+        interpolant,
+    })
+}
+
+/// How a Newton solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Newton {
+    Converged,
+    Stopped,
+    Singular,
+}
+
+/// Damped Newton on the collocation equations (scipy's `solve_newton`).
+#[allow(clippy::too_many_arguments)]
+fn newton<P: BvpProblem + ?Sized>(
+    rhs: &Rhs<'_, P>,
+    bc: &Boundary<'_, P>,
+    x: &[f64],
+    y: &mut Vec<f64>,
+    p: &mut Vec<f64>,
+    tol: f64,
+    bc_tol: f64,
+    stats: &mut Stats,
+) -> Newton {
+    let (n, k) = (rhs.n, rhs.k);
+    let m = x.len();
+    // The collocation residual relates to the residual at the midpoint by r_mid = 1.5 r / h;
+    // Newton stops 1.5 orders of magnitude below the requested tolerance.
+    let tol_r: Vec<f64> = (0..m - 1)
+        .map(|i| 2.0 / 3.0 * (x[i + 1] - x[i]) * 5e-2 * tol)
+        .collect();
+    const MAX_JACOBIANS: usize = 4;
+    const MAX_ITER: usize = 8;
+    const SIGMA: f64 = 0.2;
+    const TAU: f64 = 0.5;
+    const TRIALS: usize = 4;
+
+    let mut col = residuals(rhs, x, y, p);
+    let mut bres = bc.eval(&y[..n], &y[(m - 1) * n..], p);
+    let mut jac = BlockJacobian::zeros(n, k, m);
+    let mut lu: Option<Factorization> = None;
+    let mut step = Vec::new();
+    let mut cost = 0.0;
+    let mut jacobians = 0;
+    let mut recompute = true;
+    for _ in 0..MAX_ITER {
+        stats.newton_iterations += 1;
+        if recompute {
+            jacobian_blocks(rhs, x, y, p, &col, &mut jac);
+            bc.jacobian(&y[..n], &y[(m - 1) * n..], p, &bres, &mut jac);
+            jacobians += 1;
+            stats.factorizations += 1;
+            match Factorization::new(&jac) {
+                Ok(f) => lu = Some(f),
+                Err(_) => return Newton::Singular,
+            }
+            let r = stack(&col.res, &bres);
+            step = lu.as_ref().map(|f| f.solve(&r)).unwrap_or_default();
+            cost = dot(&step, &step);
+        }
+        let Some(fact) = lu.as_ref() else {
+            return Newton::Singular;
+        };
+        let mut alpha = 1.0;
+        let mut y_new = y.clone();
+        let mut p_new = p.clone();
+        let mut step_new = Vec::new();
+        let mut cost_new = f64::INFINITY;
+        for trial in 0..=TRIALS {
+            for (v, (yo, s)) in y_new.iter_mut().zip(y.iter().zip(&step)) {
+                *v = yo - alpha * s;
+            }
+            for (j, v) in p_new.iter_mut().enumerate() {
+                *v = p[j] - alpha * step[m * n + j];
+            }
+            col = residuals(rhs, x, &y_new, &p_new);
+            bres = bc.eval(&y_new[..n], &y_new[(m - 1) * n..], &p_new);
+            let r = stack(&col.res, &bres);
+            step_new = fact.solve(&r);
+            cost_new = dot(&step_new, &step_new);
+            if !cost_new.is_finite() {
+                cost_new = f64::INFINITY;
+            }
+            if cost_new < (1.0 - 2.0 * alpha * SIGMA) * cost {
+                break;
+            }
+            if trial < TRIALS {
+                alpha *= TAU;
+            }
+        }
+        *y = y_new;
+        *p = p_new;
+        let converged = col
+            .res
+            .iter()
+            .enumerate()
+            .all(|(idx, r)| r.abs() < tol_r[idx / n] * (1.0 + col.f_mid[idx].abs()))
+            && bres.iter().all(|r| r.abs() < bc_tol);
+        if converged {
+            return Newton::Converged;
+        }
+        if jacobians == MAX_JACOBIANS {
+            break;
+        }
+        if alpha == 1.0 {
+            step = step_new;
+            cost = cost_new;
+            recompute = false;
+        } else {
+            recompute = true;
+        }
+    }
+    Newton::Stopped
+}
+
+/// RMS relative residual of the cubic on each interval, by 5-point Lobatto quadrature.
+fn rms_residuals<P: BvpProblem + ?Sized>(
+    rhs: &Rhs<'_, P>,
+    spline: &Interpolant,
+    x: &[f64],
+    p: &[f64],
+    col: &crate::collocation::Collocation,
+) -> Vec<f64> {
+    let n = rhs.n;
+    let m = x.len();
+    let mut out = Vec::with_capacity(m - 1);
+    let mut f = vec![0.0; n];
+    let mut yv = vec![0.0; n];
+    let mut dv = vec![0.0; n];
+    let c = 0.5 * (3.0f64 / 7.0).sqrt();
+    for i in 0..m - 1 {
+        let h = x[i + 1] - x[i];
+        let xm = x[i] + 0.5 * h;
+        // At the midpoint the residual is 1.5 r_i / h.
+        let mut rm = 0.0;
+        for j in 0..n {
+            let v = 1.5 * col.res[i * n + j] / h / (1.0 + col.f_mid[i * n + j].abs());
+            rm += v * v;
+        }
+        let mut side = 0.0;
+        for xs in [xm - c * h, xm + c * h] {
+            spline.eval_interval(i, xs, &mut yv, &mut dv);
+            rhs.eval(xs, &yv, p, &mut f);
+            for j in 0..n {
+                let v = (dv[j] - f[j]) / (1.0 + f[j].abs());
+                side += v * v;
+            }
+        }
+        out.push((0.5 * (32.0 / 45.0 * rm + 49.0 / 90.0 * side)).sqrt());
+    }
+    out
+}
+
+fn stack(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut v = Vec::with_capacity(a.len() + b.len());
+    v.extend_from_slice(a);
+    v.extend_from_slice(b);
+    v
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Inverse of a small dense matrix by Gauss–Jordan with partial pivoting.
+fn invert(a: &[f64], n: usize) -> Option<Vec<f64>> {
+    let mut m = a.to_vec();
+    let mut inv = vec![0.0; n * n];
+    for i in 0..n {
+        inv[i * n + i] = 1.0;
+    }
+    for col in 0..n {
+        let piv =
+            (col..n).max_by(|&r, &q| m[r * n + col].abs().total_cmp(&m[q * n + col].abs()))?;
+        if m[piv * n + col].abs() < 1e-14 {
+            return None;
+        }
+        for c in 0..n {
+            m.swap(col * n + c, piv * n + c);
+            inv.swap(col * n + c, piv * n + c);
+        }
+        let d = m[col * n + col];
+        for c in 0..n {
+            m[col * n + c] /= d;
+            inv[col * n + c] /= d;
+        }
+        for r in 0..n {
+            if r != col {
+                let f = m[r * n + col];
+                if f != 0.0 {
+                    for c in 0..n {
+                        m[r * n + c] -= f * m[col * n + c];
+                        inv[r * n + c] -= f * inv[col * n + c];
+                    }
+                }
+            }
+        }
+    }
+    Some(inv)
+}
