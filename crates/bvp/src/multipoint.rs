@@ -1,9 +1,11 @@
 //! Multipoint problems: several regions joined at interior points, which may be unknowns.
 //!
-//! Region `r` lives on `[x_r, x_{r+1}]`, with `x_0 < x_1 < … < x_R` given by
-//! [`MultipointProblem::breakpoints`] as functions of the parameters `p` (a free boundary is
-//! simply a breakpoint that is a parameter). Each region is mapped onto `s ∈ [0, 1]` by
-//! `x = x_r + s (x_{r+1} - x_r)`, so that with `L_r = x_{r+1} - x_r`
+//! Region `r` lives on its own interval `[a_r, b_r]`, given by
+//! [`MultipointProblem::intervals`] as functions of the parameters `p` (a free boundary is
+//! simply an end that is a parameter). Regions usually share their ends (`b_r = a_{r+1}`),
+//! but each may use its own independent variable (a stretched coordinate near a
+//! singularity, say), so the intervals are not required to join. Each region is mapped onto
+//! `s ∈ [0, 1]` by `x = a_r + s (b_r - a_r)`, so that with `L_r = b_r - a_r`
 //!
 //! ```text
 //!   d y_r / ds = L_r f_r(x_r + s L_r, y_r, p),
@@ -13,7 +15,7 @@
 //! `Y = (y_0, y_1, …, y_{R-1})` of dimension `Σ n_r`. Its boundary conditions see every
 //! region's values at both of its ends, so interface conditions such as
 //! `y_0(x_1⁻) = y_1(x_1⁺)` are ordinary boundary conditions of the stacked problem.
-//! A singular term `S y / (x - x_0)` of the first region maps to `S y_0 / s` unchanged.
+//! A singular term `S y / (x - a_0)` of the first region maps to `S y_0 / s` unchanged.
 
 use crate::{BvpProblem, Guess, Solution};
 
@@ -27,8 +29,8 @@ pub trait MultipointProblem {
     fn parameters(&self) -> usize {
         0
     }
-    /// The `R + 1` breakpoints `x_0 < … < x_R` for parameters `p`.
-    fn breakpoints(&self, p: &[f64], x: &mut [f64]);
+    /// The interval `[a_r, b_r]` of each region for parameters `p` (`a_r < b_r`).
+    fn intervals(&self, p: &[f64], ends: &mut [(f64, f64)]);
     /// The right-hand side of region `r` in the physical variable `x`.
     fn rhs(&self, region: usize, x: f64, y: &[f64], p: &[f64], f: &mut [f64]);
     /// The Jacobians `∂f_r/∂y` (`n_r × n_r`) and `∂f_r/∂p` (`n_r × k`) of region `r`, row-major;
@@ -45,9 +47,9 @@ pub trait MultipointProblem {
         false
     }
     /// The `Σ n_r + k` boundary and interface residuals; `left[r]` and `right[r]` are region
-    /// `r`'s values at `x_r` and `x_{r+1}`.
+    /// `r`'s values at `a_r` and `b_r`.
     fn bc(&self, left: &[&[f64]], right: &[&[f64]], p: &[f64], g: &mut [f64]);
-    /// The singular term `S` (`n_0 × n_0`) of the first region at `x_0`, if any.
+    /// The singular term `S` (`n_0 × n_0`) of the first region at `a_0`, if any.
     fn singular_term(&self) -> Option<Vec<f64>> {
         None
     }
@@ -73,9 +75,10 @@ impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
         self.offsets[region]..self.offsets[region + 1]
     }
 
-    fn breaks(&self, p: &[f64]) -> Vec<f64> {
-        let mut x = vec![0.0; self.problem.regions() + 1];
-        self.problem.breakpoints(p, &mut x);
+    /// The regions' intervals for parameters `p`.
+    pub fn intervals(&self, p: &[f64]) -> Vec<(f64, f64)> {
+        let mut x = vec![(0.0, 1.0); self.problem.regions()];
+        self.problem.intervals(p, &mut x);
         x
     }
 
@@ -87,11 +90,11 @@ impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
         p: Vec<f64>,
         mut y: impl FnMut(usize, f64) -> Vec<f64>,
     ) -> Guess {
-        let xb = self.breaks(&p);
+        let xb = self.intervals(&p);
         let mut vals = Vec::with_capacity(s.len() * self.offsets[self.offsets.len() - 1]);
         for &si in &s {
             for r in 0..self.problem.regions() {
-                let x = xb[r] + si * (xb[r + 1] - xb[r]);
+                let x = xb[r].0 + si * (xb[r].1 - xb[r].0);
                 vals.extend(y(r, x));
             }
         }
@@ -100,30 +103,21 @@ impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
 
     /// Region `r` of a solution: the physical positions of the mesh nodes and the values there.
     pub fn region(&self, sol: &Solution, region: usize) -> (Vec<f64>, Vec<Vec<f64>>) {
-        let xb = self.breaks(&sol.p);
+        let (a, b) = self.intervals(&sol.p)[region];
         let n = self.offsets[self.offsets.len() - 1];
         let rg = self.range(region);
-        let x = sol
-            .x
-            .iter()
-            .map(|s| xb[region] + s * (xb[region + 1] - xb[region]))
-            .collect();
+        let x = sol.x.iter().map(|s| a + s * (b - a)).collect();
         let y = (0..sol.x.len())
             .map(|i| sol.y[i * n + rg.start..i * n + rg.end].to_vec())
             .collect();
         (x, y)
     }
 
-    /// The solution at a physical position `x`: the region holding it (the first, at a
-    /// breakpoint) and the values there.
-    pub fn eval(&self, sol: &Solution, x: f64) -> (usize, Vec<f64>) {
-        let xb = self.breaks(&sol.p);
-        let r = (0..self.problem.regions())
-            .find(|&r| x <= xb[r + 1])
-            .unwrap_or(self.problem.regions() - 1);
-        let s = (x - xb[r]) / (xb[r + 1] - xb[r]);
-        let all = sol.eval(s);
-        (r, all[self.range(r)].to_vec())
+    /// Region `r` of a solution at the position `x` of that region's variable.
+    pub fn eval(&self, sol: &Solution, region: usize, x: f64) -> Vec<f64> {
+        let (a, b) = self.intervals(&sol.p)[region];
+        let all = sol.eval((x - a) / (b - a));
+        all[self.range(region)].to_vec()
     }
 }
 
@@ -135,11 +129,11 @@ impl<M: MultipointProblem + ?Sized> BvpProblem for Multipoint<'_, M> {
         self.problem.parameters()
     }
     fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
-        let xb = self.breaks(p);
+        let xb = self.intervals(p);
         for r in 0..self.problem.regions() {
-            let len = xb[r + 1] - xb[r];
+            let len = xb[r].1 - xb[r].0;
             let rg = self.range(r);
-            let x = xb[r] + s * len;
+            let x = xb[r].0 + s * len;
             self.problem
                 .rhs(r, x, &y[rg.clone()], p, &mut f[rg.clone()]);
             for v in &mut f[rg] {
@@ -157,15 +151,15 @@ impl<M: MultipointProblem + ?Sized> BvpProblem for Multipoint<'_, M> {
     ) -> bool {
         let n = self.dimension();
         let k = self.parameters();
-        let xb = self.breaks(p);
+        let xb = self.intervals(p);
         dfdy.iter_mut().for_each(|v| *v = 0.0);
         for r in 0..self.problem.regions() {
             let rg = self.range(r);
             let nr = rg.len();
             let mut jy = vec![0.0; nr * nr];
             let mut jp = vec![0.0; nr * k];
-            let len = xb[r + 1] - xb[r];
-            let x = xb[r] + s * len;
+            let len = xb[r].1 - xb[r].0;
+            let x = xb[r].0 + s * len;
             if !self
                 .problem
                 .rhs_jacobian(r, x, &y[rg.clone()], p, &mut jy, &mut jp)
@@ -196,11 +190,11 @@ impl<M: MultipointProblem + ?Sized> BvpProblem for Multipoint<'_, M> {
                     let hp = 1e-6 * (1.0 + p[c].abs());
                     let mut pp = p.to_vec();
                     pp[c] += hp;
-                    let bp = self.breaks(&pp);
+                    let bp = self.intervals(&pp)[r];
                     pp[c] -= 2.0 * hp;
-                    let bm = self.breaks(&pp);
-                    let dx0 = (bp[r] - bm[r]) / (2.0 * hp);
-                    let dlen = ((bp[r + 1] - bp[r]) - (bm[r + 1] - bm[r])) / (2.0 * hp);
+                    let bm = self.intervals(&pp)[r];
+                    let dx0 = (bp.0 - bm.0) / (2.0 * hp);
+                    let dlen = ((bp.1 - bp.0) - (bm.1 - bm.0)) / (2.0 * hp);
                     let dx = dx0 + s * dlen;
                     for i in 0..nr {
                         dfdp[(rg.start + i) * k + c] =

@@ -357,8 +357,8 @@ impl MultipointProblem for Obstacle {
     fn parameters(&self) -> usize {
         1
     }
-    fn breakpoints(&self, p: &[f64], x: &mut [f64]) {
-        x.copy_from_slice(&[0.0, p[0], 1.0]);
+    fn intervals(&self, p: &[f64], x: &mut [(f64, f64)]) {
+        x.copy_from_slice(&[(0.0, p[0]), (p[0], 1.0)]);
     }
     fn rhs(&self, region: usize, _x: f64, y: &[f64], _p: &[f64], f: &mut [f64]) {
         f[0] = y[1];
@@ -424,7 +424,7 @@ fn multipoint_free_boundary_is_found() {
         let s_exact = (2.0f64 * 0.18).sqrt();
         assert!((sol.p[0] - s_exact).abs() < 1e-9, "s = {}", sol.p[0]);
         for x in [0.1, 0.3, 0.55, 0.7, 0.9] {
-            let (_, y) = wrapped.eval(&sol, x);
+            let y = wrapped.eval(&sol, if x < sol.p[0] { 0 } else { 1 }, x);
             let u = if x < s_exact {
                 0.5 * (x - s_exact).powi(2)
             } else {
