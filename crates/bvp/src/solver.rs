@@ -127,6 +127,28 @@ impl Solution {
         let n = self.dimension();
         self.y.iter().skip(j).step_by(n).copied().collect()
     }
+    /// The mesh with every other node removed where the residual is far below `tol` on both
+    /// sides of it (a 20th of it: doubling an interval raises its residual about eightfold),
+    /// for use as the next guess in continuation, so that meshes do not only grow.
+    pub fn coarsened_mesh(&self, tol: f64) -> Vec<f64> {
+        let m = self.x.len();
+        let mut out = Vec::with_capacity(m);
+        out.push(self.x[0]);
+        let mut dropped_last = false;
+        for i in 1..m - 1 {
+            let quiet =
+                self.rms_residuals[i - 1] < tol / 20.0 && self.rms_residuals[i] < tol / 20.0;
+            if quiet && !dropped_last {
+                dropped_last = true;
+            } else {
+                out.push(self.x[i]);
+                dropped_last = false;
+            }
+        }
+        out.push(self.x[m - 1]);
+        out
+    }
+
     /// Values at `x` from the interpolant.
     pub fn eval(&self, x: f64) -> Vec<f64> {
         self.interpolant.eval(x)
@@ -147,6 +169,15 @@ impl Guess {
     pub fn from_fn(x: Vec<f64>, p: Vec<f64>, mut y: impl FnMut(f64) -> Vec<f64>) -> Self {
         let vals = x.iter().flat_map(|&xi| y(xi)).collect();
         Guess { x, y: vals, p }
+    }
+}
+
+impl Guess {
+    /// The same mesh and parameters with values from a function of `x` (for example the
+    /// interpolant of a previous solution on a changed mesh).
+    pub fn filled(mut self, mut y: impl FnMut(f64) -> Vec<f64>) -> Self {
+        self.y = self.x.iter().flat_map(|&xi| y(xi)).collect();
+        self
     }
 }
 
@@ -505,12 +536,12 @@ fn newton<P: BvpProblem + ?Sized>(
         }
         *y = y_new;
         *p = p_new;
-        let converged = col
-            .res
-            .iter()
-            .enumerate()
-            .all(|(idx, r)| r.abs() < tol_r[idx / n] * (1.0 + col.f_mid[idx].abs()))
-            && bres.iter().all(|r| r.abs() < bc_tol);
+        // The test has a floor at the rounding error of y_{i+1} - y_i, which on very short
+        // intervals is larger than tol_r.
+        let converged = col.res.iter().enumerate().all(|(idx, r)| {
+            let round = 64.0 * f64::EPSILON * (1.0 + y[idx].abs() + y[idx + n].abs());
+            r.abs() < (tol_r[idx / n] * (1.0 + col.f_mid[idx].abs())).max(round)
+        }) && bres.iter().all(|r| r.abs() < bc_tol);
         if converged {
             return Newton::Converged;
         }

@@ -1,0 +1,1 @@
+//! Large-indentation asymptotics (placeholder).

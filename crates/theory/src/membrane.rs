@@ -1,0 +1,592 @@
+//! The axisymmetric membrane shell (τ = ∞): SI eqs. (fvk1:mem) and (fvk2:mem), with the
+//! hoop stress free to turn compressive (the "perfectly axisymmetric" shell of Vella et al.
+//! 2011, the dotted and dash-dotted curves of the paper's figs. 2 and 3).
+//!
+//! # The equations and their regular form
+//!
+//! Vertical force balance (fvk1:mem) integrates once over a disc of radius ρ, the point force
+//! giving the constant:
+//!
+//! ```text
+//!   ρΨ − Ψ Z' = ρ²/2 − F/(2π)   ⇒   Z' = ρ + (F/π − ρ²)/(2Ψ).                 (1)
+//! ```
+//!
+//! Compatibility (fvk2:mem) is `ρ[(ρΨ)'/ρ]' = ρZ' − Z'²/2`. With the SI's `Φ = ρΨ`,
+//! `η = ρ²` (its eq. outerPhieqn), (1) and (fvk2:mem) become
+//!
+//! ```text
+//!   dZ/dη = 1/2 + (F/π − η)/(4Φ),     d²Φ/dη² = (1/8)[1 − ((F/π − η)/(2Φ))²].     (2)
+//! ```
+//!
+//! Near the point force, stretching balances the force as in Föppl's flat membrane (SI
+//! section "The inner tensile region"): `Φ ≈ a η^{2/3}`, that is `Ψ ≈ a ρ^{1/3}` and
+//! `σ_rr = Ψ/ρ ≈ a ρ^{-2/3}`, with `a³ = 9F²/(64π²)` from the second of (2). The solution is
+//! smooth in `t = η^{1/3} = ρ^{2/3}` once the leading powers are divided out: with
+//! `Φ = t² W` and `U = t dΦ/dη`, (2) reads
+//!
+//! ```text
+//!   Z_t = 3t²/2 + 3(F/π − t³)/(4W),
+//!   W_t = (3U − 2W)/t,
+//!   U_t = [U − 3(F/π − t³)²/(32 W²)]/t + 3t³/8,                                  (3)
+//! ```
+//!
+//! and `W`, `U` are power series in `t` (the linearization about the core has the exponents
+//! `t²` and `t⁻³`; the second is excluded by regularity). At `t = 0` regularity requires
+//! `U(0) = 3F²/(32π² W(0)²)` (so `W(0) = a`, `U(0) = 2a/3`) and gives `W_t(0) = U_t(0) = 0`,
+//! `Z_t(0) = 3F/(4πW(0))`, which is what the right-hand side returns there. The radial
+//! displacement `u_r = ρΨ' − νΨ − ρZ ∝ ρ^{1/3}` then vanishes at the indenter by itself:
+//! the condition `lim (ρΨ' − νΨ) = 0` of the SI holds for every regular solution, so ν does
+//! not enter the membrane problem.
+//!
+//! Back in the physical variables: `ρ = t^{3/2}`, `Ψ = t^{1/2} W`, `σ_rr = Ψ/ρ = W/t`,
+//! `σ_θθ = Ψ' = (2U − W)/t`, `Z' = Z_t/(3t^{1/2}/2)` and
+//! `U_r = ρσ_θθ − νΨ − ρZ = t^{1/2}[2U − W − νW − tZ]` (SI eq. Utensile).
+//!
+//! # The far field
+//!
+//! `Z = 0`, `Ψ₀ = ρ/2 − F/(2πρ)` is an exact solution of (1) and (fvk2:mem) (the SI's
+//! eq. chiOuter). About it, with `ψ̃ = Ψ − Ψ₀`, (fvk2:mem) integrates exactly to
+//! `ψ̃' + ψ̃/ρ − Z = ∫_ρ^∞ Z'²/(2ρ) dρ`, exponentially small, and (1) linearizes to
+//! `Z' = q ψ̃`, `q = 2ρ²/(ρ² − F/π)`, so that `ψ̃'' + ψ̃'/ρ − ψ̃/ρ² = q ψ̃`, whose decaying
+//! solution has `ψ̃'/ψ̃ = −√q − 1/(2ρ) + O(ρ⁻²)` (WKB). At the truncation radius ρ_∞ we
+//! impose
+//!
+//! ```text
+//!   Z = ψ̃' + ψ̃/ρ,     ψ̃' = −(√q + 1/(2ρ)) ψ̃,                                     (4)
+//! ```
+//!
+//! which hold up to terms of relative size ρ⁻² times a quantity that has decayed like
+//! `e^{−√2 ρ}`: the result does not depend on ρ_∞ (a test doubles it).
+
+use crate::TheoryError;
+use shellindent_bvp::{solve, BvpProblem, Guess, Options, Solution};
+use std::f64::consts::PI;
+
+/// What is imposed at the indenter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Control {
+    /// The depth Δ; the force F is found.
+    Depth(f64),
+    /// The force F; the depth Δ is found.
+    Force(f64),
+}
+
+/// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, W, U)`, the one
+/// unknown parameter is F (under [`Control::Depth`]) or Δ (under [`Control::Force`]).
+pub struct MembraneProblem {
+    pub control: Control,
+    /// Truncation radius ρ_∞.
+    pub rho_inf: f64,
+}
+
+impl MembraneProblem {
+    fn force_depth(&self, p: &[f64]) -> (f64, f64) {
+        match self.control {
+            Control::Depth(d) => (p[0], d),
+            Control::Force(f) => (f, p[0]),
+        }
+    }
+    /// `t_∞ = ρ_∞^{2/3}`.
+    pub fn t_inf(&self) -> f64 {
+        self.rho_inf.powf(2.0 / 3.0)
+    }
+}
+
+/// Right-hand side (3) with its limit at `t = 0`.
+fn membrane_rhs(t: f64, y: &[f64], force: f64, f: &mut [f64]) {
+    let (w, u) = (y[1], y[2]);
+    let g = force / PI - t * t * t;
+    if t == 0.0 {
+        f[0] = 0.75 * g / w;
+        f[1] = 0.0;
+        f[2] = 0.0;
+    } else {
+        f[0] = 1.5 * t * t + 0.75 * g / w;
+        f[1] = (3.0 * u - 2.0 * w) / t;
+        f[2] = (u - 3.0 * g * g / (32.0 * w * w)) / t + 0.375 * t * t * t;
+    }
+}
+
+/// Jacobian of (3): rows (Z, W, U), columns (Z, W, U), and the derivative in F.
+fn membrane_jacobian(t: f64, y: &[f64], force: f64, dy: &mut [f64], df: &mut [f64]) {
+    let w = y[1];
+    let g = force / PI - t * t * t;
+    dy.iter_mut().for_each(|v| *v = 0.0);
+    dy[1] = -0.75 * g / (w * w);
+    df[0] = 0.75 / (PI * w);
+    if t == 0.0 {
+        df[1] = 0.0;
+        df[2] = 0.0;
+    } else {
+        dy[4] = -2.0 / t;
+        dy[5] = 3.0 / t;
+        dy[7] = 3.0 * g * g / (16.0 * w * w * w) / t;
+        dy[8] = 1.0 / t;
+        df[1] = 0.0;
+        df[2] = -3.0 * g / (16.0 * PI * w * w) / t;
+    }
+}
+
+/// The far-field conditions (4) at ρ from `Ψ`, `Ψ'` and `Z` there.
+pub(crate) fn far_field(rho: f64, z: f64, psi: f64, dpsi: f64, force: f64) -> [f64; 2] {
+    let psi0 = 0.5 * rho - force / (2.0 * PI * rho);
+    let dpsi0 = 0.5 + force / (2.0 * PI * rho * rho);
+    let pt = psi - psi0;
+    let dpt = dpsi - dpsi0;
+    let q = 2.0 * rho * rho / (rho * rho - force / PI);
+    let kappa = q.abs().sqrt() + 0.5 / rho;
+    [z - (dpt + pt / rho), dpt + kappa * pt]
+}
+
+impl BvpProblem for MembraneProblem {
+    fn dimension(&self) -> usize {
+        3
+    }
+    fn parameters(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
+        let (force, _) = self.force_depth(p);
+        membrane_rhs(t, y, force, f);
+    }
+    fn rhs_jacobian(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64], dp: &mut [f64]) -> bool {
+        let (force, _) = self.force_depth(p);
+        let mut df = [0.0; 3];
+        membrane_jacobian(t, y, force, dy, &mut df);
+        match self.control {
+            Control::Depth(_) => dp.copy_from_slice(&df),
+            Control::Force(_) => dp.iter_mut().for_each(|v| *v = 0.0),
+        }
+        true
+    }
+    fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
+        let (force, depth) = self.force_depth(p);
+        g[0] = ya[0] + depth;
+        g[1] = ya[2] - 3.0 * force * force / (32.0 * PI * PI * ya[1] * ya[1]);
+        let t = self.t_inf();
+        let rho = self.rho_inf;
+        let psi = t.sqrt() * yb[1];
+        let dpsi = (2.0 * yb[2] - yb[1]) / t;
+        let ff = far_field(rho, yb[0], psi, dpsi, force);
+        g[2] = ff[0];
+        g[3] = ff[1];
+    }
+}
+
+/// A solved axisymmetric membrane shell.
+#[derive(Debug, Clone)]
+pub struct MembraneSolution {
+    /// Depth Δ and force F.
+    pub delta: f64,
+    pub force: f64,
+    pub rho_inf: f64,
+    /// The collocation solution in `t = ρ^{2/3}`.
+    pub bvp: Solution,
+}
+
+/// The profiles of a solution on its mesh (the node at ρ = 0 left out: Z', σ_rr and σ_θθ
+/// are singular under a point force).
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct Profiles {
+    pub rho: Vec<f64>,
+    pub z: Vec<f64>,
+    pub slope: Vec<f64>,
+    pub psi: Vec<f64>,
+    pub sigma_rr: Vec<f64>,
+    pub sigma_qq: Vec<f64>,
+    pub u_r: Vec<f64>,
+}
+
+impl MembraneSolution {
+    /// `(Z, Z', Ψ, σ_rr, σ_θθ)` at ρ > 0 from the interpolant.
+    pub fn state(&self, rho: f64) -> [f64; 5] {
+        let t = rho.powf(2.0 / 3.0);
+        let y = self.bvp.eval(t);
+        let mut f = [0.0; 3];
+        membrane_rhs(t, &y, self.force, &mut f);
+        [
+            y[0],
+            f[0] / (1.5 * t.sqrt()),
+            t.sqrt() * y[1],
+            y[1] / t,
+            (2.0 * y[2] - y[1]) / t,
+        ]
+    }
+
+    /// Hoop stress σ_θθ at ρ > 0.
+    pub fn hoop(&self, rho: f64) -> f64 {
+        self.state(rho)[4]
+    }
+
+    /// The profiles on the mesh, with the radial displacement for Poisson's ratio ν.
+    pub fn profiles(&self, nu: f64) -> Profiles {
+        let mut p = Profiles::default();
+        for (i, &t) in self.bvp.x.iter().enumerate().skip(1) {
+            let y = &self.bvp.y[3 * i..3 * i + 3];
+            let zt = self.bvp.yp[3 * i];
+            let rho = t.powf(1.5);
+            p.rho.push(rho);
+            p.z.push(y[0]);
+            p.slope.push(zt / (1.5 * t.sqrt()));
+            p.psi.push(t.sqrt() * y[1]);
+            p.sigma_rr.push(y[1] / t);
+            p.sigma_qq.push((2.0 * y[2] - y[1]) / t);
+            p.u_r
+                .push(t.sqrt() * (2.0 * y[2] - y[1] - nu * y[1] - t * y[0]));
+        }
+        p
+    }
+
+    /// The minimum of the hoop stress over ρ > 0 and where it is: located on the mesh, then
+    /// refined by golden-section search on the interpolant.
+    pub fn hoop_minimum(&self) -> (f64, f64) {
+        let x = &self.bvp.x;
+        let n = 3;
+        let mut best = (f64::INFINITY, 1);
+        for i in 1..x.len() {
+            let y = &self.bvp.y[n * i..n * i + n];
+            let s = (2.0 * y[2] - y[1]) / x[i];
+            if s < best.0 {
+                best = (s, i);
+            }
+        }
+        let i = best.1;
+        let lo = x[i - 1].max(x[1] * 1e-3);
+        let hi = x[(i + 1).min(x.len() - 1)];
+        let h = |t: f64| {
+            let y = self.bvp.eval(t);
+            (2.0 * y[2] - y[1]) / t
+        };
+        let (tmin, smin) = golden_minimum(h, lo, hi);
+        (smin, tmin.powf(1.5))
+    }
+}
+
+/// A mesh cut or extended to end at `end`: nodes beyond are dropped, and past the old end
+/// nodes are added with the last spacing, growing by 10% each.
+pub(crate) fn extend_mesh(x: &[f64], end: f64) -> Vec<f64> {
+    let mut out: Vec<f64> = x
+        .iter()
+        .copied()
+        .take_while(|&t| t < end * (1.0 - 1e-12))
+        .collect();
+    let last = out.last().copied().unwrap_or(0.0);
+    let mut h = if x.len() >= 2 {
+        (x[x.len() - 1] - x[x.len() - 2]).max((end - last) * 1e-3)
+    } else {
+        end - last
+    };
+    let mut t = last;
+    while t + h < end - 0.5 * h {
+        t += h;
+        out.push(t);
+        h *= 1.1;
+    }
+    out.push(end);
+    out
+}
+
+/// Golden-section search for the minimum of a unimodal `f` on `[a, b]`.
+pub(crate) fn golden_minimum(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..200 {
+        if (b - a).abs() < 1e-13 * (1.0 + a.abs()) {
+            break;
+        }
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    let x = 0.5 * (a + b);
+    (x, f(x))
+}
+
+/// The axisymmetric membrane model.
+#[derive(Debug, Clone, Copy)]
+pub struct MembraneShell {
+    /// Relative tolerance of the collocation solver.
+    pub tol: f64,
+    /// Override of the truncation radius ρ_∞ (default: `2√Δ + 24`, where the deflection has
+    /// decayed by `e^{-34}`).
+    pub rho_inf: Option<f64>,
+}
+
+impl Default for MembraneShell {
+    fn default() -> Self {
+        MembraneShell {
+            tol: 1e-8,
+            rho_inf: None,
+        }
+    }
+}
+
+/// Check that a depth or force is a finite positive number.
+pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<(), TheoryError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(TheoryError::OutOfRange {
+            name,
+            value: v,
+            range: "(0, ∞)",
+        })
+    }
+}
+
+impl MembraneShell {
+    fn truncation(&self, delta: f64) -> f64 {
+        self.rho_inf.unwrap_or(2.0 * delta.sqrt() + 24.0)
+    }
+
+    /// A rough starting state at depth Δ: the linear membrane's decay and the Föppl core.
+    fn cold_guess(&self, delta: f64, rho_inf: f64) -> Guess {
+        let force = 2.5 * delta;
+        let a = (9.0 * force * force / (64.0 * PI * PI)).cbrt();
+        let t_inf = rho_inf.powf(2.0 / 3.0);
+        let m = 60;
+        let x: Vec<f64> = (0..m)
+            .map(|i| t_inf * (i as f64 / (m - 1) as f64).powi(2))
+            .collect();
+        Guess::from_fn(x, vec![force], |t| {
+            let rho = t.powf(1.5);
+            let e = (-t).exp();
+            vec![
+                -delta * (-(2f64).sqrt() * rho).exp(),
+                a * e + 0.5 * t,
+                2.0 * a / 3.0 * e + 0.5 * t,
+            ]
+        })
+    }
+
+    fn solve_with(
+        &self,
+        control: Control,
+        rho_inf: f64,
+        guess: Guess,
+    ) -> Result<MembraneSolution, TheoryError> {
+        let problem = MembraneProblem { control, rho_inf };
+        let sol = solve(&problem, guess, &Options::with_tol(self.tol))?;
+        let (force, delta) = problem.force_depth(&sol.p);
+        if !sol.converged() {
+            return Err(TheoryError::not_converged(
+                format!("membrane shell, {control:?}"),
+                &sol,
+            ));
+        }
+        Ok(MembraneSolution {
+            delta,
+            force,
+            rho_inf,
+            bvp: sol,
+        })
+    }
+
+    /// A previous solution as the guess on a new truncation radius: its mesh is kept where it
+    /// fits and extended (or cut) at the far end, where the state is the flat far field.
+    /// Deflection and force are scaled by the ratio of the depths, a first-order predictor.
+    fn warm_guess(&self, prev: &MembraneSolution, control: Control, rho_inf: f64) -> Guess {
+        let t_inf = rho_inf.powf(2.0 / 3.0);
+        let ratio = match control {
+            Control::Depth(d) => d / prev.delta,
+            Control::Force(f) => f / prev.force,
+        };
+        let p = match control {
+            Control::Depth(_) => vec![prev.force * ratio],
+            Control::Force(_) => vec![prev.delta * ratio],
+        };
+        let x_prev = prev.bvp.coarsened_mesh(self.tol);
+        Guess {
+            x: extend_mesh(&x_prev, t_inf),
+            y: vec![],
+            p,
+        }
+        .filled(|t| {
+            let mut y = prev.bvp.eval(t.min(prev.bvp.x[prev.bvp.x.len() - 1]));
+            y[0] *= ratio;
+            y
+        })
+    }
+
+    /// Solve at depth Δ, from a previous solution if one is given (continuation), else by
+    /// continuation in Δ from a small depth.
+    pub fn solve_depth(
+        &self,
+        delta: f64,
+        previous: Option<&MembraneSolution>,
+    ) -> Result<MembraneSolution, TheoryError> {
+        check_positive("depth Δ", delta)?;
+        self.solve_control(Control::Depth(delta), delta, previous)
+    }
+
+    /// Solve at force F (the depth is found).
+    pub fn solve_force(
+        &self,
+        force: f64,
+        previous: Option<&MembraneSolution>,
+    ) -> Result<MembraneSolution, TheoryError> {
+        check_positive("force F", force)?;
+        // Mirror buckling bounds F < πΔ... and F/Δ ≥ 1.99: a depth estimate for the far field.
+        let delta_est = previous
+            .map(|p| p.delta * force / p.force)
+            .unwrap_or(force / 2.0);
+        self.solve_control(Control::Force(force), delta_est, previous)
+    }
+
+    fn solve_control(
+        &self,
+        control: Control,
+        delta_est: f64,
+        previous: Option<&MembraneSolution>,
+    ) -> Result<MembraneSolution, TheoryError> {
+        let rho_inf = self.truncation(delta_est);
+        if let Some(prev) = previous {
+            let g = self.warm_guess(prev, control, rho_inf);
+            if let Ok(s) = self.solve_with(control, rho_inf, g) {
+                return Ok(s);
+            }
+        }
+        // Continuation in depth from Δ = 0.5, by factors of at most 1.5.
+        let start = 0.5f64.min(delta_est);
+        let mut sol = self.solve_with(
+            Control::Depth(start),
+            self.truncation(start),
+            self.cold_guess(start, self.truncation(start)),
+        )?;
+        let mut d = start;
+        while d < delta_est / 1.5 {
+            d *= 1.5;
+            let r = self.truncation(d);
+            sol = self.solve_with(
+                Control::Depth(d),
+                r,
+                self.warm_guess(&sol, Control::Depth(d), r),
+            )?;
+        }
+        self.solve_with(control, rho_inf, self.warm_guess(&sol, control, rho_inf))
+    }
+
+    /// Solve at several depths by continuation (each solution the next one's guess).
+    pub fn sweep(&self, deltas: &[f64]) -> Vec<Result<MembraneSolution, TheoryError>> {
+        let mut out: Vec<Result<MembraneSolution, TheoryError>> = Vec::with_capacity(deltas.len());
+        let mut last: Option<MembraneSolution> = None;
+        for &d in deltas {
+            let r = self.solve_depth(d, last.as_ref());
+            if let Ok(s) = &r {
+                last = Some(s.clone());
+            }
+            out.push(r);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The analytic Jacobian of (3) against central differences.
+    #[test]
+    fn jacobian_matches_differences() {
+        let y = [-1.2, 0.8, 0.7];
+        let force = 3.1;
+        for &t in &[0.0, 0.3, 1.7] {
+            let mut dy = [0.0; 9];
+            let mut df = [0.0; 3];
+            membrane_jacobian(t, &y, force, &mut dy, &mut df);
+            for c in 0..3 {
+                let h = 1e-6;
+                let (mut yp, mut ym) = (y, y);
+                yp[c] += h;
+                ym[c] -= h;
+                let (mut fp, mut fm) = ([0.0; 3], [0.0; 3]);
+                membrane_rhs(t, &yp, force, &mut fp);
+                membrane_rhs(t, &ym, force, &mut fm);
+                for r in 0..3 {
+                    let fd = (fp[r] - fm[r]) / (2.0 * h);
+                    assert!(
+                        (fd - dy[r * 3 + c]).abs() < 1e-6 * (1.0 + fd.abs()),
+                        "t={t} r={r} c={c}"
+                    );
+                }
+            }
+            let (mut fp, mut fm) = ([0.0; 3], [0.0; 3]);
+            membrane_rhs(t, &y, force + 1e-6, &mut fp);
+            membrane_rhs(t, &y, force - 1e-6, &mut fm);
+            for r in 0..3 {
+                let fd = (fp[r] - fm[r]) / 2e-6;
+                assert!((fd - df[r]).abs() < 1e-6 * (1.0 + fd.abs()));
+            }
+        }
+    }
+
+    /// Near the indenter the stress follows Föppl's point-loaded membrane,
+    /// σ_rr ≈ a ρ^{-2/3} with a³ = 9F²/(64π²), and σ_θθ/σ_rr → 1/3.
+    #[test]
+    fn core_follows_foppl() {
+        let s = MembraneShell::default()
+            .solve_depth(2.0, None)
+            .expect("converges");
+        let a = (9.0 * s.force * s.force / (64.0 * PI * PI)).cbrt();
+        let rho = 1e-4;
+        let st = s.state(rho);
+        assert!((st[3] * rho.powf(2.0 / 3.0) / a - 1.0).abs() < 1e-3);
+        assert!((st[4] / st[3] - 1.0 / 3.0).abs() < 1e-3);
+    }
+
+    /// The truncation radius does not matter: doubling it changes F by < 1e-6.
+    #[test]
+    fn doubling_the_truncation_radius_changes_nothing() {
+        for delta in [1.0, 4.0, 20.0] {
+            let base = MembraneShell::default()
+                .solve_depth(delta, None)
+                .expect("converges");
+            let far = MembraneShell {
+                rho_inf: Some(2.0 * base.rho_inf),
+                ..Default::default()
+            }
+            .solve_depth(delta, Some(&base))
+            .expect("converges");
+            let rel = (far.force / base.force - 1.0).abs();
+            assert!(
+                rel < 1e-6,
+                "Δ = {delta}: F = {} vs {} (rel {rel:e})",
+                base.force,
+                far.force
+            );
+        }
+    }
+
+    /// Imposing the force found at a depth gives that depth back.
+    #[test]
+    fn force_control_inverts_depth_control() {
+        let m = MembraneShell::default();
+        let s = m.solve_depth(3.0, None).expect("converges");
+        let back = m.solve_force(s.force, Some(&s)).expect("converges");
+        assert!((back.delta - 3.0).abs() < 1e-7, "Δ = {}", back.delta);
+    }
+
+    /// Far from the indenter the state is the exact solution Z = 0, Ψ = ρ/2 − F/(2πρ).
+    #[test]
+    fn far_field_is_the_exact_outer_solution() {
+        let s = MembraneShell::default()
+            .solve_depth(4.0, None)
+            .expect("converges");
+        let rho = 20.0;
+        let st = s.state(rho);
+        assert!(st[0].abs() < 1e-8);
+        assert!((st[2] - (0.5 * rho - s.force / (2.0 * PI * rho))).abs() < 1e-8);
+    }
+}

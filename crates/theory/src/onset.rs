@@ -1,0 +1,1 @@
+//! Onset of wrinkling (placeholder).
