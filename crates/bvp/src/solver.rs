@@ -127,26 +127,37 @@ impl Solution {
         let n = self.dimension();
         self.y.iter().skip(j).step_by(n).copied().collect()
     }
-    /// The mesh with every other node removed where the residual is far below `tol` on both
-    /// sides of it (a 20th of it: doubling an interval raises its residual about eightfold),
-    /// for use as the next guess in continuation, so that meshes do not only grow.
+    /// A coarser mesh for the next solve of a continuation, so that meshes do not only grow:
+    /// pairs of neighbouring intervals are merged while the estimate of the merged residual
+    /// stays below a twentieth of `tol`. The residual of the cubic scales like `h³`, so a merge
+    /// is estimated at 8 times the larger of the two; merging repeats on the merged mesh.
     pub fn coarsened_mesh(&self, tol: f64) -> Vec<f64> {
-        let m = self.x.len();
-        let mut out = Vec::with_capacity(m);
-        out.push(self.x[0]);
-        let mut dropped_last = false;
-        for i in 1..m - 1 {
-            let quiet =
-                self.rms_residuals[i - 1] < tol / 20.0 && self.rms_residuals[i] < tol / 20.0;
-            if quiet && !dropped_last {
-                dropped_last = true;
-            } else {
-                out.push(self.x[i]);
-                dropped_last = false;
+        let mut x = self.x.clone();
+        let mut r = self.rms_residuals.clone();
+        loop {
+            let mut nx = Vec::with_capacity(x.len());
+            let mut nr = Vec::with_capacity(r.len());
+            nx.push(x[0]);
+            let mut i = 0;
+            let mut merged = false;
+            while i < r.len() {
+                if i + 1 < r.len() && 8.0 * r[i].max(r[i + 1]) < tol / 20.0 {
+                    nr.push(8.0 * r[i].max(r[i + 1]));
+                    nx.push(x[i + 2]);
+                    i += 2;
+                    merged = true;
+                } else {
+                    nr.push(r[i]);
+                    nx.push(x[i + 1]);
+                    i += 1;
+                }
+            }
+            x = nx;
+            r = nr;
+            if !merged || x.len() < 8 {
+                return x;
             }
         }
-        out.push(self.x[m - 1]);
-        out
     }
 
     /// Values at `x` from the interpolant.

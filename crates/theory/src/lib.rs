@@ -12,9 +12,12 @@
 //! - energies and the wrinkle number.
 
 pub mod asymptotics;
+pub mod continuation;
 pub mod membrane;
 pub mod onset;
+pub mod point_load_core;
 pub mod scales;
+pub mod tension_field;
 
 pub use scales::{Scales, Shell};
 

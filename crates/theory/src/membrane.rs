@@ -33,7 +33,9 @@
 //! and `W`, `U` are power series in `t` (the linearization about the core has the exponents
 //! `t²` and `t⁻³`; the second is excluded by regularity). At `t = 0` regularity requires
 //! `U(0) = 3F²/(32π² W(0)²)` (so `W(0) = a`, `U(0) = 2a/3`) and gives `W_t(0) = U_t(0) = 0`,
-//! `Z_t(0) = 3F/(4πW(0))`, which is what the right-hand side returns there. The radial
+//! `Z_t(0) = 3F/(4πW(0))`. The unknowns actually integrated are `(Z, W − a, U − N)`, free of
+//! the cancellation that `3U − 2W` and `U − N` suffer near the indenter: see
+//! [`crate::point_load_core`]. The radial
 //! displacement `u_r = ρΨ' − νΨ − ρZ ∝ ρ^{1/3}` then vanishes at the indenter by itself:
 //! the condition `lim (ρΨ' − νΨ) = 0` of the SI holds for every regular solution, so ν does
 //! not enter the membrane problem.
@@ -58,6 +60,7 @@
 //! which hold up to terms of relative size ρ⁻² times a quantity that has decayed like
 //! `e^{−√2 ρ}`: the result does not depend on ρ_∞ (a test doubles it).
 
+use crate::point_load_core as core;
 use crate::TheoryError;
 use shellindent_bvp::{solve, BvpProblem, Guess, Options, Solution};
 use std::f64::consts::PI;
@@ -92,41 +95,6 @@ impl MembraneProblem {
     }
 }
 
-/// Right-hand side (3) with its limit at `t = 0`.
-fn membrane_rhs(t: f64, y: &[f64], force: f64, f: &mut [f64]) {
-    let (w, u) = (y[1], y[2]);
-    let g = force / PI - t * t * t;
-    if t == 0.0 {
-        f[0] = 0.75 * g / w;
-        f[1] = 0.0;
-        f[2] = 0.0;
-    } else {
-        f[0] = 1.5 * t * t + 0.75 * g / w;
-        f[1] = (3.0 * u - 2.0 * w) / t;
-        f[2] = (u - 3.0 * g * g / (32.0 * w * w)) / t + 0.375 * t * t * t;
-    }
-}
-
-/// Jacobian of (3): rows (Z, W, U), columns (Z, W, U), and the derivative in F.
-fn membrane_jacobian(t: f64, y: &[f64], force: f64, dy: &mut [f64], df: &mut [f64]) {
-    let w = y[1];
-    let g = force / PI - t * t * t;
-    dy.iter_mut().for_each(|v| *v = 0.0);
-    dy[1] = -0.75 * g / (w * w);
-    df[0] = 0.75 / (PI * w);
-    if t == 0.0 {
-        df[1] = 0.0;
-        df[2] = 0.0;
-    } else {
-        dy[4] = -2.0 / t;
-        dy[5] = 3.0 / t;
-        dy[7] = 3.0 * g * g / (16.0 * w * w * w) / t;
-        dy[8] = 1.0 / t;
-        df[1] = 0.0;
-        df[2] = -3.0 * g / (16.0 * PI * w * w) / t;
-    }
-}
-
 /// The far-field conditions (4) at ρ from `Ψ`, `Ψ'` and `Z` there.
 pub(crate) fn far_field(rho: f64, z: f64, psi: f64, dpsi: f64, force: f64) -> [f64; 2] {
     let psi0 = 0.5 * rho - force / (2.0 * PI * rho);
@@ -147,26 +115,30 @@ impl BvpProblem for MembraneProblem {
     }
     fn rhs(&self, t: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
         let (force, _) = self.force_depth(p);
-        membrane_rhs(t, y, force, f);
+        core::rhs(t, y, force, f);
     }
     fn rhs_jacobian(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64], dp: &mut [f64]) -> bool {
         let (force, _) = self.force_depth(p);
         let mut df = [0.0; 3];
-        membrane_jacobian(t, y, force, dy, &mut df);
+        core::jacobian(t, y, force, dy, &mut df);
         match self.control {
             Control::Depth(_) => dp.copy_from_slice(&df),
             Control::Force(_) => dp.iter_mut().for_each(|v| *v = 0.0),
         }
         true
     }
+    fn singular_term(&self) -> Option<Vec<f64>> {
+        Some(core::SINGULAR_TERM.to_vec())
+    }
     fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
         let (force, depth) = self.force_depth(p);
         g[0] = ya[0] + depth;
-        g[1] = ya[2] - 3.0 * force * force / (32.0 * PI * PI * ya[1] * ya[1]);
+        g[1] = ya[2];
         let t = self.t_inf();
         let rho = self.rho_inf;
-        let psi = t.sqrt() * yb[1];
-        let dpsi = (2.0 * yb[2] - yb[1]) / t;
+        let [_, w, _] = core::physical(t, yb, force);
+        let psi = t.sqrt() * w;
+        let dpsi = core::hoop_times_t(t, yb, force) / t;
         let ff = far_field(rho, yb[0], psi, dpsi, force);
         g[2] = ff[0];
         g[3] = ff[1];
@@ -184,6 +156,20 @@ pub struct MembraneSolution {
     pub bvp: Solution,
 }
 
+/// `(Z, Z', Ψ, σ_rr, σ_θθ)` at `t > 0` of the point-load core from its unknowns.
+pub(crate) fn core_state(t: f64, y: &[f64], force: f64) -> [f64; 5] {
+    let mut f = [0.0; 3];
+    core::rhs(t, y, force, &mut f);
+    let [z, w, _] = core::physical(t, y, force);
+    [
+        z,
+        f[0] / (1.5 * t.sqrt()),
+        t.sqrt() * w,
+        w / t,
+        core::hoop_times_t(t, y, force) / t,
+    ]
+}
+
 /// The profiles of a solution on its mesh (the node at ρ = 0 left out: Z', σ_rr and σ_θθ
 /// are singular under a point force).
 #[derive(Debug, Clone, Default, serde::Serialize)]
@@ -197,20 +183,27 @@ pub struct Profiles {
     pub u_r: Vec<f64>,
 }
 
+impl Profiles {
+    /// Append a point of the point-load core at `t > 0`, `U_r = ρσ_θθ − νΨ − ρZ`.
+    pub(crate) fn push_core(&mut self, t: f64, y: &[f64], force: f64, nu: f64) {
+        let [z, slope, psi, srr, sqq] = core_state(t, y, force);
+        let rho = t.powf(1.5);
+        self.rho.push(rho);
+        self.z.push(z);
+        self.slope.push(slope);
+        self.psi.push(psi);
+        self.sigma_rr.push(srr);
+        self.sigma_qq.push(sqq);
+        self.u_r.push(rho * sqq - nu * psi - rho * z);
+    }
+}
+
 impl MembraneSolution {
     /// `(Z, Z', Ψ, σ_rr, σ_θθ)` at ρ > 0 from the interpolant.
     pub fn state(&self, rho: f64) -> [f64; 5] {
         let t = rho.powf(2.0 / 3.0);
         let y = self.bvp.eval(t);
-        let mut f = [0.0; 3];
-        membrane_rhs(t, &y, self.force, &mut f);
-        [
-            y[0],
-            f[0] / (1.5 * t.sqrt()),
-            t.sqrt() * y[1],
-            y[1] / t,
-            (2.0 * y[2] - y[1]) / t,
-        ]
+        core_state(t, &y, self.force)
     }
 
     /// Hoop stress σ_θθ at ρ > 0.
@@ -245,7 +238,7 @@ impl MembraneSolution {
         let mut best = (f64::INFINITY, 1);
         for i in 1..x.len() {
             let y = &self.bvp.y[n * i..n * i + n];
-            let s = (2.0 * y[2] - y[1]) / x[i];
+            let s = core::hoop_times_t(x[i], y, self.force) / x[i];
             if s < best.0 {
                 best = (s, i);
             }
@@ -253,10 +246,7 @@ impl MembraneSolution {
         let i = best.1;
         let lo = x[i - 1].max(x[1] * 1e-3);
         let hi = x[(i + 1).min(x.len() - 1)];
-        let h = |t: f64| {
-            let y = self.bvp.eval(t);
-            (2.0 * y[2] - y[1]) / t
-        };
+        let h = |t: f64| core::hoop_times_t(t, &self.bvp.eval(t), self.force) / t;
         let (tmin, smin) = golden_minimum(h, lo, hi);
         (smin, tmin.powf(1.5))
     }
@@ -327,7 +317,7 @@ pub struct MembraneShell {
 impl Default for MembraneShell {
     fn default() -> Self {
         MembraneShell {
-            tol: 1e-8,
+            tol: 1e-6,
             rho_inf: None,
         }
     }
@@ -353,21 +343,28 @@ impl MembraneShell {
 
     /// A rough starting state at depth Δ: the linear membrane's decay and the Föppl core.
     fn cold_guess(&self, delta: f64, rho_inf: f64) -> Guess {
-        let force = 2.5 * delta;
-        let a = (9.0 * force * force / (64.0 * PI * PI)).cbrt();
+        let force = delta * (1.0 + 0.1 * delta);
         let t_inf = rho_inf.powf(2.0 / 3.0);
         let m = 60;
         let x: Vec<f64> = (0..m)
             .map(|i| t_inf * (i as f64 / (m - 1) as f64).powi(2))
             .collect();
+        // W = a e^{−t²} + (t/2)(1 − e^{−t²}): the core value at the indenter, smooth in the
+        // variables of the core (W − a = O(t²)), and exactly the far field W = t/2 (Ψ = ρ/2)
+        // beyond; U = (2W + tW_t)/3 satisfies the W-equation exactly, which makes σ
+        // consistent (σ(0) = 0).
+        let a = core::core_coefficient(force);
         Guess::from_fn(x, vec![force], |t| {
             let rho = t.powf(1.5);
-            let e = (-t).exp();
-            vec![
-                -delta * (-(2f64).sqrt() * rho).exp(),
-                a * e + 0.5 * t,
-                2.0 * a / 3.0 * e + 0.5 * t,
-            ]
+            let z = -delta * (-(2f64).sqrt() * rho).exp();
+            if t == 0.0 {
+                return vec![z, -a, 0.0];
+            }
+            let e = (-t * t).exp();
+            let w = a * e + 0.5 * t * (1.0 - e);
+            let dw = -2.0 * a * t * e + 0.5 * (1.0 - e) + t * t * e;
+            let u = (2.0 * w + t * dw) / 3.0;
+            core::unknowns(t, z, w, u, force).to_vec()
         })
     }
 
@@ -414,6 +411,7 @@ impl MembraneShell {
             p,
         }
         .filled(|t| {
+            // The variables (Z, ω, σ) carry the core coefficient a(F) implicitly: they keep.
             let mut y = prev.bvp.eval(t.min(prev.bvp.x[prev.bvp.x.len() - 1]));
             y[0] *= ratio;
             y
@@ -458,24 +456,34 @@ impl MembraneShell {
                 return Ok(s);
             }
         }
-        // Continuation in depth from Δ = 0.5, by factors of at most 1.5.
+        // Continuation in depth from Δ = 0.5.
         let start = 0.5f64.min(delta_est);
-        let mut sol = self.solve_with(
+        let first = self.solve_with(
             Control::Depth(start),
             self.truncation(start),
             self.cold_guess(start, self.truncation(start)),
         )?;
-        let mut d = start;
-        while d < delta_est / 1.5 {
-            d *= 1.5;
-            let r = self.truncation(d);
-            sol = self.solve_with(
-                Control::Depth(d),
-                r,
-                self.warm_guess(&sol, Control::Depth(d), r),
-            )?;
+        let reach = match control {
+            Control::Depth(d) => d,
+            Control::Force(_) => delta_est,
+        };
+        let near = crate::continuation::march(
+            first,
+            reach,
+            1.5,
+            |s| s.delta,
+            |s, d| {
+                let c = Control::Depth(d);
+                let r = self.truncation(d);
+                self.solve_with(c, r, self.warm_guess(s, c, r))
+            },
+        )?;
+        match control {
+            Control::Depth(_) => Ok(near),
+            Control::Force(_) => {
+                self.solve_with(control, rho_inf, self.warm_guess(&near, control, rho_inf))
+            }
         }
-        self.solve_with(control, rho_inf, self.warm_guess(&sol, control, rho_inf))
     }
 
     /// Solve at several depths by continuation (each solution the next one's guess).
@@ -496,41 +504,6 @@ impl MembraneShell {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The analytic Jacobian of (3) against central differences.
-    #[test]
-    fn jacobian_matches_differences() {
-        let y = [-1.2, 0.8, 0.7];
-        let force = 3.1;
-        for &t in &[0.0, 0.3, 1.7] {
-            let mut dy = [0.0; 9];
-            let mut df = [0.0; 3];
-            membrane_jacobian(t, &y, force, &mut dy, &mut df);
-            for c in 0..3 {
-                let h = 1e-6;
-                let (mut yp, mut ym) = (y, y);
-                yp[c] += h;
-                ym[c] -= h;
-                let (mut fp, mut fm) = ([0.0; 3], [0.0; 3]);
-                membrane_rhs(t, &yp, force, &mut fp);
-                membrane_rhs(t, &ym, force, &mut fm);
-                for r in 0..3 {
-                    let fd = (fp[r] - fm[r]) / (2.0 * h);
-                    assert!(
-                        (fd - dy[r * 3 + c]).abs() < 1e-6 * (1.0 + fd.abs()),
-                        "t={t} r={r} c={c}"
-                    );
-                }
-            }
-            let (mut fp, mut fm) = ([0.0; 3], [0.0; 3]);
-            membrane_rhs(t, &y, force + 1e-6, &mut fp);
-            membrane_rhs(t, &y, force - 1e-6, &mut fm);
-            for r in 0..3 {
-                let fd = (fp[r] - fm[r]) / 2e-6;
-                assert!((fd - df[r]).abs() < 1e-6 * (1.0 + fd.abs()));
-            }
-        }
-    }
 
     /// Near the indenter the stress follows Föppl's point-loaded membrane,
     /// σ_rr ≈ a ρ^{-2/3} with a³ = 9F²/(64π²), and σ_θθ/σ_rr → 1/3.

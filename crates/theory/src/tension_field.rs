@@ -1,0 +1,575 @@
+//! The wrinkled shell in tension-field (far-from-threshold) theory: main text eqs.
+//! (FTzeta)–(FTclosure), SI sections "The wrinkled region", "Matching boundary conditions"
+//! and "The final condition".
+//!
+//! # Regions
+//!
+//! - **Inner tensile core** `0 < ρ < L_I`: the membrane equations with the point force, in
+//!   the regular variables `t = ρ^{2/3}`, `(Z, W, U)` of [`crate::membrane`].
+//! - **Wrinkled annulus** `L_I < ρ < L_O`: the hoop stress has collapsed, `σ_θθ = 0`, so
+//!   `Ψ = C` (SI eq. WrinkledSrr) and vertical force balance, integrated as in the tensile
+//!   regions (`ρΨ − ΨZ' = ρ²/2 − F/2π`), is explicit:
+//!   `Z' = ρ − ρ²/(2C) + F/(2πC)`, which is main text eq. (FTzeta) differentiated. No
+//!   equation is integrated numerically there.
+//! - **Outer tensile region** `ρ > L_O`: the membrane equations in ρ, `y = (Z, Ψ, Ψ')`,
+//!   out to the asymptotic far-field conditions of [`crate::membrane`] at `ρ_∞`.
+//!
+//! Unknown parameters `(F, C, L_I, L_O)`.
+//!
+//! # Matching and the closure condition
+//!
+//! `Ψ = C` and `Ψ' = 0` on both sides of the annulus (continuity of σ_rr and σ_θθ). Since
+//! `Z' = ρ + (F/π − ρ²)/(2Ψ)` in every region, continuity of `Ψ` makes `Z'` continuous too.
+//! Continuity of `Z` across the annulus reads `Z(L_O) − Z(L_I) = ∫_{L_I}^{L_O} Z' dρ`.
+//!
+//! Continuity of the radial displacement gives the last condition (SI "The final
+//! condition"; derived here in the dimensionless variables of SI eq. ndim:p>0). The strains
+//! (SI eqs. epsrr, epsqq) are, with `U_r = u_r Y/(pRℓ_p)` (see [`crate::scales`]),
+//!
+//! ```text
+//!   ε_rr Y/(pR) = U_r' + Z'²/2 + Z = σ_rr − νσ_θθ,
+//!   ε_θθ Y/(pR) = U_r/ρ + Z        = σ_θθ − νσ_rr.
+//! ```
+//!
+//! In a tensile region the second gives `U_r = ρΨ' − νΨ − ρZ`, so at both edges of the
+//! annulus (`Ψ = C`, `Ψ' = 0`) `U_r = −νC − ρZ`. In the annulus the hoop strain is taken up
+//! by the wrinkles and only the first holds, with `σ_rr = C/ρ`, `σ_θθ = 0`:
+//! `U_r' = C/ρ − Z'²/2 − Z`. Integrating it across the annulus and equating with the edge
+//! values:
+//!
+//! ```text
+//!   L_I Z(L_I) − L_O Z(L_O) = C ln(L_O/L_I) − ∫ (Z'²/2 + Z) dρ,
+//! ```
+//!
+//! and with `∫ Z dρ = [ρZ] − ∫ ρZ' dρ` (by parts) the boundary terms cancel:
+//!
+//! ```text
+//!   C ln(L_O/L_I) = ∫_{L_I}^{L_O} (Z'²/2 − ρ Z') dρ,                              (closure)
+//! ```
+//!
+//! main text eq. (FTclosure) in dimensionless form (there `C/Y` and `r/R` mix the two
+//! notations), independent of ν. With `a = F/(2πC)` and `b = 1/(2C)`, `Z' = a + ρ − bρ²` and
+//! the integrand has the primitive `a²ρ/2 − ρ³/6 − abρ³/3 + b²ρ⁵/10`.
+//!
+//! Boundary conditions (10 for 6 equations and 4 parameters): `Z(0) = −Δ`, the Föppl core
+//! condition at `t = 0`, `Ψ(L_I⁻) = C`, `σ_θθ(L_I⁻) = 0`, Z-continuity, `Ψ(L_O⁺) = C`,
+//! `Ψ'(L_O⁺) = 0`, the closure, and the two far-field conditions.
+
+use crate::membrane::{far_field, MembraneShell, Profiles};
+use crate::point_load_core as core;
+use crate::TheoryError;
+use shellindent_bvp::multipoint::{Multipoint, MultipointProblem};
+use shellindent_bvp::{solve, Guess, Options, Solution};
+use std::f64::consts::PI;
+
+/// The parameters' order in the collocation problem.
+const F: usize = 0;
+const C: usize = 1;
+const LI: usize = 2;
+const LO: usize = 3;
+
+/// Explicit mean shape of the wrinkled annulus for force `force` and `c`: slope and the
+/// primitives needed for continuity, closure and the radial displacement.
+#[derive(Debug, Clone, Copy)]
+pub struct Annulus {
+    pub force: f64,
+    pub c: f64,
+}
+
+impl Annulus {
+    fn ab(&self) -> (f64, f64) {
+        (self.force / (2.0 * PI * self.c), 0.5 / self.c)
+    }
+    /// `Z'(ρ) = ρ − ρ²/(2C) + F/(2πC)`.
+    pub fn slope(&self, rho: f64) -> f64 {
+        let (a, b) = self.ab();
+        a + rho - b * rho * rho
+    }
+    /// `∫ Z' dρ` (a primitive).
+    pub fn rise(&self, rho: f64) -> f64 {
+        let (a, b) = self.ab();
+        a * rho + rho * rho / 2.0 - b * rho.powi(3) / 3.0
+    }
+    /// A primitive of the closure integrand `Z'²/2 − ρZ'`.
+    pub fn closure_primitive(&self, rho: f64) -> f64 {
+        let (a, b) = self.ab();
+        a * a * rho / 2.0 - rho.powi(3) / 6.0 - a * b * rho.powi(3) / 3.0
+            + b * b * rho.powi(5) / 10.0
+    }
+    /// `C ln(L_O/L_I) − ∫ (Z'²/2 − ρZ')`: zero when the radial displacement is continuous.
+    pub fn closure(&self, l_i: f64, l_o: f64) -> f64 {
+        self.c * (l_o / l_i).ln() - (self.closure_primitive(l_o) - self.closure_primitive(l_i))
+    }
+}
+
+/// The tension-field collocation problem at depth Δ.
+pub struct TensionFieldProblem {
+    pub delta: f64,
+    /// Truncation radius ρ_∞ of the outer region.
+    pub rho_inf: f64,
+}
+
+impl MultipointProblem for TensionFieldProblem {
+    fn regions(&self) -> usize {
+        2
+    }
+    fn dimension(&self, _region: usize) -> usize {
+        3
+    }
+    fn parameters(&self) -> usize {
+        4
+    }
+    fn intervals(&self, p: &[f64], ends: &mut [(f64, f64)]) {
+        ends[0] = (0.0, p[LI].abs().powf(2.0 / 3.0));
+        ends[1] = (p[LO], self.rho_inf);
+    }
+    fn rhs(&self, region: usize, x: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
+        let force = p[F];
+        if region == 0 {
+            core::rhs(x, y, force, f);
+        } else {
+            outer_rhs(x, y, force, f);
+        }
+    }
+    fn rhs_jacobian(
+        &self,
+        region: usize,
+        x: f64,
+        y: &[f64],
+        p: &[f64],
+        dfdy: &mut [f64],
+        dfdp: &mut [f64],
+    ) -> bool {
+        let force = p[F];
+        let mut df = [0.0; 3];
+        if region == 0 {
+            core::jacobian(x, y, force, dfdy, &mut df);
+        } else {
+            outer_jacobian(x, y, force, dfdy, &mut df);
+        }
+        dfdp.iter_mut().for_each(|v| *v = 0.0);
+        for r in 0..3 {
+            dfdp[r * 4 + F] = df[r];
+        }
+        true
+    }
+    fn singular_term(&self) -> Option<Vec<f64>> {
+        Some(core::SINGULAR_TERM.to_vec())
+    }
+    fn bc(&self, left: &[&[f64]], right: &[&[f64]], p: &[f64], g: &mut [f64]) {
+        let (force, c, l_i, l_o) = (p[F], p[C], p[LI], p[LO]);
+        let (core_y, edge_i) = (left[0], right[0]);
+        let (edge_o, far) = (left[1], right[1]);
+        let t_i = l_i.abs().powf(2.0 / 3.0);
+        let ann = Annulus { force, c };
+        g[0] = core_y[0] + self.delta;
+        g[1] = core_y[2];
+        g[2] = t_i.sqrt() * core::physical(t_i, edge_i, force)[1] - c;
+        g[3] = core::hoop_times_t(t_i, edge_i, force);
+        g[4] = edge_o[0] - edge_i[0] - (ann.rise(l_o) - ann.rise(l_i));
+        g[5] = edge_o[1] - c;
+        g[6] = edge_o[2];
+        g[7] = ann.closure(l_i, l_o);
+        let ff = far_field(self.rho_inf, far[0], far[1], far[2], force);
+        g[8] = ff[0];
+        g[9] = ff[1];
+    }
+}
+
+/// Outer membrane equations in ρ: `y = (Z, Ψ, Ψ')`,
+/// `Z' = ρ + (F/π − ρ²)/(2Ψ)`, `Ψ'' = −Ψ'/ρ + Ψ/ρ² + Z' − Z'²/(2ρ)` (SI eq. fvk2:mem).
+fn outer_rhs(rho: f64, y: &[f64], force: f64, f: &mut [f64]) {
+    let (psi, dpsi) = (y[1], y[2]);
+    let zp = rho + (force / PI - rho * rho) / (2.0 * psi);
+    f[0] = zp;
+    f[1] = dpsi;
+    f[2] = -dpsi / rho + psi / (rho * rho) + zp - zp * zp / (2.0 * rho);
+}
+
+fn outer_jacobian(rho: f64, y: &[f64], force: f64, dy: &mut [f64], df: &mut [f64]) {
+    let psi = y[1];
+    let g = force / PI - rho * rho;
+    let zp = rho + g / (2.0 * psi);
+    let dzp_dpsi = -g / (2.0 * psi * psi);
+    let dzp_df = 1.0 / (2.0 * PI * psi);
+    let dq_dzp = 1.0 - zp / rho;
+    dy.iter_mut().for_each(|v| *v = 0.0);
+    dy[1] = dzp_dpsi;
+    dy[5] = 1.0;
+    dy[7] = 1.0 / (rho * rho) + dq_dzp * dzp_dpsi;
+    dy[8] = -1.0 / rho;
+    df[0] = dzp_df;
+    df[1] = 0.0;
+    df[2] = dq_dzp * dzp_df;
+}
+
+/// A solved wrinkled shell.
+#[derive(Debug, Clone)]
+pub struct TensionFieldSolution {
+    pub delta: f64,
+    pub force: f64,
+    /// `C`: Ψ in the annulus (σ_rr = C/ρ there).
+    pub c: f64,
+    pub l_inner: f64,
+    pub l_outer: f64,
+    pub rho_inf: f64,
+    /// The stacked collocation solution (inner core in t, outer region in ρ, on s ∈ [0, 1]).
+    pub bvp: Solution,
+}
+
+impl TensionFieldSolution {
+    fn problem(&self) -> TensionFieldProblem {
+        TensionFieldProblem {
+            delta: self.delta,
+            rho_inf: self.rho_inf,
+        }
+    }
+    fn annulus(&self) -> Annulus {
+        Annulus {
+            force: self.force,
+            c: self.c,
+        }
+    }
+    /// `Z(L_I)`.
+    pub fn z_inner_edge(&self) -> f64 {
+        self.bvp.y[self.bvp.y.len() - 6]
+    }
+
+    /// The mean shape Z at any ρ ≥ 0.
+    pub fn mean_shape(&self, rho: f64) -> f64 {
+        let pb = self.problem();
+        let mp = Multipoint::new(&pb);
+        if rho <= self.l_inner {
+            mp.eval(&self.bvp, 0, rho.powf(2.0 / 3.0))[0]
+        } else if rho <= self.l_outer {
+            let a = self.annulus();
+            self.z_inner_edge() + a.rise(rho) - a.rise(self.l_inner)
+        } else if rho <= self.rho_inf {
+            mp.eval(&self.bvp, 1, rho)[0]
+        } else {
+            0.0
+        }
+    }
+
+    /// Profiles across the three regions: the core and outer meshes, and `annulus_points`
+    /// geometrically spaced points in the annulus. The radial displacement in the annulus is
+    /// integrated from `U_r' = C/ρ − Z'²/2 − Z` by the closed-form primitives.
+    pub fn profiles(&self, nu: f64, annulus_points: usize) -> Profiles {
+        let pb = self.problem();
+        let mp = Multipoint::new(&pb);
+        let mut p = Profiles::default();
+        let (tx, ty) = mp.region(&self.bvp, 0);
+        for (&t, y) in tx.iter().zip(&ty).skip(1) {
+            p.push_core(t, y, self.force, nu);
+        }
+        let a = self.annulus();
+        let (li, lo) = (self.l_inner, self.l_outer);
+        let zi = self.z_inner_edge();
+        let u_i = -nu * self.c - li * zi;
+        let (aa, bb) = a.ab();
+        // Primitives: ∫Z'²/2 and ∫Z.
+        let half_sq = |r: f64| {
+            0.5 * (aa * aa * r + r.powi(3) / 3.0 + bb * bb * r.powi(5) / 5.0 + aa * r * r
+                - 2.0 * aa * bb * r.powi(3) / 3.0
+                - bb * r.powi(4) / 2.0)
+        };
+        let int_z = |r: f64| {
+            (zi - a.rise(li)) * r + aa * r * r / 2.0 + r.powi(3) / 6.0 - bb * r.powi(4) / 12.0
+        };
+        for k in 1..annulus_points.max(2) {
+            let r = li * (lo / li).powf(k as f64 / annulus_points.max(2) as f64);
+            p.rho.push(r);
+            p.z.push(zi + a.rise(r) - a.rise(li));
+            p.slope.push(a.slope(r));
+            p.psi.push(self.c);
+            p.sigma_rr.push(self.c / r);
+            p.sigma_qq.push(0.0);
+            p.u_r.push(
+                u_i + self.c * (r / li).ln() - (half_sq(r) - half_sq(li)) - (int_z(r) - int_z(li)),
+            );
+        }
+        let (rx, ry) = mp.region(&self.bvp, 1);
+        for (&r, y) in rx.iter().zip(&ry) {
+            let mut f = [0.0; 3];
+            outer_rhs(r, y, self.force, &mut f);
+            p.rho.push(r);
+            p.z.push(y[0]);
+            p.slope.push(f[0]);
+            p.psi.push(y[1]);
+            p.sigma_rr.push(y[1] / r);
+            p.sigma_qq.push(y[2]);
+            p.u_r.push(r * y[2] - nu * y[1] - r * y[0]);
+        }
+        p
+    }
+
+    /// The smallest hoop stress in the inner and the outer tensile region, sampled on the
+    /// collocation meshes and between their nodes.
+    pub fn tensile_hoop_minimum(&self) -> (f64, f64) {
+        let pb = self.problem();
+        let mp = Multipoint::new(&pb);
+        let (mut inner, mut outer) = (f64::INFINITY, f64::INFINITY);
+        let (a0, b0) = mp.intervals(&self.bvp.p)[0];
+        let (a1, b1) = mp.intervals(&self.bvp.p)[1];
+        for (i, w) in self.bvp.x.windows(2).enumerate() {
+            for q in 0..4 {
+                let s = w[0] + (w[1] - w[0]) * q as f64 / 4.0;
+                if i == 0 && q == 0 {
+                    continue;
+                }
+                let y = self.bvp.eval(s);
+                let t = a0 + s * (b0 - a0);
+                inner = inner.min(core::hoop_times_t(t, &y, self.force) / t);
+                let _ = (a1, b1);
+                outer = outer.min(y[5]);
+            }
+        }
+        (inner, outer)
+    }
+}
+
+/// The tension-field model.
+#[derive(Debug, Clone, Copy)]
+pub struct TensionField {
+    pub tol: f64,
+    /// Length of the outer region beyond L_O (default 30: the deflection decays like
+    /// `e^{−√2(ρ−L_O)}`).
+    pub outer_length: f64,
+}
+
+impl Default for TensionField {
+    fn default() -> Self {
+        TensionField {
+            tol: 1e-6,
+            outer_length: 30.0,
+        }
+    }
+}
+
+/// Δ_c of the membrane model, computed once per process.
+pub fn onset_depth() -> Result<f64, TheoryError> {
+    static ONSET: std::sync::OnceLock<Result<f64, TheoryError>> = std::sync::OnceLock::new();
+    ONSET
+        .get_or_init(|| MembraneShell::default().onset(1e-10).map(|o| o.delta_c))
+        .clone()
+}
+
+impl TensionField {
+    fn finish(
+        &self,
+        delta: f64,
+        rho_inf: f64,
+        guess: Guess,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        let pb = TensionFieldProblem { delta, rho_inf };
+        let mp = Multipoint::new(&pb);
+        let sol = solve(&mp, guess, &Options::with_tol(self.tol))?;
+        if !sol.converged() {
+            return Err(TheoryError::not_converged(
+                format!("tension field, Δ = {delta}"),
+                &sol,
+            ));
+        }
+        let p = &sol.p;
+        if !(p[LI] > 0.0 && p[LO] > p[LI] && p[C] > 0.0) {
+            return Err(TheoryError::NotApplicable(format!(
+                "the tension-field solver reached a non-physical state at Δ = {delta}: L_I = {}, L_O = {}, C = {}",
+                p[LI], p[LO], p[C]
+            )));
+        }
+        Ok(TensionFieldSolution {
+            delta,
+            force: p[F],
+            c: p[C],
+            l_inner: p[LI],
+            l_outer: p[LO],
+            rho_inf,
+            bvp: sol,
+        })
+    }
+
+    /// The first wrinkled state, just above the onset, from the axisymmetric membrane
+    /// solution: L_I and L_O at the ends of its compressive annulus, C the mean of Ψ there.
+    fn from_axisymmetric(&self, delta: f64) -> Result<TensionFieldSolution, TheoryError> {
+        let axi = MembraneShell::default().solve_depth(delta, None)?;
+        let (r1, r2) = axi.compressive_zone().ok_or_else(|| {
+            TheoryError::NotApplicable(format!(
+                "the axisymmetric shell is not compressed at Δ = {delta}"
+            ))
+        })?;
+        let c = 0.5 * (axi.state(r1)[2] + axi.state(r2)[2]);
+        let rho_inf = r2 + self.outer_length;
+        let pb = TensionFieldProblem { delta, rho_inf };
+        let mp = Multipoint::new(&pb);
+        let s: Vec<f64> = (0..41).map(|i| (i as f64 / 40.0).powi(2)).collect();
+        let guess = mp.guess(s, vec![axi.force, c, r1, r2], |region, x| {
+            if region == 0 {
+                axi.bvp.eval(x)
+            } else {
+                let st = axi.state(x);
+                let dpsi = st[4];
+                vec![st[0], st[2], dpsi]
+            }
+        });
+        self.finish(delta, rho_inf, guess)
+    }
+
+    /// The next state by continuation from `prev`, with the large-Δ scalings as predictor
+    /// (F ∝ Δ, C ∝ Δ^{1/2}, L_O ∝ Δ^{1/2}, L_I ∝ Δ^{-1/2}, Z ∝ Δ).
+    fn continue_from(
+        &self,
+        prev: &TensionFieldSolution,
+        delta: f64,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        let ratio = delta / prev.delta;
+        // Near the onset the scalings do not hold yet: interpolate the exponents.
+        let w = ((prev.delta - 2.5) / 10.0).clamp(0.0, 1.0);
+        let p = vec![
+            prev.force * ratio,
+            prev.c * ratio.powf(0.5 * w + (1.0 - w) * 0.8),
+            prev.l_inner * ratio.powf(-0.5 * w),
+            prev.l_outer * ratio.powf(0.5 * w + (1.0 - w) * 0.5),
+        ];
+        let rho_inf = p[LO] + self.outer_length;
+        let mut g = Guess::from(&prev.bvp);
+        g.x = prev.bvp.coarsened_mesh(self.tol);
+        let t_old = prev.l_inner.powf(2.0 / 3.0);
+        let t_new = p[LI].powf(2.0 / 3.0);
+        let cs = p[C] / prev.c;
+        let force_new = p[F];
+        g = g.filled(|s| {
+            let mut y = prev.bvp.eval(s);
+            // Core: Z ∝ Δ and Ψ = t^{1/2} W ∝ C at the same s.
+            if s > 0.0 {
+                let [z, w, u] = core::physical(t_old * s, &y[..3], prev.force);
+                let ws = cs * (t_old / t_new).sqrt();
+                let c = core::unknowns(t_new * s, z * ratio, w * ws, u * ws, force_new);
+                y[..3].copy_from_slice(&c);
+            } else {
+                y[0] *= ratio;
+                y[2] = 0.0;
+            }
+            y[3] *= ratio;
+            y[4] *= cs;
+            y[5] *= cs;
+            y
+        });
+        g.p = p;
+        self.finish(delta, rho_inf, g)
+    }
+
+    /// Solve at depth Δ, from a previous solution (continuation) or from the onset.
+    pub fn solve_depth(
+        &self,
+        delta: f64,
+        previous: Option<&TensionFieldSolution>,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        crate::membrane::check_positive("depth Δ", delta)?;
+        let dc = onset_depth()?;
+        if delta <= dc {
+            return Err(TheoryError::NotApplicable(format!(
+                "the shell is not wrinkled at Δ = {delta}: the hoop stress of the axisymmetric shell stays tensile up to Δ_c = {dc:.6} (use `shellindent axisym` below the onset)"
+            )));
+        }
+        if let Some(prev) = previous {
+            let warm = crate::continuation::march(
+                prev.clone(),
+                delta,
+                1.3,
+                |s| s.delta,
+                |s, d| self.continue_from(s, d),
+            );
+            if warm.is_ok() {
+                return warm;
+            }
+        }
+        // From just above the onset.
+        let start = if delta < dc + 0.1 { delta } else { dc + 0.1 };
+        let first = self.from_axisymmetric(start)?;
+        crate::continuation::march(
+            first,
+            delta,
+            1.3,
+            |s| s.delta,
+            |s, d| self.continue_from(s, d),
+        )
+    }
+
+    /// Solve at several depths by continuation.
+    pub fn sweep(&self, deltas: &[f64]) -> Vec<Result<TensionFieldSolution, TheoryError>> {
+        let mut out: Vec<Result<TensionFieldSolution, TheoryError>> = Vec::new();
+        let mut last: Option<TensionFieldSolution> = None;
+        for &d in deltas {
+            let r = self.solve_depth(d, last.as_ref());
+            if let Ok(s) = &r {
+                last = Some(s.clone());
+            }
+            out.push(r);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outer_jacobian_matches_differences() {
+        let y = [-0.3, 1.7, 0.2];
+        let (rho, force) = (2.3, 7.0);
+        let mut dy = [0.0; 9];
+        let mut df = [0.0; 3];
+        outer_jacobian(rho, &y, force, &mut dy, &mut df);
+        for c in 0..3 {
+            let (mut yp, mut ym) = (y, y);
+            yp[c] += 1e-6;
+            ym[c] -= 1e-6;
+            let (mut fp, mut fm) = ([0.0; 3], [0.0; 3]);
+            outer_rhs(rho, &yp, force, &mut fp);
+            outer_rhs(rho, &ym, force, &mut fm);
+            for r in 0..3 {
+                let fd = (fp[r] - fm[r]) / 2e-6;
+                assert!((fd - dy[r * 3 + c]).abs() < 1e-6 * (1.0 + fd.abs()));
+            }
+        }
+        let (mut fp, mut fm) = ([0.0; 3], [0.0; 3]);
+        outer_rhs(rho, &y, force + 1e-6, &mut fp);
+        outer_rhs(rho, &y, force - 1e-6, &mut fm);
+        for r in 0..3 {
+            assert!(((fp[r] - fm[r]) / 2e-6 - df[r]).abs() < 1e-6);
+        }
+    }
+
+    /// The closed-form primitives against Simpson quadrature of their integrands.
+    #[test]
+    fn annulus_primitives_match_quadrature() {
+        let a = Annulus {
+            force: 12.0,
+            c: 1.3,
+        };
+        let (l0, l1) = (0.2, 3.1);
+        let n = 2000;
+        let h = (l1 - l0) / n as f64;
+        let simpson = |f: &dyn Fn(f64) -> f64| {
+            (0..=n)
+                .map(|i| {
+                    let w = if i == 0 || i == n {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    w * f(l0 + i as f64 * h)
+                })
+                .sum::<f64>()
+                * h
+                / 3.0
+        };
+        let rise = simpson(&|r| a.slope(r));
+        assert!((rise - (a.rise(l1) - a.rise(l0))).abs() < 1e-10);
+        let clo = simpson(&|r| 0.5 * a.slope(r).powi(2) - r * a.slope(r));
+        assert!((clo - (a.closure_primitive(l1) - a.closure_primitive(l0))).abs() < 1e-9);
+    }
+}
