@@ -557,9 +557,12 @@ mod tests {
         let s = MembraneShell::default()
             .solve_depth(4.0, None)
             .expect("converges");
+        // The departure decays like e^{-√2 ρ} beyond the ridge (ρ ≈ 2): ~1e-11 at ρ = 20,
+        // below the interpolation error of a solution at tol = 1e-6.
         let rho = 20.0;
         let st = s.state(rho);
-        assert!(st[0].abs() < 1e-8);
-        assert!((st[2] - (0.5 * rho - s.force / (2.0 * PI * rho))).abs() < 1e-8);
+        let psi0 = 0.5 * rho - s.force / (2.0 * PI * rho);
+        assert!(st[0].abs() < 1e-7, "Z = {}", st[0]);
+        assert!((st[2] / psi0 - 1.0).abs() < 1e-7, "Ψ = {} vs {psi0}", st[2]);
     }
 }
