@@ -1,6 +1,10 @@
 //! `shellindent`: the command-line program.
 use clap::{Parser, Subcommand};
 
+// The figure writer for `paper` and `curve`; unused until those commands land.
+#[allow(dead_code)]
+mod figure;
+
 /// Indentation and wrinkling of thin, pressurized, elastic shells
 /// (Vella, Ebrahimi, Vaziri & Davidovitch, EPL 2015).
 #[derive(Parser)]

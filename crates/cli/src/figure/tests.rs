@@ -1,0 +1,328 @@
+//! Tests of the figure writer through its public API.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use resvg::tiny_skia::Pixmap;
+
+use super::*;
+
+/// A fresh, empty directory under the system's temporary directory, removed on drop.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("shellindent-figure-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create scratch directory");
+        Scratch(dir)
+    }
+    fn path(&self, file: &str) -> PathBuf {
+        self.0.join(file)
+    }
+    fn entries(&self) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(&self.0)
+            .expect("list scratch directory")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn aria_labels(svg: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).expect("the SVG is well-formed XML");
+    doc.descendants().filter_map(|n| n.attribute("aria-label").map(str::to_owned)).collect()
+}
+
+fn log_log_demo() -> Figure {
+    let xs: Vec<f64> = (0..=40).map(|i| 10f64.powf(f64::from(i) / 10.0)).collect();
+    let inset = Figure::new("", Axis::linear("Δ"), Axis::linear("F/Δ"))
+        .with_series(Series::line("", (1..=50).map(|i| f64::from(i) / 5.0).map(|x| (x, 1.99 + 1.0 / x))))
+        .legend(None);
+    Figure::new(
+        "Force–indentation",
+        Axis::log10("δ/δ_{*}").unit("m"),
+        Axis::log10("F").unit("N"),
+    )
+    .with_series(Series::line("F = 1.99 δ", xs.iter().map(|&x| (x, 1.99 * x))))
+    .with_series(Series::line("F = π δ", xs.iter().map(|&x| (x, PI * x))).style(Style::Dashed))
+    .with_series(Series::markers("simulation", xs.iter().step_by(5).map(|&x| (x, 2.3 * x)), MarkerShape::Circle))
+    .with_marker(Marker::new((100.0, 199.0), "Δ_{c} ≈ 2.52"))
+    .with_inset(Inset::new(inset))
+}
+
+#[test]
+fn svg_is_well_formed_and_contains_every_label() {
+    let fig = log_log_demo();
+    let svg = to_svg(&fig);
+    let doc = roxmltree::Document::parse(&svg).expect("the SVG is well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    assert_eq!(root.attribute("width"), Some("600"));
+    assert_eq!(root.attribute("height"), Some("450"));
+    let labels = aria_labels(&svg);
+    for want in [
+        "Force–indentation",
+        "δ/δ_{*} (m)",
+        "F (N)",
+        "F = 1.99 δ",
+        "F = π δ",
+        "simulation",
+        "Δ_{c} ≈ 2.52",
+        "Δ",
+        "F/Δ",
+    ] {
+        assert!(labels.iter().any(|l| l == want), "no label {want:?} in {labels:?}");
+    }
+    // Text is outlines: no <text>, and every <use> refers to a defined glyph.
+    assert!(!svg.contains("<text"));
+    let defined: Vec<&str> = doc.descendants().filter_map(|n| n.attribute("id")).collect();
+    for u in doc.descendants().filter(|n| n.tag_name().name() == "use") {
+        let href = u
+            .attribute(("http://www.w3.org/1999/xlink", "href"))
+            .expect("use has an xlink:href");
+        assert!(defined.contains(&href.trim_start_matches('#')), "undefined glyph {href}");
+    }
+}
+
+#[test]
+fn log_axis_over_four_decades_is_labelled_at_each_decade() {
+    let fig = Figure::new("", Axis::log10("x").range(1.0, 1e4), Axis::linear("y"))
+        .with_series(Series::line("", [(1.0, 0.0), (1e4, 1.0)]));
+    let labels = aria_labels(&to_svg(&fig));
+    for k in 0..=4 {
+        let want = format!("10^{{{k}}}");
+        assert!(labels.contains(&want), "no tick label {want} in {labels:?}");
+    }
+    assert!(!labels.iter().any(|l| l == "10^{5}" || l == "10^{\u{2212}1}"));
+}
+
+/// The path data of the series drawn in `colour`.
+fn series_path(svg: &str, colour: Colour) -> String {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed");
+    let hex = colour.hex();
+    doc.descendants()
+        .filter(|n| n.tag_name().name() == "path" && n.attribute("stroke") == Some(hex.as_str()))
+        .filter_map(|n| n.attribute("d").map(str::to_owned))
+        .next()
+        .unwrap_or_default()
+}
+
+#[test]
+fn non_finite_and_out_of_domain_points_are_skipped() {
+    let pts = vec![
+        (1.0, 1.0),
+        (2.0, f64::NAN),
+        (3.0, 3.0),
+        (4.0, 4.0),
+        (f64::INFINITY, 5.0),
+        (6.0, 6.0),
+        (7.0, -7.0), // outside a log axis
+        (8.0, 8.0),
+        (9.0, 9.0),
+    ];
+    for scale in [Scale::Linear, Scale::Log10] {
+        let y = Axis { scale, ..Axis::linear("y") };
+        let fig = Figure::new("", Axis::linear("x"), y)
+            .with_series(Series::line("data", pts.clone()).colour(Colour::VERMILLION))
+            .with_series(Series::markers("marks", pts.clone(), MarkerShape::Diamond).colour(Colour::GREEN));
+        let svg = to_svg(&fig);
+        for bad in ["NaN", "nan", "inf"] {
+            assert!(!svg.contains(bad), "{bad} in the SVG");
+        }
+        let d = series_path(&svg, Colour::VERMILLION);
+        let pieces = d.matches('M').count();
+        // Linear: 3–4, 6–7–8–9 (the log axis breaks at 7 as well: 3–4, 8–9).
+        let want = if scale == Scale::Linear { 2 } else { 2 };
+        assert_eq!(pieces, want, "{scale:?}: {d}");
+        let markers = series_path(&svg, Colour::GREEN).matches('M').count();
+        assert_eq!(markers, if scale == Scale::Linear { 7 } else { 6 }, "{scale:?}");
+    }
+}
+
+#[test]
+fn degenerate_figures_still_give_valid_svg() {
+    let huge = vec![(-1e308, 1e308), (1e308, -1e308), (0.0, f64::MAX), (f64::MIN_POSITIVE, 1.0)];
+    let cases = vec![
+        Figure::new("", Axis::linear(""), Axis::linear("")),
+        Figure::new("all invalid", Axis::log10("x"), Axis::log10("y")).with_series(Series::line("nan", [(f64::NAN, f64::NAN)])),
+        Figure::new("huge", Axis::linear("x"), Axis::linear("y")).with_series(Series::line("h", huge.clone())),
+        Figure::new("huge log", Axis::log10("x"), Axis::log10("y")).with_series(Series::line("h", huge)),
+        Figure::new("bad range", Axis::log10("x").range(-1.0, 0.0), Axis::linear("y").range(f64::NAN, 1.0))
+            .with_series(Series::line("a", [(1.0, 1.0), (10.0, 2.0)])),
+        Figure::new("tiny", Axis::linear("x"), Axis::linear("y")).size(10.0, 10.0),
+        Figure::new("<&\"'>\u{1}", Axis::linear("a\\^b"), Axis::linear("^{")),
+    ];
+    for fig in &cases {
+        let svg = to_svg(fig);
+        roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{:?}: {e}", fig.title));
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{:?}", fig.title);
+        // And it rasterizes.
+        let fig = Figure { x: Axis { range: None, ..fig.x.clone() }, y: Axis { range: None, ..fig.y.clone() }, ..fig.clone() };
+        render_png(&fig).unwrap_or_else(|e| panic!("{:?}: {e:#}", fig.title));
+    }
+}
+
+/// Pixels darker than mid-grey in the rows `y0..y1` of a PNG.
+fn dark_pixels(p: &Pixmap, y0: u32, y1: u32) -> usize {
+    let w = p.width();
+    (y0..y1)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let c = p.pixel(x, y).expect("inside");
+            u32::from(c.red()) + u32::from(c.green()) + u32::from(c.blue()) < 3 * 128
+        })
+        .count()
+}
+
+#[test]
+fn png_has_the_requested_size_and_its_text_is_rendered() {
+    let dir = Scratch::new("png");
+    let with_title = Figure::new("Embedded font", Axis::linear("x"), Axis::linear("y"))
+        .with_series(Series::line("a", [(0.0, 0.0), (1.0, 1.0)]))
+        .size(400.0, 300.0);
+    // A blank title takes the same room but draws nothing.
+    let mut without = with_title.clone();
+    without.title = " ".to_owned();
+    let (a, b) = (dir.path("title.png"), dir.path("plain.png"));
+    write_png(&with_title, &a).expect("write PNG");
+    write_png(&without, &b).expect("write PNG");
+    let bytes = std::fs::read(&a).expect("read PNG");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let pa = Pixmap::load_png(&a).expect("decode PNG");
+    let pb = Pixmap::load_png(&b).expect("decode PNG");
+    assert_eq!((pa.width(), pa.height()), (800, 600));
+    // The title strip (above the frame, which starts lower when there is a title) has
+    // black glyph pixels only when there is a title: the font was rendered.
+    let strip = (2.0 * 0.45 * 18.0) as u32..(2.0 * (0.45 * 18.0 + 0.8 * 1.05 * 18.0)) as u32;
+    let with = dark_pixels(&pa, strip.start, strip.end);
+    let none = dark_pixels(&pb, strip.start, strip.end);
+    assert!(with > 200, "only {with} dark pixels in the title strip");
+    assert_eq!(none, 0);
+    // The x-axis label below the tick labels is drawn too.
+    let h = pa.height();
+    assert!(dark_pixels(&pa, h - 40, h) > 100);
+    // The background is opaque white.
+    let c = pa.pixel(1, 1).expect("inside");
+    assert_eq!((c.red(), c.green(), c.blue(), c.alpha()), (255, 255, 255, 255));
+}
+
+#[test]
+fn atomic_writes_leave_only_the_finished_files() {
+    let dir = Scratch::new("atomic");
+    let fig = log_log_demo();
+    write_svg(&fig, dir.path("f.svg")).expect("SVG");
+    write_png(&fig, dir.path("f.png")).expect("PNG");
+    write_csv(dir.path("f.csv"), &["delta (m)", "F (N)"], [[1.0, 2.0], [3.0, 4.0]]).expect("CSV");
+    // Overwriting replaces the old contents whole.
+    write_csv(dir.path("f.csv"), &["delta (m)", "F (N)"], [[5.0, 6.0]]).expect("CSV again");
+    assert_eq!(dir.entries(), ["f.csv", "f.png", "f.svg"]);
+    assert_eq!(std::fs::read_to_string(dir.path("f.csv")).expect("read"), "delta (m),F (N)\n5,6\n");
+    // A failed write leaves neither a file nor a temporary.
+    let err = write_csv(dir.path("g.csv"), &["a (1)", "b (1)"], [vec![1.0, 2.0], vec![3.0]]).expect_err("ragged row");
+    assert!(format!("{err:#}").contains("row 1"), "{err:#}");
+    assert_eq!(dir.entries(), ["f.csv", "f.png", "f.svg"]);
+    // A directory in the way of the rename: error, and the temporary is removed.
+    std::fs::create_dir(dir.path("d.svg")).expect("mkdir");
+    std::fs::write(dir.path("d.svg").join("x"), "x").expect("fill it");
+    assert!(write_svg(&fig, dir.path("d.svg")).is_err());
+    assert_eq!(dir.entries(), ["d.svg", "f.csv", "f.png", "f.svg"]);
+}
+
+#[test]
+fn writing_into_a_missing_directory_is_an_error_naming_the_path() {
+    let dir = Scratch::new("missing");
+    let fig = log_log_demo();
+    let target = |f: &str| dir.path("no/such/dir").join(f);
+    let errors = [
+        write_svg(&fig, target("a.svg")).expect_err("svg"),
+        write_png(&fig, target("a.png")).expect_err("png"),
+        write_csv(target("a.csv"), &["x (m)"], [[1.0]]).expect_err("csv"),
+        write_atomic(Path::new("/"), b"x").expect_err("no file name"),
+    ];
+    for (e, name) in errors.iter().zip(["a.svg", "a.png", "a.csv", "/"]) {
+        let msg = format!("{e:#}");
+        assert!(msg.contains(name), "{msg}");
+    }
+    assert!(dir.entries().is_empty());
+}
+
+#[test]
+fn unusable_settings_are_refused_by_the_writers() {
+    let dir = Scratch::new("check");
+    let bad = [
+        Figure::new("", Axis::log10("x").range(0.0, 10.0), Axis::linear("y")),
+        Figure::new("", Axis::linear("x"), Axis::linear("y").range(2.0, 1.0)),
+        Figure::new("", Axis::linear("x"), Axis::linear("y")).size(f64::NAN, 100.0),
+        Figure { png_scale: 0.0, ..Figure::new("", Axis::linear("x"), Axis::linear("y")) },
+        Figure::new("", Axis::linear("x"), Axis::linear("y"))
+            .with_inset(Inset::new(Figure::new("", Axis::log10("a").range(-1.0, 1.0), Axis::linear("b")))),
+    ];
+    for (i, fig) in bad.iter().enumerate() {
+        let e = write_png(fig, dir.path("x.png")).expect_err("refused");
+        let msg = format!("{e:#}");
+        assert!(msg.contains("x.png"), "{i}: {msg}");
+    }
+    let e = format!("{:#}", bad[0].check().expect_err("log range"));
+    assert!(e.contains("x axis range (0, 10)") && e.contains("0 < low < high"), "{e}");
+    assert!(dir.entries().is_empty());
+}
+
+#[test]
+fn csv_numbers_read_back_exactly() {
+    let dir = Scratch::new("csv");
+    let values = [0.0, -0.0, 1.0, PI, -2.5e-7, 6.02214076e23, 1e-300, f64::MAX, f64::NAN, f64::INFINITY, -f64::INFINITY];
+    write_csv(dir.path("v.csv"), &["v (1)", "name, quoted \"x\""], values.iter().map(|&v| [v, 1.0])).expect("CSV");
+    let text = std::fs::read_to_string(dir.path("v.csv")).expect("read");
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("v (1),\"name, quoted \"\"x\"\"\""));
+    for (line, want) in lines.zip(values) {
+        let field = line.split(',').next().expect("field");
+        let got: f64 = field.parse().expect("parses as f64");
+        assert!(got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()), "{field} != {want}");
+    }
+}
+
+/// Writes the demonstration figure for looking at by eye:
+/// `cargo test -p shellindent --release -- --ignored figure_demo`, to the path in
+/// `SHELLINDENT_FIGURE_DEMO` (default: `shellindent-figure-demo.png` in the temporary
+/// directory), with its SVG beside it.
+#[test]
+#[ignore = "writes a demonstration figure to look at"]
+fn figure_demo() {
+    let png = std::env::var_os("SHELLINDENT_FIGURE_DEMO")
+        .map_or_else(|| std::env::temp_dir().join("shellindent-figure-demo.png"), PathBuf::from);
+    let fig = demo_figure();
+    write_png(&fig, &png).expect("write demo PNG");
+    write_svg(&fig, png.with_extension("svg")).expect("write demo SVG");
+    eprintln!("wrote {}", png.display());
+}
+
+fn demo_figure() -> Figure {
+    // Force against indentation depth in the paper's units: the large-indentation law
+    // F ≈ 1.99 Δ (tension field) and mirror buckling F = π Δ, with a marked threshold.
+    let delta: Vec<f64> = (0..=60).map(|i| 10f64.powf(-1.0 + f64::from(i) / 15.0)).collect();
+    let measured: Vec<(f64, f64)> = delta
+        .iter()
+        .step_by(4)
+        .skip(4)
+        .map(|&d| (d, 1.99 * d * (1.0 + 0.6 / d.sqrt())))
+        .collect();
+    let inset = Figure::new("", Axis::linear("Δ"), Axis::linear("F/Δ"))
+        .with_series(Series::line("", (1..=80).map(|i| f64::from(i) / 4.0).map(|d| (d, 1.99 * (1.0 + 0.6 / d.sqrt())))))
+        .with_series(Series::line("", [(0.0, 1.99), (20.0, 1.99)]).style(Style::Dotted).colour(Colour::GREY))
+        .legend(None);
+    Figure::new("", Axis::log10("Δ = δR/l_p^2"), Axis::log10("F/(p l_p^2)"))
+        .with_series(Series::line("F = 1.99 Δ (tension field)", delta.iter().map(|&d| (d, 1.99 * d))))
+        .with_series(Series::line("F = π Δ (mirror buckling)", delta.iter().map(|&d| (d, PI * d))).style(Style::Dashed))
+        .with_series(Series::markers("simulation", measured, MarkerShape::Circle))
+        .with_marker(Marker::new((2.52, 1.99 * 2.52), "Δ_{c} ≈ 2.52"))
+        .with_inset(Inset::new(inset))
+}
