@@ -212,7 +212,7 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
     let bottom = pad + gap + m.tick + if xlabel.is_empty() { 0.0 } else { 0.4 * m.label + 1.0 * m.label };
     let top = if fig.title.is_empty() { pad.max(0.6 * m.tick) } else { pad + 1.25 * m.title };
     let last_x_label = xt.major.iter().rev().find(|t| !t.label.is_empty());
-    let right = pad.max(last_x_label.map_or(0.0, |t| 0.5 * text::width(&t.label, m.tick) + 0.15 * m.tick));
+    let right = pad.max(last_x_label.map_or(0.0, |t| 0.5 * text::width(&t.label, m.tick) + 0.35 * m.tick));
     let frame = Rect { x: outer.x + left, y: outer.y + top, w: outer.w - left - right, h: outer.h - top - bottom };
     if !(frame.w > 4.0 * m.label && frame.h > 3.0 * m.label) {
         return; // too small to draw a plot into
@@ -245,7 +245,7 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
                 let area = frame.grow(marker_r);
                 for p in page.iter().flatten().filter(|p| area.contains(**p)) {
                     marker_path(&mut d, shape, *p, marker_r);
-                    samples.push(*p);
+                    push_marker_samples(&mut samples, *p, marker_r);
                 }
                 if !d.is_empty() {
                     let _ = writeln!(
@@ -283,7 +283,7 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
                 "<path d=\"{d}\" fill=\"{fill}\" stroke=\"{colour}\" stroke-width=\"{}\"/>",
                 num(1.2 * m.u)
             );
-            samples.push(p);
+            push_marker_samples(&mut samples, p, marker_r * 1.15);
             marked.push((p, k));
         }
     }
@@ -335,6 +335,15 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
     }
     if let Some(placement) = fig.legend {
         draw_legend(canvas, fig, placement, &frame, &m, margin, &samples, &taken);
+    }
+}
+
+/// The centre and the outline of a marker of radius `r` at `p`, as points that labels and
+/// the legend should not cover.
+fn push_marker_samples(samples: &mut Vec<(f64, f64)>, (x, y): (f64, f64), r: f64) {
+    samples.push((x, y));
+    for (dx, dy) in [(-1.0, -1.0), (0.0, -1.0), (1.0, -1.0), (-1.0, 0.0), (1.0, 0.0), (-1.0, 1.0), (0.0, 1.0), (1.0, 1.0)] {
+        samples.push((x + dx * r, y + dy * r));
     }
 }
 
@@ -644,7 +653,7 @@ fn draw_marker_label(
     };
     let score = |r: &Rect| {
         let outside = if r.inside(frame) { 0 } else { 10_000 };
-        coverage(&r.grow(0.1 * size), samples) + outside + 100_000 * taken.iter().filter(|t| t.overlaps(r)).count()
+        coverage(&r.grow(0.25 * size), samples) + outside + 100_000 * taken.iter().filter(|t| t.overlaps(r)).count()
     };
     let best = cands
         .iter()

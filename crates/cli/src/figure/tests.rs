@@ -302,7 +302,28 @@ fn figure_demo() {
     let fig = demo_figure();
     write_png(&fig, &png).expect("write demo PNG");
     write_svg(&fig, png.with_extension("svg")).expect("write demo SVG");
-    eprintln!("wrote {}", png.display());
+    let stem = png.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let linear = png.with_file_name(format!("{stem}-linear.png"));
+    write_png(&linear_demo_figure(), &linear).expect("write linear demo PNG");
+    eprintln!("wrote {} and {}", png.display(), linear.display());
+}
+
+fn linear_demo_figure() -> Figure {
+    // A profile-like plot in SI units with small numbers, every line style and marker.
+    let r: Vec<f64> = (0..=100).map(|i| f64::from(i) * 2e-8).collect();
+    let profile = |scale: f64| move |&x: &f64| (x, -scale * 1e-7 * (-(x / 6e-7).powi(2)).exp() + 0.2e-7 * x / 2e-6);
+    let shapes = [MarkerShape::Circle, MarkerShape::Square, MarkerShape::Triangle, MarkerShape::Diamond];
+    let mut fig = Figure::new("Indented shell profiles", Axis::linear("r").unit("m"), Axis::linear("w").unit("m"))
+        .with_series(Series::line("Δ = 5", r.iter().map(profile(1.0))))
+        .with_series(Series::line("Δ = 10", r.iter().map(profile(2.0))).style(Style::Dashed))
+        .with_series(Series::line("Δ = 20", r.iter().map(profile(3.0))).style(Style::Dotted))
+        .with_series(Series::line("Δ = 40", r.iter().map(profile(4.0))).style(Style::DashDot));
+    for (k, shape) in shapes.into_iter().enumerate() {
+        let s = 1.0 + k as f64;
+        let pts: Vec<(f64, f64)> = r.iter().step_by(10).map(profile(s)).map(|(x, y)| (x, y * 1.05)).collect();
+        fig = fig.with_series(Series::markers("", pts, shape).colour(Colour::palette(k)));
+    }
+    fig.with_marker(Marker::new((0.0, -4e-7), "indenter").shape(MarkerShape::Circle, false))
 }
 
 fn demo_figure() -> Figure {

@@ -155,7 +155,18 @@ pub(crate) fn layout(label: &str, size: f64) -> Layout {
     let kern = f.face.tables().kern;
     let mut glyphs = Vec::new();
     let mut pen = 0.0_f64;
+    // The previous run if it was a script: (level, start, end), so that a superscript
+    // right after a subscript (or the reverse) stacks above it, as in `l_p^2`.
+    let mut last_script: Option<(Level, f64, f64)> = None;
     for run in parse_markup(label) {
+        let stacked_on = match (last_script, run.level) {
+            (Some((Level::Sub, start, end)), Level::Super) | (Some((Level::Super, start, end)), Level::Sub) => {
+                pen = start;
+                Some(end)
+            }
+            _ => None,
+        };
+        let run_start = pen;
         let (run_size, dy) = match run.level {
             Level::Normal => (size, 0.0),
             Level::Super => (size * SCRIPT_SCALE, -SUPER_RISE * size),
@@ -178,6 +189,15 @@ pub(crate) fn layout(label: &str, size: f64) -> Layout {
             glyphs.push(PlacedGlyph { id: id.0, x: pen, y: dy, scale });
             pen += f64::from(f.face.glyph_hor_advance(id).unwrap_or(0)) * scale;
             previous = Some(id);
+        }
+        last_script = match run.level {
+            Level::Normal => None,
+            // A stacked pair is complete: a third script starts after both.
+            _ if stacked_on.is_some() => None,
+            level => Some((level, run_start, pen)),
+        };
+        if let Some(end) = stacked_on {
+            pen = pen.max(end);
         }
     }
     Layout { glyphs, width: pen }
@@ -382,5 +402,9 @@ mod tests {
         assert!((width("ΔΔ", 10.0) - 2.0 * w1).abs() < 1e-9);
         assert!((width("Δ", 20.0) - 2.0 * w1).abs() < 1e-9);
         assert!(width("x^2", 10.0) < width("x2", 10.0));
+        // A superscript after a subscript stacks above it.
+        assert!(width("l_p^2", 10.0) < width("l_p", 10.0) + 0.1 * width("^2", 10.0));
+        assert!((width("l_{pp}^2", 10.0) - width("l_{pp}", 10.0)).abs() < 1e-9);
+        assert!(width("l_p^{22}", 10.0) > width("l_p", 10.0));
     }
 }

@@ -93,9 +93,15 @@ fn auto_linear(lo: f64, hi: f64) -> (f64, f64) {
     if !(hi - lo).is_finite() {
         return (lo, hi); // wider than f64 can measure: no ticks, but finite
     }
+    // Pad by 2.5 % of the span, except at an end that lies on a major tick (a profile
+    // that starts at r = 0 keeps its frame at 0), then widen to the next minor tick.
     let step = nice_step(hi - lo, 5.0);
-    let a = (lo / step + EPS).floor() * step;
-    let b = (hi / step - EPS).ceil() * step;
+    let norm = step / 10f64.powf(step.log10().floor());
+    let minor = step / if (norm - 2.0).abs() < 1e-6 { 4.0 } else { 5.0 };
+    let on_tick = |v: f64| ((v / step) - (v / step).round()).abs() < 1e-6;
+    let pad = 0.025 * (hi - lo);
+    let a = if on_tick(lo) { lo } else { ((lo - pad) / minor + EPS).floor() * minor };
+    let b = if on_tick(hi) { hi } else { ((hi + pad) / minor - EPS).ceil() * minor };
     if a.is_finite() && b.is_finite() && a < b { (a, b) } else { (lo, hi) }
 }
 
@@ -367,7 +373,13 @@ mod tests {
 
     #[test]
     fn automatic_ranges_widen_to_ticks_and_decades() {
-        assert_eq!(resolve_range(Scale::Linear, None, [0.1, 3.14]), (0.0, 3.5));
+        // Padded and widened to minor ticks (step 0.5, minor 0.1), kept at a major tick.
+        let (lo, hi) = resolve_range(Scale::Linear, None, [0.1, 3.14]);
+        assert!((lo - 0.0).abs() < 1e-12 && (hi - 3.3).abs() < 1e-12, "({lo}, {hi})");
+        let (lo, hi) = resolve_range(Scale::Linear, None, [0.0, 2e-6]);
+        assert_eq!((lo, hi), (0.0, 2e-6));
+        let (lo, hi) = resolve_range(Scale::Linear, None, [-4.2, 0.2]);
+        assert!((lo + 4.4).abs() < 1e-12 && (hi - 0.4).abs() < 1e-12, "({lo}, {hi})");
         let (lo, hi) = resolve_range(Scale::Log10, None, [2.0, 150.0, -1.0, f64::NAN]);
         assert!((lo - 1.0).abs() < 1e-12 && (hi - 1000.0).abs() < 1e-9);
         // Nothing usable: a default window, never NaN.
