@@ -2,7 +2,7 @@
 use clap::{Parser, Subcommand};
 
 // The figure writer for `paper` and `curve`; unused until those commands land.
-#[allow(dead_code)]
+#[allow(dead_code, unused_imports)]
 mod figure;
 
 /// Indentation and wrinkling of thin, pressurized, elastic shells

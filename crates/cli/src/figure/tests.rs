@@ -138,10 +138,11 @@ fn non_finite_and_out_of_domain_points_are_skipped() {
             assert!(!svg.contains(bad), "{bad} in the SVG");
         }
         let d = series_path(&svg, Colour::VERMILLION);
+        // Linear: the pieces 3–4 and 6–7–8–9; log: 3–4 and 8–9 (7 is below the domain).
         let pieces = d.matches('M').count();
-        // Linear: 3–4, 6–7–8–9 (the log axis breaks at 7 as well: 3–4, 8–9).
-        let want = if scale == Scale::Linear { 2 } else { 2 };
-        assert_eq!(pieces, want, "{scale:?}: {d}");
+        let segments = d.matches('L').count();
+        assert_eq!(pieces, 2, "{scale:?}: {d}");
+        assert_eq!(segments, if scale == Scale::Linear { 4 } else { 2 }, "{scale:?}: {d}");
         let markers = series_path(&svg, Colour::GREEN).matches('M').count();
         assert_eq!(markers, if scale == Scale::Linear { 7 } else { 6 }, "{scale:?}");
     }

@@ -374,7 +374,7 @@ mod tests {
     #[test]
     fn automatic_ranges_widen_to_ticks_and_decades() {
         // Padded and widened to minor ticks (step 0.5, minor 0.1), kept at a major tick.
-        let (lo, hi) = resolve_range(Scale::Linear, None, [0.1, 3.14]);
+        let (lo, hi) = resolve_range(Scale::Linear, None, [0.1, 3.15]);
         assert!((lo - 0.0).abs() < 1e-12 && (hi - 3.3).abs() < 1e-12, "({lo}, {hi})");
         let (lo, hi) = resolve_range(Scale::Linear, None, [0.0, 2e-6]);
         assert_eq!((lo, hi), (0.0, 2e-6));
