@@ -349,22 +349,43 @@ fn push_marker_samples(samples: &mut Vec<(f64, f64)>, (x, y): (f64, f64), r: f64
 
 /// Path data for a polyline through `page` (breaking at `None`), clipped to `frame`; pushes
 /// points along the drawn segments, a few units apart, to `samples`.
+///
+/// Vertices closer than [`MIN_STEP`] to the last written one are dropped (the end of each
+/// piece is always written), so a series of a million points gives a path of about as
+/// many vertices as the frame is wide.
 fn polyline(page: &[Option<(f64, f64)>], frame: &Rect, samples: &mut Vec<(f64, f64)>) -> String {
     let mut d = String::new();
+    // End of the last drawn segment, the last vertex written, and a vertex held back.
     let mut pen: Option<(f64, f64)> = None;
+    let mut written = (0.0, 0.0);
+    let mut held: Option<(f64, f64)> = None;
+    let flush = |d: &mut String, held: &mut Option<(f64, f64)>| {
+        if let Some(p) = held.take() {
+            let _ = write!(d, "L{} {}", num(p.0), num(p.1));
+        }
+    };
     for w in page.windows(2) {
-        let (Some(a), Some(b)) = (w[0], w[1]) else {
-            pen = None;
-            continue;
+        let clipped = match (w[0], w[1]) {
+            (Some(a), Some(b)) => clip_segment(a, b, frame),
+            _ => None,
         };
-        let Some((ca, cb)) = clip_segment(a, b, frame) else {
+        let Some((ca, cb)) = clipped else {
+            flush(&mut d, &mut held);
             pen = None;
             continue;
         };
         if pen != Some(ca) {
+            flush(&mut d, &mut held);
             let _ = write!(d, "M{} {}", num(ca.0), num(ca.1));
+            written = ca;
         }
-        let _ = write!(d, "L{} {}", num(cb.0), num(cb.1));
+        if (cb.0 - written.0).hypot(cb.1 - written.1) >= MIN_STEP {
+            held = None;
+            let _ = write!(d, "L{} {}", num(cb.0), num(cb.1));
+            written = cb;
+        } else {
+            held = Some(cb);
+        }
         pen = Some(cb);
         let len = (cb.0 - ca.0).hypot(cb.1 - ca.1);
         let n = ((len / 3.0).ceil() as usize).clamp(1, 400);
@@ -373,8 +394,12 @@ fn polyline(page: &[Option<(f64, f64)>], frame: &Rect, samples: &mut Vec<(f64, f
             samples.push((ca.0 + t * (cb.0 - ca.0), ca.1 + t * (cb.1 - ca.1)));
         }
     }
+    flush(&mut d, &mut held);
     d
 }
+
+/// Smallest distance, in user units, between consecutive vertices written for a line.
+const MIN_STEP: f64 = 0.25;
 
 /// The part of the segment `a`–`b` inside `r` (Liang & Barsky 1984), or `None`.
 ///

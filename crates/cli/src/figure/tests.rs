@@ -149,6 +149,21 @@ fn non_finite_and_out_of_domain_points_are_skipped() {
 }
 
 #[test]
+fn dense_series_are_thinned_to_the_resolution() {
+    let n = 200_000;
+    let pts = (0..n).map(|i| {
+        let x = f64::from(i) / f64::from(n);
+        (x, (40.0 * x).sin())
+    });
+    let fig = Figure::new("", Axis::linear("x"), Axis::linear("y")).with_series(Series::line("", pts).colour(Colour::ORANGE));
+    let svg = to_svg(&fig);
+    let d = series_path(&svg, Colour::ORANGE);
+    let vertices = d.matches('L').count();
+    assert!((500..20_000).contains(&vertices), "{vertices} vertices");
+    assert_eq!(d.matches('M').count(), 1);
+}
+
+#[test]
 fn degenerate_figures_still_give_valid_svg() {
     let huge = vec![(-1e308, 1e308), (1e308, -1e308), (0.0, f64::MAX), (f64::MIN_POSITIVE, 1.0)];
     let cases = vec![
@@ -347,4 +362,51 @@ fn demo_figure() -> Figure {
         .with_series(Series::markers("simulation", measured, MarkerShape::Circle))
         .with_marker(Marker::new((2.52, 1.99 * 2.52), "Δ_{c} ≈ 2.52"))
         .with_inset(Inset::new(inset))
+}
+
+/// Random figures, with values drawn from a mix of ordinary, extreme and invalid numbers:
+/// the SVG always parses and never holds a non-finite number.
+#[test]
+fn random_figures_never_break_the_svg() {
+    let mut state = 0x2545_F491_4F6C_DD1D_u64;
+    let mut next = move || {
+        // xorshift64*
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    };
+    let specials = [0.0, -0.0, 1.0, -1.0, 1e-300, 1e300, -1e300, f64::MAX, f64::MIN_POSITIVE, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+    let value = move |next: &mut dyn FnMut() -> u64| -> f64 {
+        let r = next();
+        match r % 4 {
+            0 => specials[(r >> 8) as usize % specials.len()],
+            1 => f64::from((r >> 16) as u32) / f64::from(u32::MAX) * 10.0,
+            _ => 10f64.powf(f64::from((r >> 20) as u16) / 65535.0 * 40.0 - 20.0) * if r & 256 == 0 { 1.0 } else { -1.0 },
+        }
+    };
+    for case in 0..150 {
+        let scale = |bit: u64| if bit == 0 { Scale::Linear } else { Scale::Log10 };
+        let r = next();
+        let mut x = Axis { scale: scale(r & 1), ..Axis::linear("x") };
+        let mut y = Axis { scale: scale((r >> 1) & 1), ..Axis::linear("y_{0}") };
+        if r & 4 != 0 {
+            x.range = Some((value(&mut next), value(&mut next)));
+        }
+        if r & 8 != 0 {
+            y.range = Some((value(&mut next), value(&mut next)));
+        }
+        let mut fig = Figure::new("random", x, y);
+        for s in 0..(next() % 4) {
+            let pts: Vec<(f64, f64)> = (0..(next() % 30)).map(|_| (value(&mut next), value(&mut next))).collect();
+            let style = [Style::Solid, Style::Dashed, Style::Markers(MarkerShape::Triangle)][s as usize % 3];
+            fig = fig.with_series(Series::line(format!("s{s}"), pts).style(style));
+        }
+        if next() % 2 == 0 {
+            fig = fig.with_marker(Marker::new((value(&mut next), value(&mut next)), "m"));
+        }
+        let svg = to_svg(&fig);
+        roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("case {case}: {e}"));
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "case {case}");
+    }
 }
