@@ -8,17 +8,20 @@
 //! rename), so an error never leaves a half-written file under the requested name.
 //!
 //! ```ignore
-//! use figure::{Axis, Figure, Series, Style};
-//! let delta: Vec<f64> = (0..50).map(|i| 10f64.powf(i as f64 / 10.0)).collect();
-//! let fig = Figure::new(
-//!     "Mirror buckling",
-//!     Axis::log10("δ").unit("m"),
-//!     Axis::log10("F").unit("N"),
-//! )
-//! .with_series(Series::line("F = π p R δ", delta.iter().map(|&d| (d, std::f64::consts::PI * d))))
-//! .with_series(Series::line("F = 1.99 p R δ", delta.iter().map(|&d| (d, 1.99 * d))).style(Style::Dashed));
-//! figure::write_png(&fig, "force.png")?;
+//! use figure::{Axis, Figure, Inset, Marker, Series, Style};
+//! let delta: Vec<f64> = (0..=40).map(|i| 10f64.powf(i as f64 / 10.0)).collect();
+//! let fig = Figure::new("", Axis::log10("Δ = δR/l_p^2"), Axis::log10("F/(p l_p^2)"))
+//!     .with_series(Series::line("F = 1.99 Δ", delta.iter().map(|&d| (d, 1.99 * d))))
+//!     .with_series(Series::line("F = π Δ", delta.iter().map(|&d| (d, PI * d))).style(Style::Dashed))
+//!     .with_marker(Marker::new((2.52, 5.0), "Δ_{c} ≈ 2.52"))
+//!     .with_inset(Inset::new(other_figure));
+//! figure::write_svg(&fig, "force.svg")?;
+//! figure::write_png(&fig, "force.png")?; // 1200 × 900 pixels
+//! figure::write_csv("force.csv", &["Delta (1)", "F (1)"], delta.iter().map(|&d| [d, 1.99 * d]))?;
 //! ```
+//!
+//! The demonstration figure is written by
+//! `cargo test -p shellindent --release -- --ignored figure_demo` (see `tests.rs`).
 //!
 //! # Conventions
 //!
@@ -29,7 +32,7 @@
 //!   is replaced by the automatic one in [`to_svg`]; the file writers refuse it instead,
 //!   with an error naming the axis and the range ([`Figure::check`]).
 //! * Sizes are in SVG user units (CSS pixels): a figure is [`Figure::width`] ×
-//!   [`Figure::height`] units, and its PNG is [`Figure::png_scale`] times as many pixels.
+//!   [`Figure::height`] units, and its PNG has [`Figure::png_scale`] pixels per unit.
 //! * Text is drawn as outlines of the embedded DejaVu Sans (see `text`): the SVG holds no
 //!   `<text>` and needs no font, and rasterizing it never consults the system's fonts.
 //!   Labels accept `^{..}` / `_{..}` for superscripts and subscripts.
@@ -50,7 +53,7 @@ use std::path::Path;
 use anyhow::{bail, Result};
 
 pub use atomic_file::{write_atomic, write_csv};
-pub use png::{render_png, write_png};
+pub use png::{png_size, render_png, write_png};
 pub use svg::to_svg;
 
 /// How data values are placed along an axis.

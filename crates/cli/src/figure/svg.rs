@@ -289,7 +289,7 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
     }
     canvas.body.push_str("</g>\n");
 
-    draw_frame_and_ticks(canvas, fig, &frame, &xm, &ym, &xt, &yt, &m);
+    draw_frame_and_ticks(canvas, &frame, &xm, &ym, &xt, &yt, &m);
 
     // Axis labels and title.
     let axis_paint = Paint::default();
@@ -530,7 +530,6 @@ fn marker_path(d: &mut String, shape: MarkerShape, (x, y): (f64, f64), r: f64) {
 #[allow(clippy::too_many_arguments)]
 fn draw_frame_and_ticks(
     canvas: &mut Canvas,
-    fig: &Figure,
     frame: &Rect,
     xm: &AxisMap,
     ym: &AxisMap,
@@ -538,7 +537,6 @@ fn draw_frame_and_ticks(
     yt: &Ticks,
     m: &Metrics,
 ) {
-    let _ = fig;
     let major = 0.42 * m.tick;
     let minor = 0.24 * m.tick;
     let mut d = String::new();

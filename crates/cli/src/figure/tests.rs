@@ -321,7 +321,11 @@ fn figure_demo() {
     let stem = png.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let linear = png.with_file_name(format!("{stem}-linear.png"));
     write_png(&linear_demo_figure(), &linear).expect("write linear demo PNG");
-    eprintln!("wrote {} and {}", png.display(), linear.display());
+    // One column of a journal page (8.6 cm at 300 dpi), 8-point labels.
+    let small = png.with_file_name(format!("{stem}-column.png"));
+    let column = Figure { font_size: 11.0, png_scale: 1016.0 / 340.0, ..demo_figure().size(340.0, 255.0) };
+    write_png(&column, &small).expect("write column demo PNG");
+    eprintln!("wrote {}, {} and {}", png.display(), linear.display(), small.display());
 }
 
 fn linear_demo_figure() -> Figure {
