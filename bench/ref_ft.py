@@ -184,7 +184,7 @@ def march(m, targets, D0=3.0, coarse=1e-6, log=None):
                 m.solve(Dn, xi, y, pg, tol=coarse)
             except RuntimeError:
                 try:
-                    m.solve(Dn, xi, sol.y if False else resample(m, sol)[1], list(sol.p), tol=coarse)
+                    m.solve(Dn, xi, resample(m, sol)[1], list(sol.p), tol=coarse)
                 except RuntimeError:
                     m.sol = sol
                     fac = fac ** 0.5
@@ -196,7 +196,7 @@ def march(m, targets, D0=3.0, coarse=1e-6, log=None):
         # refine at target
         coarse_sol = m.sol
         tol_used = None
-        for tol in [m.tol, 3 * m.tol, 10 * m.tol]:
+        for tol in [m.tol, 3 * m.tol, 10 * m.tol, 100 * m.tol]:
             xi, y = resample(m, coarse_sol)
             try:
                 m.solve(T, xi, y, list(coarse_sol.p), tol=tol)
