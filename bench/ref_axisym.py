@@ -283,10 +283,23 @@ if __name__ == "__main__":
     ap.add_argument("--tol", type=float, default=1e-8)
     ap.add_argument("--literal-nu", type=float, default=None)
     ap.add_argument("--study", action="store_true", help="convergence study")
+    ap.add_argument("--profile", action="store_true",
+                    help="Psi, sigma_thth, Z at a few radii for Delta = 1, 4, 10")
     ap.add_argument("--crosscheck", action="store_true",
                     help="independent ln(rho) Psi-only formulation for F(Delta)")
     args = ap.parse_args()
-    if args.crosscheck:
+    if args.profile:
+        m = Axisym(t0=args.t0, rho_inf=args.rho_inf, tol=args.tol)
+        last = None
+        for D in [1.0, 4.0, 10.0]:
+            solve_at(m, D, start=last)
+            last = (D, m.sol, m.F)
+            for rho in [0.1, 0.5, 1.0, 2.0, 4.0]:
+                Psi, u, Z = m.state(rho)
+                print(json.dumps({"Delta": D, "F": m.F, "rho": rho, "Psi": float(Psi),
+                                  "sigma_rr": float(Psi / rho), "sigma_tt": float(u / rho),
+                                  "Z": float(Z)}), flush=True)
+    elif args.crosscheck:
         for D, (lo, hi) in {1: (0.9, 1.3), 2: (2.4, 2.9), 4: (6.0, 6.8), 10: (19, 21), 20: (44, 47)}.items():
             F = F_of_delta_logform(float(D), lo, hi, tol=args.tol)
             print(json.dumps({"Delta": D, "F_logform": F}), flush=True)
