@@ -13,6 +13,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let mut repeat = 20usize;
     let mut tol = 1e-6;
+    let mut only: Option<String> = None;
     let mut i = 1;
     while i < args.len() {
         match args[i].as_str() {
@@ -27,8 +28,12 @@ fn main() {
                 tol = args.get(i + 1).and_then(|v| v.parse().ok()).unwrap_or(tol);
                 i += 1;
             }
+            "--only" => {
+                only = args.get(i + 1).cloned();
+                i += 1;
+            }
             other => {
-                eprintln!("bench: unknown argument {other:?} (accepted: --repeat N, --tol T)");
+                eprintln!("bench: unknown argument {other:?} (accepted: --repeat N, --tol T, --only NAME)");
                 std::process::exit(2);
             }
         }
@@ -36,6 +41,9 @@ fn main() {
     }
     let opt = Options::with_tol(tol);
     for p in refp::all() {
+        if only.as_deref().is_some_and(|o| o != p.name()) {
+            continue;
+        }
         let mut times = Vec::with_capacity(repeat);
         let mut last = None;
         for _ in 0..repeat.max(1) {

@@ -32,29 +32,23 @@
 //! The factorization is kept so that further right-hand sides (the damped Newton method
 //! re-uses one Jacobian for several residuals) cost `O(m n²)`.
 
-/// One window's record: its row swaps, multipliers and pivot rows.
-#[derive(Debug, Clone)]
-struct WindowFactor {
-    /// Row swapped with pivot row `j` (window numbering), for `j in 0..n`.
-    swaps: Vec<usize>,
-    /// Multipliers `l[r][j]` of elimination step `j` for the row then at position `r > j`,
-    /// row-major `rows × n` (not permuted by later swaps: solves replay swap and elimination
-    /// step by step).
-    lower: Vec<f64>,
-    /// The `n` pivot rows over the window's columns (`cur | next | border`), row-major.
-    upper: Vec<f64>,
-    /// Whether the window has its own `next` block (false for the last one, whose next
-    /// node belongs to the border).
-    has_next: bool,
-}
-
 /// A factorized collocation Jacobian.
+///
+/// Window `i` (of `m - 1`) has `rows = 2n + k` rows and `width_i = n + n + (n + k)` columns
+/// (`cur | next | border`; the last window has no `next`). Its record is stored flat: the
+/// row swapped into pivot position `j` (`swaps[i n + j]`, window numbering), the multipliers
+/// of elimination step `j` for the row then at position `r > j` (`lower`, `rows × n` per
+/// window, not permuted by later swaps: solves replay swap and elimination step by step),
+/// and the `n` pivot rows (`upper`, `n × width_i` per window, from `upper_offset[i]`).
 #[derive(Debug, Clone)]
 pub struct Factorization {
     n: usize,
     k: usize,
     m: usize,
-    windows: Vec<WindowFactor>,
+    swaps: Vec<usize>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    upper_offset: Vec<usize>,
     /// LU of the final border system, `(n+k) × (n+k)`, with its row permutation.
     border_lu: Vec<f64>,
     border_perm: Vec<usize>,
@@ -138,7 +132,11 @@ impl Factorization {
         let (n, k, m) = (j.n, j.k, j.m);
         let nb = n + k; // border width = rows carried from window to window
         let rows = nb + n;
-        let mut windows = Vec::with_capacity(m - 1);
+        let full_width = 3 * n + k;
+        let mut swaps = vec![0usize; (m - 1) * n];
+        let mut lower = vec![0.0; (m - 1) * rows * n];
+        let mut upper = Vec::with_capacity((m - 1) * n * full_width);
+        let mut upper_offset = Vec::with_capacity(m - 1);
         // Carried rows over (cur | border): start with the boundary rows.
         let mut carried_cur = j.ba.clone(); // nb × n
         let mut carried_border = vec![0.0; nb * nb];
@@ -146,88 +144,105 @@ impl Factorization {
             carried_border[r * nb..r * nb + n].copy_from_slice(&j.bb[r * n..(r + 1) * n]);
             carried_border[r * nb + n..(r + 1) * nb].copy_from_slice(&j.bp[r * k..(r + 1) * k]);
         }
+        // The window, column-major (`w[c * rows + r]`): pivot search, multipliers and the
+        // rank-one updates then run down contiguous columns, and columns whose pivot-row
+        // entry is zero are skipped, which keeps sparse Jacobians cheap.
+        let mut w = vec![0.0; rows * full_width];
+        let mut col_scale = vec![0.0; n];
         for i in 0..m - 1 {
             let has_next = i + 1 < m - 1;
             let width = n + if has_next { n } else { 0 } + nb;
             let off_border = n + if has_next { n } else { 0 };
-            // Assemble the window, row-major rows × width.
-            let mut w = vec![0.0; rows * width];
+            let w = &mut w[..rows * width];
+            w.iter_mut().for_each(|v| *v = 0.0);
             for r in 0..nb {
-                w[r * width..r * width + n].copy_from_slice(&carried_cur[r * n..(r + 1) * n]);
-                w[r * width + off_border..(r + 1) * width]
-                    .copy_from_slice(&carried_border[r * nb..(r + 1) * nb]);
+                for c in 0..n {
+                    w[c * rows + r] = carried_cur[r * n + c];
+                }
+                for c in 0..nb {
+                    w[(off_border + c) * rows + r] = carried_border[r * nb + c];
+                }
             }
             for r in 0..n {
-                let wr = (nb + r) * width;
+                let wr = nb + r;
                 let src = (i * n + r) * n;
-                w[wr..wr + n].copy_from_slice(&j.a[src..src + n]);
-                if has_next {
-                    w[wr + n..wr + 2 * n].copy_from_slice(&j.c[src..src + n]);
-                } else {
-                    // y_{m-1} is the first part of the border.
-                    w[wr + off_border..wr + off_border + n].copy_from_slice(&j.c[src..src + n]);
+                for c in 0..n {
+                    w[c * rows + wr] = j.a[src + c];
+                    let cc = if has_next { n + c } else { off_border + c };
+                    w[cc * rows + wr] = j.c[src + c];
                 }
                 let psrc = (i * n + r) * k;
-                w[wr + off_border + n..wr + off_border + nb].copy_from_slice(&j.p[psrc..psrc + k]);
+                for c in 0..k {
+                    w[(off_border + n + c) * rows + wr] = j.p[psrc + c];
+                }
             }
             // Each column's scale before elimination: a pivot that has shrunk below
             // PIVOT_TOL times it is roundoff, and the matrix singular to working precision.
-            let col_scale: Vec<f64> = (0..n)
-                .map(|c| {
-                    (0..rows)
-                        .map(|r| w[r * width + c].abs())
-                        .fold(0.0, f64::max)
-                })
-                .collect();
-            let mut swaps = vec![0; n];
-            let mut lower = vec![0.0; rows * n];
+            for (c, sc) in col_scale.iter_mut().enumerate() {
+                *sc = w[c * rows..(c + 1) * rows]
+                    .iter()
+                    .fold(0.0f64, |acc, v| acc.max(v.abs()));
+            }
+            let lower = &mut lower[i * rows * n..(i + 1) * rows * n];
             for col in 0..n {
-                let mut best = col;
-                let mut best_val = w[col * width + col].abs();
-                for r in col + 1..rows {
-                    let v = w[r * width + col].abs();
-                    if v > best_val {
-                        best_val = v;
+                let column = &w[col * rows..(col + 1) * rows];
+                let (mut best, mut best_val) = (col, column[col].abs());
+                for (r, v) in column.iter().enumerate().skip(col + 1) {
+                    if v.abs() > best_val {
+                        best_val = v.abs();
                         best = r;
                     }
                 }
                 if !(best_val > PIVOT_TOL * col_scale[col]) || !best_val.is_finite() {
                     return Err(Singular);
                 }
-                swaps[col] = best;
+                swaps[i * n + col] = best;
                 if best != col {
-                    for c in 0..width {
-                        w.swap(col * width + c, best * width + c);
+                    for c in col..width {
+                        w.swap(c * rows + col, c * rows + best);
                     }
                 }
-                let piv = w[col * width + col];
+                let piv = w[col * rows + col];
+                // Multipliers, stored in `lower` and in the column below the pivot.
                 for r in col + 1..rows {
-                    let factor = w[r * width + col] / piv;
-                    lower[r * n + col] = factor;
-                    if factor != 0.0 {
-                        w[r * width + col] = 0.0;
-                        for c in col + 1..width {
-                            w[r * width + c] -= factor * w[col * width + c];
-                        }
+                    let v = w[col * rows + r];
+                    let l = if v == 0.0 { 0.0 } else { v / piv };
+                    lower[r * n + col] = l;
+                    w[col * rows + r] = l;
+                }
+                for c in col + 1..width {
+                    let u = w[c * rows + col];
+                    if u == 0.0 {
+                        continue;
                     }
+                    let (left, right) = w.split_at_mut(c * rows);
+                    let lcol = &left[col * rows + col + 1..col * rows + rows];
+                    for (v, l) in right[col + 1..rows].iter_mut().zip(lcol) {
+                        *v -= l * u;
+                    }
+                }
+                for r in col + 1..rows {
+                    w[col * rows + r] = 0.0;
                 }
             }
             // Carry the leftover rows to the next window.
             for r in 0..nb {
-                let src = (n + r) * width;
+                let src = n + r;
                 if has_next {
-                    carried_cur[r * n..(r + 1) * n].copy_from_slice(&w[src + n..src + 2 * n]);
+                    for c in 0..n {
+                        carried_cur[r * n + c] = w[(n + c) * rows + src];
+                    }
                 }
-                carried_border[r * nb..(r + 1) * nb]
-                    .copy_from_slice(&w[src + off_border..src + width]);
+                for c in 0..nb {
+                    carried_border[r * nb + c] = w[(off_border + c) * rows + src];
+                }
             }
-            let upper = w[..n * width].to_vec();
-            windows.push(WindowFactor {
-                swaps,
-                lower,
-                upper,
-                has_next,
-            });
+            upper_offset.push(upper.len());
+            for r in 0..n {
+                for c in 0..width {
+                    upper.push(w[c * rows + r]);
+                }
+            }
         }
         // The border system.
         let mut lu = carried_border;
@@ -282,7 +297,10 @@ impl Factorization {
             n,
             k,
             m,
-            windows,
+            swaps,
+            lower,
+            upper,
+            upper_offset,
             border_lu: lu,
             border_perm: perm,
         })
@@ -298,15 +316,16 @@ impl Factorization {
         let mut carried: Vec<f64> = rhs[(m - 1) * n..].to_vec();
         let mut pivot_rhs = vec![0.0; (m - 1) * n];
         let mut wr = vec![0.0; rows];
-        for (i, win) in self.windows.iter().enumerate() {
+        for i in 0..m - 1 {
             wr[..nb].copy_from_slice(&carried);
             wr[nb..].copy_from_slice(&rhs[i * n..(i + 1) * n]);
+            let lower = &self.lower[i * rows * n..(i + 1) * rows * n];
             for col in 0..n {
-                wr.swap(col, win.swaps[col]);
+                wr.swap(col, self.swaps[i * n + col]);
                 let v = wr[col];
                 if v != 0.0 {
                     for r in col + 1..rows {
-                        wr[r] -= win.lower[r * n + col] * v;
+                        wr[r] -= lower[r * n + col] * v;
                     }
                 }
             }
@@ -333,16 +352,18 @@ impl Factorization {
         let mut z = vec![0.0; m * n + k];
         z[(m - 1) * n..].copy_from_slice(&w);
         // Back substitution.
-        for (i, win) in self.windows.iter().enumerate().rev() {
-            let width = n + if win.has_next { n } else { 0 } + nb;
+        for i in (0..m - 1).rev() {
+            let has_next = i + 1 < m - 1;
+            let width = n + if has_next { n } else { 0 } + nb;
             let off_border = width - nb;
+            let upper = &self.upper[self.upper_offset[i]..self.upper_offset[i] + n * width];
             for r in (0..n).rev() {
-                let row = &win.upper[r * width..(r + 1) * width];
+                let row = &upper[r * width..(r + 1) * width];
                 let mut s = pivot_rhs[i * n + r];
                 for c in r + 1..n {
                     s -= row[c] * z[i * n + c];
                 }
-                if win.has_next {
+                if has_next {
                     for c in 0..n {
                         s -= row[n + c] * z[(i + 1) * n + c];
                     }

@@ -165,15 +165,39 @@ pub fn residuals<P: BvpProblem + ?Sized>(
     y: &[f64],
     p: &[f64],
 ) -> Collocation {
+    let mut col = Collocation {
+        f: vec![],
+        y_mid: vec![],
+        f_mid: vec![],
+        res: vec![],
+    };
+    residuals_into(rhs, x, y, p, &mut col);
+    col
+}
+
+/// Evaluate the collocation residuals into `col`, reusing its storage.
+pub fn residuals_into<P: BvpProblem + ?Sized>(
+    rhs: &Rhs<'_, P>,
+    x: &[f64],
+    y: &[f64],
+    p: &[f64],
+    col: &mut Collocation,
+) {
     let n = rhs.n;
     let m = x.len();
-    let mut f = vec![0.0; m * n];
+    col.f.resize(m * n, 0.0);
+    col.y_mid.resize((m - 1) * n, 0.0);
+    col.f_mid.resize((m - 1) * n, 0.0);
+    col.res.resize((m - 1) * n, 0.0);
+    let Collocation {
+        f,
+        y_mid,
+        f_mid,
+        res,
+    } = col;
     for i in 0..m {
         rhs.eval(x[i], &y[i * n..(i + 1) * n], p, &mut f[i * n..(i + 1) * n]);
     }
-    let mut y_mid = vec![0.0; (m - 1) * n];
-    let mut f_mid = vec![0.0; (m - 1) * n];
-    let mut res = vec![0.0; (m - 1) * n];
     for i in 0..m - 1 {
         let h = x[i + 1] - x[i];
         for j in 0..n {
@@ -192,12 +216,6 @@ pub fn residuals<P: BvpProblem + ?Sized>(
                 - y[i * n + j]
                 - h / 6.0 * (f[i * n + j] + f[(i + 1) * n + j] + 4.0 * f_mid[i * n + j]);
         }
-    }
-    Collocation {
-        f,
-        y_mid,
-        f_mid,
-        res,
     }
 }
 
@@ -273,15 +291,19 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
     }
 }
 
-/// `C = A B`, with `A` `r × q` and `B` `q × c`, row-major.
+/// `C = A B`, with `A` `r × q` and `B` `q × c`, row-major; zeros of `A` are skipped (the
+/// Jacobians of large systems are often sparse).
 fn matmul(a: &[f64], b: &[f64], out: &mut [f64], r: usize, q: usize, c: usize) {
+    out[..r * c].iter_mut().for_each(|v| *v = 0.0);
     for i in 0..r {
-        for j in 0..c {
-            let mut s = 0.0;
-            for l in 0..q {
-                s += a[i * q + l] * b[l * c + j];
+        let row = &mut out[i * c..(i + 1) * c];
+        for l in 0..q {
+            let ail = a[i * q + l];
+            if ail != 0.0 {
+                for (o, bv) in row.iter_mut().zip(&b[l * c..(l + 1) * c]) {
+                    *o += ail * bv;
+                }
             }
-            out[i * c + j] = s;
         }
     }
 }

@@ -68,6 +68,22 @@ impl Interpolant {
         y
     }
 
+    /// Values at the increasing points `ts`, node-major (`ts.len() × n`).
+    pub fn eval_many(&self, ts: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut out = vec![0.0; ts.len() * n];
+        let mut d = vec![0.0; n];
+        let mut i = 0;
+        let last = self.x.len() - 2;
+        for (k, &t) in ts.iter().enumerate() {
+            while i < last && self.x[i + 1] <= t {
+                i += 1;
+            }
+            self.eval_interval(i, t, &mut out[k * n..(k + 1) * n], &mut d);
+        }
+        out
+    }
+
     /// Derivatives at `t`.
     pub fn derivative(&self, t: f64) -> Vec<f64> {
         let mut y = vec![0.0; self.n];

@@ -197,8 +197,9 @@ impl BvpProblem for Shock {
     }
     fn rhs(&self, x: f64, y: &[f64], _p: &[f64], f: &mut [f64]) {
         let e = self.eps;
+        let (sin, cos) = (PI * x).sin_cos();
         f[0] = y[1];
-        f[1] = -(x * y[1] + e * PI * PI * (PI * x).cos() + PI * x * (PI * x).sin()) / e;
+        f[1] = -(x * y[1] + e * PI * PI * cos + PI * x * sin) / e;
     }
     fn rhs_jacobian(&self, x: f64, _y: &[f64], _p: &[f64], j: &mut [f64], _: &mut [f64]) -> bool {
         j.copy_from_slice(&[0.0, 1.0, 0.0, -x / self.eps]);

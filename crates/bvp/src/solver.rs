@@ -15,7 +15,7 @@
 //!    boundary residuals are below `bc_tol`.
 
 use crate::almost_block_diagonal::{BlockJacobian, Factorization};
-use crate::collocation::{jacobian_blocks, residuals, Boundary, Rhs};
+use crate::collocation::{jacobian_blocks, residuals, residuals_into, Boundary, Collocation, Rhs};
 use crate::problem::BvpProblem;
 use crate::{BvpError, Interpolant};
 
@@ -340,15 +340,15 @@ pub fn solve<P: BvpProblem + ?Sized>(
     let mut stats = Stats::default();
     let (status, message);
     let mut rms;
+    let mut last_f;
     loop {
         stats.rounds += 1;
-        let outcome = newton(&rhs, &bc, &x, &mut y, &mut p, tol, bc_tol, &mut stats);
+        let (outcome, col, bc_res) = newton(&rhs, &bc, &x, &mut y, &mut p, tol, bc_tol, &mut stats);
         let singular = outcome == Newton::Singular;
-        let col = residuals(&rhs, &x, &y, &p);
-        let bc_res = bc.eval(&y[..n], &y[(x.len() - 1) * n..], &p);
         stats.max_bc_residual = bc_res.iter().fold(0.0, |m, v| m.max(v.abs()));
         let spline = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
         rms = rms_residuals(&rhs, &spline, &x, &p, &col);
+        last_f = col.f;
         stats.max_rms_residual = rms.iter().copied().fold(0.0, f64::max);
         if !stats.max_rms_residual.is_finite() {
             stats.max_rms_residual = f64::INFINITY;
@@ -423,7 +423,7 @@ pub fn solve<P: BvpProblem + ?Sized>(
                 }
             }
             nx.push(x[x.len() - 1]);
-            y = nx.iter().flat_map(|&xi| spline.eval(xi)).collect();
+            y = spline.eval_many(&nx);
             x = nx;
             continue;
         }
@@ -441,16 +441,15 @@ pub fn solve<P: BvpProblem + ?Sized>(
             break;
         }
     }
-    let col = residuals(&rhs, &x, &y, &p);
     stats.nodes = x.len();
     stats.function_evaluations = rhs.fevals.get();
     stats.jacobian_evaluations = rhs.jevals.get();
-    let interpolant = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
+    let interpolant = Interpolant::new(x.clone(), y.clone(), last_f.clone(), n);
     Ok(Solution {
         status,
         message,
         stats,
-        yp: col.f,
+        yp: last_f,
         x,
         y,
         p,
@@ -467,7 +466,8 @@ enum Newton {
     Singular,
 }
 
-/// Damped Newton on the collocation equations (scipy's `solve_newton`).
+/// Damped Newton on the collocation equations (scipy's `solve_newton`). Returns how it
+/// ended, with the collocation residuals and boundary residuals of the final iterate.
 #[allow(clippy::too_many_arguments)]
 fn newton<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
@@ -478,7 +478,7 @@ fn newton<P: BvpProblem + ?Sized>(
     tol: f64,
     bc_tol: f64,
     stats: &mut Stats,
-) -> Newton {
+) -> (Newton, Collocation, Vec<f64>) {
     let (n, k) = (rhs.n, rhs.k);
     let m = x.len();
     // The collocation residual relates to the residual at the midpoint by r_mid = 1.5 r / h;
@@ -500,6 +500,8 @@ fn newton<P: BvpProblem + ?Sized>(
     let mut cost = 0.0;
     let mut jacobians = 0;
     let mut recompute = true;
+    let mut y_new = y.clone();
+    let mut p_new = p.clone();
     for _ in 0..MAX_ITER {
         stats.newton_iterations += 1;
         if recompute {
@@ -509,18 +511,16 @@ fn newton<P: BvpProblem + ?Sized>(
             stats.factorizations += 1;
             match Factorization::new(&jac) {
                 Ok(f) => lu = Some(f),
-                Err(_) => return Newton::Singular,
+                Err(_) => return (Newton::Singular, col, bres),
             }
             let r = stack(&col.res, &bres);
             step = lu.as_ref().map(|f| f.solve(&r)).unwrap_or_default();
             cost = dot(&step, &step);
         }
         let Some(fact) = lu.as_ref() else {
-            return Newton::Singular;
+            return (Newton::Singular, col, bres);
         };
         let mut alpha = 1.0;
-        let mut y_new = y.clone();
-        let mut p_new = p.clone();
         let mut step_new = Vec::new();
         let mut cost_new = f64::INFINITY;
         for trial in 0..=TRIALS {
@@ -530,7 +530,7 @@ fn newton<P: BvpProblem + ?Sized>(
             for (j, v) in p_new.iter_mut().enumerate() {
                 *v = p[j] - alpha * step[m * n + j];
             }
-            col = residuals(rhs, x, &y_new, &p_new);
+            residuals_into(rhs, x, &y_new, &p_new, &mut col);
             bres = bc.eval(&y_new[..n], &y_new[(m - 1) * n..], &p_new);
             let r = stack(&col.res, &bres);
             step_new = fact.solve(&r);
@@ -545,8 +545,8 @@ fn newton<P: BvpProblem + ?Sized>(
                 alpha *= TAU;
             }
         }
-        *y = y_new;
-        *p = p_new;
+        std::mem::swap(y, &mut y_new);
+        std::mem::swap(p, &mut p_new);
         // The test has a floor at the rounding error of y_{i+1} - y_i, which on very short
         // intervals is larger than tol_r.
         let converged = col.res.iter().enumerate().all(|(idx, r)| {
@@ -554,7 +554,7 @@ fn newton<P: BvpProblem + ?Sized>(
             r.abs() < (tol_r[idx / n] * (1.0 + col.f_mid[idx].abs())).max(round)
         }) && bres.iter().all(|r| r.abs() < bc_tol);
         if converged {
-            return Newton::Converged;
+            return (Newton::Converged, col, bres);
         }
         if jacobians == MAX_JACOBIANS {
             break;
@@ -567,7 +567,7 @@ fn newton<P: BvpProblem + ?Sized>(
             recompute = true;
         }
     }
-    Newton::Stopped
+    (Newton::Stopped, col, bres)
 }
 
 /// RMS relative residual of the cubic on each interval, by 5-point Lobatto quadrature.
@@ -576,7 +576,7 @@ fn rms_residuals<P: BvpProblem + ?Sized>(
     spline: &Interpolant,
     x: &[f64],
     p: &[f64],
-    col: &crate::collocation::Collocation,
+    col: &Collocation,
 ) -> Vec<f64> {
     let n = rhs.n;
     let m = x.len();

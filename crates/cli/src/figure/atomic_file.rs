@@ -32,7 +32,10 @@ pub fn write_atomic(path: impl AsRef<Path>, contents: &[u8]) -> Result<()> {
 fn temporary_path(path: &Path) -> Result<PathBuf> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let Some(name) = path.file_name() else {
-        bail!("cannot write {}: the path does not name a file", path.display());
+        bail!(
+            "cannot write {}: the path does not name a file",
+            path.display()
+        );
     };
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let tmp_name = format!(".{}.{}-{n}.tmp", name.to_string_lossy(), std::process::id());
@@ -54,7 +57,10 @@ pub fn write_csv<R: AsRef<[f64]>>(
 ) -> Result<()> {
     let path = path.as_ref();
     if header.is_empty() {
-        bail!("cannot write {}: a CSV table needs at least one column", path.display());
+        bail!(
+            "cannot write {}: a CSV table needs at least one column",
+            path.display()
+        );
     }
     let mut out = String::new();
     let names: Vec<String> = header.iter().map(|h| csv_field(h)).collect();
@@ -90,7 +96,11 @@ pub(crate) fn csv_number(v: f64) -> String {
     if v.is_nan() {
         "NaN".to_owned()
     } else if v.is_infinite() {
-        if v > 0.0 { "inf".to_owned() } else { "-inf".to_owned() }
+        if v > 0.0 {
+            "inf".to_owned()
+        } else {
+            "-inf".to_owned()
+        }
     } else if v == 0.0 || (1e-4..1e15).contains(&v.abs()) {
         format!("{v}")
     } else {

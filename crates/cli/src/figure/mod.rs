@@ -83,12 +83,19 @@ pub struct Axis {
 impl Axis {
     /// A linear axis with an automatic range.
     pub fn linear(label: impl Into<String>) -> Self {
-        Axis { label: label.into(), ..Axis::default() }
+        Axis {
+            label: label.into(),
+            ..Axis::default()
+        }
     }
 
     /// A log10 axis with an automatic range.
     pub fn log10(label: impl Into<String>) -> Self {
-        Axis { label: label.into(), scale: Scale::Log10, ..Axis::default() }
+        Axis {
+            label: label.into(),
+            scale: Scale::Log10,
+            ..Axis::default()
+        }
     }
 
     /// Sets the unit (`"nN"`, `"μm"`, `"N m^{-1}"`).
@@ -188,7 +195,12 @@ pub struct Series {
 impl Series {
     /// A solid line through `points`.
     pub fn line(label: impl Into<String>, points: impl IntoIterator<Item = (f64, f64)>) -> Self {
-        Series { label: label.into(), points: points.into_iter().collect(), style: Style::Solid, colour: None }
+        Series {
+            label: label.into(),
+            points: points.into_iter().collect(),
+            style: Style::Solid,
+            colour: None,
+        }
     }
 
     /// Markers of `shape` at `points`.
@@ -229,7 +241,13 @@ pub struct Marker {
 impl Marker {
     /// A filled black square at `at` with `label`.
     pub fn new(at: (f64, f64), label: impl Into<String>) -> Self {
-        Marker { at, shape: MarkerShape::Square, filled: true, colour: Colour::BLACK, label: label.into() }
+        Marker {
+            at,
+            shape: MarkerShape::Square,
+            filled: true,
+            colour: Colour::BLACK,
+            label: label.into(),
+        }
     }
 
     #[must_use]
@@ -275,7 +293,13 @@ pub struct Inset {
 impl Inset {
     /// An inset of 45 % × 45 % of the plot area, placed automatically, at 80 % font size.
     pub fn new(figure: Figure) -> Self {
-        Inset { figure, placement: Placement::Auto, width: 0.45, height: 0.45, font_scale: 0.8 }
+        Inset {
+            figure,
+            placement: Placement::Auto,
+            width: 0.45,
+            height: 0.45,
+            font_scale: 0.8,
+        }
     }
 
     #[must_use]
@@ -371,13 +395,20 @@ impl Figure {
     }
 
     fn check_inner(&self, what: &str) -> Result<()> {
-        for (name, v) in [("width", self.width), ("height", self.height), ("font_size", self.font_size)] {
+        for (name, v) in [
+            ("width", self.width),
+            ("height", self.height),
+            ("font_size", self.font_size),
+        ] {
             if !(v.is_finite() && v > 0.0 && v <= 100_000.0) {
                 bail!("{what} {name} = {v} must be a finite number in (0, 100000]");
             }
         }
         if !(self.png_scale.is_finite() && self.png_scale > 0.0) {
-            bail!("{what} png_scale = {} must be a finite number > 0", self.png_scale);
+            bail!(
+                "{what} png_scale = {} must be a finite number > 0",
+                self.png_scale
+            );
         }
         for (name, axis) in [("x", &self.x), ("y", &self.y)] {
             if let Some((lo, hi)) = axis.range {
@@ -391,7 +422,11 @@ impl Figure {
             }
         }
         if let Some(inset) = &self.inset {
-            for (name, v) in [("width", inset.width), ("height", inset.height), ("font_scale", inset.font_scale)] {
+            for (name, v) in [
+                ("width", inset.width),
+                ("height", inset.height),
+                ("font_scale", inset.font_scale),
+            ] {
                 if !(v.is_finite() && v > 0.0 && v <= 1.0) {
                     bail!("{what} inset {name} = {v} must be a fraction in (0, 1]");
                 }
@@ -439,5 +474,9 @@ pub(crate) fn svg_number(v: f64) -> String {
     let v = v.clamp(-1e7, 1e7);
     let s = format!("{v:.2}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" || s.is_empty() { "0".to_owned() } else { s.to_owned() }
+    if s == "-0" || s.is_empty() {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
 }

@@ -21,7 +21,10 @@ pub fn png_size(figure: &Figure) -> Result<(u32, u32)> {
     let side = |v: f64| -> Result<u32> {
         let px = (v * figure.png_scale).round();
         if !(1.0..=f64::from(MAX_SIDE)).contains(&px) {
-            bail!("a PNG side of {px} pixels is outside 1..={MAX_SIDE} (size {v} × png_scale {})", figure.png_scale);
+            bail!(
+                "a PNG side of {px} pixels is outside 1..={MAX_SIDE} (size {v} × png_scale {})",
+                figure.png_scale
+            );
         }
         Ok(px as u32)
     };

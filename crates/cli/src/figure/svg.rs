@@ -9,7 +9,9 @@ use std::fmt::Write as _;
 
 use super::text::{self, Anchor, GlyphSet, Paint};
 use super::ticks::{self, Ticks};
-use super::{svg_number as num, xml_escape, Axis, Colour, Figure, MarkerShape, Placement, Scale, Style};
+use super::{
+    svg_number as num, xml_escape, Axis, Colour, Figure, MarkerShape, Placement, Scale, Style,
+};
 
 /// A rectangle in user units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,10 +36,18 @@ impl Rect {
         self.x < o.right() && o.x < self.right() && self.y < o.bottom() && o.y < self.bottom()
     }
     fn inside(&self, o: &Rect) -> bool {
-        self.x >= o.x - 1e-6 && self.y >= o.y - 1e-6 && self.right() <= o.right() + 1e-6 && self.bottom() <= o.bottom() + 1e-6
+        self.x >= o.x - 1e-6
+            && self.y >= o.y - 1e-6
+            && self.right() <= o.right() + 1e-6
+            && self.bottom() <= o.bottom() + 1e-6
     }
     fn grow(&self, d: f64) -> Rect {
-        Rect { x: self.x - d, y: self.y - d, w: self.w + 2.0 * d, h: self.h + 2.0 * d }
+        Rect {
+            x: self.x - d,
+            y: self.y - d,
+            w: self.w + 2.0 * d,
+            h: self.h + 2.0 * d,
+        }
     }
 }
 
@@ -51,7 +61,8 @@ struct Canvas {
 
 impl Canvas {
     fn text(&mut self, label: &str, size: f64, x: f64, y: f64, anchor: Anchor, paint: &Paint<'_>) {
-        self.glyphs.draw(&mut self.body, label, size, x, y, anchor, paint);
+        self.glyphs
+            .draw(&mut self.body, label, size, x, y, anchor, paint);
     }
 }
 
@@ -59,9 +70,30 @@ impl Canvas {
 pub fn to_svg(figure: &Figure) -> String {
     let w = positive_or(figure.width, 600.0);
     let h = positive_or(figure.height, 450.0);
-    let mut canvas = Canvas { body: String::new(), defs: String::new(), glyphs: GlyphSet::default(), next_id: 0 };
-    let _ = writeln!(canvas.body, "<rect width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>", num(w), num(h));
-    draw_figure(&mut canvas, figure, Rect { x: 0.0, y: 0.0, w, h }, positive_or(figure.font_size, 18.0), 0);
+    let mut canvas = Canvas {
+        body: String::new(),
+        defs: String::new(),
+        glyphs: GlyphSet::default(),
+        next_id: 0,
+    };
+    let _ = writeln!(
+        canvas.body,
+        "<rect width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>",
+        num(w),
+        num(h)
+    );
+    draw_figure(
+        &mut canvas,
+        figure,
+        Rect {
+            x: 0.0,
+            y: 0.0,
+            w,
+            h,
+        },
+        positive_or(figure.font_size, 18.0),
+        0,
+    );
 
     let mut out = String::with_capacity(canvas.body.len() + 40_000);
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -91,7 +123,11 @@ pub fn to_svg(figure: &Figure) -> String {
 }
 
 fn positive_or(v: f64, default: f64) -> f64 {
-    if v.is_finite() && v > 0.0 { v.min(100_000.0) } else { default }
+    if v.is_finite() && v > 0.0 {
+        v.min(100_000.0)
+    } else {
+        default
+    }
 }
 
 /// Maps data to the frame along one axis.
@@ -108,7 +144,13 @@ struct AxisMap {
 
 impl AxisMap {
     fn new(scale: Scale, (lo, hi): (f64, f64), p0: f64, p1: f64) -> Self {
-        AxisMap { scale, t0: ticks::transform(scale, lo), t1: ticks::transform(scale, hi), p0, p1 }
+        AxisMap {
+            scale,
+            t0: ticks::transform(scale, lo),
+            t1: ticks::transform(scale, hi),
+            p0,
+            p1,
+        }
     }
 
     /// The page coordinate of `v`, or `None` where it cannot be drawn.
@@ -190,7 +232,12 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
     let m = Metrics::new(font);
 
     // Ranges and ticks.
-    let pts = || fig.series.iter().flat_map(|s| s.points.iter().copied()).chain(fig.markers.iter().map(|k| k.at));
+    let pts = || {
+        fig.series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .chain(fig.markers.iter().map(|k| k.at))
+    };
     let ok_pts = || pts().filter(|&p| drawable(&fig.x, &fig.y, p));
     let xr = ticks::resolve_range(fig.x.scale, fig.x.range, ok_pts().map(|p| p.0));
     let yr = ticks::resolve_range(fig.y.scale, fig.y.range, ok_pts().map(|p| p.1));
@@ -208,12 +255,35 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
         .filter(|t| !t.label.is_empty())
         .map(|t| text::width(&t.label, m.tick))
         .fold(0.0, f64::max);
-    let left = pad + if ylabel.is_empty() { 0.0 } else { 1.05 * m.label + 0.35 * m.label } + y_tick_w + gap;
-    let bottom = pad + gap + m.tick + if xlabel.is_empty() { 0.0 } else { 0.4 * m.label + 1.0 * m.label };
-    let top = if fig.title.is_empty() { pad.max(0.6 * m.tick) } else { pad + 1.25 * m.title };
+    let left =
+        pad + if ylabel.is_empty() {
+            0.0
+        } else {
+            1.05 * m.label + 0.35 * m.label
+        } + y_tick_w
+            + gap;
+    let bottom = pad
+        + gap
+        + m.tick
+        + if xlabel.is_empty() {
+            0.0
+        } else {
+            0.4 * m.label + 1.0 * m.label
+        };
+    let top = if fig.title.is_empty() {
+        pad.max(0.6 * m.tick)
+    } else {
+        pad + 1.25 * m.title
+    };
     let last_x_label = xt.major.iter().rev().find(|t| !t.label.is_empty());
-    let right = pad.max(last_x_label.map_or(0.0, |t| 0.5 * text::width(&t.label, m.tick) + 0.35 * m.tick));
-    let frame = Rect { x: outer.x + left, y: outer.y + top, w: outer.w - left - right, h: outer.h - top - bottom };
+    let right =
+        pad.max(last_x_label.map_or(0.0, |t| 0.5 * text::width(&t.label, m.tick) + 0.35 * m.tick));
+    let frame = Rect {
+        x: outer.x + left,
+        y: outer.y + top,
+        w: outer.w - left - right,
+        h: outer.h - top - bottom,
+    };
     if !(frame.w > 4.0 * m.label && frame.h > 3.0 * m.label) {
         return; // too small to draw a plot into
     }
@@ -258,7 +328,8 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
             style => {
                 let d = polyline(&page, &frame, &mut samples);
                 if !d.is_empty() {
-                    let _ = writeln!(
+                    let _ =
+                        writeln!(
                         canvas.body,
                         "<path d=\"{d}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" \
                          stroke-linejoin=\"round\" stroke-linecap=\"{}\"{}/>",
@@ -295,25 +366,65 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
     let axis_paint = Paint::default();
     if !xlabel.is_empty() {
         let baseline = frame.bottom() + gap + m.tick + 0.4 * m.label + 0.78 * m.label;
-        canvas.text(&xlabel, m.label, frame.x + frame.w / 2.0, baseline, Anchor::Middle, &axis_paint);
+        canvas.text(
+            &xlabel,
+            m.label,
+            frame.x + frame.w / 2.0,
+            baseline,
+            Anchor::Middle,
+            &axis_paint,
+        );
     }
     if !ylabel.is_empty() {
         let baseline = outer.x + pad + 0.82 * m.label;
-        let paint = Paint { rotate: -90.0, ..Paint::default() };
-        canvas.text(&ylabel, m.label, baseline, frame.y + frame.h / 2.0, Anchor::Middle, &paint);
+        let paint = Paint {
+            rotate: -90.0,
+            ..Paint::default()
+        };
+        canvas.text(
+            &ylabel,
+            m.label,
+            baseline,
+            frame.y + frame.h / 2.0,
+            Anchor::Middle,
+            &paint,
+        );
     }
     if !fig.title.is_empty() {
         let baseline = outer.y + pad + 0.8 * m.title;
-        canvas.text(&fig.title, m.title, frame.x + frame.w / 2.0, baseline, Anchor::Middle, &axis_paint);
+        canvas.text(
+            &fig.title,
+            m.title,
+            frame.x + frame.w / 2.0,
+            baseline,
+            Anchor::Middle,
+            &axis_paint,
+        );
     }
 
     // Things placed inside the frame, each avoiding data and what was placed before.
     let margin = 0.45 * m.legend;
     let mut taken: Vec<Rect> = Vec::new();
     if let (Some(inset), 0) = (&fig.inset, depth) {
-        let size = (inset.width.clamp(0.05, 1.0) * frame.w, inset.height.clamp(0.05, 1.0) * frame.h);
-        let order = [Placement::BottomRight, Placement::TopLeft, Placement::TopRight, Placement::BottomLeft];
-        let r = place(inset.placement, &order, &frame, size, margin, &samples, &taken);
+        let size = (
+            inset.width.clamp(0.05, 1.0) * frame.w,
+            inset.height.clamp(0.05, 1.0) * frame.h,
+        );
+        let order = [
+            Placement::BottomRight,
+            Placement::TopLeft,
+            Placement::TopRight,
+            Placement::BottomLeft,
+        ];
+        let r = place(
+            inset.placement,
+            &order,
+            &frame,
+            size,
+            margin,
+            &samples,
+            &taken,
+        );
         let _ = writeln!(
             canvas.body,
             "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>",
@@ -330,7 +441,16 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
         if k.label.is_empty() {
             continue;
         }
-        let r = draw_marker_label(canvas, p, &k.label, marker_r * 1.15, &m, &frame, &samples, &taken);
+        let r = draw_marker_label(
+            canvas,
+            p,
+            &k.label,
+            marker_r * 1.15,
+            &m,
+            &frame,
+            &samples,
+            &taken,
+        );
         taken.push(r);
     }
     if let Some(placement) = fig.legend {
@@ -342,7 +462,16 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
 /// the legend should not cover.
 fn push_marker_samples(samples: &mut Vec<(f64, f64)>, (x, y): (f64, f64), r: f64) {
     samples.push((x, y));
-    for (dx, dy) in [(-1.0, -1.0), (0.0, -1.0), (1.0, -1.0), (-1.0, 0.0), (1.0, 0.0), (-1.0, 1.0), (0.0, 1.0), (1.0, 1.0)] {
+    for (dx, dy) in [
+        (-1.0, -1.0),
+        (0.0, -1.0),
+        (1.0, -1.0),
+        (-1.0, 0.0),
+        (1.0, 0.0),
+        (-1.0, 1.0),
+        (0.0, 1.0),
+        (1.0, 1.0),
+    ] {
         samples.push((x + dx * r, y + dy * r));
     }
 }
@@ -447,17 +576,29 @@ fn clip_segment(a: (f64, f64), b: (f64, f64), r: &Rect) -> Option<((f64, f64), (
         match edge {
             None => end,
             Some((true, x)) => {
-                let near = if (x - a.0).abs() <= (x - b.0).abs() { a } else { b };
-                (x, (near.1 + (x - near.0) * (dy / dx)).clamp(r.y, r.bottom()))
+                let near = if (x - a.0).abs() <= (x - b.0).abs() {
+                    a
+                } else {
+                    b
+                };
+                (
+                    x,
+                    (near.1 + (x - near.0) * (dy / dx)).clamp(r.y, r.bottom()),
+                )
             }
             Some((false, y)) => {
-                let near = if (y - a.1).abs() <= (y - b.1).abs() { a } else { b };
+                let near = if (y - a.1).abs() <= (y - b.1).abs() {
+                    a
+                } else {
+                    b
+                };
                 ((near.0 + (y - near.1) * (dx / dy)).clamp(r.x, r.right()), y)
             }
         }
     };
     let (ca, cb) = (on_edge(e0, a), on_edge(e1, b));
-    (ca.0.is_finite() && ca.1.is_finite() && cb.0.is_finite() && cb.1.is_finite()).then_some((ca, cb))
+    (ca.0.is_finite() && ca.1.is_finite() && cb.0.is_finite() && cb.1.is_finite())
+        .then_some((ca, cb))
 }
 
 /// `stroke-dasharray` for a line style, scaled with the line width `w` (the dashes have
@@ -494,7 +635,13 @@ fn marker_path(d: &mut String, shape: MarkerShape, (x, y): (f64, f64), r: f64) {
         }
         MarkerShape::Square => {
             let s = 0.9 * r;
-            let _ = write!(d, "M{} {}h{e}v{e}h-{e}Z", num(x - s), num(y - s), e = num(2.0 * s));
+            let _ = write!(
+                d,
+                "M{} {}h{e}v{e}h-{e}Z",
+                num(x - s),
+                num(y - s),
+                e = num(2.0 * s)
+            );
         }
         MarkerShape::Triangle => {
             let s = 1.2 * r;
@@ -543,16 +690,38 @@ fn draw_frame_and_ticks(
     let eps = 0.01;
     let in_x = |p: f64| p >= frame.x - eps && p <= frame.right() + eps;
     let in_y = |p: f64| p >= frame.y - eps && p <= frame.bottom() + eps;
-    let xticks = xt.major.iter().map(|t| (t.value, major)).chain(xt.minor.iter().map(|&v| (v, minor)));
+    let xticks = xt
+        .major
+        .iter()
+        .map(|t| (t.value, major))
+        .chain(xt.minor.iter().map(|&v| (v, minor)));
     for (v, len) in xticks {
         if let Some(p) = xm.map(v).filter(|&p| in_x(p)) {
-            let _ = write!(d, "M{x} {}v-{l}M{x} {}v{l}", num(frame.bottom()), num(frame.y), x = num(p), l = num(len));
+            let _ = write!(
+                d,
+                "M{x} {}v-{l}M{x} {}v{l}",
+                num(frame.bottom()),
+                num(frame.y),
+                x = num(p),
+                l = num(len)
+            );
         }
     }
-    let yticks = yt.major.iter().map(|t| (t.value, major)).chain(yt.minor.iter().map(|&v| (v, minor)));
+    let yticks = yt
+        .major
+        .iter()
+        .map(|t| (t.value, major))
+        .chain(yt.minor.iter().map(|&v| (v, minor)));
     for (v, len) in yticks {
         if let Some(p) = ym.map(v).filter(|&p| in_y(p)) {
-            let _ = write!(d, "M{} {y}h{l}M{} {y}h-{l}", num(frame.x), num(frame.right()), y = num(p), l = num(len));
+            let _ = write!(
+                d,
+                "M{} {y}h{l}M{} {y}h-{l}",
+                num(frame.x),
+                num(frame.right()),
+                y = num(p),
+                l = num(len)
+            );
         }
     }
     let _ = writeln!(
@@ -577,9 +746,16 @@ fn draw_frame_and_ticks(
         .major
         .iter()
         .filter(|t| !t.label.is_empty())
-        .filter_map(|t| xm.map(t.value).filter(|&p| in_x(p)).map(|p| (p, t.label.as_str())))
+        .filter_map(|t| {
+            xm.map(t.value)
+                .filter(|&p| in_x(p))
+                .map(|p| (p, t.label.as_str()))
+        })
         .collect();
-    let extents: Vec<(f64, f64)> = xl.iter().map(|(p, l)| (*p, text::width(l, m.tick))).collect();
+    let extents: Vec<(f64, f64)> = xl
+        .iter()
+        .map(|(p, l)| (*p, text::width(l, m.tick)))
+        .collect();
     let stride = label_stride(&extents, 0.6 * m.tick);
     let baseline = frame.bottom() + gap + m.cap * m.tick + 0.12 * m.tick;
     for (p, l) in xl.iter().step_by(stride) {
@@ -589,12 +765,23 @@ fn draw_frame_and_ticks(
         .major
         .iter()
         .filter(|t| !t.label.is_empty())
-        .filter_map(|t| ym.map(t.value).filter(|&p| in_y(p)).map(|p| (p, t.label.as_str())))
+        .filter_map(|t| {
+            ym.map(t.value)
+                .filter(|&p| in_y(p))
+                .map(|p| (p, t.label.as_str()))
+        })
         .collect();
     let extents: Vec<(f64, f64)> = yl.iter().map(|(p, _)| (*p, 1.1 * m.tick)).collect();
     let stride = label_stride(&extents, 0.3 * m.tick);
     for (p, l) in yl.iter().step_by(stride) {
-        canvas.text(l, m.tick, frame.x - gap, p + 0.5 * m.cap * m.tick, Anchor::End, &paint);
+        canvas.text(
+            l,
+            m.tick,
+            frame.x - gap,
+            p + 0.5 * m.cap * m.tick,
+            Anchor::End,
+            &paint,
+        );
     }
 }
 
@@ -629,7 +816,8 @@ fn place(
     if placement != Placement::Auto {
         return corner(placement);
     }
-    let score = |r: &Rect| coverage(r, samples) + 100_000 * taken.iter().filter(|t| t.overlaps(r)).count();
+    let score =
+        |r: &Rect| coverage(r, samples) + 100_000 * taken.iter().filter(|t| t.overlaps(r)).count();
     order
         .iter()
         .map(|&p| corner(p))
@@ -672,11 +860,18 @@ fn draw_marker_label(
             Anchor::End => x + dx - w,
         };
         // From a bit above cap height to a bit below the baseline.
-        Rect { x: x0, y: y + dy - 0.88 * h, w, h }
+        Rect {
+            x: x0,
+            y: y + dy - 0.88 * h,
+            w,
+            h,
+        }
     };
     let score = |r: &Rect| {
         let outside = if r.inside(frame) { 0 } else { 10_000 };
-        coverage(&r.grow(0.25 * size), samples) + outside + 100_000 * taken.iter().filter(|t| t.overlaps(r)).count()
+        coverage(&r.grow(0.25 * size), samples)
+            + outside
+            + 100_000 * taken.iter().filter(|t| t.overlaps(r)).count()
     };
     let best = cands
         .iter()
@@ -684,7 +879,10 @@ fn draw_marker_label(
         .min_by_key(|(i, c)| (score(&rect_of(**c)), *i))
         .map(|(_, c)| *c)
         .unwrap_or(cands[0]);
-    let paint = Paint { halo: 0.25 * size, ..Paint::default() };
+    let paint = Paint {
+        halo: 0.25 * size,
+        ..Paint::default()
+    };
     canvas.text(label, size, x + best.0, y + best.1, best.2, &paint);
     rect_of(best)
 }
@@ -700,7 +898,12 @@ fn draw_legend(
     samples: &[(f64, f64)],
     taken: &[Rect],
 ) {
-    let entries: Vec<(usize, &super::Series)> = fig.series.iter().enumerate().filter(|(_, s)| !s.label.is_empty()).collect();
+    let entries: Vec<(usize, &super::Series)> = fig
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.label.is_empty())
+        .collect();
     if entries.is_empty() {
         return;
     }
@@ -708,10 +911,18 @@ fn draw_legend(
     let row = 1.4 * size;
     let sample = 2.2 * size;
     let inner = 0.5 * size;
-    let label_w = entries.iter().map(|(_, s)| text::width(&s.label, size)).fold(0.0, f64::max);
+    let label_w = entries
+        .iter()
+        .map(|(_, s)| text::width(&s.label, size))
+        .fold(0.0, f64::max);
     let w = inner + sample + 0.5 * size + label_w + inner;
     let h = entries.len() as f64 * row + 2.0 * 0.3 * size;
-    let order = [Placement::TopLeft, Placement::TopRight, Placement::BottomRight, Placement::BottomLeft];
+    let order = [
+        Placement::TopLeft,
+        Placement::TopRight,
+        Placement::BottomRight,
+        Placement::BottomLeft,
+    ];
     let r = place(placement, &order, frame, (w, h), margin, samples, taken);
     let _ = writeln!(
         canvas.body,
@@ -753,7 +964,14 @@ fn draw_legend(
                 );
             }
         }
-        canvas.text(&s.label, size, x0 + sample + 0.5 * size, yc + 0.5 * m.cap * size, Anchor::Start, &paint);
+        canvas.text(
+            &s.label,
+            size,
+            x0 + sample + 0.5 * size,
+            yc + 0.5 * m.cap * size,
+            Anchor::Start,
+            &paint,
+        );
     }
 }
 
@@ -763,10 +981,21 @@ mod tests {
 
     #[test]
     fn clipping_keeps_the_inside_part() {
-        let r = Rect { x: 0.0, y: 0.0, w: 10.0, h: 10.0 };
-        assert_eq!(clip_segment((-5.0, 5.0), (15.0, 5.0), &r), Some(((0.0, 5.0), (10.0, 5.0))));
+        let r = Rect {
+            x: 0.0,
+            y: 0.0,
+            w: 10.0,
+            h: 10.0,
+        };
+        assert_eq!(
+            clip_segment((-5.0, 5.0), (15.0, 5.0), &r),
+            Some(((0.0, 5.0), (10.0, 5.0)))
+        );
         assert_eq!(clip_segment((-5.0, -5.0), (-1.0, 20.0), &r), None);
-        assert_eq!(clip_segment((1.0, 1.0), (2.0, 2.0), &r), Some(((1.0, 1.0), (2.0, 2.0))));
+        assert_eq!(
+            clip_segment((1.0, 1.0), (2.0, 2.0), &r),
+            Some(((1.0, 1.0), (2.0, 2.0)))
+        );
         assert_eq!(clip_segment((-1e308, 5.0), (1e308, 5.0), &r), None);
         let (a, b) = clip_segment((-1e300, 5.0), (5.0, 5.0), &r).expect("crosses");
         assert_eq!((a, b), ((0.0, 5.0), (5.0, 5.0)));

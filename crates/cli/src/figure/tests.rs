@@ -12,7 +12,8 @@ struct Scratch(PathBuf);
 
 impl Scratch {
     fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("shellindent-figure-{}-{name}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("shellindent-figure-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("create scratch directory");
         Scratch(dir)
@@ -38,22 +39,36 @@ impl Drop for Scratch {
 
 fn aria_labels(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).expect("the SVG is well-formed XML");
-    doc.descendants().filter_map(|n| n.attribute("aria-label").map(str::to_owned)).collect()
+    doc.descendants()
+        .filter_map(|n| n.attribute("aria-label").map(str::to_owned))
+        .collect()
 }
 
 fn log_log_demo() -> Figure {
     let xs: Vec<f64> = (0..=40).map(|i| 10f64.powf(f64::from(i) / 10.0)).collect();
     let inset = Figure::new("", Axis::linear("Δ"), Axis::linear("F/Δ"))
-        .with_series(Series::line("", (1..=50).map(|i| f64::from(i) / 5.0).map(|x| (x, 1.99 + 1.0 / x))))
+        .with_series(Series::line(
+            "",
+            (1..=50)
+                .map(|i| f64::from(i) / 5.0)
+                .map(|x| (x, 1.99 + 1.0 / x)),
+        ))
         .legend(None);
     Figure::new(
         "Force–indentation",
         Axis::log10("δ/δ_{*}").unit("m"),
         Axis::log10("F").unit("N"),
     )
-    .with_series(Series::line("F = 1.99 δ", xs.iter().map(|&x| (x, 1.99 * x))))
+    .with_series(Series::line(
+        "F = 1.99 δ",
+        xs.iter().map(|&x| (x, 1.99 * x)),
+    ))
     .with_series(Series::line("F = π δ", xs.iter().map(|&x| (x, PI * x))).style(Style::Dashed))
-    .with_series(Series::markers("simulation", xs.iter().step_by(5).map(|&x| (x, 2.3 * x)), MarkerShape::Circle))
+    .with_series(Series::markers(
+        "simulation",
+        xs.iter().step_by(5).map(|&x| (x, 2.3 * x)),
+        MarkerShape::Circle,
+    ))
     .with_marker(Marker::new((100.0, 199.0), "Δ_{c} ≈ 2.52"))
     .with_inset(Inset::new(inset))
 }
@@ -79,16 +94,25 @@ fn svg_is_well_formed_and_contains_every_label() {
         "Δ",
         "F/Δ",
     ] {
-        assert!(labels.iter().any(|l| l == want), "no label {want:?} in {labels:?}");
+        assert!(
+            labels.iter().any(|l| l == want),
+            "no label {want:?} in {labels:?}"
+        );
     }
     // Text is outlines: no <text>, and every <use> refers to a defined glyph.
     assert!(!svg.contains("<text"));
-    let defined: Vec<&str> = doc.descendants().filter_map(|n| n.attribute("id")).collect();
+    let defined: Vec<&str> = doc
+        .descendants()
+        .filter_map(|n| n.attribute("id"))
+        .collect();
     for u in doc.descendants().filter(|n| n.tag_name().name() == "use") {
         let href = u
             .attribute(("http://www.w3.org/1999/xlink", "href"))
             .expect("use has an xlink:href");
-        assert!(defined.contains(&href.trim_start_matches('#')), "undefined glyph {href}");
+        assert!(
+            defined.contains(&href.trim_start_matches('#')),
+            "undefined glyph {href}"
+        );
     }
 }
 
@@ -101,7 +125,9 @@ fn log_axis_over_four_decades_is_labelled_at_each_decade() {
         let want = format!("10^{{{k}}}");
         assert!(labels.contains(&want), "no tick label {want} in {labels:?}");
     }
-    assert!(!labels.iter().any(|l| l == "10^{5}" || l == "10^{\u{2212}1}"));
+    assert!(!labels
+        .iter()
+        .any(|l| l == "10^{5}" || l == "10^{\u{2212}1}"));
 }
 
 /// The path data of the series drawn in `colour`.
@@ -129,10 +155,15 @@ fn non_finite_and_out_of_domain_points_are_skipped() {
         (9.0, 9.0),
     ];
     for scale in [Scale::Linear, Scale::Log10] {
-        let y = Axis { scale, ..Axis::linear("y") };
+        let y = Axis {
+            scale,
+            ..Axis::linear("y")
+        };
         let fig = Figure::new("", Axis::linear("x"), y)
             .with_series(Series::line("data", pts.clone()).colour(Colour::VERMILLION))
-            .with_series(Series::markers("marks", pts.clone(), MarkerShape::Diamond).colour(Colour::GREEN));
+            .with_series(
+                Series::markers("marks", pts.clone(), MarkerShape::Diamond).colour(Colour::GREEN),
+            );
         let svg = to_svg(&fig);
         for bad in ["NaN", "nan", "inf"] {
             assert!(!svg.contains(bad), "{bad} in the SVG");
@@ -142,9 +173,17 @@ fn non_finite_and_out_of_domain_points_are_skipped() {
         let pieces = d.matches('M').count();
         let segments = d.matches('L').count();
         assert_eq!(pieces, 2, "{scale:?}: {d}");
-        assert_eq!(segments, if scale == Scale::Linear { 4 } else { 2 }, "{scale:?}: {d}");
+        assert_eq!(
+            segments,
+            if scale == Scale::Linear { 4 } else { 2 },
+            "{scale:?}: {d}"
+        );
         let markers = series_path(&svg, Colour::GREEN).matches('M').count();
-        assert_eq!(markers, if scale == Scale::Linear { 7 } else { 6 }, "{scale:?}");
+        assert_eq!(
+            markers,
+            if scale == Scale::Linear { 7 } else { 6 },
+            "{scale:?}"
+        );
     }
 }
 
@@ -155,7 +194,8 @@ fn dense_series_are_thinned_to_the_resolution() {
         let x = f64::from(i) / f64::from(n);
         (x, (40.0 * x).sin())
     });
-    let fig = Figure::new("", Axis::linear("x"), Axis::linear("y")).with_series(Series::line("", pts).colour(Colour::ORANGE));
+    let fig = Figure::new("", Axis::linear("x"), Axis::linear("y"))
+        .with_series(Series::line("", pts).colour(Colour::ORANGE));
     let svg = to_svg(&fig);
     let d = series_path(&svg, Colour::ORANGE);
     let vertices = d.matches('L').count();
@@ -165,23 +205,49 @@ fn dense_series_are_thinned_to_the_resolution() {
 
 #[test]
 fn degenerate_figures_still_give_valid_svg() {
-    let huge = vec![(-1e308, 1e308), (1e308, -1e308), (0.0, f64::MAX), (f64::MIN_POSITIVE, 1.0)];
+    let huge = vec![
+        (-1e308, 1e308),
+        (1e308, -1e308),
+        (0.0, f64::MAX),
+        (f64::MIN_POSITIVE, 1.0),
+    ];
     let cases = vec![
         Figure::new("", Axis::linear(""), Axis::linear("")),
-        Figure::new("all invalid", Axis::log10("x"), Axis::log10("y")).with_series(Series::line("nan", [(f64::NAN, f64::NAN)])),
-        Figure::new("huge", Axis::linear("x"), Axis::linear("y")).with_series(Series::line("h", huge.clone())),
-        Figure::new("huge log", Axis::log10("x"), Axis::log10("y")).with_series(Series::line("h", huge)),
-        Figure::new("bad range", Axis::log10("x").range(-1.0, 0.0), Axis::linear("y").range(f64::NAN, 1.0))
-            .with_series(Series::line("a", [(1.0, 1.0), (10.0, 2.0)])),
+        Figure::new("all invalid", Axis::log10("x"), Axis::log10("y"))
+            .with_series(Series::line("nan", [(f64::NAN, f64::NAN)])),
+        Figure::new("huge", Axis::linear("x"), Axis::linear("y"))
+            .with_series(Series::line("h", huge.clone())),
+        Figure::new("huge log", Axis::log10("x"), Axis::log10("y"))
+            .with_series(Series::line("h", huge)),
+        Figure::new(
+            "bad range",
+            Axis::log10("x").range(-1.0, 0.0),
+            Axis::linear("y").range(f64::NAN, 1.0),
+        )
+        .with_series(Series::line("a", [(1.0, 1.0), (10.0, 2.0)])),
         Figure::new("tiny", Axis::linear("x"), Axis::linear("y")).size(10.0, 10.0),
         Figure::new("<&\"'>\u{1}", Axis::linear("a\\^b"), Axis::linear("^{")),
     ];
     for fig in &cases {
         let svg = to_svg(fig);
         roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{:?}: {e}", fig.title));
-        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{:?}", fig.title);
+        assert!(
+            !svg.contains("NaN") && !svg.contains("inf"),
+            "{:?}",
+            fig.title
+        );
         // And it rasterizes.
-        let fig = Figure { x: Axis { range: None, ..fig.x.clone() }, y: Axis { range: None, ..fig.y.clone() }, ..fig.clone() };
+        let fig = Figure {
+            x: Axis {
+                range: None,
+                ..fig.x.clone()
+            },
+            y: Axis {
+                range: None,
+                ..fig.y.clone()
+            },
+            ..fig.clone()
+        };
         render_png(&fig).unwrap_or_else(|e| panic!("{:?}: {e:#}", fig.title));
     }
 }
@@ -227,7 +293,10 @@ fn png_has_the_requested_size_and_its_text_is_rendered() {
     assert!(dark_pixels(&pa, h - 40, h) > 100);
     // The background is opaque white.
     let c = pa.pixel(1, 1).expect("inside");
-    assert_eq!((c.red(), c.green(), c.blue(), c.alpha()), (255, 255, 255, 255));
+    assert_eq!(
+        (c.red(), c.green(), c.blue(), c.alpha()),
+        (255, 255, 255, 255)
+    );
 }
 
 #[test]
@@ -236,13 +305,26 @@ fn atomic_writes_leave_only_the_finished_files() {
     let fig = log_log_demo();
     write_svg(&fig, dir.path("f.svg")).expect("SVG");
     write_png(&fig, dir.path("f.png")).expect("PNG");
-    write_csv(dir.path("f.csv"), &["delta (m)", "F (N)"], [[1.0, 2.0], [3.0, 4.0]]).expect("CSV");
+    write_csv(
+        dir.path("f.csv"),
+        &["delta (m)", "F (N)"],
+        [[1.0, 2.0], [3.0, 4.0]],
+    )
+    .expect("CSV");
     // Overwriting replaces the old contents whole.
     write_csv(dir.path("f.csv"), &["delta (m)", "F (N)"], [[5.0, 6.0]]).expect("CSV again");
     assert_eq!(dir.entries(), ["f.csv", "f.png", "f.svg"]);
-    assert_eq!(std::fs::read_to_string(dir.path("f.csv")).expect("read"), "delta (m),F (N)\n5,6\n");
+    assert_eq!(
+        std::fs::read_to_string(dir.path("f.csv")).expect("read"),
+        "delta (m),F (N)\n5,6\n"
+    );
     // A failed write leaves neither a file nor a temporary.
-    let err = write_csv(dir.path("g.csv"), &["a (1)", "b (1)"], [vec![1.0, 2.0], vec![3.0]]).expect_err("ragged row");
+    let err = write_csv(
+        dir.path("g.csv"),
+        &["a (1)", "b (1)"],
+        [vec![1.0, 2.0], vec![3.0]],
+    )
+    .expect_err("ragged row");
     assert!(format!("{err:#}").contains("row 1"), "{err:#}");
     assert_eq!(dir.entries(), ["f.csv", "f.png", "f.svg"]);
     // A directory in the way of the rename: error, and the temporary is removed.
@@ -273,36 +355,64 @@ fn writing_into_a_missing_directory_is_an_error_naming_the_path() {
 #[test]
 fn unusable_settings_are_refused_by_the_writers() {
     let dir = Scratch::new("check");
-    let bad = [
-        Figure::new("", Axis::log10("x").range(0.0, 10.0), Axis::linear("y")),
-        Figure::new("", Axis::linear("x"), Axis::linear("y").range(2.0, 1.0)),
-        Figure::new("", Axis::linear("x"), Axis::linear("y")).size(f64::NAN, 100.0),
-        Figure { png_scale: 0.0, ..Figure::new("", Axis::linear("x"), Axis::linear("y")) },
-        Figure::new("", Axis::linear("x"), Axis::linear("y"))
-            .with_inset(Inset::new(Figure::new("", Axis::log10("a").range(-1.0, 1.0), Axis::linear("b")))),
-    ];
+    let bad =
+        [
+            Figure::new("", Axis::log10("x").range(0.0, 10.0), Axis::linear("y")),
+            Figure::new("", Axis::linear("x"), Axis::linear("y").range(2.0, 1.0)),
+            Figure::new("", Axis::linear("x"), Axis::linear("y")).size(f64::NAN, 100.0),
+            Figure {
+                png_scale: 0.0,
+                ..Figure::new("", Axis::linear("x"), Axis::linear("y"))
+            },
+            Figure::new("", Axis::linear("x"), Axis::linear("y")).with_inset(Inset::new(
+                Figure::new("", Axis::log10("a").range(-1.0, 1.0), Axis::linear("b")),
+            )),
+        ];
     for (i, fig) in bad.iter().enumerate() {
         let e = write_png(fig, dir.path("x.png")).expect_err("refused");
         let msg = format!("{e:#}");
         assert!(msg.contains("x.png"), "{i}: {msg}");
     }
     let e = format!("{:#}", bad[0].check().expect_err("log range"));
-    assert!(e.contains("x axis range (0, 10)") && e.contains("0 < low < high"), "{e}");
+    assert!(
+        e.contains("x axis range (0, 10)") && e.contains("0 < low < high"),
+        "{e}"
+    );
     assert!(dir.entries().is_empty());
 }
 
 #[test]
 fn csv_numbers_read_back_exactly() {
     let dir = Scratch::new("csv");
-    let values = [0.0, -0.0, 1.0, PI, -2.5e-7, 6.02214076e23, 1e-300, f64::MAX, f64::NAN, f64::INFINITY, -f64::INFINITY];
-    write_csv(dir.path("v.csv"), &["v (1)", "name, quoted \"x\""], values.iter().map(|&v| [v, 1.0])).expect("CSV");
+    let values = [
+        0.0,
+        -0.0,
+        1.0,
+        PI,
+        -2.5e-7,
+        6.02214076e23,
+        1e-300,
+        f64::MAX,
+        f64::NAN,
+        f64::INFINITY,
+        -f64::INFINITY,
+    ];
+    write_csv(
+        dir.path("v.csv"),
+        &["v (1)", "name, quoted \"x\""],
+        values.iter().map(|&v| [v, 1.0]),
+    )
+    .expect("CSV");
     let text = std::fs::read_to_string(dir.path("v.csv")).expect("read");
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("v (1),\"name, quoted \"\"x\"\"\""));
     for (line, want) in lines.zip(values) {
         let field = line.split(',').next().expect("field");
         let got: f64 = field.parse().expect("parses as f64");
-        assert!(got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()), "{field} != {want}");
+        assert!(
+            got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+            "{field} != {want}"
+        );
     }
 }
 
@@ -313,34 +423,69 @@ fn csv_numbers_read_back_exactly() {
 #[test]
 #[ignore = "writes a demonstration figure to look at"]
 fn figure_demo() {
-    let png = std::env::var_os("SHELLINDENT_FIGURE_DEMO")
-        .map_or_else(|| std::env::temp_dir().join("shellindent-figure-demo.png"), PathBuf::from);
+    let png = std::env::var_os("SHELLINDENT_FIGURE_DEMO").map_or_else(
+        || std::env::temp_dir().join("shellindent-figure-demo.png"),
+        PathBuf::from,
+    );
     let fig = demo_figure();
     write_png(&fig, &png).expect("write demo PNG");
     write_svg(&fig, png.with_extension("svg")).expect("write demo SVG");
-    let stem = png.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = png
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let linear = png.with_file_name(format!("{stem}-linear.png"));
     write_png(&linear_demo_figure(), &linear).expect("write linear demo PNG");
     // One column of a journal page (8.6 cm at 300 dpi), 8-point labels.
     let small = png.with_file_name(format!("{stem}-column.png"));
-    let column = Figure { font_size: 11.0, png_scale: 1016.0 / 340.0, ..demo_figure().size(340.0, 255.0) };
+    let column = Figure {
+        font_size: 11.0,
+        png_scale: 1016.0 / 340.0,
+        ..demo_figure().size(340.0, 255.0)
+    };
     write_png(&column, &small).expect("write column demo PNG");
-    eprintln!("wrote {}, {} and {}", png.display(), linear.display(), small.display());
+    eprintln!(
+        "wrote {}, {} and {}",
+        png.display(),
+        linear.display(),
+        small.display()
+    );
 }
 
 fn linear_demo_figure() -> Figure {
     // A profile-like plot in SI units with small numbers, every line style and marker.
     let r: Vec<f64> = (0..=100).map(|i| f64::from(i) * 2e-8).collect();
-    let profile = |scale: f64| move |&x: &f64| (x, -scale * 1e-7 * (-(x / 6e-7).powi(2)).exp() + 0.2e-7 * x / 2e-6);
-    let shapes = [MarkerShape::Circle, MarkerShape::Square, MarkerShape::Triangle, MarkerShape::Diamond];
-    let mut fig = Figure::new("Indented shell profiles", Axis::linear("r").unit("m"), Axis::linear("w").unit("m"))
-        .with_series(Series::line("Δ = 5", r.iter().map(profile(1.0))))
-        .with_series(Series::line("Δ = 10", r.iter().map(profile(2.0))).style(Style::Dashed))
-        .with_series(Series::line("Δ = 20", r.iter().map(profile(3.0))).style(Style::Dotted))
-        .with_series(Series::line("Δ = 40", r.iter().map(profile(4.0))).style(Style::DashDot));
+    let profile = |scale: f64| {
+        move |&x: &f64| {
+            (
+                x,
+                -scale * 1e-7 * (-(x / 6e-7).powi(2)).exp() + 0.2e-7 * x / 2e-6,
+            )
+        }
+    };
+    let shapes = [
+        MarkerShape::Circle,
+        MarkerShape::Square,
+        MarkerShape::Triangle,
+        MarkerShape::Diamond,
+    ];
+    let mut fig = Figure::new(
+        "Indented shell profiles",
+        Axis::linear("r").unit("m"),
+        Axis::linear("w").unit("m"),
+    )
+    .with_series(Series::line("Δ = 5", r.iter().map(profile(1.0))))
+    .with_series(Series::line("Δ = 10", r.iter().map(profile(2.0))).style(Style::Dashed))
+    .with_series(Series::line("Δ = 20", r.iter().map(profile(3.0))).style(Style::Dotted))
+    .with_series(Series::line("Δ = 40", r.iter().map(profile(4.0))).style(Style::DashDot));
     for (k, shape) in shapes.into_iter().enumerate() {
         let s = 1.0 + k as f64;
-        let pts: Vec<(f64, f64)> = r.iter().step_by(10).map(profile(s)).map(|(x, y)| (x, y * 1.05)).collect();
+        let pts: Vec<(f64, f64)> = r
+            .iter()
+            .step_by(10)
+            .map(profile(s))
+            .map(|(x, y)| (x, y * 1.05))
+            .collect();
         fig = fig.with_series(Series::markers("", pts, shape).colour(Colour::palette(k)));
     }
     fig.with_marker(Marker::new((0.0, -4e-7), "indenter").shape(MarkerShape::Circle, false))
@@ -349,7 +494,9 @@ fn linear_demo_figure() -> Figure {
 fn demo_figure() -> Figure {
     // Force against indentation depth in the paper's units: the large-indentation law
     // F ≈ 1.99 Δ (tension field) and mirror buckling F = π Δ, with a marked threshold.
-    let delta: Vec<f64> = (0..=60).map(|i| 10f64.powf(-1.0 + f64::from(i) / 15.0)).collect();
+    let delta: Vec<f64> = (0..=60)
+        .map(|i| 10f64.powf(-1.0 + f64::from(i) / 15.0))
+        .collect();
     let measured: Vec<(f64, f64)> = delta
         .iter()
         .step_by(4)
@@ -357,12 +504,30 @@ fn demo_figure() -> Figure {
         .map(|&d| (d, 1.99 * d * (1.0 + 0.6 / d.sqrt())))
         .collect();
     let inset = Figure::new("", Axis::linear("Δ"), Axis::linear("F/Δ"))
-        .with_series(Series::line("", (1..=80).map(|i| f64::from(i) / 4.0).map(|d| (d, 1.99 * (1.0 + 0.6 / d.sqrt())))))
-        .with_series(Series::line("", [(0.0, 1.99), (20.0, 1.99)]).style(Style::Dotted).colour(Colour::GREY))
+        .with_series(Series::line(
+            "",
+            (1..=80)
+                .map(|i| f64::from(i) / 4.0)
+                .map(|d| (d, 1.99 * (1.0 + 0.6 / d.sqrt()))),
+        ))
+        .with_series(
+            Series::line("", [(0.0, 1.99), (20.0, 1.99)])
+                .style(Style::Dotted)
+                .colour(Colour::GREY),
+        )
         .legend(None);
     Figure::new("", Axis::log10("Δ = δR/l_p^2"), Axis::log10("F/(p l_p^2)"))
-        .with_series(Series::line("F = 1.99 Δ (tension field)", delta.iter().map(|&d| (d, 1.99 * d))))
-        .with_series(Series::line("F = π Δ (mirror buckling)", delta.iter().map(|&d| (d, PI * d))).style(Style::Dashed))
+        .with_series(Series::line(
+            "F = 1.99 Δ (tension field)",
+            delta.iter().map(|&d| (d, 1.99 * d)),
+        ))
+        .with_series(
+            Series::line(
+                "F = π Δ (mirror buckling)",
+                delta.iter().map(|&d| (d, PI * d)),
+            )
+            .style(Style::Dashed),
+        )
         .with_series(Series::markers("simulation", measured, MarkerShape::Circle))
         .with_marker(Marker::new((2.52, 1.99 * 2.52), "Δ_{c} ≈ 2.52"))
         .with_inset(Inset::new(inset))
@@ -380,20 +545,48 @@ fn random_figures_never_break_the_svg() {
         state ^= state >> 27;
         state.wrapping_mul(0x2545_F491_4F6C_DD1D)
     };
-    let specials = [0.0, -0.0, 1.0, -1.0, 1e-300, 1e300, -1e300, f64::MAX, f64::MIN_POSITIVE, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+    let specials = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        1e-300,
+        1e300,
+        -1e300,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
     let value = move |next: &mut dyn FnMut() -> u64| -> f64 {
         let r = next();
         match r % 4 {
             0 => specials[(r >> 8) as usize % specials.len()],
             1 => f64::from((r >> 16) as u32) / f64::from(u32::MAX) * 10.0,
-            _ => 10f64.powf(f64::from((r >> 20) as u16) / 65535.0 * 40.0 - 20.0) * if r & 256 == 0 { 1.0 } else { -1.0 },
+            _ => {
+                10f64.powf(f64::from((r >> 20) as u16) / 65535.0 * 40.0 - 20.0)
+                    * if r & 256 == 0 { 1.0 } else { -1.0 }
+            }
         }
     };
     for case in 0..150 {
-        let scale = |bit: u64| if bit == 0 { Scale::Linear } else { Scale::Log10 };
+        let scale = |bit: u64| {
+            if bit == 0 {
+                Scale::Linear
+            } else {
+                Scale::Log10
+            }
+        };
         let r = next();
-        let mut x = Axis { scale: scale(r & 1), ..Axis::linear("x") };
-        let mut y = Axis { scale: scale((r >> 1) & 1), ..Axis::linear("y_{0}") };
+        let mut x = Axis {
+            scale: scale(r & 1),
+            ..Axis::linear("x")
+        };
+        let mut y = Axis {
+            scale: scale((r >> 1) & 1),
+            ..Axis::linear("y_{0}")
+        };
         if r & 4 != 0 {
             x.range = Some((value(&mut next), value(&mut next)));
         }
@@ -402,8 +595,14 @@ fn random_figures_never_break_the_svg() {
         }
         let mut fig = Figure::new("random", x, y);
         for s in 0..(next() % 4) {
-            let pts: Vec<(f64, f64)> = (0..(next() % 30)).map(|_| (value(&mut next), value(&mut next))).collect();
-            let style = [Style::Solid, Style::Dashed, Style::Markers(MarkerShape::Triangle)][s as usize % 3];
+            let pts: Vec<(f64, f64)> = (0..(next() % 30))
+                .map(|_| (value(&mut next), value(&mut next)))
+                .collect();
+            let style = [
+                Style::Solid,
+                Style::Dashed,
+                Style::Markers(MarkerShape::Triangle),
+            ][s as usize % 3];
             fig = fig.with_series(Series::line(format!("s{s}"), pts).style(style));
         }
         if next() % 2 == 0 {

@@ -80,7 +80,10 @@ fn parse_markup(label: &str) -> Vec<Run> {
     let mut runs: Vec<Run> = Vec::new();
     let push = |level: Level, c: char, runs: &mut Vec<Run>| match runs.last_mut() {
         Some(r) if r.level == level => r.text.push(c),
-        _ => runs.push(Run { level, text: c.to_string() }),
+        _ => runs.push(Run {
+            level,
+            text: c.to_string(),
+        }),
     };
     let mut chars = label.chars().peekable();
     while let Some(c) = chars.next() {
@@ -160,7 +163,8 @@ pub(crate) fn layout(label: &str, size: f64) -> Layout {
     let mut last_script: Option<(Level, f64, f64)> = None;
     for run in parse_markup(label) {
         let stacked_on = match (last_script, run.level) {
-            (Some((Level::Sub, start, end)), Level::Super) | (Some((Level::Super, start, end)), Level::Sub) => {
+            (Some((Level::Sub, start, end)), Level::Super)
+            | (Some((Level::Super, start, end)), Level::Sub) => {
                 pen = start;
                 Some(end)
             }
@@ -186,7 +190,12 @@ pub(crate) fn layout(label: &str, size: f64) -> Layout {
                     pen += f64::from(k) * scale;
                 }
             }
-            glyphs.push(PlacedGlyph { id: id.0, x: pen, y: dy, scale });
+            glyphs.push(PlacedGlyph {
+                id: id.0,
+                x: pen,
+                y: dy,
+                scale,
+            });
             pen += f64::from(f.face.glyph_hor_advance(id).unwrap_or(0)) * scale;
             previous = Some(id);
         }
@@ -229,7 +238,11 @@ pub(crate) struct Paint<'a> {
 
 impl Default for Paint<'_> {
     fn default() -> Self {
-        Paint { fill: "#000000", halo: 0.0, rotate: 0.0 }
+        Paint {
+            fill: "#000000",
+            halo: 0.0,
+            rotate: 0.0,
+        }
     }
 }
 
@@ -322,7 +335,11 @@ fn num_fine(v: f64) -> String {
     }
     let s = format!("{v:.7}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".to_owned() } else { s.to_owned() }
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
 }
 
 /// SVG path data of a glyph outline, in font units.

@@ -100,9 +100,21 @@ fn auto_linear(lo: f64, hi: f64) -> (f64, f64) {
     let minor = step / if (norm - 2.0).abs() < 1e-6 { 4.0 } else { 5.0 };
     let on_tick = |v: f64| ((v / step) - (v / step).round()).abs() < 1e-6;
     let pad = 0.025 * (hi - lo);
-    let a = if on_tick(lo) { lo } else { ((lo - pad) / minor + EPS).floor() * minor };
-    let b = if on_tick(hi) { hi } else { ((hi + pad) / minor - EPS).ceil() * minor };
-    if a.is_finite() && b.is_finite() && a < b { (a, b) } else { (lo, hi) }
+    let a = if on_tick(lo) {
+        lo
+    } else {
+        ((lo - pad) / minor + EPS).floor() * minor
+    };
+    let b = if on_tick(hi) {
+        hi
+    } else {
+        ((hi + pad) / minor - EPS).ceil() * minor
+    };
+    if a.is_finite() && b.is_finite() && a < b {
+        (a, b)
+    } else {
+        (lo, hi)
+    }
 }
 
 fn auto_log(lo: f64, hi: f64) -> (f64, f64) {
@@ -115,7 +127,11 @@ fn auto_log(lo: f64, hi: f64) -> (f64, f64) {
         b = a + 1.0;
     }
     let (lo, hi) = (10f64.powf(a), 10f64.powf(b));
-    if lo > 0.0 && hi.is_finite() { (lo, hi) } else { (f64::MIN_POSITIVE, f64::MAX) }
+    if lo > 0.0 && hi.is_finite() {
+        (lo, hi)
+    } else {
+        (f64::MIN_POSITIVE, f64::MAX)
+    }
 }
 
 /// A step of 1, 2, 2.5 or 5 times a power of ten that cuts `span` into about `target` parts.
@@ -193,9 +209,16 @@ fn linear_ticks(lo: f64, hi: f64) -> Ticks {
     let decimals = decimals_for(step / div);
     let major = values
         .into_iter()
-        .map(|v| Tick { value: v, label: format_fixed(v / div, decimals) })
+        .map(|v| Tick {
+            value: v,
+            label: format_fixed(v / div, decimals),
+        })
         .collect();
-    Ticks { major, minor, factor_exponent: exponent }
+    Ticks {
+        major,
+        minor,
+        factor_exponent: exponent,
+    }
 }
 
 /// Number of decimals that shows a grid of spacing `step` exactly (for 1, 2, 2.5, 5 × 10^k).
@@ -214,7 +237,10 @@ fn decimals_for(step: f64) -> usize {
 /// `v` with `decimals` decimals and a typographic minus sign; never `-0`.
 pub(crate) fn format_fixed(v: f64, decimals: usize) -> String {
     let s = format!("{:.*}", decimals, v);
-    let is_zero = s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.');
+    let is_zero = s
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.');
     if is_zero {
         return s.trim_start_matches('-').to_owned();
     }
@@ -239,7 +265,8 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
         return out;
     }
     let decades = (k_last - k_first) as i64 + 1;
-    let in_range = |v: f64| v.log10() >= a - EPS * span.max(1.0) && v.log10() <= b + EPS * span.max(1.0);
+    let in_range =
+        |v: f64| v.log10() >= a - EPS * span.max(1.0) && v.log10() <= b + EPS * span.max(1.0);
 
     if span >= 2.0 - 1e-9 || decades >= 3 {
         // Decade ticks; label every `stride`-th decade when there are many.
@@ -247,7 +274,11 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
         let mut k = k_first as i64;
         while k <= k_last as i64 {
             let v = 10f64.powi(k as i32);
-            let label = if k.rem_euclid(stride) == 0 { decade_label(k as i32) } else { String::new() };
+            let label = if k.rem_euclid(stride) == 0 {
+                decade_label(k as i32)
+            } else {
+                String::new()
+            };
             out.major.push(Tick { value: v, label });
             k += 1;
         }
@@ -265,7 +296,11 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
     }
 
     // Less than two decades: label the decades and 2 and 5 of each, or every multiple.
-    let labelled: &[u32] = if span > 0.6 { &[1, 2, 5] } else { &[1, 2, 3, 4, 5, 6, 7, 8, 9] };
+    let labelled: &[u32] = if span > 0.6 {
+        &[1, 2, 5]
+    } else {
+        &[1, 2, 3, 4, 5, 6, 7, 8, 9]
+    };
     let k0 = (a - EPS).floor() as i32;
     let k1 = (b + EPS).ceil() as i32;
     for k in k0..=k1 {
@@ -275,7 +310,10 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
                 continue;
             }
             if labelled.contains(&m) {
-                out.major.push(Tick { value: v, label: plain_number(v) });
+                out.major.push(Tick {
+                    value: v,
+                    label: plain_number(v),
+                });
             } else {
                 out.minor.push(v);
             }
@@ -304,7 +342,11 @@ fn plain_number(v: f64) -> String {
         format_fixed(v, decimals)
     } else {
         let m = v / 10f64.powi(e);
-        format!("{}×10^{{{}}}", format_fixed(m, 0), format_fixed(f64::from(e), 0))
+        format!(
+            "{}×10^{{{}}}",
+            format_fixed(m, 0),
+            format_fixed(f64::from(e), 0)
+        )
     }
 }
 
@@ -375,11 +417,17 @@ mod tests {
     fn automatic_ranges_widen_to_ticks_and_decades() {
         // Padded and widened to minor ticks (step 0.5, minor 0.1), kept at a major tick.
         let (lo, hi) = resolve_range(Scale::Linear, None, [0.1, 3.15]);
-        assert!((lo - 0.0).abs() < 1e-12 && (hi - 3.3).abs() < 1e-12, "({lo}, {hi})");
+        assert!(
+            (lo - 0.0).abs() < 1e-12 && (hi - 3.3).abs() < 1e-12,
+            "({lo}, {hi})"
+        );
         let (lo, hi) = resolve_range(Scale::Linear, None, [0.0, 2e-6]);
         assert_eq!((lo, hi), (0.0, 2e-6));
         let (lo, hi) = resolve_range(Scale::Linear, None, [-4.2, 0.2]);
-        assert!((lo + 4.4).abs() < 1e-12 && (hi - 0.4).abs() < 1e-12, "({lo}, {hi})");
+        assert!(
+            (lo + 4.4).abs() < 1e-12 && (hi - 0.4).abs() < 1e-12,
+            "({lo}, {hi})"
+        );
         let (lo, hi) = resolve_range(Scale::Log10, None, [2.0, 150.0, -1.0, f64::NAN]);
         assert!((lo - 1.0).abs() < 1e-12 && (hi - 1000.0).abs() < 1e-9);
         // Nothing usable: a default window, never NaN.
@@ -388,8 +436,14 @@ mod tests {
         let (lo, hi) = resolve_range(Scale::Linear, None, [2.0, 2.0]);
         assert!(lo < 2.0 && hi > 2.0);
         // An unusable user range falls back to the data.
-        assert_eq!(resolve_range(Scale::Log10, Some((0.0, 10.0)), [1.0, 10.0]), (1.0, 10.0));
-        assert_eq!(resolve_range(Scale::Linear, Some((0.5, 2.0)), [1.0, 10.0]), (0.5, 2.0));
+        assert_eq!(
+            resolve_range(Scale::Log10, Some((0.0, 10.0)), [1.0, 10.0]),
+            (1.0, 10.0)
+        );
+        assert_eq!(
+            resolve_range(Scale::Linear, Some((0.5, 2.0)), [1.0, 10.0]),
+            (0.5, 2.0)
+        );
     }
 
     #[test]

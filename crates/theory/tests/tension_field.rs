@@ -1,0 +1,194 @@
+//! The tension-field (wrinkled) model against independent truth: a scipy computation of
+//! the same free-boundary problem in its own variables (`bench/ref_ft.py`, numbers in
+//! `bench/REFERENCE.md`), the onset of the axisymmetric model, the large-Δ asymptotes of
+//! the SI, and the continuity of the radial displacement integrated numerically.
+
+use shellindent_theory::asymptotics::{asymptotes, Constants};
+use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+
+/// (Δ, F, C, L_I, L_O) from `bench/REFERENCE.md`, section (D).
+const REFERENCE: [(f64, f64, f64, f64, f64); 4] = [
+    (
+        3.0,
+        4.44612429255,
+        0.377553586483,
+        0.420560505848,
+        0.910434262316,
+    ),
+    (
+        5.0,
+        8.17348183336,
+        0.540351631543,
+        0.324440053283,
+        1.62359402872,
+    ),
+    (
+        10.0,
+        17.7956632315,
+        0.851996168722,
+        0.258164173834,
+        2.80620065464,
+    ),
+    (
+        100.0,
+        195.956785145,
+        3.17276518276,
+        0.108231112803,
+        11.1452929724,
+    ),
+];
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a / b - 1.0).abs()
+}
+
+#[test]
+fn matches_the_independent_computation() {
+    let ft = TensionField::default();
+    let mut prev: Option<TensionFieldSolution> = None;
+    for (d, f, c, li, lo) in REFERENCE {
+        let s = ft.solve_depth(d, prev.as_ref()).expect("converges");
+        for (got, want, what) in [
+            (s.force, f, "F"),
+            (s.c, c, "C"),
+            (s.l_inner, li, "L_I"),
+            (s.l_outer, lo, "L_O"),
+        ] {
+            assert!(rel(got, want) < 1e-6, "Δ = {d}: {what} = {got} vs {want}");
+        }
+        prev = Some(s);
+    }
+}
+
+/// Radial displacement: the tensile regions give u_r = ρΨ' − νΨ − ρZ; across the annulus
+/// it is integrated here by Simpson's rule from u_r' = C/ρ − Z'²/2 − Z (SI eq. Uwrink),
+/// independently of the closed-form closure condition imposed in the solver.
+fn displacement_jump(s: &TensionFieldSolution, nu: f64) -> f64 {
+    let (li, lo) = (s.l_inner, s.l_outer);
+    let u_inner = {
+        let p = s.profiles(nu, 4);
+        // The core's last mesh node is at L_I.
+        let i = p
+            .rho
+            .iter()
+            .position(|&r| (r - li).abs() < 1e-9 * li)
+            .expect("node at L_I");
+        p.u_r[i]
+    };
+    let n = 20_000;
+    // Geometric nodes: the integrand has C/ρ; substitute ρ = L_I e^u.
+    let (u0, u1) = (0.0, (lo / li).ln());
+    let g = |u: f64| {
+        let r = li * u.exp();
+        // Central differences of the mean shape (a cubic in the annulus: exact but for
+        // rounding, and a step of 1e-4 ρ keeps that below 1e-8).
+        let h = 1e-4 * r;
+        let slope = (s.mean_shape(r + h) - s.mean_shape(r - h)) / (2.0 * h);
+        (s.c / r - 0.5 * slope * slope - s.mean_shape(r)) * r
+    };
+    let hu = (u1 - u0) / n as f64;
+    let mut sum = g(u0) + g(u1);
+    let mut size = 0.0;
+    for k in 1..n {
+        let v = g(u0 + k as f64 * hu);
+        sum += if k % 2 == 1 { 4.0 } else { 2.0 } * v;
+        size += v.abs() * hu;
+    }
+    let u_at_lo = u_inner + sum * hu / 3.0;
+    let p = s.profiles(nu, 4);
+    let j = p
+        .rho
+        .iter()
+        .rposition(|&r| (r - lo).abs() < 1e-9 * lo)
+        .expect("node at L_O");
+    // Relative to the size of the terms that cancel in the displacement balance.
+    (u_at_lo - p.u_r[j]).abs() / (1.0 + u_inner.abs() + size)
+}
+
+#[test]
+fn radial_displacement_is_continuous_and_hoop_stress_tensile() {
+    let ft = TensionField::default();
+    let deltas: Vec<f64> = (0..12)
+        .map(|i| 2.6 * (1000.0f64 / 2.6).powf(i as f64 / 11.0))
+        .collect();
+    for (d, s) in deltas.iter().zip(ft.sweep(&deltas)) {
+        let s = s.expect("converges");
+        let jump = displacement_jump(&s, 0.3);
+        assert!(
+            jump < 1e-6,
+            "Δ = {d}: u_r jumps by {jump:e} across the annulus"
+        );
+        let (inner, outer) = s.tensile_hoop_minimum();
+        assert!(
+            inner > -1e-6 && outer > -1e-6,
+            "Δ = {d}: σ_θθ min {inner:e}, {outer:e}"
+        );
+        // In the annulus σ_θθ = 0 by construction, and σ_rr = C/ρ > 0.
+        assert!(s.c > 0.0);
+    }
+}
+
+#[test]
+fn wrinkled_zone_closes_on_the_onset() {
+    let onset = MembraneShell::default().onset(1e-10).expect("converges");
+    let ft = TensionField::default();
+    let start = ft.solve_depth(2.7, None).expect("converges");
+    let mut widths = vec![];
+    let mut prev = start;
+    for eps in [1e-1, 1e-2, 1e-3] {
+        let s = ft
+            .solve_depth(onset.delta_c + eps, Some(&prev))
+            .expect("converges");
+        let mid = 0.5 * (s.l_inner + s.l_outer);
+        widths.push(s.l_outer - s.l_inner);
+        assert!(
+            (mid - onset.rho_c).abs() < 3.0 * eps.sqrt(),
+            "ε = {eps}: mid {mid} vs ρ_c {}",
+            onset.rho_c
+        );
+        prev = s;
+    }
+    // The annulus shrinks like (Δ − Δ_c)^{1/2}: a factor ≈ √10 per decade.
+    for w in widths.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((2.5..4.0).contains(&ratio), "widths {widths:?}");
+    }
+    assert!((prev.l_inner - onset.rho_c).abs() < 0.05 && (prev.l_outer - onset.rho_c).abs() < 0.05);
+}
+
+#[test]
+fn approaches_the_large_indentation_asymptotes() {
+    let c = Constants::compute();
+    let ft = TensionField::default();
+    let deltas = [10.0, 100.0, 1000.0, 10000.0];
+    let sols: Vec<TensionFieldSolution> = ft
+        .sweep(&deltas)
+        .into_iter()
+        .map(|s| s.expect("converges"))
+        .collect();
+    let mut prev_err = [f64::INFINITY; 4];
+    for (d, s) in deltas.iter().zip(&sols) {
+        let (li, lo, cc, f) = asymptotes(&c, *d);
+        let err = [
+            rel(s.l_outer, lo),
+            rel(s.l_inner, li),
+            rel(s.force, f),
+            rel(s.c, cc),
+        ];
+        eprintln!("Δ = {d}: relative distance to the asymptotes (L_O, L_I, F, C) = {:.2e} {:.2e} {:.2e} {:.2e}", err[0], err[1], err[2], err[3]);
+        for k in 0..4 {
+            assert!(
+                err[k] < prev_err[k],
+                "Δ = {d}: not approaching ({err:?} after {prev_err:?})"
+            );
+        }
+        if *d == 1000.0 {
+            assert!(err.iter().all(|&e| e < 0.02), "Δ = 1e3: {err:?}");
+        }
+        if *d == 10000.0 {
+            assert!(err.iter().all(|&e| e < 0.01), "Δ = 1e4: {err:?}");
+        }
+        prev_err = err;
+    }
+}
