@@ -1,48 +1,28 @@
-use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::energies::{energies, slaving};
 use shellindent_theory::tension_field::TensionField;
 fn main() {
-    for tol in [1e-6, 1e-8] {
-        let ft = TensionField {
-            tol,
-            ..Default::default()
-        };
-        let t0 = std::time::Instant::now();
-        let mut prev = ft.solve_depth(2.6, None).unwrap();
-        println!("first {:?}", t0.elapsed());
-        let mut d = 2.6;
-        while d < 1.1e4 {
-            d *= 1.3;
-            match ft.solve_depth(d, Some(&prev)) {
-                Ok(s) => {
-                    if d > 5000.0 || d < 4.0 || (d > 9.0 && d < 13.0) {
-                        let (hi, ho) = s.tensile_hoop_minimum();
-                        println!("Δ={d:.2} nodes {} F/Δ={:.7} LO/√Δ={:.7} LI√Δ={:.7} C/√Δ={:.7} hoop {hi:.2e} {ho:.2e}", s.bvp.stats.nodes, s.force/d, s.l_outer/d.sqrt(), s.l_inner*d.sqrt(), s.c/d.sqrt());
-                    }
-                    prev = s;
-                }
-                Err(e) => {
-                    println!("{d}: {e}");
-                    break;
-                }
-            }
+    let ft = TensionField::default();
+    let mut prev = None;
+    for d in [5.0, 15.0, 100.0, 1000.0, 10000.0] {
+        let s = ft.solve_depth(d, prev.as_ref()).unwrap();
+        let e = energies(&s, 52.5, 0.3).unwrap();
+        let h = 1e-4 * d;
+        let sp = ft.solve_depth(d + h, Some(&s)).unwrap();
+        let sm = ft.solve_depth(d - h, Some(&s)).unwrap();
+        let gp = energies(&sp, 52.5, 0.3).unwrap().gas;
+        let gm = energies(&sm, 52.5, 0.3).unwrap().gas;
+        let dg = (gp - gm) / (2.0 * h);
+        println!("Δ={d}: gas/Δ²={:.6} dUgas/dΔ/F={:.6} strain={:.4e} annulus={:.4e} m*={:.3} pref={:.4} S={:.3e} B={:.3e}", e.gas_over_delta_squared, dg/s.force, e.strain, e.strain_annulus, e.wrinkle_number, e.scaling_prefactor, e.stretch_coefficient, e.bend_coefficient);
+        // slaving vs SI asymptotic
+        let lo = s.l_outer;
+        for xi in [0.25, 0.5, 0.75] {
+            let r = xi * lo;
+            let a = slaving(&s, r);
+            let si = (36.0 - 84.0 / 5f64.sqrt()) * d * xi * xi.ln()
+                + 9.0 * (7.0 - 3.0 * 5f64.sqrt()) * d * d * xi * xi * (1.0 - xi * xi).powi(2);
+            print!(" ξ={xi}: A/Δ²={:.5} SI={:.5}", a / (d * d), si / (d * d));
         }
-        println!("tol {tol:e} total {:?}", t0.elapsed());
-        let m = MembraneShell { tol, rho_inf: None };
-        let t0 = std::time::Instant::now();
-        let r = m.sweep(
-            &(0..200)
-                .map(|i| 0.05 + (50.0 - 0.05) * i as f64 / 199.0)
-                .collect::<Vec<_>>(),
-        );
-        println!(
-            "membrane sweep ok {} {:?} last nodes {}",
-            r.iter().filter(|x| x.is_ok()).count(),
-            t0.elapsed(),
-            r.last()
-                .unwrap()
-                .as_ref()
-                .map(|s| s.bvp.stats.nodes)
-                .unwrap_or(0)
-        );
+        println!();
+        prev = Some(s);
     }
 }

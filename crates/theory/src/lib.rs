@@ -9,13 +9,15 @@
 //!   compressive; [`onset`]: where it first does (Δ_c, ρ_c);
 //! - [`tension_field`]: the wrinkled shell (far-from-threshold tension field);
 //! - [`asymptotics`]: its large-indentation limit;
-//! - energies and the wrinkle number.
+//! - [`energies`]: gas work, stretching, the slaving condition and the wrinkle number.
 
 pub mod asymptotics;
 pub mod continuation;
+pub mod energies;
 pub mod membrane;
 pub mod onset;
 pub mod point_load_core;
+pub mod quadrature;
 pub mod scales;
 pub mod tension_field;
 

@@ -235,6 +235,39 @@ impl TensionFieldSolution {
         self.bvp.y[self.bvp.y.len() - 6]
     }
 
+    /// `(Z, Z', Ψ, σ_rr, σ_θθ)` at ρ > 0 in any region (beyond ρ_∞ the exact far field).
+    pub fn state(&self, rho: f64) -> [f64; 5] {
+        let pb = self.problem();
+        let mp = Multipoint::new(&pb);
+        if rho <= self.l_inner {
+            let t = rho.powf(2.0 / 3.0);
+            crate::membrane::core_state(t, &mp.eval(&self.bvp, 0, t), self.force)
+        } else if rho <= self.l_outer {
+            let a = self.annulus();
+            [
+                self.mean_shape(rho),
+                a.slope(rho),
+                self.c,
+                self.c / rho,
+                0.0,
+            ]
+        } else if rho <= self.rho_inf {
+            let y = mp.eval(&self.bvp, 1, rho);
+            let mut f = [0.0; 3];
+            outer_rhs(rho, &y, self.force, &mut f);
+            [y[0], f[0], y[1], y[1] / rho, y[2]]
+        } else {
+            let psi = 0.5 * rho - self.force / (2.0 * PI * rho);
+            [
+                0.0,
+                0.0,
+                psi,
+                psi / rho,
+                0.5 + self.force / (2.0 * PI * rho * rho),
+            ]
+        }
+    }
+
     /// The mean shape Z at any ρ ≥ 0.
     pub fn mean_shape(&self, rho: f64) -> f64 {
         let pb = self.problem();

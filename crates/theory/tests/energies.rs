@@ -1,0 +1,113 @@
+//! Energies of the wrinkled shell against the paper's asymptotic results.
+
+use shellindent_theory::asymptotics::Constants;
+use shellindent_theory::energies::{energies, slaving};
+use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+
+fn solutions(deltas: &[f64]) -> Vec<TensionFieldSolution> {
+    TensionField::default()
+        .sweep(deltas)
+        .into_iter()
+        .map(|s| s.expect("converges"))
+        .collect()
+}
+
+/// dU_gas/dδ = F at large Δ (main text, after eq. FTUgas), and U_gas/(pRδ²) → 0.995.
+#[test]
+fn gas_work_is_the_force_potential_at_large_depth() {
+    let ft = TensionField::default();
+    let c = Constants::compute();
+    let mut last = (f64::INFINITY, f64::INFINITY);
+    for s in solutions(&[30.0, 300.0, 3000.0]) {
+        let d = s.delta;
+        let h = 1e-4 * d;
+        let up = ft.solve_depth(d + h, Some(&s)).expect("converges");
+        let dn = ft.solve_depth(d - h, Some(&s)).expect("converges");
+        let g = |x: &TensionFieldSolution| energies(x, 52.5, 0.3).expect("valid").gas;
+        let derivative = (g(&up) - g(&dn)) / (2.0 * h);
+        let mismatch = (derivative / s.force - 1.0).abs();
+        let gas = energies(&s, 52.5, 0.3)
+            .expect("valid")
+            .gas_over_delta_squared;
+        let distance = (gas / c.gas_work - 1.0).abs();
+        assert!(
+            mismatch < last.0 && distance < last.1,
+            "Δ = {d}: {mismatch:e}, {distance:e}"
+        );
+        last = (mismatch, distance);
+    }
+    assert!(last.0 < 1e-3 && last.1 < 0.01, "{last:?}");
+}
+
+/// The wrinkle amplitude vanishes at both edges of the annulus, is positive inside, and
+/// approaches the SI's large-Δ form m²f̃² ≈ 9(7 − 3√5) Δ² ξ²(1 − ξ²)² (eq. AsyIsoSlaving).
+#[test]
+fn slaving_condition_has_the_right_zeros_and_limit() {
+    let mut last = f64::INFINITY;
+    for s in solutions(&[10.0, 100.0, 1000.0, 10000.0]) {
+        let (li, lo) = (s.l_inner, s.l_outer);
+        let scale = s.delta * s.delta;
+        assert!(slaving(&s, li).abs() < 1e-6 * scale && slaving(&s, lo).abs() < 1e-9 * scale);
+        let mut worst: f64 = 0.0;
+        for k in 1..40 {
+            let r = li + (lo - li) * k as f64 / 40.0;
+            assert!(slaving(&s, r) > 0.0, "Δ = {}: A({r}) ≤ 0", s.delta);
+            let xi = r / lo;
+            let si = 9.0 * (7.0 - 3.0 * 5f64.sqrt()) * xi * xi * (1.0 - xi * xi).powi(2);
+            if xi > 0.2 && xi < 0.8 {
+                worst = worst.max((slaving(&s, r) / scale - si).abs() / si);
+            }
+        }
+        assert!(worst < last, "Δ = {}: {worst} after {last}", s.delta);
+        last = worst;
+    }
+    // At Δ = 1e4, L_O is still 0.5 % short of its limit (tests/tension_field.rs), and
+    // ln[ξ²(1 − ξ²)²] has slope up to 7 in ln ξ on (0.2, 0.8): a few per cent remain.
+    assert!(last < 0.05, "{last}");
+}
+
+/// The optimal wrinkle number grows like τ^{1/2} (Δ²/ln Δ)^{1/4} (main text eq. scaling-m):
+/// the prefactor varies slowly while m* itself grows 30-fold.
+#[test]
+fn wrinkle_number_follows_the_scaling_law() {
+    let sols = solutions(&[10.0, 100.0, 1000.0, 10000.0]);
+    let e: Vec<_> = sols
+        .iter()
+        .map(|s| energies(s, 52.5, 0.3).expect("valid"))
+        .collect();
+    let m: Vec<f64> = e.iter().map(|x| x.wrinkle_number).collect();
+    let pref: Vec<f64> = e.iter().map(|x| x.scaling_prefactor).collect();
+    assert!(m[3] / m[0] > 20.0, "{m:?}");
+    let (lo, hi) = pref
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |a, &p| (a.0.min(p), a.1.max(p)));
+    assert!(hi / lo < 1.15, "prefactors {pref:?}");
+    // At the optimum the two sub-dominant energies are equal (U ∝ S/m² + B m²).
+    for x in &e {
+        assert!((x.stretch_at_optimum / x.bend_at_optimum - 1.0).abs() < 1e-12);
+    }
+    // m* ∝ τ^{1/2} at fixed Δ.
+    let e4 = energies(&sols[1], 4.0 * 52.5, 0.3).expect("valid");
+    assert!((e4.wrinkle_number / e[1].wrinkle_number - 2.0).abs() < 1e-12);
+}
+
+/// The stretching energy of the mean state approaches the paper's annulus estimate
+/// π C² ln(L_O/L_I) (eq. FTUelast), and both grow like Δ ln Δ.
+#[test]
+fn stretching_energy_approaches_the_annulus_estimate() {
+    let sols = solutions(&[100.0, 1000.0, 10000.0]);
+    let mut last = f64::INFINITY;
+    for s in &sols {
+        let e = energies(s, 52.5, 0.3).expect("valid");
+        let gap = (e.strain / e.strain_annulus - 1.0).abs();
+        assert!(gap < last, "Δ = {}: {gap}", s.delta);
+        last = gap;
+        let scaled = e.strain / (s.delta * s.delta.ln());
+        assert!(
+            (0.3..1.0).contains(&scaled),
+            "Δ = {}: U/(Δ ln Δ) = {scaled}",
+            s.delta
+        );
+    }
+    assert!(last < 0.06);
+}
