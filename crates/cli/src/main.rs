@@ -1,9 +1,12 @@
 //! `shellindent`: the command-line program.
 use clap::{Parser, Subcommand};
 
-// The figure writer for `paper` and `curve`; unused until those commands land.
+mod commands;
+// The figure writer for `paper` and `curve`.
 #[allow(dead_code, unused_imports)]
 mod figure;
+mod output;
+mod ranges;
 
 /// Indentation and wrinkling of thin, pressurized, elastic shells
 /// (Vella, Ebrahimi, Vaziri & Davidovitch, EPL 2015).
@@ -16,16 +19,64 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print the version and the paper this program implements.
-    About,
+    /// The axisymmetric shell: force, hoop stress, onset of wrinkling (membrane, or with
+    /// bending for --tau).
+    Axisym(commands::axisym::AxisymArgs),
+    /// The wrinkled shell in tension-field theory: L_I, L_O, F, C.
+    Ft(commands::tension_field::FtArgs),
+    /// The constants of the large-indentation limit (λ_O, μ, F/Δ, A, f, λ_I, ...).
+    Constants(commands::constants::ConstantsArgs),
+    /// Energies of the wrinkled shell and the predicted wrinkle number.
+    Wrinkles(commands::wrinkles::WrinklesArgs),
 }
 
-fn main() -> anyhow::Result<()> {
-    let cli = Cli::parse();
+fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::About => {
-            println!("shellindent {}", env!("CARGO_PKG_VERSION"));
+        Command::Axisym(a) => commands::axisym::run(a),
+        Command::Ft(a) => commands::tension_field::run(a),
+        Command::Constants(a) => commands::constants::run(a),
+        Command::Wrinkles(a) => commands::wrinkles::run(a),
+    }
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    std::process::ExitCode::from(2)
+                } else {
+                    std::process::ExitCode::SUCCESS
+                };
+            }
+            // One line: clap's first line names the argument and the value.
+            let text = e.render().to_string();
+            eprintln!(
+                "{}",
+                text.lines().next().unwrap_or("error: invalid arguments")
+            );
+            return std::process::ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // One line: the error and its causes, joined.
+            let msg = e
+                .chain()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(": ");
+            eprintln!("error: {}", msg.replace('\n', " "));
+            std::process::ExitCode::from(1)
         }
     }
-    Ok(())
 }

@@ -1,0 +1,125 @@
+//! `shellindent axisym`: the axisymmetric shell, membrane (no `--tau`) or with bending.
+
+use super::{num, record, UNITS};
+use crate::output::{self, Format, Progress};
+use crate::ranges;
+use anyhow::{bail, Result};
+use clap::Args;
+use serde_json::{json, Map, Value};
+use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
+
+/// The axisymmetric (unwrinkled) shell: force, hoop stress and the compressive zone.
+///
+/// All quantities are dimensionless as in the paper's SI: depth Δ = δR/ℓ_p², force
+/// F = f/(pℓ_p²), radii ρ = r/ℓ_p, stresses in units of pR, with ℓ_p = (pR³/Et)^{1/2} and
+/// τ = pR²/(Et·B)^{1/2}. Without --tau the membrane model (τ = ∞) is solved, in which the
+/// hoop stress may turn compressive (the "perfectly axisymmetric" shell).
+#[derive(Args, Debug)]
+pub struct AxisymArgs {
+    /// Depth(s) Δ = δR/ℓ_p², comma-separated (several are solved by continuation).
+    #[arg(long, value_name = "Δ[,Δ...]", allow_hyphen_values = true)]
+    pub delta: Option<String>,
+    /// A sweep of depths start:stop:count (linear spacing; see --log).
+    #[arg(long, value_name = "START:STOP:COUNT", allow_hyphen_values = true)]
+    pub sweep: Option<String>,
+    /// Space the sweep geometrically.
+    #[arg(long)]
+    pub log: bool,
+    /// Find the onset of wrinkling: Δ_c where the hoop stress first vanishes, and ρ_c.
+    #[arg(long)]
+    pub onset: bool,
+    /// Dimensionless pressure τ = pR²/(Et·B)^{1/2} (> 0): the model with bending. Without
+    /// it, the membrane model (τ = ∞).
+    #[arg(long, value_name = "τ", allow_hyphen_values = true)]
+    pub tau: Option<f64>,
+    /// Poisson's ratio ν, in (-1, 0.5) (enters the radial displacement only).
+    #[arg(
+        long,
+        default_value_t = 0.3,
+        value_name = "ν",
+        allow_hyphen_values = true
+    )]
+    pub nu: f64,
+    /// Print JSON.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+fn membrane_record(s: &MembraneSolution, nu: f64) -> Map<String, Value> {
+    let (h, r) = s.hoop_minimum();
+    record(vec![
+        ("delta", num(s.delta)),
+        ("tau", Value::Null),
+        ("nu", num(nu)),
+        ("force", num(s.force)),
+        ("hoop_min", num(h)),
+        ("rho_hoop_min", num(r)),
+        (
+            "compressive_zone",
+            s.compressive_zone()
+                .map(|(a, b)| json!([a, b]))
+                .unwrap_or(Value::Null),
+        ),
+    ])
+}
+
+pub fn run(a: AxisymArgs) -> Result<()> {
+    let format = Format::from_flags(a.json, a.csv);
+    if !(a.nu > -1.0 && a.nu < 0.5) || !a.nu.is_finite() {
+        bail!(
+            "--nu = {} is out of range: Poisson's ratio must lie in (-1, 0.5)",
+            a.nu
+        );
+    }
+    if let Some(t) = a.tau {
+        ranges::positive(t, "--tau")?;
+    }
+    let chosen = [a.delta.is_some(), a.sweep.is_some(), a.onset]
+        .iter()
+        .filter(|x| **x)
+        .count();
+    if chosen != 1 {
+        bail!("give exactly one of --delta, --sweep or --onset (see `shellindent axisym --help`)");
+    }
+    let deltas = match (&a.delta, &a.sweep) {
+        (Some(d), _) => ranges::list(d, "--delta")?,
+        (_, Some(s)) => ranges::range(s, "--sweep", a.log)?,
+        _ => vec![],
+    };
+    if let Some(tau) = a.tau {
+        return crate::commands::axisym::bending(tau, a.nu, &deltas, a.onset, format);
+    }
+    let model = MembraneShell::default();
+    if a.onset {
+        let o = model.onset(1e-10)?;
+        let rec = record(vec![
+            ("delta_c", num(o.delta_c)),
+            ("rho_c", num(o.rho_c)),
+            ("force_c", num(o.force_c)),
+        ]);
+        return output::print(
+            &[rec],
+            format,
+            UNITS,
+            Some("membrane shell (τ = ∞); the paper: Δ_c ≈ 2.52, r_c ≈ 0.58 ℓ_p"),
+        );
+    }
+    let progress = Progress::new("axisym", deltas.len());
+    let mut records = vec![];
+    let mut last: Option<MembraneSolution> = None;
+    for (i, &d) in deltas.iter().enumerate() {
+        let s = model.solve_depth(d, last.as_ref())?;
+        records.push(membrane_record(&s, a.nu));
+        last = Some(s);
+        progress.tick(i + 1);
+    }
+    output::print(&records, format, UNITS, Some("membrane shell (τ = ∞)"))
+}
+
+/// The model with bending (finite τ).
+pub fn bending(_tau: f64, _nu: f64, _deltas: &[f64], _onset: bool, _format: Format) -> Result<()> {
+    bail!("the axisymmetric model with bending (--tau) is not available in this build")
+}

@@ -1,0 +1,74 @@
+//! `shellindent ft`: the wrinkled shell in tension-field theory.
+
+use super::{num, record, UNITS};
+use crate::output::{self, Format, Progress};
+use crate::ranges;
+use anyhow::{bail, Result};
+use clap::Args;
+use serde_json::{Map, Value};
+use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+
+/// The wrinkled shell (tension-field theory, τ = ∞): the wrinkled annulus L_I < ρ < L_O,
+/// the force and C (Ψ = C in the annulus, σ_rr = C/ρ).
+///
+/// Dimensionless as in the paper's SI: Δ = δR/ℓ_p², F = f/(pℓ_p²), L_I, L_O in ℓ_p, C in
+/// pRℓ_p. Only depths above the onset of wrinkling Δ_c ≈ 2.52 are wrinkled.
+#[derive(Args, Debug)]
+pub struct FtArgs {
+    /// Depth(s) Δ = δR/ℓ_p² > Δ_c, comma-separated (several are solved by continuation).
+    #[arg(long, value_name = "Δ[,Δ...]", allow_hyphen_values = true)]
+    pub delta: Option<String>,
+    /// A sweep of depths start:stop:count (linear spacing; see --log).
+    #[arg(long, value_name = "START:STOP:COUNT", allow_hyphen_values = true)]
+    pub sweep: Option<String>,
+    /// Space the sweep geometrically.
+    #[arg(long)]
+    pub log: bool,
+    /// Print JSON.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+pub fn ft_record(s: &TensionFieldSolution) -> Map<String, Value> {
+    record(vec![
+        ("delta", num(s.delta)),
+        ("l_inner", num(s.l_inner)),
+        ("l_outer", num(s.l_outer)),
+        ("force", num(s.force)),
+        ("c", num(s.c)),
+    ])
+}
+
+pub fn run(a: FtArgs) -> Result<()> {
+    let format = Format::from_flags(a.json, a.csv);
+    let deltas = match (&a.delta, &a.sweep) {
+        (Some(d), None) => ranges::list(d, "--delta")?,
+        (None, Some(s)) => ranges::range(s, "--sweep", a.log)?,
+        _ => bail!("give exactly one of --delta or --sweep (see `shellindent ft --help`)"),
+    };
+    let dc = shellindent_theory::tension_field::onset_depth()?;
+    if let Some(d) = deltas.iter().find(|&&d| d <= dc) {
+        bail!(
+            "the shell is not wrinkled at Δ = {d}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {d}` there"
+        );
+    }
+    let model = TensionField::default();
+    let progress = Progress::new("ft", deltas.len());
+    let mut records = vec![];
+    let mut last: Option<TensionFieldSolution> = None;
+    for (i, &d) in deltas.iter().enumerate() {
+        let s = model.solve_depth(d, last.as_ref())?;
+        records.push(ft_record(&s));
+        last = Some(s);
+        progress.tick(i + 1);
+    }
+    output::print(
+        &records,
+        format,
+        UNITS,
+        Some("tension-field theory (τ = ∞)"),
+    )
+}

@@ -1,0 +1,88 @@
+//! `shellindent wrinkles`: energies of the wrinkled shell and the predicted wrinkle number.
+
+use super::{num, record, UNITS};
+use crate::output::{self, Format};
+use crate::ranges;
+use anyhow::{bail, Result};
+use clap::Args;
+use shellindent_theory::energies::energies;
+use shellindent_theory::tension_field::TensionField;
+
+/// Energies of the wrinkled shell at depth Δ and the wrinkle number m* that minimises the
+/// sub-dominant (stretching + bending) energy of the wrinkles (main text eq. 18).
+///
+/// Energies in units of pℓ_p⁴/R (= pRδ² at Δ = 1).
+#[derive(Args, Debug)]
+pub struct WrinklesArgs {
+    /// Depth Δ = δR/ℓ_p² (> Δ_c ≈ 2.52).
+    #[arg(long, value_name = "Δ", allow_hyphen_values = true)]
+    pub delta: f64,
+    /// Dimensionless pressure τ = pR²/(Et·B)^{1/2} (> 0); the paper's shell has 52.5.
+    #[arg(
+        long,
+        default_value_t = 52.5,
+        value_name = "τ",
+        allow_hyphen_values = true
+    )]
+    pub tau: f64,
+    /// Poisson's ratio ν, in (-1, 0.5).
+    #[arg(
+        long,
+        default_value_t = 0.3,
+        value_name = "ν",
+        allow_hyphen_values = true
+    )]
+    pub nu: f64,
+    /// Print JSON.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+pub fn run(a: WrinklesArgs) -> Result<()> {
+    ranges::positive(a.delta, "--delta")?;
+    ranges::positive(a.tau, "--tau")?;
+    if !(a.nu > -1.0 && a.nu < 0.5) {
+        bail!(
+            "--nu = {} is out of range: Poisson's ratio must lie in (-1, 0.5)",
+            a.nu
+        );
+    }
+    let dc = shellindent_theory::tension_field::onset_depth()?;
+    if a.delta <= dc {
+        bail!(
+            "the shell is not wrinkled at Δ = {}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {}` there",
+            a.delta,
+            a.delta
+        );
+    }
+    let s = TensionField::default().solve_depth(a.delta, None)?;
+    let e = energies(&s, a.tau, a.nu)?;
+    let rec = record(vec![
+        ("delta", num(a.delta)),
+        ("tau", num(a.tau)),
+        ("nu", num(a.nu)),
+        ("force", num(s.force)),
+        ("l_inner", num(s.l_inner)),
+        ("l_outer", num(s.l_outer)),
+        ("gas_work", num(e.gas)),
+        ("gas_work_over_delta2", num(e.gas_over_delta_squared)),
+        ("strain", num(e.strain)),
+        ("strain_annulus", num(e.strain_annulus)),
+        ("stretch_wrinkles", num(e.stretch_at_optimum)),
+        ("bend_wrinkles", num(e.bend_at_optimum)),
+        ("wrinkle_number", num(e.wrinkle_number)),
+        ("wrinkle_number_rounded", num(e.wrinkle_number.round())),
+        ("scaling_prefactor", num(e.scaling_prefactor)),
+    ]);
+    output::print(
+        &[rec],
+        Format::from_flags(a.json, a.csv),
+        UNITS,
+        Some(
+            "energies in units of pℓ_p⁴/R; m* minimises U_s + U_b (SI \"The sub-dominant energy\")",
+        ),
+    )
+}

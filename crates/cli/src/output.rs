@@ -1,0 +1,186 @@
+//! Output of results: a readable table on the terminal, JSON or CSV for machines.
+//!
+//! A result is a list of records, each an ordered JSON object. Tables and CSV show the
+//! scalar fields (arrays are flattened to `name[0]`, `name[1]`, ...); JSON prints one
+//! object, or an array when there are several records.
+
+use serde_json::{Map, Value};
+use std::io::Write;
+
+/// How to print.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Table,
+    Json,
+    Csv,
+}
+
+impl Format {
+    pub fn from_flags(json: bool, csv: bool) -> Self {
+        if json {
+            Format::Json
+        } else if csv {
+            Format::Csv
+        } else {
+            Format::Table
+        }
+    }
+}
+
+/// Flatten a record to `(column, value)` pairs for tables and CSV.
+fn flatten(record: &Map<String, Value>) -> Vec<(String, Value)> {
+    let mut out = vec![];
+    for (k, v) in record {
+        match v {
+            Value::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    out.push((format!("{k}[{i}]"), item.clone()));
+                }
+                if items.is_empty() {
+                    out.push((k.clone(), Value::Null));
+                }
+            }
+            Value::Object(_) => {}
+            other => out.push((k.clone(), other.clone())),
+        }
+    }
+    out
+}
+
+fn cell(v: &Value) -> String {
+    match v {
+        Value::Null => String::new(),
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if n.is_f64() => format!("{x:.10}")
+                .trim_end_matches('0')
+                .trim_end_matches('.')
+                .to_string(),
+            _ => n.to_string(),
+        },
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Print records; `units` lists, for the table and CSV header, the unit of each column
+/// name (by prefix before any `[`), and `note` is printed under a table.
+pub fn print(
+    records: &[Map<String, Value>],
+    format: Format,
+    units: &[(&str, &str)],
+    note: Option<&str>,
+) -> anyhow::Result<()> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match format {
+        Format::Json => {
+            let v = if records.len() == 1 {
+                Value::Object(records[0].clone())
+            } else {
+                Value::Array(records.iter().cloned().map(Value::Object).collect())
+            };
+            writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+        }
+        Format::Csv | Format::Table => {
+            let rows: Vec<Vec<(String, Value)>> = records.iter().map(flatten).collect();
+            let mut columns: Vec<String> = vec![];
+            for row in &rows {
+                for (k, _) in row {
+                    if !columns.contains(k) {
+                        columns.push(k.clone());
+                    }
+                }
+            }
+            // A field that is an array in some records and null in others shows as its
+            // elements only.
+            let arrays: Vec<String> = columns
+                .iter()
+                .filter_map(|c| c.strip_suffix("[0]").map(str::to_string))
+                .collect();
+            columns.retain(|c| !arrays.contains(c));
+            let unit_of = |c: &str| {
+                let base = c.split('[').next().unwrap_or(c);
+                units.iter().find(|(n, _)| *n == base).map(|(_, u)| *u)
+            };
+            let header: Vec<String> = columns
+                .iter()
+                .map(|c| match unit_of(c) {
+                    Some(u) if !u.is_empty() => format!("{c} ({u})"),
+                    _ => c.clone(),
+                })
+                .collect();
+            let body: Vec<Vec<String>> = rows
+                .iter()
+                .map(|row| {
+                    columns
+                        .iter()
+                        .map(|c| {
+                            row.iter()
+                                .find(|(k, _)| k == c)
+                                .map(|(_, v)| cell(v))
+                                .unwrap_or_default()
+                        })
+                        .collect()
+                })
+                .collect();
+            if format == Format::Csv {
+                writeln!(out, "{}", header.join(","))?;
+                for r in body {
+                    writeln!(out, "{}", r.join(","))?;
+                }
+            } else {
+                let widths: Vec<usize> = (0..columns.len())
+                    .map(|i| {
+                        body.iter()
+                            .map(|r| r[i].chars().count())
+                            .chain([header[i].chars().count()])
+                            .max()
+                            .unwrap_or(0)
+                    })
+                    .collect();
+                let line = |cells: &[String]| {
+                    cells
+                        .iter()
+                        .zip(&widths)
+                        .map(|(c, w)| format!("{c:>w$}"))
+                        .collect::<Vec<_>>()
+                        .join("  ")
+                };
+                writeln!(out, "{}", line(&header))?;
+                for r in &body {
+                    writeln!(out, "{}", line(r))?;
+                }
+                if let Some(n) = note {
+                    writeln!(out, "{n}")?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A progress line on standard error, shown only when it is a terminal.
+pub struct Progress {
+    total: usize,
+    label: &'static str,
+    tty: bool,
+}
+
+impl Progress {
+    pub fn new(label: &'static str, total: usize) -> Self {
+        use std::io::IsTerminal;
+        Progress {
+            total,
+            label,
+            tty: std::io::stderr().is_terminal() && total > 1,
+        }
+    }
+    pub fn tick(&self, done: usize) {
+        if self.tty {
+            eprint!("\r{}: {done}/{} ", self.label, self.total);
+            if done == self.total {
+                eprintln!();
+            }
+        }
+    }
+}
