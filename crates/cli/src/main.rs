@@ -2,8 +2,8 @@
 use clap::{Parser, Subcommand};
 
 mod commands;
-// The figure writer for `paper` and `curve`.
-#[allow(dead_code, unused_imports)]
+// The figure writer for `paper` and `curve` (parts of its API serve tests only).
+#[allow(dead_code)]
 mod figure;
 mod output;
 mod ranges;
@@ -28,6 +28,8 @@ enum Command {
     Constants(commands::constants::ConstantsArgs),
     /// Energies of the wrinkled shell and the predicted wrinkle number.
     Wrinkles(commands::wrinkles::WrinklesArgs),
+    /// Reproduce the paper's figures 2-4 and its table of constants.
+    Paper(commands::paper::PaperArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -36,6 +38,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Ft(a) => commands::tension_field::run(a),
         Command::Constants(a) => commands::constants::run(a),
         Command::Wrinkles(a) => commands::wrinkles::run(a),
+        Command::Paper(a) => commands::paper::run(a),
     }
 }
 

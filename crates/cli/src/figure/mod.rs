@@ -53,6 +53,7 @@ use std::path::Path;
 use anyhow::{bail, Result};
 
 pub use atomic_file::{write_atomic, write_csv};
+#[allow(unused_imports)]
 pub use png::{png_size, render_png, write_png};
 pub use svg::to_svg;
 
