@@ -1,1 +1,3 @@
 //! Theory of the indented pressurized shell (see `../shared/paper`).
+
+pub mod bending;
