@@ -191,8 +191,8 @@ pub struct BendingSolution {
     pub status: Status,
     pub message: String,
     pub stats: Stats,
+    /// The solver's solution in s = ln ρ, y = (Z, θ, M, P, D).
     raw: Solution,
-    kappa: f64,
 }
 
 impl BendingSolution {
@@ -200,39 +200,60 @@ impl BendingSolution {
     pub fn stiffness(&self) -> f64 {
         self.force / self.delta
     }
-    /// Z, Z', σ_rr, σ_θθ at any ρ in [0, ρ∞] (from the C¹ cubic of the solver).
+    /// Z, Z', σ_rr, σ_θθ at any ρ in [0, ρ∞] (from the C¹ cubic of the solver in ln ρ;
+    /// below the core radius ρ₀ the values at ρ₀, which differ from the limits at 0 by
+    /// O(τ²ρ₀²)).
     pub fn eval(&self, rho: f64) -> [f64; 4] {
-        let y = self.raw.eval(rho);
-        let c = self.tau * self.tau * self.force / (2.0 * PI);
-        [y[IZ], y[ITH] + c * g1(self.kappa, rho), y[IP], y[IP] + y[ID]]
+        let (a, b) = self.raw.interpolant.domain();
+        let s = if rho > 0.0 { rho.ln().clamp(a, b) } else { a };
+        let y = self.raw.eval(s);
+        let (pp, dd) = stresses(self.force, s.exp(), y[IP], y[ID]);
+        [y[IZ], y[ITH], pp, pp + dd]
+    }
+    /// The core radius ρ₀ where the plate expansion is imposed.
+    pub fn core_radius(&self) -> f64 {
+        self.raw.x[0].exp()
     }
 }
 
-/// `−(ρ/2) ℓ(ρ) = (ρ/2) ln(1 + 1/(κρ))`, 0 at ρ = 0.
-fn g1(kappa: f64, rho: f64) -> f64 {
-    if rho <= 0.0 {
-        0.0
+/// `φ(ρ) = (1 − e^{−ρ²})/ρ²`: 1/ρ² up to exponentially small terms, 1 at ρ = 0.
+fn phi(rho: f64) -> f64 {
+    let u = rho * rho;
+    if u < 1e-300 {
+        1.0
     } else {
-        0.5 * rho * (1.0 / (kappa * rho)).ln_1p()
+        -(-u).exp_m1() / u
     }
 }
 
-/// `ℓ(ρ) = −ln(1 + 1/(κρ))` for ρ > 0.
-fn ell(kappa: f64, rho: f64) -> f64 {
-    -(1.0 / (kappa * rho)).ln_1p()
+/// `β = dφ/d(ln ρ) = 2e^{−u} − 2(1 − e^{−u})/u`, u = ρ².
+fn beta(rho: f64) -> f64 {
+    let u = rho * rho;
+    if u < 1e-4 {
+        -u + 2.0 * u * u / 3.0 - u * u * u / 4.0
+    } else {
+        2.0 * (-u).exp() + 2.0 * (-u).exp_m1() / u
+    }
 }
 
-/// The boundary-value problem on `[0, ρ∞]`; `y = (Z, θ̂, N, P, Q)`.
+/// σ_rr = P = 1/2 − aφ + p̃ and D = Q − P = d̃ − aβ from the solver's variables, a = F/2π.
+fn stresses(force: f64, rho: f64, pt: f64, dt: f64) -> (f64, f64) {
+    let a = force / (2.0 * PI);
+    (0.5 - a * phi(rho) + pt, dt - a * beta(rho))
+}
+
+/// The boundary-value problem in `s = ln ρ` on `[ln ρ₀, ln ρ∞]`; `y = (Z, θ, M, p̃, d̃)`.
 struct ShellProblem {
     tau: f64,
-    kappa: f64,
+    /// ln ρ₀.
+    s0: f64,
     rho_inf: f64,
     control: Control,
 }
 
 const IZ: usize = 0;
 const ITH: usize = 1;
-const IN: usize = 2;
+const IM: usize = 2;
 const IP: usize = 3;
 const ID: usize = 4;
 
@@ -249,10 +270,10 @@ impl ShellProblem {
             Control::Force(_) => p[0],
         }
     }
-    /// dc/dp: τ²/2π when the parameter is F, 0 when it is Δ.
-    fn dc_dp(&self) -> f64 {
+    /// dF/dp: 1 when the parameter is F, 0 when it is Δ.
+    fn df_dp(&self) -> f64 {
         match self.control {
-            Control::Depth(_) => self.tau * self.tau / (2.0 * PI),
+            Control::Depth(_) => 1.0,
             Control::Force(_) => 0.0,
         }
     }
@@ -265,20 +286,23 @@ impl BvpProblem for ShellProblem {
     fn parameters(&self) -> usize {
         1
     }
-    fn rhs(&self, x: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
+    fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
         let t2 = self.tau * self.tau;
-        let c = t2 * self.force(p) / (2.0 * PI);
-        let h = 1.0 / (1.0 + self.kappa * x);
-        let th = y[ITH] + c * g1(self.kappa, x);
-        f[IZ] = th;
-        f[ITH] = y[IN] + 0.5 * c * h;
-        f[IN] = t2 * (0.5 * x - x * y[IP] + y[IP] * th) - c * self.kappa * h;
-        f[IP] = 0.0;
-        f[ID] = if x > 0.0 { th - th * th / (2.0 * x) } else { th };
+        let a = self.force(p) / (2.0 * PI);
+        let r = s.exp();
+        let u = r * r;
+        let e = (-u).exp();
+        let th = y[ITH];
+        let pp = 0.5 - a * phi(r) + y[IP];
+        f[IZ] = r * th;
+        f[ITH] = r * y[IM] - th;
+        f[IM] = -t2 * a * e - t2 * u * y[IP] + t2 * r * pp * th;
+        f[IP] = y[ID];
+        f[ID] = r * th - 0.5 * th * th - 2.0 * y[ID] - 4.0 * a * u * e;
     }
     fn rhs_jacobian(
         &self,
-        x: f64,
+        s: f64,
         y: &[f64],
         p: &[f64],
         dfdy: &mut [f64],
@@ -286,57 +310,52 @@ impl BvpProblem for ShellProblem {
     ) -> bool {
         let n = 5;
         let t2 = self.tau * self.tau;
-        let c = t2 * self.force(p) / (2.0 * PI);
-        let dc = self.dc_dp();
-        let h = 1.0 / (1.0 + self.kappa * x);
-        let g = g1(self.kappa, x);
-        let th = y[ITH] + c * g;
+        let a = self.force(p) / (2.0 * PI);
+        let r = s.exp();
+        let u = r * r;
+        let e = (-u).exp();
+        let th = y[ITH];
+        let ph = phi(r);
+        let pp = 0.5 - a * ph + y[IP];
+        let da = self.df_dp() / (2.0 * PI);
         dfdy.iter_mut().for_each(|v| *v = 0.0);
-        // f_Z = θ
-        dfdy[IZ * n + ITH] = 1.0;
-        dfdp[IZ] = g * dc;
-        // f_θ̂ = N + c h/2
-        dfdy[ITH * n + IN] = 1.0;
-        dfdp[ITH] = 0.5 * h * dc;
-        // f_N = τ²(ρ/2 − ρP + Pθ) − cκh
-        dfdy[IN * n + IP] = t2 * (th - x);
-        dfdy[IN * n + ITH] = t2 * y[IP];
-        dfdp[IN] = (t2 * y[IP] * g - self.kappa * h) * dc;
-        // f_P = 0
-        dfdp[IP] = 0.0;
-        // f_D = θ − θ²/(2ρ)
-        let dq = if x > 0.0 { 1.0 - th / x } else { 1.0 };
-        dfdy[ID * n + ITH] = dq;
-        dfdp[ID] = dq * g * dc;
+        dfdp.iter_mut().for_each(|v| *v = 0.0);
+        dfdy[IZ * n + ITH] = r;
+        dfdy[ITH * n + IM] = r;
+        dfdy[ITH * n + ITH] = -1.0;
+        dfdy[IM * n + IP] = t2 * (r * th - u);
+        dfdy[IM * n + ITH] = t2 * r * pp;
+        dfdp[IM] = (-t2 * e - t2 * r * th * ph) * da;
+        dfdy[IP * n + ID] = 1.0;
+        dfdy[ID * n + ITH] = r - th;
+        dfdy[ID * n + ID] = -2.0;
+        dfdp[ID] = -4.0 * u * e * da;
         true
     }
     fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
         let tau = self.tau;
-        let b = self.rho_inf;
         let f = self.force(p);
         let a = f / (2.0 * PI);
         let c = tau * tau * a;
-        g[0] = ya[IZ] + self.depth(p);
-        g[1] = ya[ITH];
-        g[2] = ya[ID];
-        // Far field: v = (θ, M, ψ̃, ψ̃').
-        let t = 0.5 - a / (b * b);
+        // Core: the plate expansion M = −c ln ρ + M₀, θ = ρ(M + c/2)/2,
+        // Z = −Δ + ρ²(M + c)/4, D = ρθ/4 + cρ²/32 (errors O(τ²ρ₀²(1 + P)) relative),
+        // with D = d̃ − aβ(ρ₀).
+        let r0 = self.s0.exp();
+        g[0] = ya[IZ] + self.depth(p) - 0.25 * r0 * r0 * (ya[IM] + c);
+        g[1] = ya[ITH] - 0.5 * r0 * (ya[IM] + 0.5 * c);
+        g[2] = ya[ID] - a * beta(r0) - 0.25 * r0 * ya[ITH] - c * r0 * r0 / 32.0;
+        // Far field: v = (θ, M, ψ̃, ψ̃'), ψ̃ = ρp̃ + a e^{−ρ²}/ρ,
+        // ψ̃' = p̃ + d̃ − a e^{−ρ²}(2 + 1/ρ²), and ψ̃' + ψ̃/ρ = 2p̃ + d̃ − 2a e^{−ρ²}.
+        let b = self.rho_inf;
+        let u = b * b;
+        let e = (-u).exp();
+        let t = 0.5 - a / u;
         let sigma = (tau * tau * t + 2.0 * tau).max(0.0).sqrt();
-        let th = yb[ITH] + c * g1(self.kappa, b);
-        let m = yb[IN] - c * ell(self.kappa, b);
-        let psi = b * yb[IP] - 0.5 * b + a / b;
-        let q = yb[IP] + yb[ID];
-        let chi = q - 0.5 - a / (b * b);
-        g[3] = yb[IZ] - (yb[IP] + q - 1.0);
-        g[4] = (th + tau * psi + sigma * chi) / (1.0 + tau);
-        g[5] = (m - tau * sigma * psi - tau * (tau * t + 1.0) * chi) / (1.0 + tau * tau);
-    }
-    fn singular_term(&self) -> Option<Vec<f64>> {
-        let mut s = vec![0.0; 25];
-        s[ITH * 5 + ITH] = -1.0;
-        s[IP * 5 + ID] = 1.0;
-        s[ID * 5 + ID] = -2.0;
-        Some(s)
+        let psi = b * yb[IP] + a * e / b;
+        let chi = yb[IP] + yb[ID] - a * e * (2.0 + 1.0 / u);
+        g[3] = yb[IZ] - (2.0 * yb[IP] + yb[ID] - 2.0 * a * e);
+        g[4] = (yb[ITH] + tau * psi + sigma * chi) / (1.0 + tau);
+        g[5] = (yb[IM] - tau * sigma * psi - tau * (tau * t + 1.0) * chi) / (1.0 + tau * tau);
     }
 }
 
@@ -392,9 +411,12 @@ impl BendingShell {
         self.nu
     }
 
-    /// The scale κ = max(τ², 1) of the regularisation of the point-load singularity.
-    fn kappa(&self) -> f64 {
-        (self.tau * self.tau).max(1.0)
+    /// The core radius ρ₀ = 1e-8 min(1, τ^(−3/2)), far inside the bending layer (width ~1/τ
+    /// in the linear regime, ~τ^(−3/2) where the point load's own membrane tension
+    /// dominates), so that the neglected terms O(τ²ρ₀²(1 + P)) of the core expansion are
+    /// below rounding.
+    fn core_radius(&self) -> f64 {
+        1e-8 * self.tau.powf(-1.5).min(1.0)
     }
 
     /// The slowest far-field decay rate μ: the smallest real part of the decaying roots of
@@ -429,30 +451,27 @@ impl BendingShell {
         self.default_rho_inf(delta)
     }
 
-    /// A graded mesh on [0, ρ∞]: geometric from h₀ (well inside the bending layer, whose
-    /// width is ~1/τ in the linear regime and ~τ^(−3/2) when the membrane tension of the
-    /// point load dominates), then uniform.
+    /// The initial mesh in s = ln ρ: geometric in ρ (steps of 0.25 in s) from ρ₀ until the
+    /// step in ρ reaches `hmax`, then uniform in ρ up to ρ∞.
     fn initial_mesh(&self, rho_inf: f64) -> Vec<f64> {
-        let tau = self.tau;
-        let h0 = 0.02 * (1.0f64).min(1.0 / self.kappa()).min(tau.powf(-1.5));
         let hmax = (0.25 / self.slowest_decay_rate()).min(0.25);
-        let mut x = vec![0.0, h0];
+        let mut s = vec![self.core_radius().ln()];
         loop {
-            let last = x[x.len() - 1];
-            let step = (0.25 * last).min(hmax);
+            let last = s[s.len() - 1].exp();
+            let step = (last * (0.25f64.exp() - 1.0)).min(hmax);
             if last + step >= rho_inf - 0.5 * step {
                 break;
             }
-            x.push(last + step);
+            s.push((last + step).ln());
         }
-        x.push(rho_inf);
-        x
+        s.push(rho_inf.ln());
+        s
     }
 
     fn problem(&self, control: Control) -> ShellProblem {
         ShellProblem {
             tau: self.tau,
-            kappa: self.kappa(),
+            s0: self.core_radius().ln(),
             rho_inf: self.rho_inf_for(control),
             control,
         }
@@ -466,26 +485,24 @@ impl BendingShell {
             Control::Force(f) => (f / k, f),
         };
         let b = self.slowest_decay_rate().min(2.0);
-        let c = self.tau * self.tau * force / (2.0 * PI);
-        let kappa = self.kappa();
         let x = self.initial_mesh(problem.rho_inf);
         let p = match control {
             Control::Depth(_) => vec![force],
             Control::Force(_) => vec![delta],
         };
-        Guess::from_fn(x, p, |r| {
+        Guess::from_fn(x, p, |s| {
+            let r = s.exp();
             let e = (-b * r).exp();
             let z = -delta * (1.0 + b * r) * e;
             let th = delta * b * b * r * e;
             let m = delta * b * b * (2.0 - b * r) * e;
-            let n = if r > 0.0 { m + c * ell(kappa, r) } else { m };
-            vec![z, th - c * g1(kappa, r), n, 0.5, 0.0]
+            vec![z, th, m, 0.0, 0.0]
         })
     }
 
-    /// A guess from a previous solution (any τ, Δ, ρ∞): its physical fields (Z, θ, M, P, Q)
-    /// re-expressed in this problem's variables, with Z, θ, M and F scaled by the ratio of
-    /// the prescribed quantities (a secant-free predictor).
+    /// A guess from a previous solution (any τ, Δ, ρ∞): its fields, with Z, θ, M and F
+    /// scaled by the ratio of the prescribed quantities; outside its interval, the nearest
+    /// end's values (core) or the exact membrane far field.
     fn guess_from(&self, prev: &BendingSolution, control: Control, problem: &ShellProblem) -> Guess {
         let ratio = match control {
             Control::Depth(d) => d / prev.delta,
@@ -493,50 +510,39 @@ impl BendingShell {
         };
         let force = prev.force * ratio;
         let delta = prev.delta * ratio;
-        let c_new = self.tau * self.tau * force / (2.0 * PI);
-        let c_old = prev.tau * prev.tau * prev.force / (2.0 * PI);
-        let (k_new, k_old) = (self.kappa(), prev.kappa);
-        let b = problem.rho_inf;
-        let mut x: Vec<f64> = prev.raw.x.iter().copied().filter(|&r| r < b * (1.0 - 1e-9)).collect();
-        let last_old = prev.raw.x[prev.raw.x.len() - 1];
-        if b > last_old {
-            let hmax = (0.25 / self.slowest_decay_rate()).min(0.25);
-            let mut r = x[x.len() - 1];
-            while r + hmax < b - 0.5 * hmax {
-                r += hmax;
-                x.push(r);
+        let s_end = problem.rho_inf.ln();
+        let (pa, pb) = prev.raw.interpolant.domain();
+        let mut x: Vec<f64> = Vec::new();
+        // Core part: the new initial mesh below the previous start.
+        for v in self.initial_mesh(problem.rho_inf) {
+            if v < pa {
+                x.push(v);
             }
         }
-        x.push(b);
-        let first_positive = x.get(1).copied().unwrap_or(b);
+        x.extend(prev.raw.x.iter().copied().filter(|&v| v < s_end - 1e-12));
+        if s_end > pb {
+            let hmax = (0.25 / self.slowest_decay_rate()).min(0.25);
+            let mut r = pb.exp();
+            while r + hmax < problem.rho_inf - 0.5 * hmax {
+                r += hmax;
+                x.push(r.ln());
+            }
+        }
+        x.push(s_end);
+        x.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
         let a_new = force / (2.0 * PI);
         let p = match control {
             Control::Depth(_) => vec![force],
             Control::Force(_) => vec![delta],
         };
-        Guess::from_fn(x, p, |r| {
-            if r > last_old {
-                // The exact membrane far field.
-                let rr = r.max(1e-300);
-                return vec![
-                    0.0,
-                    -c_new * g1(k_new, r),
-                    c_new * ell(k_new, rr),
-                    0.5 - a_new / (rr * rr),
-                    2.0 * a_new / (rr * rr),
-                ];
+        Guess::from_fn(x, p, |s| {
+            if s > pb {
+                let rr = s.exp();
+                let _ = (rr, a_new);
+                return vec![0.0; 5];
             }
-            let y = prev.raw.eval(r);
-            let th = y[ITH] + c_old * g1(k_old, r);
-            let rl = if r > 0.0 { r } else { first_positive };
-            let m = y[IN] - c_old * ell(k_old, rl);
-            vec![
-                ratio * y[IZ],
-                ratio * th - c_new * g1(k_new, r),
-                ratio * m + c_new * ell(k_new, rl),
-                y[IP],
-                y[ID],
-            ]
+            let y = prev.raw.eval(s.max(pa));
+            vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
         })
     }
 
@@ -553,7 +559,7 @@ impl BendingShell {
         };
         let opt = Options {
             tol,
-            max_nodes: 200_000,
+            max_nodes: 50_000,
             ..Default::default()
         };
         let sol = solve(&problem, g, &opt)?;
@@ -582,63 +588,80 @@ impl BendingShell {
     }
 
     fn finish(&self, sol: Solution, delta: f64, force: f64, rho_inf: f64) -> BendingSolution {
-        let kappa = self.kappa();
-        let c = self.tau * self.tau * force / (2.0 * PI);
-        let rho = sol.x.clone();
         let n = 5;
-        let mut z = Vec::with_capacity(rho.len());
-        let mut slope = Vec::with_capacity(rho.len());
-        let mut psi = Vec::with_capacity(rho.len());
-        let mut srr = Vec::with_capacity(rho.len());
-        let mut stt = Vec::with_capacity(rho.len());
-        let mut ur = Vec::with_capacity(rho.len());
-        for (i, &r) in rho.iter().enumerate() {
+        let m = sol.x.len() + 1;
+        let mut rho = Vec::with_capacity(m);
+        let mut z = Vec::with_capacity(m);
+        let mut slope = Vec::with_capacity(m);
+        let mut psi = Vec::with_capacity(m);
+        let mut srr = Vec::with_capacity(m);
+        let mut stt = Vec::with_capacity(m);
+        let mut ur = Vec::with_capacity(m);
+        // ρ = 0: the limits (Z = −Δ, Z' = 0, σ_rr = σ_θθ = P(0) ≈ P(ρ₀), u_r = 0).
+        rho.push(0.0);
+        z.push(-delta);
+        slope.push(0.0);
+        psi.push(0.0);
+        let (p0, _) = stresses(force, sol.x[0].exp(), sol.y[IP], sol.y[ID]);
+        srr.push(p0);
+        stt.push(p0);
+        ur.push(0.0);
+        for (i, &s) in sol.x.iter().enumerate() {
+            let r = s.exp();
             let y = &sol.y[i * n..(i + 1) * n];
+            let (pp, dd) = stresses(force, r, y[IP], y[ID]);
+            let q = pp + dd;
+            rho.push(r);
             z.push(y[IZ]);
-            slope.push(y[ITH] + c * g1(kappa, r));
-            psi.push(r * y[IP]);
-            srr.push(y[IP]);
-            let q = y[IP] + y[ID];
+            slope.push(y[ITH]);
+            psi.push(r * pp);
+            srr.push(pp);
             stt.push(q);
-            ur.push(r * (q - self.nu * y[IP] - y[IZ]));
+            ur.push(r * (q - self.nu * pp - y[IZ]));
         }
-        // Minimum hoop stress: the smallest nodal value, refined by bisection on Q' over the
-        // neighbouring intervals of the C¹ cubic.
+        // Minimum hoop stress: the smallest nodal value, refined by bisection on dQ/ds over
+        // the neighbouring intervals of the C¹ cubic.
         let (imin, _) = stt
             .iter()
             .enumerate()
-            .fold((0, f64::INFINITY), |(bi, bv), (i, &v)| if v < bv { (i, v) } else { (bi, bv) });
+            .skip(1)
+            .fold((1, f64::INFINITY), |(bi, bv), (i, &v)| if v < bv { (i, v) } else { (bi, bv) });
         let (mut at, mut min) = (rho[imin], stt[imin]);
-        let dq = |r: f64| {
-            let d = sol.interpolant.derivative(r);
-            d[IP] + d[ID]
+        let k = imin - 1; // index in sol.x
+        // dQ/ds = dp̃/ds + dd̃/ds − a d(φ + β)/ds.
+        let a = force / (2.0 * PI);
+        let dq = |s: f64| {
+            let d = sol.interpolant.derivative(s);
+            let r = s.exp();
+            let hh = 1e-6;
+            let fb = |x: f64| phi(x) + beta(x);
+            let dfb = (fb(r * (1.0 + hh)) - fb(r * (1.0 - hh))) / (2.0 * hh);
+            d[IP] + d[ID] - a * dfb
         };
-        for (lo, hi) in [
-            (imin.saturating_sub(1), imin),
-            (imin, (imin + 1).min(rho.len() - 1)),
-        ] {
+        let last = sol.x.len() - 1;
+        for (lo, hi) in [(k.saturating_sub(1), k), (k, (k + 1).min(last))] {
             if lo == hi {
                 continue;
             }
-            let (mut a, mut b) = (rho[lo], rho[hi]);
-            let (da, db) = (dq(a), dq(b));
-            if !(da < 0.0 && db > 0.0) {
+            let (mut a, mut b) = (sol.x[lo], sol.x[hi]);
+            if !(dq(a) < 0.0 && dq(b) > 0.0) {
                 continue;
             }
             for _ in 0..60 {
-                let m = 0.5 * (a + b);
-                if dq(m) < 0.0 {
-                    a = m;
+                let mid = 0.5 * (a + b);
+                if dq(mid) < 0.0 {
+                    a = mid;
                 } else {
-                    b = m;
+                    b = mid;
                 }
             }
-            let r = 0.5 * (a + b);
-            let y = sol.interpolant.eval(r);
-            let v = y[IP] + y[ID];
+            let sm = 0.5 * (a + b);
+            let y = sol.interpolant.eval(sm);
+            let (pp, dd) = stresses(force, sm.exp(), y[IP], y[ID]);
+            let v = pp + dd;
             if v < min {
                 min = v;
-                at = r;
+                at = sm.exp();
             }
         }
         BendingSolution {
@@ -660,7 +683,6 @@ impl BendingShell {
             message: sol.message.clone(),
             stats: sol.stats.clone(),
             raw: sol,
-            kappa,
         }
     }
 
