@@ -510,26 +510,10 @@ impl BendingShell {
         };
         let force = prev.force * ratio;
         let delta = prev.delta * ratio;
-        let s_end = problem.rho_inf.ln();
         let (pa, pb) = prev.raw.interpolant.domain();
-        let mut x: Vec<f64> = Vec::new();
-        // Core part: the new initial mesh below the previous start.
-        for v in self.initial_mesh(problem.rho_inf) {
-            if v < pa {
-                x.push(v);
-            }
-        }
-        x.extend(prev.raw.x.iter().copied().filter(|&v| v < s_end - 1e-12));
-        if s_end > pb {
-            let hmax = (0.25 / self.slowest_decay_rate()).min(0.25);
-            let mut r = pb.exp();
-            while r + hmax < problem.rho_inf - 0.5 * hmax {
-                r += hmax;
-                x.push(r.ln());
-            }
-        }
-        x.push(s_end);
-        x.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        // A fresh initial mesh, not the previous (refined) one: refinement only adds nodes,
+        // and features that move with Δ would otherwise accumulate them.
+        let x = self.initial_mesh(problem.rho_inf);
         let a_new = force / (2.0 * PI);
         let p = match control {
             Control::Depth(_) => vec![force],
