@@ -242,6 +242,9 @@ fn stresses(force: f64, rho: f64, pt: f64, dt: f64) -> (f64, f64) {
     (0.5 - a * phi(rho) + pt, dt - a * beta(rho))
 }
 
+/// Largest mesh of one solve.
+const MAX_NODES: usize = 50_000;
+
 /// The boundary-value problem in `s = ln ρ` on `[ln ρ₀, ln ρ∞]`; `y = (Z, θ, M, p̃, d̃)`.
 struct ShellProblem {
     tau: f64,
@@ -535,6 +538,7 @@ impl BendingShell {
         control: Control,
         guess: Option<&BendingSolution>,
         tol: f64,
+        max_nodes: usize,
     ) -> Result<BendingSolution, BendingError> {
         let problem = self.problem(control);
         let g = match guess {
@@ -543,7 +547,7 @@ impl BendingShell {
         };
         let opt = Options {
             tol,
-            max_nodes: 50_000,
+            max_nodes,
             ..Default::default()
         };
         let sol = solve(&problem, g, &opt)?;
@@ -686,7 +690,7 @@ impl BendingShell {
         guess: Option<&BendingSolution>,
         tol: f64,
     ) -> Result<BendingSolution, BendingError> {
-        let first = self.attempt(target, guess, tol);
+        let first = self.attempt(target, guess, tol, MAX_NODES);
         let first_err = match first {
             Ok(s) => return Ok(s),
             Err(e @ BendingError::NotConverged { .. }) => e,
@@ -717,7 +721,7 @@ impl BendingShell {
                 });
                 let mut start = None;
                 for _ in 0..6 {
-                    match self.attempt(make(v0), None, tol) {
+                    match self.attempt(make(v0), None, tol, MAX_NODES) {
                         Ok(s) => {
                             start = Some(s);
                             break;
@@ -732,7 +736,7 @@ impl BendingShell {
                 }
             }
         };
-        let mut factor: f64 = 1.5;
+        let mut factor: f64 = 1.25;
         let mut failures = 0;
         while (cur_val / goal - 1.0).abs() > 1e-14 {
             let next = if goal > cur_val {
@@ -740,13 +744,17 @@ impl BendingShell {
             } else {
                 (cur_val / factor).max(goal)
             };
-            match self.attempt(make(next), Some(&current), tol) {
+            // A failing step is abandoned early: a converged neighbour needs about as many
+            // nodes as the current solution.
+            let budget = (10 * current.stats.nodes).clamp(5_000, MAX_NODES);
+            match self.attempt(make(next), Some(&current), tol, budget) {
                 Ok(s) => {
                     current = s;
                     cur_val = next;
-                    factor = (factor * 1.3).min(2.0);
+                    factor = (factor * 1.2).min(1.25);
+                    failures = 0;
                 }
-                Err(BendingError::NotConverged { .. }) if failures < 12 => {
+                Err(BendingError::NotConverged { .. }) if failures < 10 => {
                     failures += 1;
                     factor = factor.sqrt();
                 }

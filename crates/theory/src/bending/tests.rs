@@ -122,3 +122,4 @@ fn mirror_buckling_trend() {
 }
 
 
+
