@@ -123,3 +123,125 @@ fn mirror_buckling_trend() {
 
 
 
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    assert!(matches!(BendingShell::new(0.0, 0.3), Err(BendingError::Tau { .. })));
+    assert!(matches!(BendingShell::new(f64::NAN, 0.3), Err(BendingError::Tau { .. })));
+    assert!(matches!(BendingShell::new(-1.0, 0.3), Err(BendingError::Tau { .. })));
+    assert!(matches!(BendingShell::new(10.0, 0.5), Err(BendingError::Nu { .. })));
+    assert!(matches!(BendingShell::new(10.0, -1.0), Err(BendingError::Nu { .. })));
+    assert!(matches!(BendingShell::new(10.0, f64::NAN), Err(BendingError::Nu { .. })));
+    let sh = shell(10.0);
+    for d in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(sh.solve_depth(d, None, 1e-6), Err(BendingError::Depth { .. })));
+        assert!(matches!(sh.solve_force(d, None, 1e-6), Err(BendingError::Force { .. })));
+    }
+    for tol in [0.0, 1e-13, 0.1, f64::NAN] {
+        assert!(matches!(sh.solve_depth(1.0, None, tol), Err(BendingError::Tolerance { .. })));
+    }
+    assert!(matches!(sh.clone().with_rho_inf(0.1), Err(BendingError::Truncation { .. })));
+    let msg = BendingShell::new(10.0, 0.7).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(msg.contains("0.7") && msg.contains("(-1, 0.5)"), "{msg}");
+}
+
+/// A solve that cannot converge is an error value with status and statistics, not a panic.
+#[test]
+fn failure_is_reported_not_panicked() {
+    let sh = shell(52.5);
+    let control = Control::Depth(4.0);
+    match sh.attempt(control, None, 1e-8, 300) {
+        Err(BendingError::NotConverged { status, stats, message, .. }) => {
+            assert_eq!(status, Status::TooManyNodes, "{message}");
+            assert!(stats.nodes > 0 && stats.rounds > 0);
+        }
+        other => panic!("expected NotConverged, got {:?}", other.map(|s| s.force)),
+    }
+}
+
+/// The analytic Jacobian of the right-hand side agrees with central differences.
+#[test]
+fn rhs_jacobian_matches_differences() {
+    for control in [Control::Depth(2.0), Control::Force(3.0)] {
+        let pr = BendingShell::new(20.0, 0.3).expect("valid").problem(control);
+        let y = [-0.7, 0.4, -1.3, 0.2, -0.05];
+        let p = [2.5];
+        for &s in &[-20.0, -3.0, -0.5, 0.3, 2.0] {
+            let mut dfdy = [0.0; 25];
+            let mut dfdp = [0.0; 5];
+            assert!(pr.rhs_jacobian(s, &y, &p, &mut dfdy, &mut dfdp));
+            let (mut fp, mut fm) = ([0.0; 5], [0.0; 5]);
+            for j in 0..6 {
+                let h = 1e-6;
+                let (mut yp, mut ym, mut pp, mut pm) = (y, y, p, p);
+                if j < 5 {
+                    yp[j] += h;
+                    ym[j] -= h;
+                } else {
+                    pp[0] += h;
+                    pm[0] -= h;
+                }
+                pr.rhs(s, &yp, &pp, &mut fp);
+                pr.rhs(s, &ym, &pm, &mut fm);
+                for i in 0..5 {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    let an = if j < 5 { dfdy[i * 5 + j] } else { dfdp[i] };
+                    assert!((fd - an).abs() <= 1e-6 * (1.0 + an.abs()), "s {s} d f{i}/d y{j}: {an} vs {fd}");
+                }
+            }
+        }
+    }
+}
+
+/// Boundary conditions and the radial displacement: Z(0) = −Δ, Z'(0) = 0, u_r(0) = 0
+/// automatically for every ν, and ν changes u_r but not F.
+#[test]
+fn boundary_values_and_poisson_ratio() {
+    let d = 3.0;
+    let a = BendingShell::new(30.0, 0.0).expect("valid").solve_depth(d, None, 1e-8).expect("converges");
+    let b = BendingShell::new(30.0, 0.45).expect("valid").solve_depth(d, None, 1e-8).expect("converges");
+    assert!((a.force / b.force - 1.0).abs() < 1e-12);
+    for s in [&a, &b] {
+        // The first mesh node is the core radius ρ₀ (the ρ = 0 entry is the limit).
+        // (there Z' ≈ (c/2)ρ₀ ln(1/ρ₀) ≈ 4e-7 and u_r = O(ρ₀)).
+        assert!((s.z[1] + d).abs() < 1e-12 && s.slope[1].abs() < 1e-6);
+        assert!(s.u_r[1].abs() < 1e-8 && s.u_r[1].is_finite());
+        assert!(s.rho[1] == s.core_radius());
+        // Far field: the exact membrane state Ψ₀ = ρ/2 − F/(2πρ).
+        let n = s.rho.len() - 1;
+        let r = s.rho[n];
+        let a = s.force / (2.0 * PI);
+        assert!((s.sigma_rr[n] - (0.5 - a / (r * r))).abs() < 1e-9);
+        assert!((s.sigma_tt[n] - (0.5 + a / (r * r))).abs() < 1e-9);
+        assert!(s.z[n].abs() < 1e-9);
+        assert!(s.z.iter().chain(&s.u_r).chain(&s.sigma_tt).all(|v| v.is_finite()));
+    }
+    let i = a.rho.iter().position(|&r| r > 1.0).expect("mesh reaches 1");
+    assert!((a.u_r[i] - b.u_r[i]).abs() > 1e-3, "nu must change u_r");
+    // u_r = ρ(σ_θθ − νσ_rr − Z) by definition; check against the stored profiles.
+    let r = b.rho[i];
+    assert!((b.u_r[i] - r * (b.sigma_tt[i] - 0.45 * b.sigma_rr[i] - b.z[i])).abs() < 1e-12);
+}
+
+/// Prescribing the force returns the depth that produced it.
+#[test]
+fn force_control_inverts_depth_control() {
+    let sh = shell(52.5);
+    let by_depth = sh.solve_depth(2.0, None, 1e-8).expect("converges");
+    let by_force = sh.solve_force(by_depth.force, None, 1e-8).expect("converges");
+    assert!((by_force.delta - 2.0).abs() < 1e-6, "Delta = {}", by_force.delta);
+    let again = sh.solve_force(1.5 * by_depth.force, Some(&by_depth), 1e-8).expect("converges");
+    assert!(again.delta > 2.0);
+}
+
+/// The hoop stress turns compressive near Δ_c ≈ 2.52 at large τ (membrane reference
+/// Δ_c = 2.5196, ρ_c = 0.5725 in bench/REFERENCE.md); bending delays it slightly.
+#[test]
+fn hoop_stress_turns_compressive_near_membrane_threshold() {
+    let sh = shell(1000.0);
+    let below = sh.solve_depth(2.4, None, 1e-7).expect("converges");
+    let above = sh.solve_depth(2.7, Some(&below), 1e-7).expect("converges");
+    eprintln!("min hoop: {} at {} (Delta 2.4), {} at {} (Delta 2.7)", below.min_hoop_stress, below.min_hoop_at, above.min_hoop_stress, above.min_hoop_at);
+    assert!(below.min_hoop_stress > 0.0 && above.min_hoop_stress < 0.0);
+    assert!((above.min_hoop_at - 0.6).abs() < 0.1);
+}
