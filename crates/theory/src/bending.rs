@@ -11,68 +11,75 @@
 //!   Z(0) = −Δ, Z'(0) = 0, u_r(0) = 0,   Z → 0, Ψ ~ ρ/2 (ρ → ∞).
 //! ```
 //!
-//! # A regular first-order system
+//! # Force balance on a disc
 //!
-//! *Force balance on a disc.* Multiplying (fvk1:p>0) by ρ and integrating from 0 (ρΨ → 0,
-//! ΨZ' → 0, ∫ δ(ρ) dρ = 1) gives, with `M = ∇²Z = Z'' + Z'/ρ` and `θ = Z'`,
+//! Multiplying (fvk1:p>0) by ρ and integrating from 0 (ρΨ → 0, ΨZ' → 0, ∫ δ(ρ) dρ = 1)
+//! gives, with `M = ∇²Z = Z'' + Z'/ρ` and `θ = Z'`,
 //!
 //! ```text
 //!   τ⁻² ρ M' + ρΨ − Ψθ = ρ²/2 − F/(2π).
 //! ```
 //!
-//! *The point-load singularity.* Near 0, `τ⁻²ρM' → −F/(2π)`, so `M ≈ −c ln ρ`,
-//! `c = τ²F/(2π)`, the plate Green's function `Z ≈ −(c/4)ρ² ln ρ`. We subtract it with
+//! Near 0, `τ⁻²ρM' → −F/(2π)`: `M ≈ −c ln ρ + M₀`, `c = τ²F/(2π)` (the plate Green's function
+//! `Z ≈ −(c/4)ρ² ln ρ`).
+//!
+//! # The first-order system that is solved: s = ln ρ
+//!
+//! With `P = Ψ/ρ = σ_rr`, `Q = Ψ' = σ_θθ`, `D = Q − P` ((fvk2:p>0) reads
+//! `ρ(P + Q)' = ρθ − θ²/2` and `P' = D/ρ`), in the variable `s = ln ρ` (′ now d/dρ):
 //!
 //! ```text
-//!   ℓ(ρ) = ln(κρ/(1 + κρ))      (= ln ρ + ln κ + O(ρ) at 0,   → −1/(κρ) at ∞),
-//!   N = M + c ℓ,   θ̂ = θ − G,   G = −(c/2) ρ ℓ(ρ),
+//!   dZ/ds = ρθ,   dθ/ds = ρM − θ,   dM/ds = τ²ρ[ρ/2 − ρP + Pθ] − c,
+//!   dP/ds = D,    dD/ds = ρθ − θ²/2 − 2D.
 //! ```
 //!
-//! using `(1/ρ)(ρG)' = −cℓ − c/(2(1+κρ))` and `ℓ' = 1/(ρ(1+κρ))`:
+//! The point-load logarithms become smooth functions of s (`ρ² ln ρ = s e^{2s}`), and no
+//! term divides by ρ. To avoid the cancellation `ρ/2 − ρP ≈ F/(2πρ)` (times τ²ρ, it loses
+//! all digits far out at large τ), the stresses are carried as deviations from the exact
+//! membrane far field, regularised at 0 with `φ(ρ) = (1 − e^{−ρ²})/ρ²` (= 1/ρ² up to
+//! exponentially small terms), `a = F/(2π)`:
 //!
 //! ```text
-//!   Z' = θ = θ̂ + G,
-//!   θ̂' = N + c/(2(1+κρ)) − θ̂/ρ,
-//!   N' = τ²[ρ/2 − Ψ + Pθ] − cκ/(1+κρ),                 Ψ = ρP,
-//!   P' = (Q − P)/ρ,                                     P = Ψ/ρ = σ_rr,
-//!   Q' = θ − θ²/(2ρ) − (Q − P)/ρ,                        Q = Ψ' = σ_θθ,
+//!   P = 1/2 − aφ + p̃,   D = d̃ − aβ,  β = dφ/ds;
+//!   dM/ds = −c e^{−ρ²} − τ²ρ² p̃ + τ²ρPθ,   dp̃/ds = d̃,
+//!   dd̃/ds = ρθ − θ²/2 − 2d̃ − 4aρ² e^{−ρ²}.
 //! ```
 //!
-//! the last two being (fvk2:p>0) written with `(1/ρ)(ρΨ)' = P + Q`. The scale κ of the
-//! regularisation is ours: the brief's κ = 1 leaves `G(∞) = c/2 = τ²F/(4π)` and
-//! `N ≈ −c/ρ` far out, so θ = θ̂ + G and M = N − cℓ would be differences of numbers of size
-//! τ²F (≈ 10⁷ at τ = 3000), cancelling 7 digits. With `κ = max(τ², 1)`, `G(∞) = F/(4π)`
-//! and the subtraction acts inside the bending layer only.
+//! Unknowns `y = (Z, θ, M, p̃, d̃)` on `[ln ρ₀, ln ρ∞]`, parameter F (or Δ when F is
+//! prescribed). The right-hand side and its Jacobian are analytic.
 //!
-//! Unknowns `y = (Z, θ̂, N, P, Q)`, parameter F (or Δ when the force is prescribed), the
-//! singular term `S y/ρ` with `S[θ̂][θ̂] = −1`, `S[P][P] = −1`, `S[P][Q] = 1`, `S[Q][P] = 1`,
-//! `S[Q][Q] = −1` (`I − S` is invertible: blocks 2 and [[2, −1], [−1, 2]]). At ρ = 0 the
-//! terms `ρ ln ρ` and `θ²/ρ` take their limits 0 (θ(0) = 0); Ψθ/ρ is evaluated as Pθ.
+//! *Core* (`ρ₀ = 1e-8 min(1, τ^(−3/2))`, far inside the bending layer, whose width is ~1/τ in
+//! the linear regime and ~τ^(−3/2) where the point load's own membrane tension dominates):
+//! the plate expansion `M = −c ln ρ + M₀`, integrated, gives
 //!
-//! *Conditions at 0*: `Z = −Δ`, `θ̂ = 0`, `P − Q = 0` (the last two are `S y(0) = 0`).
-//! `θ̂(0) = 0` gives `Z'(0) = 0` because `G(0) = 0`. The radial displacement
-//! `u_r = ρ(Q − νP − Z)` (SI eq. (Utensile)) then vanishes at 0 for every ν because P, Q and
-//! Z are finite there: the homogeneous solutions of the Ψ-equation are ρ and 1/ρ, and the
-//! 1/ρ one (P = −Q = A/ρ², for which ρΨ' − νΨ = −(1 + ν)A/ρ diverges) is exactly the one
-//! that `P(0) = Q(0)` with P, Q finite excludes. So ν enters only u_r, never F(Δ).
+//! ```text
+//!   θ = ρ(M + c/2)/2,   Z = −Δ + ρ²(M + c)/4,   D = ρθ/4 + cρ²/32,
+//! ```
+//!
+//! imposed at ρ₀ with M = M(ρ₀) (neglected terms are O(τ²ρ₀²(1 + P)) relative, below
+//! rounding). They carry `Z(0) = −Δ`, `Z'(0) = 0` and regularity of Ψ. The radial
+//! displacement `u_r = ρ(Q − νP − Z)` (SI eq. (Utensile)) then vanishes at 0 for every ν,
+//! because P, Q and Z are finite there: the homogeneous solutions of the Ψ-equation are ρ and
+//! 1/ρ, and the 1/ρ one (P = −Q = A/ρ², ρΨ' − νΨ = −(1 + ν)A/ρ) is exactly what regularity
+//! (D → 0) excludes. So ν enters only u_r, never F(Δ).
 //!
 //! *Far field* (ρ = ρ∞). The exact membrane state `Z = 0`, `Ψ₀ = ρ/2 − F/(2πρ)` satisfies
 //! both equations. With `ψ̃ = Ψ − Ψ₀`, (fvk2:p>0) integrates exactly to
 //! `ψ̃' + ψ̃/ρ − Z = ∫_ρ^∞ θ²/(2s) ds`, exponentially small, so we impose
-//! `Z = ψ̃' + ψ̃/ρ = P + Q − 1`. Linearised, with `T = Ψ₀/ρ = 1/2 − F/(2πρ∞²)` and the
+//! `Z = ψ̃' + ψ̃/ρ`. Linearised, with `T = Ψ₀/ρ = 1/2 − F/(2πρ∞²)` and the
 //! 1/ρ terms dropped, `v = (θ, M, ψ̃, ψ̃')` obeys `v' = A v`,
 //!
 //! ```text
 //!   θ' = M,  M' = τ²(Tθ − ψ̃),  ψ̃'' = θ,      λ⁴ − τ²T λ² + τ² = 0
 //! ```
 //!
-//! (T = 1/2: the brief's `λ⁴ − (τ²/2)λ² + τ² = 0`). The left eigenvector of λ is
+//! (T = 1/2: `λ⁴ − (τ²/2)λ² + τ² = 0`). The left eigenvector of λ is
 //! `w(λ) = (λ, 1, −τ²/λ, −τ²/λ²)`. The two growing roots λ₁, λ₂ are the roots of
 //! `λ² − σλ + τ = 0` with `σ = √(τ²T + 2τ)` (λ₁λ₂ = τ, λ₁² + λ₂² = τ²T), the decaying ones
-//! those of `λ² + σλ + τ = 0`. Instead of real and imaginary parts of `w(λ₁)` (τ < 4) or
+//! those of `λ² + σλ + τ = 0`. Instead of the real and imaginary parts of `w(λ₁)` (τ < 4) or
 //! `w(λ₁), w(λ₂)` (τ > 4) — which degenerate at τ = 4, a double root — we impose the
-//! equivalent span `{w(λ₁) + w(λ₂), (w(λ₁) − w(λ₂))/(λ₁ − λ₂)}`, which is real and
-//! continuous for all τ > 0; after one row operation:
+//! equivalent span `{w(λ₁) + w(λ₂), (w(λ₁) − w(λ₂))/(λ₁ − λ₂)}`, real and continuous for all
+//! τ > 0; after one row operation:
 //!
 //! ```text
 //!   θ + τψ̃ + σψ̃' = 0,     M − τσψ̃ − τ(τT + 1)ψ̃' = 0.
@@ -81,7 +88,20 @@
 //! (Check: on a decaying right eigenvector `(λ², λ³, 1, λ)`, `λ² + σλ + τ = 0`, both
 //! vanish.) The neglected terms are O(1/ρ∞) in the coefficients and O(θ²) in the first
 //! condition; both put an error `~ exp(−2μρ∞)` into F, where μ is the slowest decay rate
-//! ([`BendingShell::slowest_decay_rate`]); the default ρ∞ makes it < 1e-12.
+//! ([`BendingShell::slowest_decay_rate`]); the default ρ∞ ([`BendingShell::default_rho_inf`])
+//! puts it far below rounding (test `truncation_error_decays_exponentially`).
+//!
+//! # Why not the regularised formulation in ρ
+//!
+//! A first version subtracted the singularity in ρ (`N = M + cℓ`, `θ̂ = θ − G`,
+//! `ℓ = ln(κρ/(1+κρ))`, `G = −(c/2)ρℓ`, with the singular term of the solver). Its algebra is
+//! right, but with a residual-controlled collocation solver it fails for τ ≳ 300: (i) the
+//! explicit `ρ ln ρ` of G still enters Z', P' and Q' (Z, P, Q keep `ρ² ln ρ` terms), so the
+//! residual on the first interval falls only like `~0.01 c h`, while rounding of the O(1)
+//! values of Z, P, Q gives a residual `ε|y|/h`; the floor `2√(0.01cε)` exceeds 1e-8 once
+//! `c = τ²F/(2π) ≳ 10²`, and the refinement runs away towards ρ = 0; (ii) `(Q − P)/ρ` with P
+//! and Q both ≈ 1/2 cancels catastrophically near 0 (hence D); (iii) with κ = 1,
+//! `G(∞) = τ²F/(4π)` makes θ = θ̂ + G a difference of ~10⁷-sized numbers at τ = 3000.
 //!
 //! # The linear stiffness (the test of `tests::linear_stiffness_*`)
 //!
@@ -506,7 +526,12 @@ impl BendingShell {
     /// A guess from a previous solution (any τ, Δ, ρ∞): its fields, with Z, θ, M and F
     /// scaled by the ratio of the prescribed quantities; outside its interval, the nearest
     /// end's values (core) or the exact membrane far field.
-    fn guess_from(&self, prev: &BendingSolution, control: Control, problem: &ShellProblem) -> Guess {
+    fn guess_from(
+        &self,
+        prev: &BendingSolution,
+        control: Control,
+        problem: &ShellProblem,
+    ) -> Guess {
         let ratio = match control {
             Control::Depth(d) => d / prev.delta,
             Control::Force(f) => f / prev.force,
@@ -568,7 +593,9 @@ impl BendingShell {
             return Err(BendingError::NotConverged {
                 control: control.describe(),
                 status: Status::NoConvergence,
-                message: format!("converged to a non-physical branch (Delta = {delta}, F = {force})"),
+                message: format!(
+                    "converged to a non-physical branch (Delta = {delta}, F = {force})"
+                ),
                 stats: sol.stats.clone(),
             });
         }
@@ -609,14 +636,17 @@ impl BendingShell {
         }
         // Minimum hoop stress: the smallest nodal value, refined by bisection on dQ/ds over
         // the neighbouring intervals of the C¹ cubic.
-        let (imin, _) = stt
-            .iter()
-            .enumerate()
-            .skip(1)
-            .fold((1, f64::INFINITY), |(bi, bv), (i, &v)| if v < bv { (i, v) } else { (bi, bv) });
+        let (imin, _) =
+            stt.iter()
+                .enumerate()
+                .skip(1)
+                .fold(
+                    (1, f64::INFINITY),
+                    |(bi, bv), (i, &v)| if v < bv { (i, v) } else { (bi, bv) },
+                );
         let (mut at, mut min) = (rho[imin], stt[imin]);
         let k = imin - 1; // index in sol.x
-        // dQ/ds = dp̃/ds + dd̃/ds − a d(φ + β)/ds.
+                          // dQ/ds = dp̃/ds + dd̃/ds − a d(φ + β)/ds.
         let a = force / (2.0 * PI);
         let dq = |s: f64| {
             let d = sol.interpolant.derivative(s);

@@ -40,7 +40,10 @@ fn linear_stiffness_matches_hankel_transform() {
         let extrap = (2.0 * s1.stiffness() - s2.stiffness()) / k - 1.0;
         eprintln!("tau {tau}: F/D(1e-3) = {:.10}, formula {k:.10}, rel {raw:.3e}, Richardson rel {extrap:.3e}", s1.stiffness());
         assert!(raw.abs() < 5e-3, "tau {tau}: rel error {raw:e}");
-        assert!(extrap.abs() < 2e-4, "tau {tau}: extrapolated rel error {extrap:e}");
+        assert!(
+            extrap.abs() < 2e-4,
+            "tau {tau}: extrapolated rel error {extrap:e}"
+        );
     }
 }
 
@@ -55,8 +58,13 @@ fn truncation_radius_is_invisible() {
         for &d in &[1.0, 4.0, 20.0] {
             let s1 = base.solve_depth(d, prev.as_ref(), 1e-8).expect("converges");
             // The wide solve follows its own continuation path, so its mesh is its own.
-            let wide = base.clone().with_rho_inf(2.0 * s1.rho_inf).expect("valid radius");
-            let s2 = wide.solve_depth(d, prev_wide.as_ref(), 1e-8).expect("converges");
+            let wide = base
+                .clone()
+                .with_rho_inf(2.0 * s1.rho_inf)
+                .expect("valid radius");
+            let s2 = wide
+                .solve_depth(d, prev_wide.as_ref(), 1e-8)
+                .expect("converges");
             let rel = (s2.force / s1.force - 1.0).abs();
             eprintln!(
                 "tau {tau} Delta {d}: rho_inf {:.2} F = {:.12}, rho_inf {:.2} F = {:.12}, rel {rel:.2e}",
@@ -78,16 +86,24 @@ fn large_tau_approaches_membrane() {
     let mut prev: Option<BendingSolution> = None;
     let mut diffs = vec![];
     for &tau in &[100.0, 300.0, 1000.0, 3000.0] {
-        let s = shell(tau).solve_depth(4.0, prev.as_ref(), 1e-7).expect("converges");
+        let s = shell(tau)
+            .solve_depth(4.0, prev.as_ref(), 1e-7)
+            .expect("converges");
         let diff = s.force - MEMBRANE_F4;
-        eprintln!("tau {tau}: F(4) = {:.8}, F - F_membrane = {diff:.3e}, nodes {}", s.force, s.stats.nodes);
+        eprintln!(
+            "tau {tau}: F(4) = {:.8}, F - F_membrane = {diff:.3e}, nodes {}",
+            s.force, s.stats.nodes
+        );
         diffs.push(diff);
         prev = Some(s);
     }
     for w in diffs.windows(2) {
         assert!(w[1].abs() < 0.5 * w[0].abs(), "{diffs:?}");
     }
-    assert!(diffs.iter().all(|&d| d > 0.0), "bending stiffens: {diffs:?}");
+    assert!(
+        diffs.iter().all(|&d| d > 0.0),
+        "bending stiffens: {diffs:?}"
+    );
     assert!(diffs[3] / MEMBRANE_F4 < 1e-3, "{diffs:?}");
 }
 
@@ -121,27 +137,57 @@ fn mirror_buckling_trend() {
     }
 }
 
-
-
-
 #[test]
 fn bad_input_is_a_typed_error() {
-    assert!(matches!(BendingShell::new(0.0, 0.3), Err(BendingError::Tau { .. })));
-    assert!(matches!(BendingShell::new(f64::NAN, 0.3), Err(BendingError::Tau { .. })));
-    assert!(matches!(BendingShell::new(-1.0, 0.3), Err(BendingError::Tau { .. })));
-    assert!(matches!(BendingShell::new(10.0, 0.5), Err(BendingError::Nu { .. })));
-    assert!(matches!(BendingShell::new(10.0, -1.0), Err(BendingError::Nu { .. })));
-    assert!(matches!(BendingShell::new(10.0, f64::NAN), Err(BendingError::Nu { .. })));
+    assert!(matches!(
+        BendingShell::new(0.0, 0.3),
+        Err(BendingError::Tau { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(f64::NAN, 0.3),
+        Err(BendingError::Tau { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(-1.0, 0.3),
+        Err(BendingError::Tau { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(10.0, 0.5),
+        Err(BendingError::Nu { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(10.0, -1.0),
+        Err(BendingError::Nu { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(10.0, f64::NAN),
+        Err(BendingError::Nu { .. })
+    ));
     let sh = shell(10.0);
     for d in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(sh.solve_depth(d, None, 1e-6), Err(BendingError::Depth { .. })));
-        assert!(matches!(sh.solve_force(d, None, 1e-6), Err(BendingError::Force { .. })));
+        assert!(matches!(
+            sh.solve_depth(d, None, 1e-6),
+            Err(BendingError::Depth { .. })
+        ));
+        assert!(matches!(
+            sh.solve_force(d, None, 1e-6),
+            Err(BendingError::Force { .. })
+        ));
     }
     for tol in [0.0, 1e-13, 0.1, f64::NAN] {
-        assert!(matches!(sh.solve_depth(1.0, None, tol), Err(BendingError::Tolerance { .. })));
+        assert!(matches!(
+            sh.solve_depth(1.0, None, tol),
+            Err(BendingError::Tolerance { .. })
+        ));
     }
-    assert!(matches!(sh.clone().with_rho_inf(0.1), Err(BendingError::Truncation { .. })));
-    let msg = BendingShell::new(10.0, 0.7).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(matches!(
+        sh.clone().with_rho_inf(0.1),
+        Err(BendingError::Truncation { .. })
+    ));
+    let msg = BendingShell::new(10.0, 0.7)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert!(msg.contains("0.7") && msg.contains("(-1, 0.5)"), "{msg}");
 }
 
@@ -151,7 +197,12 @@ fn failure_is_reported_not_panicked() {
     let sh = shell(52.5);
     let control = Control::Depth(4.0);
     match sh.attempt(control, None, 1e-8, 300) {
-        Err(BendingError::NotConverged { status, stats, message, .. }) => {
+        Err(BendingError::NotConverged {
+            status,
+            stats,
+            message,
+            ..
+        }) => {
             assert_eq!(status, Status::TooManyNodes, "{message}");
             assert!(stats.nodes > 0 && stats.rounds > 0);
         }
@@ -163,7 +214,9 @@ fn failure_is_reported_not_panicked() {
 #[test]
 fn rhs_jacobian_matches_differences() {
     for control in [Control::Depth(2.0), Control::Force(3.0)] {
-        let pr = BendingShell::new(20.0, 0.3).expect("valid").problem(control);
+        let pr = BendingShell::new(20.0, 0.3)
+            .expect("valid")
+            .problem(control);
         let y = [-0.7, 0.4, -1.3, 0.2, -0.05];
         let p = [2.5];
         for &s in &[-20.0, -3.0, -0.5, 0.3, 2.0] {
@@ -186,7 +239,10 @@ fn rhs_jacobian_matches_differences() {
                 for i in 0..5 {
                     let fd = (fp[i] - fm[i]) / (2.0 * h);
                     let an = if j < 5 { dfdy[i * 5 + j] } else { dfdp[i] };
-                    assert!((fd - an).abs() <= 1e-6 * (1.0 + an.abs()), "s {s} d f{i}/d y{j}: {an} vs {fd}");
+                    assert!(
+                        (fd - an).abs() <= 1e-6 * (1.0 + an.abs()),
+                        "s {s} d f{i}/d y{j}: {an} vs {fd}"
+                    );
                 }
             }
         }
@@ -198,8 +254,14 @@ fn rhs_jacobian_matches_differences() {
 #[test]
 fn boundary_values_and_poisson_ratio() {
     let d = 3.0;
-    let a = BendingShell::new(30.0, 0.0).expect("valid").solve_depth(d, None, 1e-8).expect("converges");
-    let b = BendingShell::new(30.0, 0.45).expect("valid").solve_depth(d, None, 1e-8).expect("converges");
+    let a = BendingShell::new(30.0, 0.0)
+        .expect("valid")
+        .solve_depth(d, None, 1e-8)
+        .expect("converges");
+    let b = BendingShell::new(30.0, 0.45)
+        .expect("valid")
+        .solve_depth(d, None, 1e-8)
+        .expect("converges");
     assert!((a.force / b.force - 1.0).abs() < 1e-12);
     for s in [&a, &b] {
         // The first mesh node is the core radius ρ₀ (the ρ = 0 entry is the limit).
@@ -214,7 +276,12 @@ fn boundary_values_and_poisson_ratio() {
         assert!((s.sigma_rr[n] - (0.5 - a / (r * r))).abs() < 1e-9);
         assert!((s.sigma_tt[n] - (0.5 + a / (r * r))).abs() < 1e-9);
         assert!(s.z[n].abs() < 1e-9);
-        assert!(s.z.iter().chain(&s.u_r).chain(&s.sigma_tt).all(|v| v.is_finite()));
+        assert!(s
+            .z
+            .iter()
+            .chain(&s.u_r)
+            .chain(&s.sigma_tt)
+            .all(|v| v.is_finite()));
     }
     let i = a.rho.iter().position(|&r| r > 1.0).expect("mesh reaches 1");
     assert!((a.u_r[i] - b.u_r[i]).abs() > 1e-3, "nu must change u_r");
@@ -228,9 +295,17 @@ fn boundary_values_and_poisson_ratio() {
 fn force_control_inverts_depth_control() {
     let sh = shell(52.5);
     let by_depth = sh.solve_depth(2.0, None, 1e-8).expect("converges");
-    let by_force = sh.solve_force(by_depth.force, None, 1e-8).expect("converges");
-    assert!((by_force.delta - 2.0).abs() < 1e-6, "Delta = {}", by_force.delta);
-    let again = sh.solve_force(1.5 * by_depth.force, Some(&by_depth), 1e-8).expect("converges");
+    let by_force = sh
+        .solve_force(by_depth.force, None, 1e-8)
+        .expect("converges");
+    assert!(
+        (by_force.delta - 2.0).abs() < 1e-6,
+        "Delta = {}",
+        by_force.delta
+    );
+    let again = sh
+        .solve_force(1.5 * by_depth.force, Some(&by_depth), 1e-8)
+        .expect("converges");
     assert!(again.delta > 2.0);
 }
 
@@ -241,7 +316,31 @@ fn hoop_stress_turns_compressive_near_membrane_threshold() {
     let sh = shell(1000.0);
     let below = sh.solve_depth(2.4, None, 1e-7).expect("converges");
     let above = sh.solve_depth(2.7, Some(&below), 1e-7).expect("converges");
-    eprintln!("min hoop: {} at {} (Delta 2.4), {} at {} (Delta 2.7)", below.min_hoop_stress, below.min_hoop_at, above.min_hoop_stress, above.min_hoop_at);
+    eprintln!(
+        "min hoop: {} at {} (Delta 2.4), {} at {} (Delta 2.7)",
+        below.min_hoop_stress, below.min_hoop_at, above.min_hoop_stress, above.min_hoop_at
+    );
     assert!(below.min_hoop_stress > 0.0 && above.min_hoop_stress < 0.0);
     assert!((above.min_hoop_at - 0.6).abs() < 0.1);
+}
+/// The truncation error decays exponentially in ρ∞ (so the test above is not vacuous: a
+/// short ρ∞ is visible), about like exp(−2μρ∞), μ = √2 here.
+#[test]
+fn truncation_error_decays_exponentially() {
+    let base = shell(52.5);
+    let reference = base.solve_depth(4.0, None, 1e-8).expect("converges");
+    let mut errs = vec![];
+    for r in [3.0, 4.0, 5.0, 6.0, 8.0] {
+        let s = base
+            .clone()
+            .with_rho_inf(r)
+            .and_then(|b| b.solve_depth(4.0, None, 1e-8))
+            .expect("converges");
+        errs.push((s.force / reference.force - 1.0).abs());
+    }
+    eprintln!("rho_inf = 3, 4, 5, 6, 8: |F/F_ref - 1| = {errs:?}");
+    assert!(errs[0] > 1e-5, "{errs:?}");
+    for w in errs.windows(2) {
+        assert!(w[1] < 0.1 * w[0], "{errs:?}");
+    }
 }
