@@ -6,6 +6,8 @@ use super::*;
 /// F(Δ = 4) of the membrane shell (τ = ∞), from the independent scipy computation in
 /// `bench/REFERENCE.md` (section B, `bench/ref_axisym.py`; trusted to ~1e-10).
 const MEMBRANE_F4: f64 = 6.40834579865;
+/// The membrane's minimum hoop stress at Δ = 4 and where it is attained (same source).
+const MEMBRANE_MIN_HOOP4: (f64, f64) = (-0.1656789019, 0.8336788714);
 
 fn shell(tau: f64) -> BendingShell {
     BendingShell::new(tau, 0.3).expect("valid parameters")
@@ -26,22 +28,26 @@ fn linear_stiffness_formula_limits() {
 }
 
 /// Small-Δ stiffness against the Hankel-transform formula, at the brief's τ and on the
-/// τ < 4 (arctan) branch. The O(Δ) nonlinear correction is removed by Richardson
-/// extrapolation from Δ = 1e-3 and 2e-3.
+/// τ < 4 (arctan) branch: F/Δ at Δ = 1e-3 within 0.5%, and, with the O(Δ) nonlinear
+/// correction removed by Richardson extrapolation from Δ = 1e-4 and 2e-4, within 2e-6
+/// (there the residual control is effectively absolute, hence tol = 1e-10).
 #[test]
 fn linear_stiffness_matches_hankel_transform() {
     for &tau in &[0.5, 2.0, 5.0, 10.0, 52.5, 378.0] {
         let sh = shell(tau);
-        let d = 1e-3;
-        let s1 = sh.solve_depth(d, None, 1e-8).expect("converges");
-        let s2 = sh.solve_depth(2.0 * d, Some(&s1), 1e-8).expect("converges");
         let k = linear_stiffness(tau);
-        let raw = s1.stiffness() / k - 1.0;
+        let s0 = sh.solve_depth(1e-3, None, 1e-8).expect("converges");
+        let s1 = sh.solve_depth(1e-4, Some(&s0), 1e-10).expect("converges");
+        let s2 = sh.solve_depth(2e-4, Some(&s1), 1e-10).expect("converges");
+        let raw = s0.stiffness() / k - 1.0;
         let extrap = (2.0 * s1.stiffness() - s2.stiffness()) / k - 1.0;
-        eprintln!("tau {tau}: F/D(1e-3) = {:.10}, formula {k:.10}, rel {raw:.3e}, Richardson rel {extrap:.3e}", s1.stiffness());
+        eprintln!(
+            "tau {tau}: F/Delta(1e-3) = {:.10}, formula {k:.10}, rel {raw:.3e}; Richardson(1e-4, 2e-4) rel {extrap:.3e}",
+            s0.stiffness()
+        );
         assert!(raw.abs() < 5e-3, "tau {tau}: rel error {raw:e}");
         assert!(
-            extrap.abs() < 2e-4,
+            extrap.abs() < 2e-6,
             "tau {tau}: extrapolated rel error {extrap:e}"
         );
     }
@@ -85,17 +91,27 @@ fn truncation_radius_is_invisible() {
 fn large_tau_approaches_membrane() {
     let mut prev: Option<BendingSolution> = None;
     let mut diffs = vec![];
+    let mut hoop = vec![];
     for &tau in &[100.0, 300.0, 1000.0, 3000.0] {
         let s = shell(tau)
             .solve_depth(4.0, prev.as_ref(), 1e-7)
             .expect("converges");
         let diff = s.force - MEMBRANE_F4;
+        let dh = (s.min_hoop_stress - MEMBRANE_MIN_HOOP4.0).abs()
+            + (s.min_hoop_at - MEMBRANE_MIN_HOOP4.1).abs();
         eprintln!(
-            "tau {tau}: F(4) = {:.8}, F - F_membrane = {diff:.3e}, nodes {}",
-            s.force, s.stats.nodes
+            "tau {tau}: F(4) = {:.8}, F - F_membrane = {diff:.3e}; min sigma_tt {:.6} at {:.5}; nodes {}",
+            s.force, s.min_hoop_stress, s.min_hoop_at, s.stats.nodes
         );
         diffs.push(diff);
+        hoop.push(dh);
         prev = Some(s);
+    }
+    for w in hoop.windows(2) {
+        assert!(
+            w[1] < w[0],
+            "min hoop stress must approach the membrane's: {hoop:?}"
+        );
     }
     for w in diffs.windows(2) {
         assert!(w[1].abs() < 0.5 * w[0].abs(), "{diffs:?}");
