@@ -5,6 +5,7 @@
 //! elastic shells*, EPL 2015 (main text and supplementary information, "SI" below):
 //!
 //! - [`scales`]: SI units and the dimensionless variables of the SI;
+//! - [`bending`]: the axisymmetric shell with bending (finite τ);
 //! - [`membrane`]: the axisymmetric membrane shell (τ = ∞), hoop stress allowed to turn
 //!   compressive; [`onset`]: where it first does (Δ_c, ρ_c);
 //! - [`tension_field`]: the wrinkled shell (far-from-threshold tension field);
@@ -12,6 +13,7 @@
 //! - [`energies`]: gas work, stretching, the slaving condition and the wrinkle number.
 
 pub mod asymptotics;
+pub mod bending;
 pub mod continuation;
 pub mod energies;
 pub mod membrane;

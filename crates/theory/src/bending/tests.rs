@@ -1,0 +1,362 @@
+//! Tests of the bending model against independent truth: the Hankel-transform linear
+//! stiffness, truncation independence, the membrane limit (scipy reference), mirror buckling.
+
+use super::*;
+
+/// F(Δ = 4) of the membrane shell (τ = ∞), from the independent scipy computation in
+/// `bench/REFERENCE.md` (section B, `bench/ref_axisym.py`; trusted to ~1e-10).
+const MEMBRANE_F4: f64 = 6.40834579865;
+/// The membrane's minimum hoop stress at Δ = 4 and where it is attained (same source).
+const MEMBRANE_MIN_HOOP4: (f64, f64) = (-0.1656789019, 0.8336788714);
+
+fn shell(tau: f64) -> BendingShell {
+    BendingShell::new(tau, 0.3).expect("valid parameters")
+}
+
+#[test]
+fn linear_stiffness_formula_limits() {
+    // Continuity through τ = 4 and the two branches.
+    assert!((linear_stiffness(4.0 + 1e-7) - PI).abs() < 1e-5);
+    assert!((linear_stiffness(4.0 - 1e-7) - PI).abs() < 1e-5);
+    // τ = 2: s' = √3, π√3/(π/3) = 3√3.
+    assert!((linear_stiffness(2.0) - 3.0 * 3f64.sqrt()).abs() < 1e-12);
+    // Reissner: τ F/Δ → 8 as τ → 0.
+    assert!((1e-4 * linear_stiffness(1e-4) - 8.0).abs() < 1e-3);
+    // Membrane: F/Δ ≈ π/ln(τ/2) as τ → ∞.
+    let t = 1e4;
+    assert!((linear_stiffness(t) * (t / 2.0).ln() / PI - 1.0).abs() < 1e-6);
+}
+
+/// Small-Δ stiffness against the Hankel-transform formula, at the brief's τ and on the
+/// τ < 4 (arctan) branch: F/Δ at Δ = 1e-3 within 0.5%, and, with the O(Δ) nonlinear
+/// correction removed by Richardson extrapolation from Δ = 1e-4 and 2e-4, within 2e-6
+/// (there the residual control is effectively absolute, hence tol = 1e-10).
+#[test]
+fn linear_stiffness_matches_hankel_transform() {
+    for &tau in &[0.5, 2.0, 5.0, 10.0, 52.5, 378.0] {
+        let sh = shell(tau);
+        let k = linear_stiffness(tau);
+        let s0 = sh.solve_depth(1e-3, None, 1e-8).expect("converges");
+        let s1 = sh.solve_depth(1e-4, Some(&s0), 1e-10).expect("converges");
+        let s2 = sh.solve_depth(2e-4, Some(&s1), 1e-10).expect("converges");
+        let raw = s0.stiffness() / k - 1.0;
+        let extrap = (2.0 * s1.stiffness() - s2.stiffness()) / k - 1.0;
+        eprintln!(
+            "tau {tau}: F/Delta(1e-3) = {:.10}, formula {k:.10}, rel {raw:.3e}; Richardson(1e-4, 2e-4) rel {extrap:.3e}",
+            s0.stiffness()
+        );
+        assert!(raw.abs() < 5e-3, "tau {tau}: rel error {raw:e}");
+        assert!(
+            extrap.abs() < 2e-6,
+            "tau {tau}: extrapolated rel error {extrap:e}"
+        );
+    }
+}
+
+/// Doubling the truncation radius changes F by < 1e-6 relative (the far-field conditions
+/// make the truncation error ~exp(−2μρ∞)).
+#[test]
+fn truncation_radius_is_invisible() {
+    for &tau in &[5.0, 52.5] {
+        let base = shell(tau);
+        let mut prev: Option<BendingSolution> = None;
+        let mut prev_wide: Option<BendingSolution> = None;
+        for &d in &[1.0, 4.0, 20.0] {
+            let s1 = base.solve_depth(d, prev.as_ref(), 1e-8).expect("converges");
+            // The wide solve follows its own continuation path, so its mesh is its own.
+            let wide = base
+                .clone()
+                .with_rho_inf(2.0 * s1.rho_inf)
+                .expect("valid radius");
+            let s2 = wide
+                .solve_depth(d, prev_wide.as_ref(), 1e-8)
+                .expect("converges");
+            let rel = (s2.force / s1.force - 1.0).abs();
+            eprintln!(
+                "tau {tau} Delta {d}: rho_inf {:.2} F = {:.12}, rho_inf {:.2} F = {:.12}, rel {rel:.2e}",
+                s1.rho_inf, s1.force, s2.rho_inf, s2.force
+            );
+            assert!(rel < 1e-6, "tau {tau}, Delta {d}: rel change {rel:e}");
+            // The far field really is reached: Z(ρ∞) and Z'(ρ∞) vanish.
+            let n = s1.z.len() - 1;
+            assert!(s1.z[n].abs() < 1e-8 * d && s1.slope[n].abs() < 1e-8 * d);
+            prev = Some(s1);
+            prev_wide = Some(s2);
+        }
+    }
+}
+
+/// As τ → ∞, F(Δ = 4) approaches the membrane value, monotonically.
+#[test]
+fn large_tau_approaches_membrane() {
+    let mut prev: Option<BendingSolution> = None;
+    let mut diffs = vec![];
+    let mut hoop = vec![];
+    for &tau in &[100.0, 300.0, 1000.0, 3000.0] {
+        let s = shell(tau)
+            .solve_depth(4.0, prev.as_ref(), 1e-7)
+            .expect("converges");
+        let diff = s.force - MEMBRANE_F4;
+        let dh = (s.min_hoop_stress - MEMBRANE_MIN_HOOP4.0).abs()
+            + (s.min_hoop_at - MEMBRANE_MIN_HOOP4.1).abs();
+        eprintln!(
+            "tau {tau}: F(4) = {:.8}, F - F_membrane = {diff:.3e}; min sigma_tt {:.6} at {:.5}; nodes {}",
+            s.force, s.min_hoop_stress, s.min_hoop_at, s.stats.nodes
+        );
+        diffs.push(diff);
+        hoop.push(dh);
+        prev = Some(s);
+    }
+    for w in hoop.windows(2) {
+        assert!(
+            w[1] < w[0],
+            "min hoop stress must approach the membrane's: {hoop:?}"
+        );
+    }
+    for w in diffs.windows(2) {
+        assert!(w[1].abs() < 0.5 * w[0].abs(), "{diffs:?}");
+    }
+    assert!(
+        diffs.iter().all(|&d| d > 0.0),
+        "bending stiffens: {diffs:?}"
+    );
+    assert!(diffs[3] / MEMBRANE_F4 < 1e-3, "{diffs:?}");
+}
+
+/// Mirror buckling: F/Δ → π as Δ → ∞ (the trend, not the value). Prints the table.
+#[test]
+#[ignore = "slow: a sweep to Delta = 100 (run with --ignored --nocapture)"]
+fn mirror_buckling_trend() {
+    for &tau in &[52.5, 378.0] {
+        let sh = shell(tau);
+        let deltas = [5.0, 10.0, 20.0, 50.0, 100.0];
+        let (sols, err) = sh.sweep_depth(&deltas, 1e-6);
+        assert!(err.is_none(), "tau {tau}: {err:?}");
+        eprintln!("tau = {tau}");
+        eprintln!("  Delta      F/Delta     pi - F/Delta   min sigma_tt (at rho)   nodes");
+        for s in &sols {
+            eprintln!(
+                "  {:6.1}   {:.6}   {:.6}     {:+.4} ({:.3})        {}",
+                s.delta,
+                s.stiffness(),
+                PI - s.stiffness(),
+                s.min_hoop_stress,
+                s.min_hoop_at,
+                s.stats.nodes
+            );
+        }
+        let gaps: Vec<f64> = sols.iter().map(|s| PI - s.stiffness()).collect();
+        for w in gaps.windows(2) {
+            assert!(w[1] < w[0], "tau {tau}: F/Delta must approach pi: {gaps:?}");
+        }
+        assert!(gaps.iter().all(|&g| g > 0.0), "from below: {gaps:?}");
+    }
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    assert!(matches!(
+        BendingShell::new(0.0, 0.3),
+        Err(BendingError::Tau { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(f64::NAN, 0.3),
+        Err(BendingError::Tau { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(-1.0, 0.3),
+        Err(BendingError::Tau { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(10.0, 0.5),
+        Err(BendingError::Nu { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(10.0, -1.0),
+        Err(BendingError::Nu { .. })
+    ));
+    assert!(matches!(
+        BendingShell::new(10.0, f64::NAN),
+        Err(BendingError::Nu { .. })
+    ));
+    let sh = shell(10.0);
+    for d in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            sh.solve_depth(d, None, 1e-6),
+            Err(BendingError::Depth { .. })
+        ));
+        assert!(matches!(
+            sh.solve_force(d, None, 1e-6),
+            Err(BendingError::Force { .. })
+        ));
+    }
+    for tol in [0.0, 1e-13, 0.1, f64::NAN] {
+        assert!(matches!(
+            sh.solve_depth(1.0, None, tol),
+            Err(BendingError::Tolerance { .. })
+        ));
+    }
+    assert!(matches!(
+        sh.clone().with_rho_inf(0.1),
+        Err(BendingError::Truncation { .. })
+    ));
+    let msg = BendingShell::new(10.0, 0.7)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(msg.contains("0.7") && msg.contains("(-1, 0.5)"), "{msg}");
+}
+
+/// A solve that cannot converge is an error value with status and statistics, not a panic.
+#[test]
+fn failure_is_reported_not_panicked() {
+    let sh = shell(52.5);
+    let control = Control::Depth(4.0);
+    match sh.attempt(control, None, 1e-8, 300) {
+        Err(BendingError::NotConverged {
+            status,
+            stats,
+            message,
+            ..
+        }) => {
+            assert_eq!(status, Status::TooManyNodes, "{message}");
+            assert!(stats.nodes > 0 && stats.rounds > 0);
+        }
+        other => panic!("expected NotConverged, got {:?}", other.map(|s| s.force)),
+    }
+}
+
+/// The analytic Jacobian of the right-hand side agrees with central differences.
+#[test]
+fn rhs_jacobian_matches_differences() {
+    for control in [Control::Depth(2.0), Control::Force(3.0)] {
+        let pr = BendingShell::new(20.0, 0.3)
+            .expect("valid")
+            .problem(control);
+        let y = [-0.7, 0.4, -1.3, 0.2, -0.05];
+        let p = [2.5];
+        for &s in &[-20.0, -3.0, -0.5, 0.3, 2.0] {
+            let mut dfdy = [0.0; 25];
+            let mut dfdp = [0.0; 5];
+            assert!(pr.rhs_jacobian(s, &y, &p, &mut dfdy, &mut dfdp));
+            let (mut fp, mut fm) = ([0.0; 5], [0.0; 5]);
+            for j in 0..6 {
+                let h = 1e-6;
+                let (mut yp, mut ym, mut pp, mut pm) = (y, y, p, p);
+                if j < 5 {
+                    yp[j] += h;
+                    ym[j] -= h;
+                } else {
+                    pp[0] += h;
+                    pm[0] -= h;
+                }
+                pr.rhs(s, &yp, &pp, &mut fp);
+                pr.rhs(s, &ym, &pm, &mut fm);
+                for i in 0..5 {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    let an = if j < 5 { dfdy[i * 5 + j] } else { dfdp[i] };
+                    assert!(
+                        (fd - an).abs() <= 1e-6 * (1.0 + an.abs()),
+                        "s {s} d f{i}/d y{j}: {an} vs {fd}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Boundary conditions and the radial displacement: Z(0) = −Δ, Z'(0) = 0, u_r(0) = 0
+/// automatically for every ν, and ν changes u_r but not F.
+#[test]
+fn boundary_values_and_poisson_ratio() {
+    let d = 3.0;
+    let a = BendingShell::new(30.0, 0.0)
+        .expect("valid")
+        .solve_depth(d, None, 1e-8)
+        .expect("converges");
+    let b = BendingShell::new(30.0, 0.45)
+        .expect("valid")
+        .solve_depth(d, None, 1e-8)
+        .expect("converges");
+    assert!((a.force / b.force - 1.0).abs() < 1e-12);
+    for s in [&a, &b] {
+        // The first mesh node is the core radius ρ₀ (the ρ = 0 entry is the limit).
+        // (there Z' ≈ (c/2)ρ₀ ln(1/ρ₀) ≈ 4e-7 and u_r = O(ρ₀)).
+        assert!((s.z[1] + d).abs() < 1e-12 && s.slope[1].abs() < 1e-6);
+        assert!(s.u_r[1].abs() < 1e-8 && s.u_r[1].is_finite());
+        assert!(s.rho[1] == s.core_radius());
+        // Far field: the exact membrane state Ψ₀ = ρ/2 − F/(2πρ).
+        let n = s.rho.len() - 1;
+        let r = s.rho[n];
+        let a = s.force / (2.0 * PI);
+        assert!((s.sigma_rr[n] - (0.5 - a / (r * r))).abs() < 1e-9);
+        assert!((s.sigma_tt[n] - (0.5 + a / (r * r))).abs() < 1e-9);
+        assert!(s.z[n].abs() < 1e-9);
+        assert!(s
+            .z
+            .iter()
+            .chain(&s.u_r)
+            .chain(&s.sigma_tt)
+            .all(|v| v.is_finite()));
+    }
+    let i = a.rho.iter().position(|&r| r > 1.0).expect("mesh reaches 1");
+    assert!((a.u_r[i] - b.u_r[i]).abs() > 1e-3, "nu must change u_r");
+    // u_r = ρ(σ_θθ − νσ_rr − Z) by definition; check against the stored profiles.
+    let r = b.rho[i];
+    assert!((b.u_r[i] - r * (b.sigma_tt[i] - 0.45 * b.sigma_rr[i] - b.z[i])).abs() < 1e-12);
+}
+
+/// Prescribing the force returns the depth that produced it.
+#[test]
+fn force_control_inverts_depth_control() {
+    let sh = shell(52.5);
+    let by_depth = sh.solve_depth(2.0, None, 1e-8).expect("converges");
+    let by_force = sh
+        .solve_force(by_depth.force, None, 1e-8)
+        .expect("converges");
+    assert!(
+        (by_force.delta - 2.0).abs() < 1e-6,
+        "Delta = {}",
+        by_force.delta
+    );
+    let again = sh
+        .solve_force(1.5 * by_depth.force, Some(&by_depth), 1e-8)
+        .expect("converges");
+    assert!(again.delta > 2.0);
+}
+
+/// The hoop stress turns compressive near Δ_c ≈ 2.52 at large τ (membrane reference
+/// Δ_c = 2.5196, ρ_c = 0.5725 in bench/REFERENCE.md); bending delays it slightly.
+#[test]
+fn hoop_stress_turns_compressive_near_membrane_threshold() {
+    let sh = shell(1000.0);
+    let below = sh.solve_depth(2.4, None, 1e-7).expect("converges");
+    let above = sh.solve_depth(2.7, Some(&below), 1e-7).expect("converges");
+    eprintln!(
+        "min hoop: {} at {} (Delta 2.4), {} at {} (Delta 2.7)",
+        below.min_hoop_stress, below.min_hoop_at, above.min_hoop_stress, above.min_hoop_at
+    );
+    assert!(below.min_hoop_stress > 0.0 && above.min_hoop_stress < 0.0);
+    assert!((above.min_hoop_at - 0.6).abs() < 0.1);
+}
+/// The truncation error decays exponentially in ρ∞ (so the test above is not vacuous: a
+/// short ρ∞ is visible), about like exp(−2μρ∞), μ = √2 here.
+#[test]
+fn truncation_error_decays_exponentially() {
+    let base = shell(52.5);
+    let reference = base.solve_depth(4.0, None, 1e-8).expect("converges");
+    let mut errs = vec![];
+    for r in [3.0, 4.0, 5.0, 6.0, 8.0] {
+        let s = base
+            .clone()
+            .with_rho_inf(r)
+            .and_then(|b| b.solve_depth(4.0, None, 1e-8))
+            .expect("converges");
+        errs.push((s.force / reference.force - 1.0).abs());
+    }
+    eprintln!("rho_inf = 3, 4, 5, 6, 8: |F/F_ref - 1| = {errs:?}");
+    assert!(errs[0] > 1e-5, "{errs:?}");
+    for w in errs.windows(2) {
+        assert!(w[1] < 0.1 * w[0], "{errs:?}");
+    }
+}
