@@ -30,6 +30,8 @@ enum Command {
     Wrinkles(commands::wrinkles::WrinklesArgs),
     /// Reproduce the paper's figures 2-4 and its table of constants.
     Paper(commands::paper::PaperArgs),
+    /// The force curve of a physical shell in SI units (defaults: the paper's sphere).
+    Curve(commands::curve::CurveArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -39,6 +41,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Constants(a) => commands::constants::run(a),
         Command::Wrinkles(a) => commands::wrinkles::run(a),
         Command::Paper(a) => commands::paper::run(a),
+        Command::Curve(a) => commands::curve::run(a),
     }
 }
 

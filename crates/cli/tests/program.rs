@@ -11,14 +11,26 @@ fn run(args: &[&str]) -> Output {
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = run(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
 #[test]
 fn axisym_json_has_the_documented_fields() {
     let v = json(&["axisym", "--delta", "4", "--json"]);
-    for key in ["delta", "tau", "nu", "force", "hoop_min", "rho_hoop_min", "compressive_zone"] {
+    for key in [
+        "delta",
+        "tau",
+        "nu",
+        "force",
+        "hoop_min",
+        "rho_hoop_min",
+        "compressive_zone",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     // F(4) = 6.40834579865 (bench/REFERENCE.md, an independent scipy computation).
@@ -39,7 +51,15 @@ fn ft_and_constants_json() {
     assert!((v["l_outer"].as_f64().expect("number") / 2.80620065464 - 1.0).abs() < 1e-6);
     let c = json(&["constants", "--json"]);
     assert!((c["stiffness"].as_f64().expect("number") - 1.990001).abs() < 1e-6);
-    for key in ["lambda_outer", "mu", "core_a", "core_f", "lambda_inner", "gas_work", "gas_work_mirror"] {
+    for key in [
+        "lambda_outer",
+        "mu",
+        "core_a",
+        "core_f",
+        "lambda_inner",
+        "gas_work",
+        "gas_work_mirror",
+    ] {
         assert!(c[key].is_number(), "missing {key}");
     }
 }
@@ -74,14 +94,20 @@ fn bad_input_is_a_one_line_error() {
         (&["ft", "--delta", "inf"], "inf"),
         (&["wrinkles", "--delta", "15", "--tau", "-3"], "-3"),
         (&["wrinkles", "--delta", "1"], "axisym"),
-        (&["paper", "--sim", "/nonexistent/sim.csv", "--out", "/tmp"], "/nonexistent/sim.csv"),
+        (
+            &["paper", "--sim", "/nonexistent/sim.csv", "--out", "/tmp"],
+            "/nonexistent/sim.csv",
+        ),
     ];
     for (args, needle) in cases {
         let out = run(args);
         assert!(!out.status.success(), "{args:?} succeeded");
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err:?} should name {needle:?}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: {err:?} should name {needle:?}"
+        );
         assert!(out.stdout.is_empty(), "{args:?} wrote to stdout");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
@@ -91,16 +117,46 @@ fn bad_input_is_a_one_line_error() {
 fn paper_writes_every_figure_and_the_table() {
     let dir = std::env::temp_dir().join(format!("shellindent-paper-{}", std::process::id()));
     let sim = dir.with_extension("sim.csv");
-    std::fs::write(&sim, "figure,label,x,y\nfig3,τ = 52.5,5,8.9\nfig3,τ = 52.5,10,18\n").expect("write");
-    let out = run(&["paper", "--out", dir.to_str().expect("utf-8"), "--sim", sim.to_str().expect("utf-8")]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for f in ["fig2.svg", "fig2.png", "fig3.svg", "fig3.png", "fig4.svg", "fig4.png", "table.md", "table.json"] {
+    std::fs::write(
+        &sim,
+        "figure,label,x,y\nfig3,τ = 52.5,5,8.9\nfig3,τ = 52.5,10,18\n",
+    )
+    .expect("write");
+    let out = run(&[
+        "paper",
+        "--out",
+        dir.to_str().expect("utf-8"),
+        "--sim",
+        sim.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "fig2.svg",
+        "fig2.png",
+        "fig3.svg",
+        "fig3.png",
+        "fig4.svg",
+        "fig4.png",
+        "table.md",
+        "table.json",
+    ] {
         let p = dir.join(f);
-        assert!(p.metadata().map(|m| m.len() > 100).unwrap_or(false), "{f} missing or empty");
+        assert!(
+            p.metadata().map(|m| m.len() > 100).unwrap_or(false),
+            "{f} missing or empty"
+        );
     }
     let csvs = std::fs::read_dir(&dir)
         .expect("listing")
-        .filter(|e| e.as_ref().map(|e| e.path().extension().is_some_and(|x| x == "csv")).unwrap_or(false))
+        .filter(|e| {
+            e.as_ref()
+                .map(|e| e.path().extension().is_some_and(|x| x == "csv"))
+                .unwrap_or(false)
+        })
         .count();
     assert!(csvs >= 12, "{csvs} CSV files");
     let svg = std::fs::read_to_string(dir.join("fig3.svg")).expect("svg");
@@ -112,7 +168,8 @@ fn paper_writes_every_figure_and_the_table() {
         .to_string_lossy()
         .ends_with(".tmp")));
     let table: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("table.json")).expect("json")).expect("valid");
+        serde_json::from_str(&std::fs::read_to_string(dir.join("table.json")).expect("json"))
+            .expect("valid");
     let rows = table["constants"].as_array().expect("rows");
     let agree = rows.iter().filter(|r| r["agrees"] == true).count();
     assert!(agree >= rows.len() - 1, "{agree} of {} agree", rows.len());

@@ -6,6 +6,7 @@ use crate::ranges;
 use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::{json, Map, Value};
+use shellindent_theory::bending::{linear_stiffness, BendingShell, BendingSolution};
 use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
 
 /// The axisymmetric (unwrinkled) shell: force, hoop stress and the compressive zone.
@@ -119,7 +120,81 @@ pub fn run(a: AxisymArgs) -> Result<()> {
     output::print(&records, format, UNITS, Some("membrane shell (τ = ∞)"))
 }
 
+/// The annulus where σ_θθ < 0 in a solution of the model with bending, from its mesh
+/// (ends refined by bisection on the interpolant).
+pub fn bending_zone(s: &BendingSolution) -> Option<(f64, f64)> {
+    if s.min_hoop_stress >= 0.0 {
+        return None;
+    }
+    let hoop = |r: f64| s.eval(r)[3];
+    let i = s.sigma_tt.iter().position(|&v| v < 0.0)?;
+    let j = s.sigma_tt.iter().rposition(|&v| v < 0.0)?;
+    let root = |mut pos: f64, mut neg: f64| {
+        for _ in 0..100 {
+            let mid = 0.5 * (pos + neg);
+            if hoop(mid) < 0.0 {
+                neg = mid;
+            } else {
+                pos = mid;
+            }
+        }
+        0.5 * (pos + neg)
+    };
+    let lo = if i > 0 {
+        root(s.rho[i - 1], s.rho[i])
+    } else {
+        s.rho[0]
+    };
+    let hi = if j + 1 < s.rho.len() {
+        root(s.rho[j + 1], s.rho[j])
+    } else {
+        s.rho[j]
+    };
+    Some((lo, hi))
+}
+
+fn bending_record(s: &BendingSolution) -> Map<String, Value> {
+    record(vec![
+        ("delta", num(s.delta)),
+        ("tau", num(s.tau)),
+        ("nu", num(s.nu)),
+        ("force", num(s.force)),
+        ("hoop_min", num(s.min_hoop_stress)),
+        ("rho_hoop_min", num(s.min_hoop_at)),
+        (
+            "compressive_zone",
+            bending_zone(s)
+                .map(|(a, b)| json!([a, b]))
+                .unwrap_or(Value::Null),
+        ),
+    ])
+}
+
 /// The model with bending (finite τ).
-pub fn bending(_tau: f64, _nu: f64, _deltas: &[f64], _onset: bool, _format: Format) -> Result<()> {
-    bail!("the axisymmetric model with bending (--tau) is not available in this build")
+pub fn bending(tau: f64, nu: f64, deltas: &[f64], onset: bool, format: Format) -> Result<()> {
+    let model = BendingShell::new(tau, nu)?;
+    let note = format!(
+        "with bending, τ = {tau}; linear stiffness F/Δ = {:.6} (small Δ)",
+        linear_stiffness(tau)
+    );
+    if onset {
+        let s = model.compression_onset(1e-8)?;
+        let rec = record(vec![
+            ("delta_c", num(s.delta)),
+            ("rho_c", num(s.min_hoop_at)),
+            ("force_c", num(s.force)),
+            ("tau", num(tau)),
+        ]);
+        return output::print(&[rec], format, UNITS, Some(&note));
+    }
+    let progress = Progress::new("axisym", deltas.len());
+    let mut records = vec![];
+    let mut last: Option<BendingSolution> = None;
+    for (i, &d) in deltas.iter().enumerate() {
+        let s = model.solve_depth(d, last.as_ref(), 1e-6)?;
+        records.push(bending_record(&s));
+        last = Some(s);
+        progress.tick(i + 1);
+    }
+    output::print(&records, format, UNITS, Some(&note))
 }

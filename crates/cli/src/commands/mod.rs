@@ -2,6 +2,7 @@
 
 pub mod axisym;
 pub mod constants;
+pub mod curve;
 pub mod paper;
 pub mod tension_field;
 pub mod wrinkles;
