@@ -149,6 +149,13 @@ pub fn run(a: CurveArgs) -> Result<()> {
             (tau * tau).exp()
         ));
     }
+    if depths[depths.len() - 1] > 0.1 * a.radius {
+        warnings.push(format!(
+            "depths up to {} m are not ≪ R = {} m: the shallow-shell equations assume δ ≪ R",
+            depths[depths.len() - 1],
+            a.radius
+        ));
+    }
     let progress = Progress::new("curve", depths.len());
     let ft_model = TensionField::default();
     let mut last_b: Option<BendingSolution> = None;
