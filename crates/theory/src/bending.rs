@@ -262,6 +262,9 @@ fn stresses(force: f64, rho: f64, pt: f64, dt: f64) -> (f64, f64) {
     (0.5 - a * phi(rho) + pt, dt - a * beta(rho))
 }
 
+/// Above this τ a solve without a guess continues in τ from here.
+const TAU_DIRECT: f64 = 300.0;
+
 /// Largest mesh of one solve.
 const MAX_NODES: usize = 50_000;
 
@@ -720,6 +723,21 @@ impl BendingShell {
         guess: Option<&BendingSolution>,
         tol: f64,
     ) -> Result<BendingSolution, BendingError> {
+        // Without a guess, a large τ is reached by continuation in τ from TAU_DIRECT
+        // (factors of 3): a fresh guess has no bending layer and costs many more rounds.
+        if guess.is_none() && self.tau > TAU_DIRECT {
+            let mut t = TAU_DIRECT;
+            let mut g: Option<BendingSolution> = None;
+            while t < self.tau {
+                let sh = BendingShell {
+                    tau: t,
+                    ..self.clone()
+                };
+                g = Some(sh.solve_controlled(target, g.as_ref(), tol)?);
+                t *= 3.0;
+            }
+            return self.solve_controlled(target, g.as_ref(), tol);
+        }
         let first = self.attempt(target, guess, tol, MAX_NODES);
         let first_err = match first {
             Ok(s) => return Ok(s),
@@ -797,8 +815,13 @@ impl BendingShell {
 
     /// Solve at prescribed depth Δ > 0 (SI eqs. (fvk1:p>0), (fvk2:p>0)); the unknown is F.
     ///
-    /// `guess`: a previous solution (any Δ, same or other τ) for continuation. `tol`: the
-    /// solver's RMS residual tolerance, in [1e-12, 1e-2] (1e-6 gives F to ~1e-7).
+    /// `guess`: a previous solution (any Δ, same or other τ) for continuation; without one,
+    /// or when the direct solve fails, the depth is reached by a continuation ladder (and a
+    /// large τ by continuation in τ). `tol`: the solver's RMS residual tolerance, in
+    /// [1e-12, 1e-2]. Measured at τ = 52.5, Δ = 4: F = 6.4941189957 (tol 1e-5),
+    /// 6.4941190375 (1e-6), 6.4941190405 (1e-8), 6.4941190405 (1e-9); at τ ≳ 1000 a tol
+    /// below 1e-6 costs many refinement rounds (the far field is stiff there, rates ~τ/√2).
+    /// At small Δ the residual control is effectively absolute: use tol ≤ 1e-3·Δ·1e-5.
     pub fn solve_depth(
         &self,
         delta: f64,
@@ -824,6 +847,67 @@ impl BendingShell {
         }
         Self::check_tol(tol)?;
         self.solve_controlled(Control::Force(force), guess, tol)
+    }
+
+    /// The onset of hoop compression: the depth Δ_c at which min σ_θθ first reaches 0, and
+    /// where (ρ_c). Bracketed by continuation from Δ = 1 in steps of 10%, then found by
+    /// the Illinois variant of regula falsi on min σ_θθ(Δ) to |min σ_θθ| < 1e-10.
+    /// (The membrane values, τ → ∞, are Δ_c ≈ 2.52, r_c ≈ 0.57 ℓ_p.)
+    pub fn compression_onset(&self, tol: f64) -> Result<BendingSolution, BendingError> {
+        Self::check_tol(tol)?;
+        let mut lo = self.solve_depth(1.0, None, tol)?;
+        if lo.min_hoop_stress <= 0.0 {
+            return Err(BendingError::NotConverged {
+                control: "compression onset".into(),
+                status: Status::NoConvergence,
+                message: format!(
+                    "the hoop stress is already compressive at Delta = 1 (min {})",
+                    lo.min_hoop_stress
+                ),
+                stats: lo.stats.clone(),
+            });
+        }
+        let mut hi = loop {
+            let next = self.solve_depth(lo.delta * 1.1, Some(&lo), tol)?;
+            if next.min_hoop_stress <= 0.0 {
+                break next;
+            }
+            if next.delta > 1e3 {
+                return Err(BendingError::NotConverged {
+                    control: "compression onset".into(),
+                    status: Status::NoConvergence,
+                    message: "no compressive hoop stress up to Delta = 1000".into(),
+                    stats: next.stats.clone(),
+                });
+            }
+            lo = next;
+        };
+        let (mut glo, mut ghi) = (lo.min_hoop_stress, hi.min_hoop_stress);
+        let mut side = 0i32;
+        for _ in 0..60 {
+            let d = (lo.delta * ghi - hi.delta * glo) / (ghi - glo);
+            let mid = self.solve_depth(d, Some(&lo), tol)?;
+            let g = mid.min_hoop_stress;
+            if g.abs() < 1e-10 || (hi.delta - lo.delta) < 1e-12 * d {
+                return Ok(mid);
+            }
+            if g > 0.0 {
+                lo = mid;
+                glo = g;
+                if side == 1 {
+                    ghi *= 0.5;
+                }
+                side = 1;
+            } else {
+                hi = mid;
+                ghi = g;
+                if side == -1 {
+                    glo *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        Ok(if glo.abs() < ghi.abs() { lo } else { hi })
     }
 
     /// Solutions at each depth of `deltas` (in the given order), each from the previous one

@@ -360,3 +360,27 @@ fn truncation_error_decays_exponentially() {
         assert!(w[1] < 0.1 * w[0], "{errs:?}");
     }
 }
+
+/// Δ_c(τ) and ρ_c(τ) approach the membrane values Δ_c = 2.51960731518, ρ_c = 0.5724518122
+/// (bench/REFERENCE.md) monotonically as τ grows.
+#[test]
+fn compression_onset_approaches_membrane_threshold() {
+    let (dc_mem, rc_mem) = (2.51960731518, 0.5724518122);
+    let mut gaps = vec![];
+    for &tau in &[100.0, 300.0, 1000.0] {
+        let s = shell(tau).compression_onset(1e-6).expect("converges");
+        eprintln!(
+            "tau {tau}: Delta_c = {:.6}, rho_c = {:.5}, min sigma_tt = {:.1e}",
+            s.delta, s.min_hoop_at, s.min_hoop_stress
+        );
+        assert!(s.min_hoop_stress.abs() < 1e-9);
+        gaps.push(((s.delta - dc_mem).abs(), (s.min_hoop_at - rc_mem).abs()));
+    }
+    for w in gaps.windows(2) {
+        assert!(w[1].0 < w[0].0, "{gaps:?}");
+    }
+    assert!(
+        gaps[2].0 < 0.01 * dc_mem && gaps[2].1 < 0.02 * rc_mem,
+        "{gaps:?}"
+    );
+}
