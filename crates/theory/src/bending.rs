@@ -545,15 +545,13 @@ impl BendingShell {
         // A fresh initial mesh, not the previous (refined) one: refinement only adds nodes,
         // and features that move with Δ would otherwise accumulate them.
         let x = self.initial_mesh(problem.rho_inf);
-        let a_new = force / (2.0 * PI);
         let p = match control {
             Control::Depth(_) => vec![force],
             Control::Force(_) => vec![delta],
         };
         Guess::from_fn(x, p, |s| {
             if s > pb {
-                let rr = s.exp();
-                let _ = (rr, a_new);
+                // The exact membrane far field: all deviation variables vanish.
                 return vec![0.0; 5];
             }
             let y = prev.raw.eval(s.max(pa));
@@ -821,7 +819,8 @@ impl BendingShell {
     /// [1e-12, 1e-2]. Measured at τ = 52.5, Δ = 4: F = 6.4941189957 (tol 1e-5),
     /// 6.4941190375 (1e-6), 6.4941190405 (1e-8), 6.4941190405 (1e-9); at τ ≳ 1000 a tol
     /// below 1e-6 costs many refinement rounds (the far field is stiff there, rates ~τ/√2).
-    /// At small Δ the residual control is effectively absolute: use tol ≤ 1e-3·Δ·1e-5.
+    /// At small Δ the residual control is effectively absolute, so the relative error of F
+    /// grows like tol/Δ (Δ = 1e-4 needs tol ≈ 1e-10 for F/Δ to 1e-8).
     pub fn solve_depth(
         &self,
         delta: f64,
