@@ -33,9 +33,9 @@
 //! and `W`, `U` are power series in `t` (the linearization about the core has the exponents
 //! `t²` and `t⁻³`; the second is excluded by regularity). At `t = 0` regularity requires
 //! `U(0) = 3F²/(32π² W(0)²)` (so `W(0) = a`, `U(0) = 2a/3`) and gives `W_t(0) = U_t(0) = 0`,
-//! `Z_t(0) = 3F/(4πW(0))`. The unknowns actually integrated are `(Z, W − a, U − N)`, free of
-//! the cancellation that `3U − 2W` and `U − N` suffer near the indenter: see
-//! [`crate::point_load_core`]. The radial
+//! `Z_t(0) = 3F/(4πW(0))`. The unknowns actually integrated are `(Z, ω, σ)` of
+//! [`crate::point_load_core`], free of the cancellation that `3U − 2W` and `U − N` suffer
+//! near the indenter, with a regular singular term. The radial
 //! displacement `u_r = ρΨ' − νΨ − ρZ ∝ ρ^{1/3}` then vanishes at the indenter by itself:
 //! the condition `lim (ρΨ' − νΨ) = 0` of the SI holds for every regular solution, so ν does
 //! not enter the membrane problem.
@@ -74,7 +74,8 @@ pub enum Control {
     Force(f64),
 }
 
-/// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, W, U)`, the one
+/// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, ω, σ)` of
+/// [`crate::point_load_core`], the one
 /// unknown parameter is F (under [`Control::Depth`]) or Δ (under [`Control::Force`]).
 pub struct MembraneProblem {
     pub control: Control,
@@ -215,17 +216,7 @@ impl MembraneSolution {
     pub fn profiles(&self, nu: f64) -> Profiles {
         let mut p = Profiles::default();
         for (i, &t) in self.bvp.x.iter().enumerate().skip(1) {
-            let y = &self.bvp.y[3 * i..3 * i + 3];
-            let zt = self.bvp.yp[3 * i];
-            let rho = t.powf(1.5);
-            p.rho.push(rho);
-            p.z.push(y[0]);
-            p.slope.push(zt / (1.5 * t.sqrt()));
-            p.psi.push(t.sqrt() * y[1]);
-            p.sigma_rr.push(y[1] / t);
-            p.sigma_qq.push((2.0 * y[2] - y[1]) / t);
-            p.u_r
-                .push(t.sqrt() * (2.0 * y[2] - y[1] - nu * y[1] - t * y[0]));
+            p.push_core(t, &self.bvp.y[3 * i..3 * i + 3], self.force, nu);
         }
         p
     }
@@ -539,6 +530,21 @@ mod tests {
                 base.force,
                 far.force
             );
+        }
+    }
+
+    /// The profiles on the mesh are the state evaluated there.
+    #[test]
+    fn profiles_are_the_state_at_the_nodes() {
+        let s = MembraneShell::default()
+            .solve_depth(4.0, None)
+            .expect("converges");
+        let p = s.profiles(0.3);
+        for k in (0..p.rho.len()).step_by(7) {
+            let st = s.state(p.rho[k]);
+            assert!((p.psi[k] - st[2]).abs() < 1e-9 * (1.0 + st[2].abs()));
+            assert!((p.sigma_qq[k] - st[4]).abs() < 1e-9 * (1.0 + st[4].abs()));
+            assert!((p.sigma_rr[k] - st[3]).abs() < 1e-9 * (1.0 + st[3].abs()));
         }
     }
 

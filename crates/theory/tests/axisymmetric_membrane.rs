@@ -69,3 +69,37 @@ fn compressive_annulus_matches_the_independent_computation() {
         );
     }
 }
+
+/// Stresses and deflection at given radii against the scipy profiles
+/// (`bench/ref_axisym_profile.jsonl`, same computation as above).
+#[test]
+fn profiles_match_the_independent_computation() {
+    let text = include_str!("../../../bench/ref_axisym_profile.jsonl");
+    let m = MembraneShell::default();
+    let mut checked = 0;
+    let mut cache: Option<shellindent_theory::membrane::MembraneSolution> = None;
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: serde_json::Value = serde_json::from_str(line).expect("valid JSON line");
+        let get = |k: &str| v[k].as_f64().expect("number");
+        let delta = get("Delta");
+        if cache.as_ref().map(|s| s.delta != delta).unwrap_or(true) {
+            cache = Some(m.solve_depth(delta, cache.as_ref()).expect("converges"));
+        }
+        let s = cache.as_ref().expect("solved");
+        let st = s.state(get("rho"));
+        for (got, want, what) in [
+            (st[0], get("Z"), "Z"),
+            (st[2], get("Psi"), "Ψ"),
+            (st[3], get("sigma_rr"), "σ_rr"),
+            (st[4], get("sigma_tt"), "σ_θθ"),
+        ] {
+            assert!(
+                (got - want).abs() < 1e-6 * (1.0 + want.abs()),
+                "Δ = {delta}, ρ = {}: {what} = {got} vs {want}",
+                get("rho")
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 9, "{checked} points");
+}
