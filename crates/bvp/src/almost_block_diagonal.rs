@@ -37,8 +37,9 @@
 /// Window `i` (of `m - 1`) has `rows = 2n + k` rows and `width_i = n + n + (n + k)` columns
 /// (`cur | next | border`; the last window has no `next`). Its record is stored flat: the
 /// row swapped into pivot position `j` (`swaps[i n + j]`, window numbering), the multipliers
-/// of elimination step `j` for the row then at position `r > j` (`lower`, `rows × n` per
-/// window, not permuted by later swaps: solves replay swap and elimination step by step),
+/// of elimination step `j` for the row then at position `r > j` (`lower[j rows + r]`,
+/// column-major per window, not permuted by later swaps: solves replay swap and elimination
+/// step by step),
 /// and the `n` pivot rows (`upper`, `n × width_i` per window, from `upper_offset[i]`).
 #[derive(Debug, Clone)]
 pub struct Factorization {
@@ -207,7 +208,7 @@ impl Factorization {
                 for r in col + 1..rows {
                     let v = w[col * rows + r];
                     let l = if v == 0.0 { 0.0 } else { v / piv };
-                    lower[r * n + col] = l;
+                    lower[col * rows + r] = l;
                     w[col * rows + r] = l;
                 }
                 for c in col + 1..width {
@@ -324,8 +325,9 @@ impl Factorization {
                 wr.swap(col, self.swaps[i * n + col]);
                 let v = wr[col];
                 if v != 0.0 {
-                    for r in col + 1..rows {
-                        wr[r] -= lower[r * n + col] * v;
+                    let l = &lower[col * rows + col + 1..(col + 1) * rows];
+                    for (x, lv) in wr[col + 1..].iter_mut().zip(l) {
+                        *x -= lv * v;
                     }
                 }
             }

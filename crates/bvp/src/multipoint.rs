@@ -59,6 +59,9 @@ pub trait MultipointProblem {
 pub struct Multipoint<'a, M: MultipointProblem + ?Sized> {
     pub problem: &'a M,
     offsets: Vec<usize>,
+    /// The intervals and their derivatives in p (row c: d(a_r, b_r)/dp_c) for the last p
+    /// seen: the same p comes back at every node.
+    cache: std::cell::RefCell<Option<(Vec<f64>, Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>)>>,
 }
 
 impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
@@ -67,7 +70,39 @@ impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
         for r in 0..problem.regions() {
             offsets.push(offsets[r] + problem.dimension(r));
         }
-        Multipoint { problem, offsets }
+        Multipoint {
+            problem,
+            offsets,
+            cache: std::cell::RefCell::new(None),
+        }
+    }
+
+    /// Intervals at `p` and their derivatives in each parameter (central differences),
+    /// computed once per distinct `p`.
+    fn intervals_and_derivatives(&self, p: &[f64]) -> (Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>) {
+        if let Some((cp, iv, d)) = self.cache.borrow().as_ref() {
+            if cp.as_slice() == p {
+                return (iv.clone(), d.clone());
+            }
+        }
+        let iv = self.intervals(p);
+        let mut d = Vec::with_capacity(p.len());
+        for c in 0..p.len() {
+            let hp = 1e-6 * (1.0 + p[c].abs());
+            let mut pp = p.to_vec();
+            pp[c] += hp;
+            let up = self.intervals(&pp);
+            pp[c] -= 2.0 * hp;
+            let dn = self.intervals(&pp);
+            d.push(
+                up.iter()
+                    .zip(&dn)
+                    .map(|(u, w)| ((u.0 - w.0) / (2.0 * hp), (u.1 - w.1) / (2.0 * hp)))
+                    .collect(),
+            );
+        }
+        *self.cache.borrow_mut() = Some((p.to_vec(), iv.clone(), d.clone()));
+        (iv, d)
     }
 
     /// Where region `r`'s components sit in the stacked vector.
@@ -129,7 +164,10 @@ impl<M: MultipointProblem + ?Sized> BvpProblem for Multipoint<'_, M> {
         self.problem.parameters()
     }
     fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
-        let xb = self.intervals(p);
+        let xb = match self.cache.borrow().as_ref() {
+            Some((cp, iv, _)) if cp.as_slice() == p => iv.clone(),
+            _ => self.intervals(p),
+        };
         for r in 0..self.problem.regions() {
             let len = xb[r].1 - xb[r].0;
             let rg = self.range(r);
@@ -151,7 +189,7 @@ impl<M: MultipointProblem + ?Sized> BvpProblem for Multipoint<'_, M> {
     ) -> bool {
         let n = self.dimension();
         let k = self.parameters();
-        let xb = self.intervals(p);
+        let (xb, dxb) = self.intervals_and_derivatives(p);
         dfdy.iter_mut().for_each(|v| *v = 0.0);
         for r in 0..self.problem.regions() {
             let rg = self.range(r);
@@ -187,14 +225,9 @@ impl<M: MultipointProblem + ?Sized> BvpProblem for Multipoint<'_, M> {
                     .map(|(a, b)| (a - b) / (2.0 * hx))
                     .collect();
                 for c in 0..k {
-                    let hp = 1e-6 * (1.0 + p[c].abs());
-                    let mut pp = p.to_vec();
-                    pp[c] += hp;
-                    let bp = self.intervals(&pp)[r];
-                    pp[c] -= 2.0 * hp;
-                    let bm = self.intervals(&pp)[r];
-                    let dx0 = (bp.0 - bm.0) / (2.0 * hp);
-                    let dlen = ((bp.1 - bp.0) - (bm.1 - bm.0)) / (2.0 * hp);
+                    let (da, db) = dxb[c][r];
+                    let dx0 = da;
+                    let dlen = db - da;
                     let dx = dx0 + s * dlen;
                     for i in 0..nr {
                         dfdp[(rg.start + i) * k + c] =

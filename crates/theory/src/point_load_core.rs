@@ -46,8 +46,23 @@
 use std::f64::consts::PI;
 
 /// `a(F) = (9F²/(64π²))^{1/3}`, the core coefficient `Ψ ≈ a ρ^{1/3}`.
+///
+/// The right-hand side is evaluated at thousands of nodes for the same F, so the last value
+/// is remembered (per thread).
 pub fn core_coefficient(force: f64) -> f64 {
-    (9.0 * force * force / (64.0 * PI * PI)).cbrt()
+    thread_local! {
+        static LAST: std::cell::Cell<(f64, f64)> = const { std::cell::Cell::new((f64::NAN, f64::NAN)) };
+    }
+    LAST.with(|c| {
+        let (f, a) = c.get();
+        if f == force {
+            a
+        } else {
+            let a = (9.0 * force * force / (64.0 * PI * PI)).cbrt();
+            c.set((force, a));
+            a
+        }
+    })
 }
 
 /// The singular term `S` of the core equations (row-major 3 × 3).
