@@ -80,9 +80,9 @@ impl BlockJacobian {
             n,
             k,
             m,
-            a: vec![0.0; q * n * n],
-            c: vec![0.0; q * n * n],
-            p: vec![0.0; q * n * k],
+            a: crate::scratch::take(q * n * n),
+            c: crate::scratch::take(q * n * n),
+            p: crate::scratch::take(q * n * k),
             ba: vec![0.0; (n + k) * n],
             bb: vec![0.0; (n + k) * n],
             bp: vec![0.0; (n + k) * k],
@@ -120,6 +120,21 @@ impl BlockJacobian {
     }
 }
 
+impl Drop for BlockJacobian {
+    fn drop(&mut self) {
+        crate::scratch::give(std::mem::take(&mut self.a));
+        crate::scratch::give(std::mem::take(&mut self.c));
+        crate::scratch::give(std::mem::take(&mut self.p));
+    }
+}
+
+impl Drop for Factorization {
+    fn drop(&mut self) {
+        crate::scratch::give(std::mem::take(&mut self.lower));
+        crate::scratch::give(std::mem::take(&mut self.upper));
+    }
+}
+
 /// The matrix is singular to working precision.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Singular;
@@ -135,8 +150,9 @@ impl Factorization {
         let rows = nb + n;
         let full_width = 3 * n + k;
         let mut swaps = vec![0usize; (m - 1) * n];
-        let mut lower = vec![0.0; (m - 1) * rows * n];
-        let mut upper = Vec::with_capacity((m - 1) * n * full_width);
+        let mut lower = crate::scratch::take((m - 1) * rows * n);
+        let mut upper = crate::scratch::take((m - 1) * n * full_width);
+        upper.clear();
         let mut upper_offset = Vec::with_capacity(m - 1);
         // Carried rows over (cur | border): start with the boundary rows.
         let mut carried_cur = j.ba.clone(); // nb × n
@@ -148,13 +164,14 @@ impl Factorization {
         // The window, column-major (`w[c * rows + r]`): pivot search, multipliers and the
         // rank-one updates then run down contiguous columns, and columns whose pivot-row
         // entry is zero are skipped, which keeps sparse Jacobians cheap.
-        let mut w = vec![0.0; rows * full_width];
+        let mut w_store = crate::scratch::take(rows * full_width);
+        let w_all = &mut w_store;
         let mut col_scale = vec![0.0; n];
         for i in 0..m - 1 {
             let has_next = i + 1 < m - 1;
             let width = n + if has_next { n } else { 0 } + nb;
             let off_border = n + if has_next { n } else { 0 };
-            let w = &mut w[..rows * width];
+            let w = &mut w_all[..rows * width];
             w.iter_mut().for_each(|v| *v = 0.0);
             for r in 0..nb {
                 for c in 0..n {
@@ -245,6 +262,7 @@ impl Factorization {
                 }
             }
         }
+        crate::scratch::give(w_store);
         // The border system.
         let mut lu = carried_border;
         let mut perm: Vec<usize> = (0..nb).collect();

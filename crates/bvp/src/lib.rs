@@ -46,6 +46,7 @@ mod interpolant;
 pub mod multipoint;
 mod problem;
 pub mod reference_problems;
+mod scratch;
 mod solver;
 
 pub use interpolant::Interpolant;
