@@ -1,1 +1,3 @@
 //! Shell simulator (issue 6): meshes, discrete shell energy, pressure, indenter, Newton solver.
+pub mod jet;
+pub mod mesh;
