@@ -28,6 +28,10 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// The value, derivatives dropped.
     fn val(&self) -> f64;
+    /// Sine.
+    fn sin(self) -> Self;
+    /// Cosine.
+    fn cos(self) -> Self;
 }
 
 impl Real for f64 {
@@ -42,6 +46,14 @@ impl Real for f64 {
     #[inline]
     fn val(&self) -> f64 {
         *self
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        f64::cos(self)
     }
 }
 
@@ -106,6 +118,16 @@ impl<const N: usize> Real for Jet<N> {
     #[inline]
     fn val(&self) -> f64 {
         self.v
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.unary(s, c, -s)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.unary(c, -s, -c)
     }
 }
 
@@ -236,7 +258,7 @@ mod tests {
     use super::*;
 
     fn f<T: Real>(x: T, y: T) -> T {
-        (x * y + x * x * 3.0).sqrt() / (y + 2.0)
+        (x * y + x * x * 3.0).sqrt() / (y + 2.0) + x.sin() * y.cos()
     }
 
     #[test]
