@@ -2,3 +2,4 @@
 pub mod jet;
 pub mod mesh;
 pub mod shell;
+pub mod model;
