@@ -3,3 +3,4 @@ pub mod jet;
 pub mod mesh;
 pub mod shell;
 pub mod model;
+pub mod solver;

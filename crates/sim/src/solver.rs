@@ -1,0 +1,285 @@
+//! Newton's method with a backtracking line search on the total energy, a sparse Cholesky
+//! factorization (faer, symbolic analysis with AMD done once and reused) and a diagonal
+//! shift when the Hessian is not positive definite (Nocedal & Wright, *Numerical
+//! Optimization*, 2nd ed., Alg. 3.3 "Cholesky with added multiple of the identity" and
+//! Alg. 3.1 backtracking with the Armijo condition).
+//!
+//! Convergence: `max |g_i|` over free coordinate DOFs `≤ force_tol` and over free edge
+//! angles `≤ force_tol · moment_arm` (a moment). Failure is a [`NewtonStatus`], never a panic.
+//! At a converged state the unshifted Hessian is factorized once more if needed and
+//! `stable` says whether it is positive definite.
+
+use crate::model::ShellModel;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side};
+use serde::{Deserialize, Serialize};
+
+/// Why Newton stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum NewtonStatus {
+    /// residual below tolerance
+    Converged,
+    /// iteration limit reached
+    MaxIterations,
+    /// no step satisfying the Armijo condition was found
+    LineSearchFailed,
+    /// the shifted Hessian could not be factorized
+    FactorizationFailed,
+    /// NaN or infinite values appeared
+    NonFinite,
+    /// the residual stopped decreasing (round-off floor) below `stagnation_tol`
+    Stagnated,
+}
+
+impl NewtonStatus {
+    /// Converged, or stagnated at the round-off floor below the loose tolerance.
+    pub fn is_success(&self) -> bool {
+        matches!(self, NewtonStatus::Converged | NewtonStatus::Stagnated)
+    }
+}
+
+/// Statistics of one Newton solve.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NewtonStats {
+    /// outcome
+    pub status: NewtonStatus,
+    /// Newton iterations (steps taken)
+    pub iterations: usize,
+    /// final residual max |g| over free coordinates, relative to the force scale
+    pub residual: f64,
+    /// number of Hessian shifts applied
+    pub shifts: usize,
+    /// numeric factorizations
+    pub factorizations: usize,
+    /// unshifted Hessian positive definite at the final state
+    pub stable: bool,
+}
+
+/// Options of the Newton solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewtonOptions {
+    /// force scale [N] (the residual is reported relative to it)
+    pub force_scale: f64,
+    /// relative tolerance on the force residual
+    pub rtol: f64,
+    /// length converting edge-angle residuals (moments) to forces [m]
+    pub moment_arm: f64,
+    /// iteration limit
+    pub max_iter: usize,
+    /// a residual that has not halved in 3 iterations and is below this (relative) value
+    /// ends the solve with [`NewtonStatus::Stagnated`]
+    pub stagnation_tol: f64,
+}
+
+impl NewtonOptions {
+    /// Options with `rtol`, 50 iterations and `stagnation_tol = 1e-5`.
+    pub fn new(force_scale: f64, rtol: f64, moment_arm: f64) -> Self {
+        NewtonOptions { force_scale, rtol, moment_arm, max_iter: 50, stagnation_tol: 1e-5 }
+    }
+}
+
+/// Sparse Cholesky with the symbolic analysis done once for the model's pattern.
+pub struct Factorizer {
+    symbolic: SymbolicCholesky<usize>,
+    l_values: Vec<f64>,
+    mem: MemBuffer,
+    par: Par,
+}
+
+impl Factorizer {
+    /// Symbolic analysis (AMD ordering) of the model's Hessian pattern.
+    pub fn new(model: &ShellModel) -> Result<Self, String> {
+        let p = &model.pattern;
+        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            sym,
+            Side::Upper,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
+        let par = if rayon::current_num_threads() > 1 { Par::rayon(0) } else { Par::Seq };
+        let req = symbolic
+            .factorize_numeric_llt_scratch::<f64>(par, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, par));
+        let l_values = vec![0.0; symbolic.len_val()];
+        Ok(Factorizer { symbolic, l_values, mem: MemBuffer::new(req), par })
+    }
+
+    /// Entries of the Cholesky factor.
+    pub fn factor_nnz(&self) -> usize {
+        self.symbolic.len_val()
+    }
+
+    /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
+    pub fn factorize(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
+        let p = &model.pattern;
+        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
+        let a = SparseColMatRef::new(sym, hval);
+        let stack = MemStack::new(&mut self.mem);
+        self.symbolic
+            .factorize_numeric_llt(
+                &mut self.l_values,
+                a,
+                Side::Upper,
+                LltRegularization::default(),
+                self.par,
+                stack,
+                Default::default(),
+            )
+            .is_ok()
+    }
+
+    /// Solves in place with the last successful factorization.
+    pub fn solve(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        let llt = LltRef::new(&self.symbolic, &self.l_values);
+        let stack = MemStack::new(&mut self.mem);
+        llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(rhs, n, 1), self.par, stack);
+    }
+}
+
+/// Workspace reused across Newton solves of one model.
+pub struct Newton {
+    /// the factorizer (symbolic analysis reused)
+    pub fact: Factorizer,
+    grad: Vec<f64>,
+    hval: Vec<f64>,
+}
+
+impl Newton {
+    /// Allocates the workspace and runs the symbolic analysis.
+    pub fn new(model: &ShellModel) -> Result<Self, String> {
+        Ok(Newton {
+            fact: Factorizer::new(model)?,
+            grad: vec![0.0; model.ndof()],
+            hval: vec![0.0; model.pattern.nnz()],
+        })
+    }
+
+    /// Gradient of the last assembly (all DOFs; entries at fixed DOFs are reactions).
+    pub fn gradient(&self) -> &[f64] {
+        &self.grad
+    }
+
+    fn residual(&self, model: &ShellModel, opt: &NewtonOptions) -> f64 {
+        let mut r: f64 = 0.0;
+        for (d, g) in self.grad.iter().enumerate() {
+            if model.fixed[d] {
+                continue;
+            }
+            let v = if model.is_angle(d) { g.abs() / opt.moment_arm } else { g.abs() };
+            r = r.max(v);
+        }
+        r / opt.force_scale
+    }
+
+    /// Minimizes the energy over the free DOFs of `x` (fixed DOFs keep their values).
+    pub fn solve(&mut self, model: &ShellModel, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
+        let mut st = NewtonStats {
+            status: NewtonStatus::MaxIterations,
+            iterations: 0,
+            residual: f64::INFINITY,
+            shifts: 0,
+            factorizations: 0,
+            stable: false,
+        };
+        let n = x.len();
+        let mut dir = vec![0.0; n];
+        let mut trial = vec![0.0; n];
+        let mut best = f64::INFINITY;
+        let mut since_best = 0usize;
+        loop {
+            let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
+            st.residual = self.residual(model, opt);
+            if std::env::var_os("SHELL_NEWTON_TRACE").is_some() {
+                eprintln!("newton it {} E {e0:.6e} res {:.3e}", st.iterations, st.residual);
+            }
+            if !e0.is_finite() || !st.residual.is_finite() {
+                st.status = NewtonStatus::NonFinite;
+                return st;
+            }
+            st.factorizations += 1;
+            let pd = self.fact.factorize(model, &self.hval);
+            if st.residual <= opt.rtol {
+                st.stable = pd;
+                st.status = NewtonStatus::Converged;
+                return st;
+            }
+            if st.residual < 0.5 * best {
+                best = st.residual;
+                since_best = 0;
+            } else {
+                since_best += 1;
+            }
+            if since_best >= 3 && st.residual <= opt.stagnation_tol {
+                st.stable = pd;
+                st.status = NewtonStatus::Stagnated;
+                return st;
+            }
+            if st.iterations >= opt.max_iter {
+                st.stable = pd;
+                return st;
+            }
+            if !pd {
+                let mut mu = 1e-8 * mean_diag;
+                let mut ok = false;
+                let diag: Vec<f64> = (0..n).map(|d| self.hval[model.pattern.diag(d)]).collect();
+                for _ in 0..30 {
+                    for d in 0..n {
+                        if !model.fixed[d] {
+                            self.hval[model.pattern.diag(d)] = diag[d] + mu;
+                        }
+                    }
+                    st.shifts += 1;
+                    st.factorizations += 1;
+                    if self.fact.factorize(model, &self.hval) {
+                        ok = true;
+                        break;
+                    }
+                    mu *= 10.0;
+                }
+                if !ok {
+                    st.status = NewtonStatus::FactorizationFailed;
+                    return st;
+                }
+            }
+            for d in 0..n {
+                dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+            }
+            self.fact.solve(&mut dir);
+            for d in 0..n {
+                if model.fixed[d] {
+                    dir[d] = 0.0;
+                }
+            }
+            let slope: f64 = (0..n).filter(|&d| !model.fixed[d]).map(|d| self.grad[d] * dir[d]).sum();
+            let (e0, mag) = model.energy(x);
+            let slack = 1e-10 * mag;
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..40 {
+                for d in 0..n {
+                    trial[d] = x[d] + alpha * dir[d];
+                }
+                let (e1, _) = model.energy(&trial);
+                if e1.is_finite() && e1 <= e0 + 1e-4 * alpha * slope.min(0.0) + slack {
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            st.iterations += 1;
+            if !accepted {
+                st.status = NewtonStatus::LineSearchFailed;
+                return st;
+            }
+            x.copy_from_slice(&trial);
+        }
+    }
+}
