@@ -1,0 +1,319 @@
+//! The simulation protocol: build the mesh and model from a [`SimConfig`], inflate at
+//! pressure `p`, then impose the depth δ at the pole (point indenter) by continuation and
+//! read the force `F = −∂E/∂z_pole` (the reaction of the indenter) at each converged step.
+//!
+//! Progress goes to an observer callback; the state after each converged step can be saved
+//! as a small [`Checkpoint`] (JSON) and a run resumed from it.
+
+use crate::config::{ConfigError, EdgeCondition, Geometry, SimConfig};
+use crate::mesh::{Mesh, Sizing};
+use crate::model::ShellModel;
+use crate::shell::Material;
+use crate::solver::{Newton, NewtonOptions, NewtonStats};
+use serde::{Deserialize, Serialize};
+
+/// One converged (or failed) load step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepResult {
+    /// step index (0 = inflation)
+    pub step: usize,
+    /// indentation depth δ [m]
+    pub depth: f64,
+    /// indentation force F [N]
+    pub force: f64,
+    /// membrane energy [J]
+    pub membrane_energy: f64,
+    /// bending energy [J]
+    pub bending_energy: f64,
+    /// enclosed (swept) volume [m³]
+    pub volume: f64,
+    /// Newton statistics of the last solve of this step
+    pub stats: NewtonStats,
+    /// number of Newton solves (1 + number of increment halvings)
+    pub solves: usize,
+}
+
+/// Progress events.
+#[derive(Clone, Debug)]
+pub enum Progress<'a> {
+    /// mesh and model built
+    Setup {
+        /// nodes
+        nodes: usize,
+        /// degrees of freedom
+        dofs: usize,
+    },
+    /// a step converged
+    Step(&'a StepResult),
+}
+
+/// Why a run ended early.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// bad configuration
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// the solver failed at a step even after halving the increment
+    #[error("solver failed at step {step} (depth {depth} m): {stats:?}")]
+    Solver {
+        /// step
+        step: usize,
+        /// depth reached
+        depth: f64,
+        /// last statistics
+        stats: NewtonStats,
+    },
+    /// factorization set-up failed
+    #[error("linear algebra: {0}")]
+    Linear(String),
+    /// checkpoint does not match the configuration
+    #[error("checkpoint incompatible: {0}")]
+    Checkpoint(String),
+}
+
+/// Saved state after a converged step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// the configuration of the run
+    pub config: SimConfig,
+    /// results so far
+    pub steps: Vec<StepResult>,
+    /// pole height after inflation
+    pub z_inflated: f64,
+    /// state vector (positions, then edge angles)
+    pub x: Vec<f64>,
+    /// previous state (for the predictor), if any
+    pub x_prev: Option<Vec<f64>>,
+}
+
+impl Checkpoint {
+    /// Writes JSON.
+    pub fn save(&self, path: &std::path::Path) -> std::io::Result<()> {
+        let s = serde_json::to_string(self).map_err(std::io::Error::other)?;
+        std::fs::write(path, s)
+    }
+    /// Reads JSON.
+    pub fn load(path: &std::path::Path) -> std::io::Result<Self> {
+        let s = std::fs::read_to_string(path)?;
+        serde_json::from_str(&s).map_err(std::io::Error::other)
+    }
+}
+
+/// Result of a run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// per-step results, step 0 being inflation
+    pub steps: Vec<StepResult>,
+    /// the model (mesh, constraints)
+    pub model: ShellModel,
+    /// final state
+    pub x: Vec<f64>,
+    /// checkpoint after the last converged step
+    pub checkpoint: Checkpoint,
+}
+
+/// The uniform-inflation radius change of membrane theory, ΔR = pR²(1−ν)/(2Et)
+/// (e.g. Timoshenko & Woinowsky-Krieger, *Theory of plates and shells*, §105).
+pub fn inflation_radius_change(mat: &Material, radius: f64, pressure: f64) -> f64 {
+    pressure * radius * radius * (1.0 - mat.poisson) / (2.0 * mat.young * mat.thickness)
+}
+
+/// Builds mesh and model with boundary conditions (the pole left free).
+pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), RunError> {
+    cfg.validate()?;
+    let s = &cfg.shell;
+    let mat = Material { young: s.young, poisson: s.poisson, thickness: s.thickness };
+    let m = &cfg.mesh;
+    let sizing = Sizing { h_min: m.h_min, h_max: m.h_max, r_fine: m.r_fine, growth: m.growth };
+    let sphere = m.geometry == Geometry::Sphere || m.cap_angle >= std::f64::consts::PI - 1e-9;
+    let mut mesh = if sphere { Mesh::sphere(s.radius, &sizing) } else { Mesh::cap(s.radius, m.cap_angle, &sizing, 0) };
+    if sphere {
+        // put a node of the ring next to the south pole at azimuth 0
+        let k = mesh.rings.len() - 2;
+        let n0 = mesh.rings[k][0];
+        let az = mesh.nodes[n0][1].atan2(mesh.nodes[n0][0]);
+        mesh.rotate_z(-az);
+    }
+    let pole = mesh.rings[0][0];
+    let mut model = ShellModel::new(mesh, mat, s.pressure);
+    let mut x = model.x_ref.clone();
+    if sphere {
+        let sp = *model.mesh.rings.last().and_then(|r| r.first()).unwrap_or(&0);
+        let k = model.mesh.rings.len() - 2;
+        let n0 = model.mesh.rings[k][0];
+        for c in 0..3 {
+            model.fixed[3 * sp + c] = true;
+        }
+        model.fixed[3 * n0 + 1] = true;
+        model.fixed[3 * pole] = true;
+        model.fixed[3 * pole + 1] = true;
+    } else {
+        let e = model.mesh.edge_ring();
+        match m.edge {
+            EdgeCondition::Clamped => model.clamp_ring(e),
+            EdgeCondition::Pinned => model.pin_ring(e),
+            EdgeCondition::Free => {}
+        }
+        if m.edge != EdgeCondition::Free {
+            model.fixed[3 * pole] = true;
+            model.fixed[3 * pole + 1] = true;
+        }
+        if m.edge_follows_inflation && m.edge != EdgeCondition::Free {
+            let f = 1.0 + inflation_radius_change(&mat, s.radius, s.pressure) / s.radius;
+            for &i in &model.mesh.rings[e] {
+                for c in 0..3 {
+                    x[3 * i + c] *= f;
+                }
+            }
+        }
+    }
+    Ok((model, pole, x))
+}
+
+fn force_scale(cfg: &SimConfig) -> f64 {
+    let s = &cfg.shell;
+    if s.pressure > 0.0 {
+        s.pressure * s.radius * s.radius
+    } else {
+        s.young * s.thickness * s.thickness
+    }
+}
+
+fn step_result(model: &ShellModel, x: &[f64], grad: &[f64], pole: usize, step: usize, depth: f64, stats: NewtonStats, solves: usize) -> StepResult {
+    let (mut wm, mut wb) = (0.0, 0.0);
+    for f in 0..model.topo.stencils.len() {
+        let (a, b, _) = model.face_terms(x, f);
+        wm += a;
+        wb += b;
+    }
+    StepResult {
+        step,
+        depth,
+        force: -grad[3 * pole + 2],
+        membrane_energy: wm,
+        bending_energy: wb,
+        volume: model.volume(x),
+        stats,
+        solves,
+    }
+}
+
+/// Runs inflation and indentation; `resume` continues from a checkpoint of the same
+/// configuration. The observer sees every converged step.
+pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut(Progress<'_>)) -> Result<RunResult, RunError> {
+    let (mut model, pole, mut x) = build_model(cfg)?;
+    observer(Progress::Setup { nodes: model.n_nodes(), dofs: model.ndof() });
+    let mut newton = Newton::new(&model).map_err(RunError::Linear)?;
+    let moment_arm = cfg.mesh.h_min;
+    let opts = NewtonOptions {
+        force_scale: force_scale(cfg),
+        rtol: cfg.solver.rtol,
+        moment_arm,
+        max_iter: cfg.solver.max_iter,
+        stagnation_tol: 1e-5,
+    };
+    let mut steps: Vec<StepResult>;
+    let z0;
+    let mut x_prev: Option<Vec<f64>> = None;
+    let pole_z = 3 * pole + 2;
+    if let Some(ck) = resume {
+        if ck.config != *cfg {
+            return Err(RunError::Checkpoint("configuration differs".into()));
+        }
+        if ck.x.len() != x.len() {
+            return Err(RunError::Checkpoint(format!("state has {} values, model {}", ck.x.len(), x.len())));
+        }
+        x = ck.x;
+        x_prev = ck.x_prev;
+        steps = ck.steps;
+        z0 = ck.z_inflated;
+        model.fixed[pole_z] = true;
+    } else {
+        steps = Vec::new();
+        // inflation, pressure ramped by halving if needed
+        let p_full = model.pressure;
+        let mut p_done = 0.0;
+        let mut dp = p_full;
+        let mut solves = 0;
+        let mut last = None;
+        while p_done < p_full || solves == 0 {
+            let trial_p = (p_done + dp).min(p_full);
+            model.pressure = trial_p;
+            let mut xt = x.clone();
+            let st = newton.solve(&model, &mut xt, &opts);
+            solves += 1;
+            if st.status.is_success() {
+                x = xt;
+                p_done = trial_p;
+                last = Some(st);
+                if p_full == 0.0 {
+                    break;
+                }
+            } else {
+                dp *= 0.5;
+                if solves > 4 * cfg.solver.max_halvings + 4 {
+                    return Err(RunError::Solver { step: 0, depth: 0.0, stats: st });
+                }
+            }
+        }
+        let st = last.ok_or(RunError::Linear("no inflation solve".into()))?;
+        let r = step_result(&model, &x, newton.gradient(), pole, 0, 0.0, st, solves);
+        observer(Progress::Step(&r));
+        steps.push(r);
+        z0 = x[pole_z];
+        model.fixed[pole_z] = true;
+    }
+    let n_steps = cfg.indent.steps;
+    let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
+    let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
+    for k in first..=n_steps {
+        let d_goal = target(k);
+        let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
+        let mut inc = d_goal - d_done;
+        let mut solves = 0;
+        let mut halvings = 0;
+        while d_done < d_goal - 1e-15 * d_goal.abs().max(1.0) {
+            let d_try = (d_done + inc).min(d_goal);
+            let mut xt = x.clone();
+            if let Some(xp) = &x_prev {
+                // secant predictor from the last two converged states
+                let prev_d = steps.len().checked_sub(2).map(|i| steps[i].depth);
+                if let Some(pd) = prev_d {
+                    let span = d_done - pd;
+                    if span > 0.0 {
+                        let a = (d_try - d_done) / span;
+                        for d in 0..xt.len() {
+                            if !model.fixed[d] {
+                                xt[d] += a * (x[d] - xp[d]);
+                            }
+                        }
+                    }
+                }
+            }
+            xt[pole_z] = z0 - d_try;
+            let st = newton.solve(&model, &mut xt, &opts);
+            solves += 1;
+            if st.status.is_success() {
+                x_prev = Some(std::mem::replace(&mut x, xt));
+                d_done = d_try;
+                if d_done < d_goal - 1e-15 {
+                    // intermediate sub-step: record it so the predictor stays consistent
+                    let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
+                    steps.push(r);
+                    continue;
+                }
+                let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
+                observer(Progress::Step(&r));
+                steps.push(r);
+            } else {
+                halvings += 1;
+                inc *= 0.5;
+                if halvings > cfg.solver.max_halvings {
+                    return Err(RunError::Solver { step: k, depth: d_done, stats: st });
+                }
+            }
+        }
+    }
+    let checkpoint = Checkpoint { config: cfg.clone(), steps: steps.clone(), z_inflated: z0, x: x.clone(), x_prev };
+    Ok(RunResult { steps, model, x, checkpoint })
+}
