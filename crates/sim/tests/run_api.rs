@@ -1,0 +1,58 @@
+//! The run protocol: observer, checkpoint/resume, nonlinear indentation of the paper shell.
+
+mod common;
+use shellindent_sim::config::SimConfig;
+use shellindent_sim::run::{run, Progress};
+
+fn small_paper_shell() -> SimConfig {
+    let mut cfg = SimConfig::default();
+    cfg.mesh.cap_angle = 0.3;
+    cfg.mesh.h_min = 1e-3;
+    cfg.mesh.r_fine = 5e-3;
+    cfg.mesh.h_max = 1.5e-2;
+    cfg.indent.depth = 2e-3;
+    cfg.indent.steps = 4;
+    cfg
+}
+
+/// Resuming from the checkpoint after step 2 reproduces steps 3..4 of a straight run; the
+/// force grows with depth and the observer sees every step.
+#[test]
+fn checkpoint_resume_reproduces_run() {
+    let cfg = small_paper_shell();
+    let mut seen = 0;
+    let full = run(&cfg, None, &mut |p| {
+        if let Progress::Step(_) = p {
+            seen += 1;
+        }
+    })
+    .expect("run");
+    assert_eq!(seen, 5);
+    assert_eq!(full.steps.len(), 5);
+    for w in full.steps.windows(2) {
+        assert!(w[1].force > w[0].force, "{:?}", full.steps);
+        assert!(w[1].stats.status.is_success());
+    }
+    let mut half = cfg.clone();
+    half.indent.steps = 2;
+    half.indent.depth = cfg.indent.depth / 2.0;
+    let first = run(&half, None, &mut |_| {}).expect("run");
+    let dir = std::env::temp_dir().join(format!("shellindent-ck-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("ck.json");
+    let mut ck = first.checkpoint.clone();
+    ck.config = cfg.clone();
+    ck.save(&path).expect("save");
+    let ck = shellindent_sim::run::Checkpoint::load(&path).expect("load");
+    let resumed = run(&cfg, Some(ck), &mut |_| {}).expect("resume");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(resumed.steps.len(), 5);
+    for (a, b) in resumed.steps.iter().zip(&full.steps) {
+        assert!((a.depth - b.depth).abs() < 1e-15);
+        assert!((a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9), "{} vs {}", a.force, b.force);
+    }
+    // a checkpoint of another configuration is refused
+    let mut other = cfg.clone();
+    other.shell.pressure *= 2.0;
+    assert!(run(&other, Some(resumed.checkpoint.clone()), &mut |_| {}).is_err());
+}
