@@ -19,15 +19,13 @@ fn convergence_reissner() {
 #[test]
 #[ignore]
 fn convergence_pressurized() {
-    println!("pressurized k_num/k_th (cap 6 l_slow, h_min = l_fast/fine, h_max = l_slow/4)");
-    println!("{:>6} {:>6} {:>8} {:>10} {:>12}", "tau", "fine", "nodes", "k/k_th", "infl err");
+    println!("pressurized k_num/k_th (cap L in l_slow, h_min = l_fast/fine, h_max = l_slow/2)");
+    println!("{:>6} {:>6} {:>6} {:>8} {:>10} {:>12}", "tau", "L", "fine", "nodes", "k/k_th", "pole infl");
     for &tau in &[10.0, 52.5] {
-        for &fine in &[2.0, 4.0, 8.0] {
-            let (k, n, e) = pressurized_k(tau, fine, 6.0, 0.25);
-            println!("{tau:>6} {fine:>6} {n:>8} {k:>10.5} {e:>12.2e}");
+        for &(cap, fine) in &[(12.0, 4.0), (12.0, 8.0), (12.0, 12.0), (12.0, 16.0), (6.0, 8.0), (18.0, 8.0)] {
+            let (k, n, e) = pressurized_k(tau, fine, cap, 0.5);
+            println!("{tau:>6} {cap:>6} {fine:>6} {n:>8} {k:>10.5} {e:>12.2e}");
         }
-        let (k, n, e) = pressurized_k(tau, 4.0, 9.0, 0.25);
-        println!("{tau:>6} {:>6} {n:>8} {k:>10.5} {e:>12.2e}  (cap 9 l_slow)", 4.0);
     }
 }
 
@@ -39,5 +37,16 @@ fn convergence_pinched_hemisphere() {
     for &h in &[0.5, 0.35, 0.25, 0.18] {
         let (u, n) = pinched_hemisphere(h);
         println!("{h:>6} {n:>8} {u:>10.5}");
+    }
+}
+
+#[test]
+#[ignore]
+fn study_pressurized() {
+    let cfgs: Vec<Vec<f64>> = std::env::var("CFGS").unwrap_or_default().split(';').filter(|c| !c.is_empty())
+        .map(|c| c.split(',').map(|x| x.parse().unwrap_or(0.0)).collect()).collect();
+    for c in cfgs {
+        let (k, n, e) = pressurized_k(c[0], c[1], c[2], c[3]);
+        println!("tau {} fine {} cap {} hmax {}: nodes {n} k/k_th {k:.5} infl {e:.2e}", c[0], c[1], c[2], c[3]);
     }
 }

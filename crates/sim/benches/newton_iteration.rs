@@ -1,0 +1,74 @@
+//! Times one Newton iteration (assembly, numeric sparse Cholesky, solve) on caps of
+//! ~10k, 40k and 160k nodes and prints the growth exponents d log(time) / d log(nodes).
+//! The symbolic analysis (AMD ordering + symbolic factorization), done once per mesh, is
+//! timed separately. No CHOLMOD comparison (not available offline; skipped).
+//!
+//! `cargo bench -p shellindent-sim --bench newton_iteration` (sizes can be overridden:
+//! `SHELLINDENT_BENCH_NODES=10000,40000`).
+
+use shellindent_sim::mesh::{Mesh, Sizing};
+use shellindent_sim::model::ShellModel;
+use shellindent_sim::shell::Material;
+use shellindent_sim::solver::Factorizer;
+use std::time::Instant;
+
+fn main() {
+    let sizes: Vec<usize> = std::env::var("SHELLINDENT_BENCH_NODES")
+        .ok()
+        .map(|s| s.split(',').filter_map(|v| v.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![10_000, 40_000, 160_000]);
+    let theta: f64 = 0.5;
+    let area = 2.0 * std::f64::consts::PI * (1.0 - theta.cos());
+    println!("threads: {}", rayon::current_num_threads());
+    println!("{:>8} {:>9} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10}", "nodes", "dofs", "L nnz", "symb [s]", "asm [s]", "fact [s]", "solve [s]", "iter [s]");
+    let mut rows: Vec<(f64, [f64; 4])> = Vec::new();
+    for &n in &sizes {
+        let h = (area / (0.866 * n as f64)).sqrt();
+        let mesh = Mesh::cap(1.0, theta, &Sizing::uniform(h), 0);
+        let mat = Material { young: 70e9, poisson: 0.3, thickness: 3e-4 };
+        let mut m = ShellModel::new(mesh, mat, 1e5);
+        let e = m.mesh.edge_ring();
+        m.clamp_ring(e);
+        let x: Vec<f64> = m.x_ref.iter().enumerate().map(|(i, v)| v + 1e-6 * ((i as f64) * 0.7).sin()).collect();
+        let t0 = Instant::now();
+        let mut fact = match Factorizer::new(&m) {
+            Ok(f) => f,
+            Err(e) => {
+                println!("symbolic factorization failed: {e}");
+                return;
+            }
+        };
+        let t_symb = t0.elapsed().as_secs_f64();
+        let mut g = vec![0.0; m.ndof()];
+        let mut hv = vec![0.0; m.pattern.nnz()];
+        let reps = if n <= 20_000 { 3 } else { 1 };
+        let (mut ta, mut tf, mut ts) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        for _ in 0..reps {
+            let t = Instant::now();
+            m.assemble(&x, &mut g, &mut hv);
+            ta = ta.min(t.elapsed().as_secs_f64());
+            // make it SPD for timing regardless of the state
+            for d in 0..m.ndof() {
+                let p = m.pattern.diag(d);
+                hv[p] = hv[p].abs() + 1.0;
+            }
+            let t = Instant::now();
+            let ok = fact.factorize(&m, &hv);
+            tf = tf.min(t.elapsed().as_secs_f64());
+            let mut rhs = g.clone();
+            let t = Instant::now();
+            if ok {
+                fact.solve(&mut rhs);
+            }
+            ts = ts.min(t.elapsed().as_secs_f64());
+        }
+        let nn = m.n_nodes();
+        println!("{:>8} {:>9} {:>11} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>10.3}", nn, m.ndof(), fact.factor_nnz(), t_symb, ta, tf, ts, ta + tf + ts);
+        rows.push((nn as f64, [ta, tf, ts, ta + tf + ts]));
+    }
+    for w in rows.windows(2) {
+        let r = (w[1].0 / w[0].0).ln();
+        let ex: Vec<String> = (0..4).map(|k| format!("{:.2}", (w[1].1[k] / w[0].1[k]).ln() / r)).collect();
+        println!("growth exponent {:.0} -> {:.0} nodes: assembly {}, factorization {}, solve {}, iteration {}", w[0].0, w[1].0, ex[0], ex[1], ex[2], ex[3]);
+    }
+}
