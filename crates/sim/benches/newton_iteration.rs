@@ -9,7 +9,7 @@
 use shellindent_sim::mesh::{Mesh, Sizing};
 use shellindent_sim::model::ShellModel;
 use shellindent_sim::shell::Material;
-use shellindent_sim::solver::Factorizer;
+use shellindent_sim::solver::{Factorizer, Ordering};
 use std::time::Instant;
 
 fn main() {
@@ -29,8 +29,15 @@ fn main() {
         let mut m = ShellModel::new(mesh, mat, 1e5);
         let e = m.mesh.edge_ring();
         m.clamp_ring(e);
-        let x: Vec<f64> = m.x_ref.iter().enumerate().map(|(i, v)| v + 1e-6 * ((i as f64) * 0.7).sin()).collect();
+        // the stress-free sphere under pressure: a stable state, SPD Hessian
+        let x = m.x_ref.clone();
         let t0 = Instant::now();
+        if std::env::var_os("SHELLINDENT_BENCH_AMD").is_some() {
+            let t = Instant::now();
+            if let Ok(f) = Factorizer::with_ordering(&m, Ordering::Amd) {
+                println!("(AMD on DOFs: L nnz {} symbolic {:.3} s)", f.factor_nnz(), t.elapsed().as_secs_f64());
+            }
+        }
         let mut fact = match Factorizer::new(&m) {
             Ok(f) => f,
             Err(e) => {
@@ -47,19 +54,15 @@ fn main() {
             let t = Instant::now();
             m.assemble(&x, &mut g, &mut hv);
             ta = ta.min(t.elapsed().as_secs_f64());
-            // make it SPD for timing regardless of the state
-            for d in 0..m.ndof() {
-                let p = m.pattern.diag(d);
-                hv[p] = hv[p].abs() + 1.0;
-            }
             let t = Instant::now();
             let ok = fact.factorize(&m, &hv);
             tf = tf.min(t.elapsed().as_secs_f64());
             let mut rhs = g.clone();
             let t = Instant::now();
-            if ok {
-                fact.solve(&mut rhs);
+            if !ok {
+                println!("(Hessian not positive definite at {n} nodes)");
             }
+            fact.solve(&mut rhs);
             ts = ts.min(t.elapsed().as_secs_f64());
         }
         let nn = m.n_nodes();

@@ -137,6 +137,17 @@ impl Pattern {
     pub fn nnz(&self) -> usize {
         self.row_idx.len()
     }
+
+    /// Symmetric adjacency of the entities (nodes, then edges).
+    pub fn entity_adjacency(&self) -> Vec<Vec<u32>> {
+        let mut adj: Vec<Vec<u32>> = self.nbr.clone();
+        for (j, l) in self.nbr.iter().enumerate() {
+            for &i in l {
+                adj[i as usize].push(j as u32);
+            }
+        }
+        adj
+    }
 }
 
 /// Sizes of parallel work chunks.
@@ -261,6 +272,76 @@ impl ShellModel {
         let nn = self.n_nodes();
         let th = std::array::from_fn(|i| self.topo.face_edge_sign[f][i] * x[3 * nn + self.topo.face_edges[f][i]]);
         (p, has, th)
+    }
+
+    /// Reference coordinates of each entity: nodes, then edge midpoints.
+    pub fn entity_coords(&self) -> Vec<[f64; 3]> {
+        let mut c = self.mesh.nodes.clone();
+        for e in &self.topo.edges {
+            let (a, b) = (self.mesh.nodes[e[0]], self.mesh.nodes[e[1]]);
+            c.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])]);
+        }
+        c
+    }
+
+    /// Fill-reducing DOF ordering by geometric nested dissection of the entity graph
+    /// (George 1973, *Nested dissection of a regular finite element mesh*): recursively
+    /// split the entities at the median of the longest coordinate extent; the entities of
+    /// the lower half adjacent to the upper half form the separator, numbered last.
+    /// Returns `fwd` with `fwd[new] = old` DOF index.
+    pub fn nested_dissection_order(&self) -> Vec<usize> {
+        let coords = self.entity_coords();
+        let adj = self.pattern.entity_adjacency();
+        let ne = coords.len();
+        let mut side = vec![0u32; ne];
+        let mut stamp = 0u32;
+        let mut order: Vec<u32> = Vec::with_capacity(ne);
+        let mut stack: Vec<(Vec<u32>, bool)> = vec![((0..ne as u32).collect(), false)];
+        // iterative post-order: (set, expanded?) — a separator is pushed as already expanded
+        while let Some((set, done)) = stack.pop() {
+            if done || set.len() <= 128 {
+                order.extend_from_slice(&set);
+                continue;
+            }
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for &e in &set {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(coords[e as usize][k]);
+                    hi[k] = hi[k].max(coords[e as usize][k]);
+                }
+            }
+            let axis = (0..3).fold(0, |b, k| if hi[k] - lo[k] > hi[b] - lo[b] { k } else { b });
+            let mut set = set;
+            let mid = set.len() / 2;
+            set.select_nth_unstable_by(mid, |a, b| {
+                coords[*a as usize][axis].total_cmp(&coords[*b as usize][axis])
+            });
+            let right: Vec<u32> = set[mid..].to_vec();
+            stamp += 1;
+            for &e in &right {
+                side[e as usize] = stamp;
+            }
+            let (mut left, mut sep) = (Vec::new(), Vec::new());
+            for &e in &set[..mid] {
+                if adj[e as usize].iter().any(|&n| side[n as usize] == stamp) {
+                    sep.push(e);
+                } else {
+                    left.push(e);
+                }
+            }
+            // post-order: left, right, then separator
+            stack.push((sep, true));
+            stack.push((right, false));
+            stack.push((left, false));
+        }
+        let nn = self.n_nodes();
+        let mut fwd = Vec::with_capacity(self.ndof());
+        for e in order {
+            let (d0, k) = entity_dofs(e as usize, nn);
+            fwd.extend(d0..d0 + k);
+        }
+        fwd
     }
 
     /// Per face: (membrane energy, bending energy, swept volume).

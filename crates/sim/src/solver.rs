@@ -83,6 +83,16 @@ impl NewtonOptions {
     }
 }
 
+/// Fill-reducing ordering of the sparse Cholesky factorization.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Ordering {
+    /// geometric nested dissection of nodes and edges ([`ShellModel::nested_dissection_order`])
+    #[default]
+    NestedDissection,
+    /// faer's approximate minimum degree on the DOF graph
+    Amd,
+}
+
 /// Sparse Cholesky with the symbolic analysis done once for the model's pattern.
 pub struct Factorizer {
     symbolic: SymbolicCholesky<usize>,
@@ -92,16 +102,37 @@ pub struct Factorizer {
 }
 
 impl Factorizer {
-    /// Symbolic analysis (AMD ordering) of the model's Hessian pattern.
+    /// Symbolic analysis of the model's Hessian pattern with the default ordering.
     pub fn new(model: &ShellModel) -> Result<Self, String> {
+        Self::with_ordering(model, Ordering::default())
+    }
+
+    /// Symbolic analysis with the given fill-reducing ordering.
+    pub fn with_ordering(model: &ShellModel, ordering: Ordering) -> Result<Self, String> {
         let p = &model.pattern;
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let symbolic = factorize_symbolic_cholesky(
-            sym,
-            Side::Upper,
-            SymmetricOrdering::Amd,
-            CholeskySymbolicParams::default(),
-        )
+        let symbolic = match ordering {
+            Ordering::Amd => factorize_symbolic_cholesky(
+                sym,
+                Side::Upper,
+                SymmetricOrdering::Amd,
+                CholeskySymbolicParams::default(),
+            ),
+            Ordering::NestedDissection => {
+                let fwd = model.nested_dissection_order();
+                let mut inv = vec![0usize; fwd.len()];
+                for (new, &old) in fwd.iter().enumerate() {
+                    inv[old] = new;
+                }
+                let perm = faer::perm::PermRef::new_checked(&fwd, &inv, fwd.len());
+                factorize_symbolic_cholesky(
+                    sym,
+                    Side::Upper,
+                    SymmetricOrdering::Custom(perm),
+                    CholeskySymbolicParams::default(),
+                )
+            }
+        }
         .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
         let par = if rayon::current_num_threads() > 1 { Par::rayon(0) } else { Par::Seq };
         let req = symbolic
