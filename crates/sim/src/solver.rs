@@ -228,9 +228,6 @@ impl Newton {
         loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
             st.residual = self.residual(model, opt);
-            if std::env::var_os("SHELL_NEWTON_TRACE").is_some() {
-                eprintln!("newton it {} E {e0:.6e} res {:.3e}", st.iterations, st.residual);
-            }
             if !e0.is_finite() || !st.residual.is_finite() {
                 st.status = NewtonStatus::NonFinite;
                 return st;
@@ -312,5 +309,54 @@ impl Newton {
             }
             x.copy_from_slice(&trial);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{Mesh, Sizing};
+    use crate::shell::Material;
+
+    fn crumpled() -> (ShellModel, Vec<f64>) {
+        let mesh = Mesh::cap(1.0, 0.6, &Sizing::uniform(0.08), 0);
+        let mat = Material { young: 1.0, poisson: 0.3, thickness: 0.02 };
+        let mut m = ShellModel::new(mesh, mat, 0.0);
+        let e = m.mesh.edge_ring();
+        m.clamp_ring(e);
+        let mut x = m.x_ref.clone();
+        for (d, v) in x.iter_mut().enumerate() {
+            if !m.fixed[d] {
+                *v += 0.03 * ((d as f64) * 1.37).sin();
+            }
+        }
+        (m, x)
+    }
+
+    /// From a crumpled state (indefinite Hessian) Newton with shifts and line search
+    /// returns to the stress-free reference, which is stable.
+    #[test]
+    fn recovers_reference_from_crumpled_state_with_shifts() {
+        let (m, mut x) = crumpled();
+        let mut nt = Newton::new(&m).expect("factorizer");
+        let st = nt.solve(&m, &mut x, &NewtonOptions::new(1e-4, 1e-10, 0.08));
+        assert!(st.status.is_success(), "{st:?}");
+        assert!(st.shifts > 0, "expected an indefinite start: {st:?}");
+        assert!(st.stable);
+        let err = x.iter().zip(&m.x_ref).take(3 * m.n_nodes()).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        assert!(err < 1e-6, "max deviation {err}");
+    }
+
+    /// Running out of iterations is reported as a status, not a panic.
+    #[test]
+    fn iteration_limit_is_a_status() {
+        let (m, mut x) = crumpled();
+        let mut nt = Newton::new(&m).expect("factorizer");
+        let mut opt = NewtonOptions::new(1e-4, 1e-10, 0.08);
+        opt.max_iter = 1;
+        let st = nt.solve(&m, &mut x, &opt);
+        assert_eq!(st.status, NewtonStatus::MaxIterations);
+        assert_eq!(st.iterations, 1);
+        assert!(st.factorizations >= 2);
     }
 }
