@@ -246,15 +246,15 @@ mod tests {
 
     #[test]
     fn errors_name_key_and_value() {
-        let e = SimConfig::from_toml_str("[mesh]\nh_min = 0.1\nh_max = 0.01\n").unwrap_err();
+        let e = SimConfig::from_toml_str("[mesh]\nh_min = 0.1\nh_max = 0.01\n").expect_err("invalid");
         assert!(matches!(&e, ConfigError::Invalid { key, value, .. } if key == "mesh.h_min" && value == "0.1"), "{e}");
-        let e = SimConfig::from_toml_str("[mesh]\ncap_angle = 4.0\n").unwrap_err();
+        let e = SimConfig::from_toml_str("[mesh]\ncap_angle = 4.0\n").expect_err("invalid");
         assert!(matches!(&e, ConfigError::Invalid { key, .. } if key == "mesh.cap_angle"), "{e}");
-        let e = SimConfig::from_toml_str("[shell]\npoisson = 0.7\n").unwrap_err();
+        let e = SimConfig::from_toml_str("[shell]\npoisson = 0.7\n").expect_err("invalid");
         assert!(e.to_string().contains("shell.poisson") && e.to_string().contains("0.7"), "{e}");
-        let e = SimConfig::from_toml_str("[shell]\nyoung = -1.0\n").unwrap_err();
+        let e = SimConfig::from_toml_str("[shell]\nyoung = -1.0\n").expect_err("invalid");
         assert!(e.to_string().contains("shell.young"), "{e}");
-        let e = SimConfig::from_toml_str("[shell]\nyoungs = 1.0\n").unwrap_err();
+        let e = SimConfig::from_toml_str("[shell]\nyoungs = 1.0\n").expect_err("invalid");
         assert!(matches!(e, ConfigError::Parse(_)), "{e}");
     }
 }

@@ -6,6 +6,8 @@
 //! * [`solver`]: Newton with line search, sparse Cholesky, Hessian shifts;
 //! * [`config`], [`run`]: the simulation protocol (inflation, indentation), checkpoints;
 //! * [`output`]: VTU/PVD files for ParaView.
+#![allow(clippy::needless_range_loop)] // index loops mirror the formulas
+
 pub mod config;
 pub mod jet;
 pub mod mesh;

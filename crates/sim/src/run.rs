@@ -179,6 +179,7 @@ fn force_scale(cfg: &SimConfig) -> f64 {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn step_result(model: &ShellModel, x: &[f64], grad: &[f64], pole: usize, step: usize, depth: f64, stats: NewtonStats, solves: usize) -> StepResult {
     let (mut wm, mut wb) = (0.0, 0.0);
     for f in 0..model.topo.stencils.len() {

@@ -424,6 +424,7 @@ mod tests {
         assert!(shape_err(r, 0.05, false) > 0.05);
     }
 
+    #[allow(clippy::type_complexity)]
     fn perturbed_stencil(face: usize) -> ([[f64; 3]; 6], [[f64; 3]; 6], [bool; 3], [f64; 3]) {
         let m = Mesh::cap(1.0, 1.0, &Sizing::uniform(0.3), 0);
         let topo = Topology::new(&m.tris);
@@ -475,7 +476,7 @@ mod tests {
             for eps in [4e-4, 2e-4] {
                 let (mut eg, mut eh): (f64, f64) = (0.0, 0.0);
                 for k in 0..NDOF {
-                    if k >= 9 && k < 18 && !has[(k - 9) / 3] {
+                    if (9..18).contains(&k) && !has[(k - 9) / 3] {
                         continue;
                     }
                     let mut yp = y0;

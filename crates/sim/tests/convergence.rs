@@ -2,6 +2,8 @@
 //!
 //! `cargo test -p shellindent-sim --release --test convergence -- --ignored --nocapture --test-threads 1`
 
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
+
 mod common;
 use common::*;
 

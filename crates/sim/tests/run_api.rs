@@ -1,5 +1,7 @@
 //! The run protocol: observer, checkpoint/resume, nonlinear indentation of the paper shell.
 
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
+
 mod common;
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::run::{run, Progress};

@@ -3,6 +3,8 @@
 //!
 //! Run: `cargo test -p shellindent-sim --release --test verification -- --nocapture`.
 
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
+
 mod common;
 use common::*;
 use shellindent_sim::config::{Geometry, SimConfig};
