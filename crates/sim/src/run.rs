@@ -137,6 +137,8 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
     let pole = mesh.rings[0][0];
     let mut model = ShellModel::new(mesh, mat, s.pressure);
     let mut x = model.x_ref.clone();
+    // initial guess: the uniformly inflated sphere (membrane theory)
+    let eps = inflation_radius_change(&mat, s.radius, s.pressure) / s.radius;
     if sphere {
         let sp = *model.mesh.rings.last().and_then(|r| r.first()).unwrap_or(&0);
         let k = model.mesh.rings.len() - 2;
@@ -147,6 +149,13 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
         model.fixed[3 * n0 + 1] = true;
         model.fixed[3 * pole] = true;
         model.fixed[3 * pole + 1] = true;
+        // expand about the centre and translate so that the south pole stays put
+        for i in 0..model.n_nodes() {
+            for c in 0..3 {
+                x[3 * i + c] *= 1.0 + eps;
+            }
+            x[3 * i + 2] += eps * s.radius;
+        }
     } else {
         let e = model.mesh.edge_ring();
         match m.edge {
@@ -158,12 +167,9 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
             model.fixed[3 * pole] = true;
             model.fixed[3 * pole + 1] = true;
         }
-        if m.edge_follows_inflation && m.edge != EdgeCondition::Free {
-            let f = 1.0 + inflation_radius_change(&mat, s.radius, s.pressure) / s.radius;
-            for &i in &model.mesh.rings[e] {
-                for c in 0..3 {
-                    x[3 * i + c] *= f;
-                }
+        if m.edge_follows_inflation || m.edge == EdgeCondition::Free {
+            for v in x.iter_mut().take(3 * model.n_nodes()) {
+                *v *= 1.0 + eps;
             }
         }
     }

@@ -34,6 +34,8 @@ pub fn reissner_k(cap_lb: f64, fine: f64, hmax_lb: f64) -> (f64, usize) {
     cfg.indent.steps = 1;
     cfg.solver.rtol = 1e-13;
     let res = quiet(&cfg);
+    let q = res.model.mesh.quality();
+    assert!(q.min_angle_deg >= 25.0, "graded cap quality {q:?}");
     let last = res.steps.last().expect("steps");
     assert!(last.stats.status.is_success() && last.stats.stable, "{:?}", last.stats);
     let e = cfg.shell.young;
@@ -64,6 +66,8 @@ pub fn pressurized_k(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64) -> (f64
     cfg.indent.steps = 1;
     cfg.solver.rtol = 1e-13;
     let res = quiet(&cfg);
+    let q = res.model.mesh.quality();
+    assert!(q.min_angle_deg >= 25.0, "graded cap quality {q:?}");
     let last = res.steps.last().expect("steps");
     assert!(last.stats.status.is_success() && last.stats.stable, "{:?}", last.stats);
     let k = std::f64::consts::PI * p * r * disc / disc.atanh();

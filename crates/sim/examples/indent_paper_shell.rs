@@ -1,0 +1,46 @@
+//! Indents the paper's shell (E = 70 GPa, ν = 0.3, R = 1 m, t = 0.3 mm, p = 0.1 MPa,
+//! τ ≈ 52.5) on the default cap mesh and prints F(δ) with solver statistics; optionally
+//! writes VTU/PVD files.
+//!
+//! `cargo run -p shellindent-sim --release --example indent_paper_shell -- [depth_m] [steps] [out_dir]`
+
+use shellindent_sim::config::SimConfig;
+use shellindent_sim::output::{write_pvd, write_vtu};
+use shellindent_sim::run::{run, Progress};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let mut cfg = SimConfig::default();
+    if let Some(d) = args.get(1).and_then(|s| s.parse().ok()) {
+        cfg.indent.depth = d;
+    }
+    if let Some(n) = args.get(2).and_then(|s| s.parse().ok()) {
+        cfg.indent.steps = n;
+    }
+    let out = args.get(3).map(std::path::PathBuf::from);
+    let s = &cfg.shell;
+    let lp2 = s.pressure * s.radius.powi(3) / (s.young * s.thickness);
+    let t0 = std::time::Instant::now();
+    println!("{:>4} {:>10} {:>8} {:>12} {:>6} {:>5} {:>6} {:>7} {:>8}", "step", "delta[m]", "Delta", "F[N]", "iters", "shift", "stable", "solves", "time[s]");
+    let res = run(&cfg, None, &mut |p| match p {
+        Progress::Setup { nodes, dofs } => println!("# nodes {nodes}, dofs {dofs}"),
+        Progress::Step(r) => println!(
+            "{:>4} {:>10.3e} {:>8.3} {:>12.5e} {:>6} {:>5} {:>6} {:>7} {:>8.1}",
+            r.step, r.depth, r.depth * s.radius / lp2, r.force, r.stats.iterations, r.stats.shifts, r.stats.stable, r.solves, t0.elapsed().as_secs_f64()
+        ),
+    });
+    match res {
+        Ok(r) => {
+            if let Some(dir) = out {
+                if std::fs::create_dir_all(&dir).is_ok() {
+                    let name = "final.vtu".to_string();
+                    if write_vtu(&dir.join(&name), &r.model, &r.x).is_ok() {
+                        let _ = write_pvd(&dir.join("run.pvd"), &[(cfg.indent.depth, name)]);
+                    }
+                    let _ = r.checkpoint.save(&dir.join("checkpoint.json"));
+                }
+            }
+        }
+        Err(e) => println!("run failed: {e}"),
+    }
+}
