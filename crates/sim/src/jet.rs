@@ -83,11 +83,22 @@ impl<const N: usize> Jet<N> {
         let mut j = Self::cst(src.v);
         for a in 0..M {
             j.g[map[a]] = src.g[a];
-            for b in 0..M {
-                j.h[map[a]][map[b]] = src.h[a][b];
+            for b in a..M {
+                let (x, y) = if map[a] <= map[b] { (map[a], map[b]) } else { (map[b], map[a]) };
+                j.h[x][y] = src.h[a][b];
             }
         }
         j
+    }
+    /// Copies the upper triangle of the Hessian to the lower one. Arithmetic only maintains
+    /// the upper triangle (`h[a][b]`, `b >= a`); call this before reading `h` in full.
+    #[inline]
+    pub fn symmetrize(&mut self) {
+        for a in 0..N {
+            for b in 0..a {
+                self.h[a][b] = self.h[b][a];
+            }
+        }
     }
     #[inline]
     fn unary(self, f: f64, df: f64, d2f: f64) -> Self {
@@ -97,7 +108,7 @@ impl<const N: usize> Jet<N> {
         }
         for a in 0..N {
             let ga = d2f * self.g[a];
-            for b in 0..N {
+            for b in a..N {
                 r.h[a][b] = df * self.h[a][b] + ga * self.g[b];
             }
         }
@@ -138,7 +149,7 @@ impl<const N: usize> Add for Jet<N> {
         self.v += o.v;
         for a in 0..N {
             self.g[a] += o.g[a];
-            for b in 0..N {
+            for b in a..N {
                 self.h[a][b] += o.h[a][b];
             }
         }
@@ -152,7 +163,7 @@ impl<const N: usize> Sub for Jet<N> {
         self.v -= o.v;
         for a in 0..N {
             self.g[a] -= o.g[a];
-            for b in 0..N {
+            for b in a..N {
                 self.h[a][b] -= o.h[a][b];
             }
         }
@@ -181,7 +192,7 @@ impl<const N: usize> Mul<f64> for Jet<N> {
         self.v *= o;
         for a in 0..N {
             self.g[a] *= o;
-            for b in 0..N {
+            for b in a..N {
                 self.h[a][b] *= o;
             }
         }
@@ -198,7 +209,7 @@ impl<const N: usize> Mul for Jet<N> {
         }
         for a in 0..N {
             let (sa, oa) = (self.g[a], o.g[a]);
-            for b in 0..N {
+            for b in a..N {
                 r.h[a][b] = self.v * o.h[a][b]
                     + o.v * self.h[a][b]
                     + sa * o.g[b]
@@ -264,7 +275,8 @@ mod tests {
     #[test]
     fn jet_matches_finite_differences() {
         let (x, y) = (0.7, 1.3);
-        let j = f(Jet::<2>::var(x, 0), Jet::<2>::var(y, 1));
+        let mut j = f(Jet::<2>::var(x, 0), Jet::<2>::var(y, 1));
+        j.symmetrize();
         let e = 1e-5;
         let gx = (f(x + e, y) - f(x - e, y)) / (2.0 * e);
         let gy = (f(x, y + e) - f(x, y - e)) / (2.0 * e);

@@ -309,6 +309,9 @@ pub fn face_elastic_derivs(
     for (k, &(j, i)) in ORDER.iter().enumerate() {
         q[3 + k] = me[j][i];
     }
+    for qk in q.iter_mut() {
+        qk.symmetrize();
+    }
     // W(q) with a 9-variable jet
     let qv: [Jet<9>; 9] = std::array::from_fn(|k| Jet::<9>::var(q[k].v, k));
     let beta0 = (qv[3] - qv[4]) * 2.0; // m1·e0 − m2·e0
@@ -316,7 +319,8 @@ pub fn face_elastic_derivs(
     let beta2 = (qv[7] - qv[8]) * 2.0; // m0·e2 − m1·e2
     let s = [qv[0], qv[1], qv[2], beta2, (beta1 + beta2 - beta0) * 0.5, beta1];
     let (wm, wb) = face_energy_from_forms(s, r, mat);
-    let w = wm + wb;
+    let mut w = wm + wb;
+    w.symmetrize();
     // local maps of the 13 variables of mid-edge j into the 21 element DOFs (θ with sign)
     let maps: [[usize; 13]; 3] = std::array::from_fn(|j| {
         std::array::from_fn(|k| if k < 9 { k } else if k < 12 { 9 + 3 * j + (k - 9) } else { 18 + j })
@@ -378,7 +382,9 @@ pub fn face_volume<T: Real>(x0: [T; 3], x1: [T; 3], x2: [T; 3]) -> T {
 pub fn face_volume_derivs(x: &[[f64; 3]; 3]) -> Jet<9> {
     let x9: [[Jet<9>; 3]; 3] =
         std::array::from_fn(|a| std::array::from_fn(|c| Jet::<9>::var(x[a][c], 3 * a + c)));
-    face_volume(x9[0], x9[1], x9[2])
+    let mut v = face_volume(x9[0], x9[1], x9[2]);
+    v.symmetrize();
+    v
 }
 
 #[cfg(test)]
