@@ -279,7 +279,8 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
         let mut inc = d_goal - d_done;
         let mut solves = 0;
         let mut halvings = 0;
-        while d_done < d_goal - 1e-15 * d_goal.abs().max(1.0) {
+        let mut recorded = false;
+        while !recorded {
             let d_try = (d_done + inc).min(d_goal);
             let mut xt = x.clone();
             if let Some(xp) = &x_prev {
@@ -303,7 +304,7 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
             if st.status.is_success() {
                 x_prev = Some(std::mem::replace(&mut x, xt));
                 d_done = d_try;
-                if d_done < d_goal - 1e-15 {
+                if d_done < d_goal - 1e-15 * d_goal.abs().max(1e-300) {
                     // intermediate sub-step: record it so the predictor stays consistent
                     let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
                     steps.push(r);
@@ -312,6 +313,7 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
                 let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
                 observer(Progress::Step(&r));
                 steps.push(r);
+                recorded = true;
             } else {
                 halvings += 1;
                 inc *= 0.5;

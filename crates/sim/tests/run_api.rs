@@ -58,3 +58,36 @@ fn checkpoint_resume_reproduces_run() {
     other.shell.pressure *= 2.0;
     assert!(run(&other, Some(resumed.checkpoint.clone()), &mut |_| {}).is_err());
 }
+
+/// Every geometry / edge condition runs through the protocol: the force is positive and
+/// grows with depth, every state is converged.
+#[test]
+fn sphere_and_edge_conditions_run() {
+    use shellindent_sim::config::{EdgeCondition, Geometry};
+    let mut base = SimConfig::default();
+    base.shell.thickness = 1e-2;
+    base.shell.pressure = 1e6;
+    base.mesh.h_min = 0.03;
+    base.mesh.r_fine = 0.1;
+    base.mesh.h_max = 0.12;
+    base.mesh.growth = 0.3;
+    base.indent.depth = 2e-3;
+    base.indent.steps = 2;
+    let mut cases = vec![];
+    let mut c = base.clone();
+    c.mesh.geometry = Geometry::Sphere;
+    cases.push(c);
+    for edge in [EdgeCondition::Pinned, EdgeCondition::Clamped] {
+        let mut c = base.clone();
+        c.mesh.cap_angle = 1.0;
+        c.mesh.edge = edge;
+        c.mesh.edge_follows_inflation = false;
+        cases.push(c);
+    }
+    for c in cases {
+        let r = run(&c, None, &mut |_| {}).expect("run");
+        assert_eq!(r.steps.len(), 3);
+        assert!(r.steps.iter().all(|s| s.stats.status.is_success()), "{:?}", r.steps);
+        assert!(r.steps[1].force > 0.0 && r.steps[2].force > r.steps[1].force, "{:?} {:?}", c.mesh, r.steps);
+    }
+}
