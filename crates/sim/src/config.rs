@@ -132,11 +132,14 @@ pub struct SolverConfig {
     pub max_iter: usize,
     /// how many times a failed load increment may be halved
     pub max_halvings: usize,
+    /// a solve whose residual stops decreasing (round-off floor) is accepted if the residual
+    /// is below this value (relative to the same force scale as `rtol`)
+    pub stagnation_rtol: f64,
 }
 
 impl Default for SolverConfig {
     fn default() -> Self {
-        SolverConfig { rtol: 1e-9, max_iter: 50, max_halvings: 6 }
+        SolverConfig { rtol: 1e-9, max_iter: 50, max_halvings: 6, stagnation_rtol: 1e-6 }
     }
 }
 
@@ -221,6 +224,9 @@ impl SimConfig {
         }
         if !(self.solver.rtol > 0.0 && self.solver.rtol < 1.0) {
             return Err(bad("solver.rtol", self.solver.rtol, "a number in (0, 1)"));
+        }
+        if !(self.solver.stagnation_rtol >= self.solver.rtol && self.solver.stagnation_rtol < 1.0) {
+            return Err(bad("solver.stagnation_rtol", self.solver.stagnation_rtol, "a number in [solver.rtol, 1)"));
         }
         if self.solver.max_iter == 0 {
             return Err(bad("solver.max_iter", 0, "an integer >= 1"));

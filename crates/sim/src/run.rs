@@ -217,7 +217,7 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
         rtol: cfg.solver.rtol,
         moment_arm,
         max_iter: cfg.solver.max_iter,
-        stagnation_tol: 1e-5,
+        stagnation_tol: cfg.solver.stagnation_rtol,
     };
     let mut steps: Vec<StepResult>;
     let z0;

@@ -33,6 +33,7 @@ pub fn reissner_k(cap_lb: f64, fine: f64, hmax_lb: f64) -> (f64, usize) {
     cfg.indent.depth = 1e-2 * t;
     cfg.indent.steps = 1;
     cfg.solver.rtol = 1e-13;
+    cfg.solver.stagnation_rtol = 1e-10;
     let res = quiet(&cfg);
     let q = res.model.mesh.quality();
     assert!(q.min_angle_deg >= 25.0, "graded cap quality {q:?}");
@@ -65,6 +66,7 @@ pub fn pressurized_k(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64) -> (f64
     cfg.indent.depth = 1e-3 * mat.thickness;
     cfg.indent.steps = 1;
     cfg.solver.rtol = 1e-13;
+    cfg.solver.stagnation_rtol = 1e-10;
     let res = quiet(&cfg);
     let q = res.model.mesh.quality();
     assert!(q.min_angle_deg >= 25.0, "graded cap quality {q:?}");
