@@ -114,11 +114,15 @@ pub struct IndentConfig {
     pub depth: f64,
     /// number of load steps
     pub steps: usize,
+    /// radius a of a rigid spherical tip [m]; 0 = point indenter (prescribed pole node)
+    pub tip_radius: f64,
+    /// penalty stiffness of the tip per node, in units of E t [-]
+    pub tip_penalty: f64,
 }
 
 impl Default for IndentConfig {
     fn default() -> Self {
-        IndentConfig { depth: 1e-2, steps: 20 }
+        IndentConfig { depth: 1e-2, steps: 20, tip_radius: 0.0, tip_penalty: 1e3 }
     }
 }
 
@@ -219,6 +223,10 @@ impl SimConfig {
         if !(self.indent.depth.is_finite() && self.indent.depth >= 0.0 && self.indent.depth < s.radius) {
             return Err(bad("indent.depth", self.indent.depth, "a depth in [0, radius)"));
         }
+        if !(self.indent.tip_radius.is_finite() && self.indent.tip_radius >= 0.0 && self.indent.tip_radius < s.radius) {
+            return Err(bad("indent.tip_radius", self.indent.tip_radius, "a radius in [0, shell.radius)"));
+        }
+        positive("indent.tip_penalty", self.indent.tip_penalty)?;
         if self.indent.steps == 0 {
             return Err(bad("indent.steps", 0, "an integer >= 1"));
         }

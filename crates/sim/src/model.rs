@@ -35,6 +35,49 @@ pub struct Pattern {
     nbr_off: Vec<Vec<u32>>,
 }
 
+/// Rigid, frictionless spherical indenter tip, enforced by a node-wise penalty
+/// `κ/2 · max(0, a − |x_i − c|)²` (Wriggers, *Computational Contact Mechanics*, 2006, §6.3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tip {
+    /// centre c [m]
+    pub centre: [f64; 3],
+    /// radius a [m]
+    pub radius: f64,
+    /// penalty stiffness κ per node [N/m]
+    pub stiffness: f64,
+}
+
+impl Tip {
+    /// Penalty energy, gradient and Hessian (3×3) of a node at `x`; `None` without contact.
+    pub fn node_terms(&self, x: [f64; 3]) -> Option<(f64, [f64; 3], [[f64; 3]; 3])> {
+        let r = [x[0] - self.centre[0], x[1] - self.centre[1], x[2] - self.centre[2]];
+        let d = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+        let gap = self.radius - d;
+        if gap <= 0.0 || d == 0.0 {
+            return None;
+        }
+        let n = [r[0] / d, r[1] / d, r[2] / d];
+        let k = self.stiffness;
+        let g = [-k * gap * n[0], -k * gap * n[1], -k * gap * n[2]];
+        let mut h = [[0.0; 3]; 3];
+        for a in 0..3 {
+            for b in 0..3 {
+                let id = if a == b { 1.0 } else { 0.0 };
+                h[a][b] = k * (n[a] * n[b] - gap / d * (id - n[a] * n[b]));
+            }
+        }
+        Some((0.5 * k * gap * gap, g, h))
+    }
+
+    /// Force pushing the tip up (+z) exerted by the shell in state `x` [N].
+    pub fn force(&self, x: &[f64]) -> f64 {
+        (0..x.len() / 3)
+            .filter_map(|i| self.node_terms([x[3 * i], x[3 * i + 1], x[3 * i + 2]]))
+            .map(|(_, g, _)| g[2])
+            .sum()
+    }
+}
+
 /// A shell problem: mesh, reference data, material, loads and constraints.
 #[derive(Clone, Debug)]
 pub struct ShellModel {
@@ -50,6 +93,8 @@ pub struct ShellModel {
     pub pressure: f64,
     /// point loads: (node, force vector [N]), potential −f·x
     pub point_loads: Vec<(usize, [f64; 3])>,
+    /// rigid spherical indenter, if any
+    pub tip: Option<Tip>,
     /// fixed-DOF mask
     pub fixed: Vec<bool>,
     /// reference state (positions, then edge angles)
@@ -210,6 +255,7 @@ impl ShellModel {
             material,
             pressure,
             point_loads: Vec::new(),
+            tip: None,
             fixed: vec![false; ndof],
             x_ref,
             pattern,
@@ -376,6 +422,14 @@ impl ShellModel {
             .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
         let mut e = e;
         let mut mag = mag;
+        if let Some(tip) = &self.tip {
+            for i in 0..self.n_nodes() {
+                if let Some((w, _, _)) = tip.node_terms([x[3 * i], x[3 * i + 1], x[3 * i + 2]]) {
+                    e += w;
+                    mag += w;
+                }
+            }
+        }
         for (i, f) in &self.point_loads {
             let w = f[0] * x[3 * i] + f[1] * x[3 * i + 1] + f[2] * x[3 * i + 2];
             e -= w;
@@ -467,6 +521,21 @@ impl ShellModel {
             for c in 0..3 {
                 grad[3 * i + c] -= f[c];
                 energy -= f[c] * x[3 * i + c];
+            }
+        }
+        if let Some(tip) = &self.tip {
+            for i in 0..nn {
+                if let Some((w, g, h)) = tip.node_terms([x[3 * i], x[3 * i + 1], x[3 * i + 2]]) {
+                    energy += w;
+                    for a in 0..3 {
+                        grad[3 * i + a] += g[a];
+                        for b in a..3 {
+                            if !self.fixed[3 * i + a] && !self.fixed[3 * i + b] {
+                                hval[self.pattern.pos(nn, i, a, i, b)] += h[a][b];
+                            }
+                        }
+                    }
+                }
             }
         }
         let (mut s, mut k) = (0.0, 0usize);

@@ -1,6 +1,8 @@
 //! The simulation protocol: build the mesh and model from a [`SimConfig`], inflate at
-//! pressure `p`, then impose the depth δ at the pole (point indenter) by continuation and
-//! read the force `F = −∂E/∂z_pole` (the reaction of the indenter) at each converged step.
+//! pressure `p`, then impose the depth δ at the pole by continuation: with a point indenter
+//! the pole node is moved and `F = −∂E/∂z_pole` (its reaction) is read; with a rigid
+//! spherical tip of radius `a` the tip centre is put at `z_pole,inflated + a − δ` and `F` is
+//! the total penalty contact force. δ is measured from the inflated state.
 //!
 //! Progress goes to an observer callback; the state after each converged step can be saved
 //! as a small [`Checkpoint`] (JSON) and a run resumed from it.
@@ -196,7 +198,10 @@ fn step_result(model: &ShellModel, x: &[f64], grad: &[f64], pole: usize, step: u
     StepResult {
         step,
         depth,
-        force: -grad[3 * pole + 2],
+        force: match &model.tip {
+            Some(tip) => tip.force(x),
+            None => -grad[3 * pole + 2],
+        },
         membrane_energy: wm,
         bending_energy: wb,
         volume: model.volume(x),
@@ -223,6 +228,9 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
     let z0;
     let mut x_prev: Option<Vec<f64>> = None;
     let pole_z = 3 * pole + 2;
+    let point = cfg.indent.tip_radius == 0.0;
+    let tip_radius = cfg.indent.tip_radius;
+    let tip_stiffness = cfg.indent.tip_penalty * cfg.shell.young * cfg.shell.thickness;
     if let Some(ck) = resume {
         if ck.config != *cfg {
             return Err(RunError::Checkpoint("configuration differs".into()));
@@ -234,7 +242,7 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
         x_prev = ck.x_prev;
         steps = ck.steps;
         z0 = ck.z_inflated;
-        model.fixed[pole_z] = true;
+        model.fixed[pole_z] = point;
     } else {
         steps = Vec::new();
         // inflation, pressure ramped by halving if needed
@@ -268,7 +276,7 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
         observer(Progress::Step(&r));
         steps.push(r);
         z0 = x[pole_z];
-        model.fixed[pole_z] = true;
+        model.fixed[pole_z] = point;
     }
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
@@ -298,7 +306,15 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
                     }
                 }
             }
-            xt[pole_z] = z0 - d_try;
+            if point {
+                xt[pole_z] = z0 - d_try;
+            } else {
+                model.tip = Some(crate::model::Tip {
+                    centre: [0.0, 0.0, z0 + tip_radius - d_try],
+                    radius: tip_radius,
+                    stiffness: tip_stiffness,
+                });
+            }
             let st = newton.solve(&model, &mut xt, &opts);
             solves += 1;
             if st.status.is_success() {

@@ -91,3 +91,21 @@ fn sphere_and_edge_conditions_run() {
         assert!(r.steps[1].force > 0.0 && r.steps[2].force > r.steps[1].force, "{:?} {:?}", c.mesh, r.steps);
     }
 }
+
+/// A rigid spherical tip much smaller than the bending length acts as a point load:
+/// same stiffness within 1 % (small indentation of the paper shell).
+#[test]
+fn small_spherical_tip_matches_point_indenter() {
+    let mut cfg = small_paper_shell();
+    cfg.indent.depth = 1e-5;
+    cfg.indent.steps = 1;
+    cfg.solver.rtol = 1e-12;
+    cfg.solver.stagnation_rtol = 1e-10;
+    let point = run(&cfg, None, &mut |_| {}).expect("point");
+    let mut tip = cfg.clone();
+    tip.indent.tip_radius = 0.3 * cfg.mesh.h_min;
+    let sphere = run(&tip, None, &mut |_| {}).expect("tip");
+    let (fp, ft) = (point.steps[1].force, sphere.steps[1].force);
+    println!("point {fp:.6e} N, tip {ft:.6e} N");
+    assert!(fp > 0.0 && (ft / fp - 1.0).abs() < 1e-2, "{fp} {ft}");
+}
