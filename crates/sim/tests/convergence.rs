@@ -48,7 +48,8 @@ fn study_pressurized() {
     let cfgs: Vec<Vec<f64>> = std::env::var("CFGS").unwrap_or_default().split(';').filter(|c| !c.is_empty())
         .map(|c| c.split(',').map(|x| x.parse().unwrap_or(0.0)).collect()).collect();
     for c in cfgs {
-        let (k, n, e) = pressurized_k(c[0], c[1], c[2], c[3]);
-        println!("tau {} fine {} cap {} hmax {}: nodes {n} k/k_th {k:.5} infl {e:.2e}", c[0], c[1], c[2], c[3]);
+        let (k, n, e) = pressurized_k_at(c[0], c[1], c[2], c[3], c.get(4).copied().unwrap_or(1e-3));
+        println!("tau {} fine {} cap {} hmax {} depth/t {:?}: nodes {n} k/k_th {k:.5} infl {e:.2e}", c[0], c[1], c[2], c[3], c.get(4));
     }
 }
+

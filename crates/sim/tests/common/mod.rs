@@ -47,6 +47,11 @@ pub fn reissner_k(cap_lb: f64, fine: f64, hmax_lb: f64) -> (f64, usize) {
 /// Pressurized linear stiffness k = π p R √(1−16/τ²) / artanh √(1−16/τ²)
 /// (Vella, Ajdari, Vaziri & Boudaoud, PRL 109, 144302, 2012), τ = pR²/√(YB).
 pub fn pressurized_k(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64) -> (f64, usize, f64) {
+    pressurized_k_at(tau, fine, cap_slow, hmax_slow, 1e-3)
+}
+
+/// As [`pressurized_k`] at depth `depth_t` times the thickness.
+pub fn pressurized_k_at(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64, depth_t: f64) -> (f64, usize, f64) {
     let mut cfg = SimConfig::default();
     let mat = Material { young: cfg.shell.young, poisson: cfg.shell.poisson, thickness: cfg.shell.thickness };
     let (y, b, r) = (mat.stretching(), mat.bending(), cfg.shell.radius);
@@ -63,7 +68,7 @@ pub fn pressurized_k(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64) -> (f64
     cfg.mesh.h_max = l_slow * hmax_slow;
     cfg.mesh.edge = EdgeCondition::Clamped;
     cfg.mesh.edge_follows_inflation = true;
-    cfg.indent.depth = 1e-3 * mat.thickness;
+    cfg.indent.depth = depth_t * mat.thickness;
     cfg.indent.steps = 1;
     cfg.solver.rtol = 1e-13;
     cfg.solver.stagnation_rtol = 1e-10;
