@@ -50,15 +50,15 @@ pub enum EdgeCondition {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ShellConfig {
-    /// Young's modulus E [Pa]
+    /// Young's modulus E \[Pa\]
     pub young: f64,
     /// Poisson ratio ν
     pub poisson: f64,
-    /// thickness t [m]
+    /// thickness t \[m\]
     pub thickness: f64,
-    /// sphere radius R [m]
+    /// sphere radius R \[m\]
     pub radius: f64,
-    /// internal pressure p [Pa]
+    /// internal pressure p \[Pa\]
     pub pressure: f64,
 }
 
@@ -74,18 +74,18 @@ impl Default for ShellConfig {
 pub struct MeshConfig {
     /// cap or whole sphere
     pub geometry: Geometry,
-    /// cap half-angle θ_max [rad], in (0, π]
+    /// cap half-angle θ_max \[rad\], in (0, π]
     pub cap_angle: f64,
     /// edge condition of a cap
     pub edge: EdgeCondition,
     /// hold a clamped/pinned edge at the uniformly inflated radius R + pR²(1−ν)/(2Et) so
     /// that inflation is uniform (as if the cap were part of the whole sphere)
     pub edge_follows_inflation: bool,
-    /// element size near the pole [m]
+    /// element size near the pole \[m\]
     pub h_min: f64,
-    /// element size far from the pole [m]
+    /// element size far from the pole \[m\]
     pub h_max: f64,
-    /// geodesic radius of the fine disk about the pole [m]
+    /// geodesic radius of the fine disk about the pole \[m\]
     pub r_fine: f64,
     /// size growth dh/ds beyond r_fine
     pub growth: f64,
@@ -110,13 +110,13 @@ impl Default for MeshConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IndentConfig {
-    /// final indentation depth δ [m], measured from the inflated state
+    /// final indentation depth δ \[m\], measured from the inflated state
     pub depth: f64,
     /// number of load steps
     pub steps: usize,
-    /// radius a of a rigid spherical tip [m]; 0 = point indenter (prescribed pole node)
+    /// radius a of a rigid spherical tip \[m\]; 0 = point indenter (prescribed pole node)
     pub tip_radius: f64,
-    /// penalty stiffness of the tip per node, in units of E t [-]
+    /// penalty stiffness of the tip per node, in units of E t \[-\]
     pub tip_penalty: f64,
 }
 

@@ -23,11 +23,11 @@
 /// Mesh-size function of the geodesic distance `s` from the pole (see module doc).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sizing {
-    /// element size near the pole [m]
+    /// element size near the pole \[m\]
     pub h_min: f64,
-    /// element size far from the pole [m]
+    /// element size far from the pole \[m\]
     pub h_max: f64,
-    /// radius (geodesic) of the disk of size `h_min` about the pole [m]
+    /// radius (geodesic) of the disk of size `h_min` about the pole \[m\]
     pub r_fine: f64,
     /// slope dh/ds of the size beyond `r_fine` (0.2 means 20 % growth per element)
     pub growth: f64,
@@ -51,7 +51,7 @@ impl Sizing {
 /// A triangle mesh on a sphere of radius `radius` centred at the origin, built by rings.
 #[derive(Clone, Debug)]
 pub struct Mesh {
-    /// sphere radius R [m]
+    /// sphere radius R \[m\]
     pub radius: f64,
     /// node positions (reference, on the sphere)
     pub nodes: Vec<[f64; 3]>,
@@ -177,13 +177,13 @@ pub struct MeshQuality {
     pub n_nodes: usize,
     /// triangles
     pub n_tris: usize,
-    /// smallest triangle angle [deg]
+    /// smallest triangle angle \[deg\]
     pub min_angle_deg: f64,
-    /// largest triangle angle [deg]
+    /// largest triangle angle \[deg\]
     pub max_angle_deg: f64,
-    /// shortest edge [m]
+    /// shortest edge \[m\]
     pub min_edge: f64,
-    /// longest edge [m]
+    /// longest edge \[m\]
     pub max_edge: f64,
 }
 

@@ -39,11 +39,11 @@ pub struct Pattern {
 /// `κ/2 · max(0, a − |x_i − c|)²` (Wriggers, *Computational Contact Mechanics*, 2006, §6.3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tip {
-    /// centre c [m]
+    /// centre c \[m\]
     pub centre: [f64; 3],
-    /// radius a [m]
+    /// radius a \[m\]
     pub radius: f64,
-    /// penalty stiffness κ per node [N/m]
+    /// penalty stiffness κ per node \[N/m\]
     pub stiffness: f64,
 }
 
@@ -69,7 +69,7 @@ impl Tip {
         Some((0.5 * k * gap * gap, g, h))
     }
 
-    /// Force pushing the tip up (+z) exerted by the shell in state `x` [N].
+    /// Force pushing the tip up (+z) exerted by the shell in state `x` \[N\].
     pub fn force(&self, x: &[f64]) -> f64 {
         (0..x.len() / 3)
             .filter_map(|i| self.node_terms([x[3 * i], x[3 * i + 1], x[3 * i + 2]]))
@@ -89,9 +89,9 @@ pub struct ShellModel {
     pub refs: Vec<FaceRef>,
     /// material
     pub material: Material,
-    /// internal pressure p [Pa]
+    /// internal pressure p \[Pa\]
     pub pressure: f64,
-    /// point loads: (node, force vector [N]), potential −f·x
+    /// point loads: (node, force vector \[N\]), potential −f·x
     pub point_loads: Vec<(usize, [f64; 3])>,
     /// rigid spherical indenter, if any
     pub tip: Option<Tip>,
@@ -334,7 +334,7 @@ impl ShellModel {
     /// (George 1973, *Nested dissection of a regular finite element mesh*): recursively
     /// split the entities at the median of the longest coordinate extent; the entities of
     /// the lower half adjacent to the upper half form the separator, numbered last.
-    /// Returns `fwd` with `fwd[new] = old` DOF index.
+    /// Returns `fwd` with `fwd\[new\] = old` DOF index.
     pub fn nested_dissection_order(&self) -> Vec<usize> {
         let coords = self.entity_coords();
         let adj = self.pattern.entity_adjacency();

@@ -1,17 +1,17 @@
 //! ParaView output: ASCII VTU (unstructured grid, VTK XML format) per state and a PVD
 //! collection indexed by indentation depth.
 //!
-//! Point data: `displacement` [m]. Cell data: `sigma_rr`, `sigma_tt` — meridional and hoop
-//! membrane stress resultants [N/m] (second Piola–Kirchhoff resultant
+//! Point data: `displacement` \[m\]. Cell data: `sigma_rr`, `sigma_tt` — meridional and hoop
+//! membrane stress resultants \[N/m\] (second Piola–Kirchhoff resultant
 //! `S = t (λ tr(ε) ā⁻¹ + 2μ ā⁻¹εā⁻¹)` of the Green strain `ε = (a − ā)/2`, projected on the
 //! reference meridian and parallel through the face centroid), `membrane_energy_density` and
-//! `bending_energy_density` [J/m²] per reference area.
+//! `bending_energy_density` \[J/m²\] per reference area.
 
 use crate::model::ShellModel;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Per-face membrane stresses (σ_rr, σ_θθ) [N/m] of state `x`.
+/// Per-face membrane stresses (σ_rr, σ_θθ) \[N/m\] of state `x`.
 pub fn face_stresses(model: &ShellModel, x: &[f64], f: usize) -> (f64, f64) {
     let t = model.mesh.tris[f];
     let p = |i: usize| [x[3 * i], x[3 * i + 1], x[3 * i + 2]];

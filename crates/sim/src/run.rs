@@ -19,15 +19,15 @@ use serde::{Deserialize, Serialize};
 pub struct StepResult {
     /// step index (0 = inflation)
     pub step: usize,
-    /// indentation depth δ [m]
+    /// indentation depth δ \[m\]
     pub depth: f64,
-    /// indentation force F [N]
+    /// indentation force F \[N\]
     pub force: f64,
-    /// membrane energy [J]
+    /// membrane energy \[J\]
     pub membrane_energy: f64,
-    /// bending energy [J]
+    /// bending energy \[J\]
     pub bending_energy: f64,
-    /// enclosed (swept) volume [m³]
+    /// enclosed (swept) volume \[m³\]
     pub volume: f64,
     /// Newton statistics of the last solve of this step
     pub stats: NewtonStats,

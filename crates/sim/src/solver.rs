@@ -63,11 +63,11 @@ pub struct NewtonStats {
 /// Options of the Newton solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonOptions {
-    /// force scale [N] (the residual is reported relative to it)
+    /// force scale \[N\] (the residual is reported relative to it)
     pub force_scale: f64,
     /// relative tolerance on the force residual
     pub rtol: f64,
-    /// length converting edge-angle residuals (moments) to forces [m]
+    /// length converting edge-angle residuals (moments) to forces \[m\]
     pub moment_arm: f64,
     /// iteration limit
     pub max_iter: usize,
