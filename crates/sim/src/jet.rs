@@ -77,7 +77,7 @@ impl<const N: usize> Jet<N> {
         j
     }
     /// Re-expresses a jet over `M` variables as one over `N` variables, variable `k` of the
-    /// source becoming variable `map\[k\]` of the target.
+    /// source becoming variable `map[k]` of the target.
     #[inline]
     pub fn lift<const M: usize>(src: &Jet<M>, map: &[usize; M]) -> Self {
         let mut j = Self::cst(src.v);
@@ -91,7 +91,7 @@ impl<const N: usize> Jet<N> {
         j
     }
     /// Copies the upper triangle of the Hessian to the lower one. Arithmetic only maintains
-    /// the upper triangle (`h[a]\[b\]`, `b >= a`); call this before reading `h` in full.
+    /// the upper triangle (`h[a][b]`, `b >= a`); call this before reading `h` in full.
     #[inline]
     pub fn symmetrize(&mut self) {
         for a in 0..N {

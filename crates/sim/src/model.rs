@@ -334,7 +334,7 @@ impl ShellModel {
     /// (George 1973, *Nested dissection of a regular finite element mesh*): recursively
     /// split the entities at the median of the longest coordinate extent; the entities of
     /// the lower half adjacent to the upper half form the separator, numbered last.
-    /// Returns `fwd` with `fwd\[new\] = old` DOF index.
+    /// Returns `fwd` with `fwd[new] = old` DOF index.
     pub fn nested_dissection_order(&self) -> Vec<usize> {
         let coords = self.entity_coords();
         let adj = self.pattern.entity_adjacency();

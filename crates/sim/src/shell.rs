@@ -172,8 +172,8 @@ fn midedge<T: Real>(x: [[T; 3]; 3], nf: [T; 3], i: usize, w: Option<[T; 3]>, the
 }
 
 /// Fundamental-form quantities `[a11, a12, a22, b11, b12, b22]` of a face from its stencil
-/// positions `x` (entries 3..6 ignored where `has\[i\]` is false) and signed edge angles
-/// `theta\[i\] = s_i θ_{e_i}`.
+/// positions `x` (entries 3..6 ignored where `has[i]` is false) and signed edge angles
+/// `theta[i] = s_i θ_{e_i}`.
 pub fn forms<T: Real>(x: &[[T; 3]; 6], has: [bool; 3], theta: [T; 3]) -> [T; 6] {
     let xf = [x[0], x[1], x[2]];
     let nf = unit_normal(x[0], x[1], x[2]);
@@ -378,7 +378,7 @@ pub fn face_volume<T: Real>(x0: [T; 3], x1: [T; 3], x2: [T; 3]) -> T {
     v3::dot(x0, v3::cross(x1, x2)) * (1.0 / 6.0)
 }
 
-/// Swept volume of one face with gradient and Hessian over `\[v0,v1,v2\]` (9 DOFs).
+/// Swept volume of one face with gradient and Hessian over `[v0,v1,v2]` (9 DOFs).
 pub fn face_volume_derivs(x: &[[f64; 3]; 3]) -> Jet<9> {
     let x9: [[Jet<9>; 3]; 3] =
         std::array::from_fn(|a| std::array::from_fn(|c| Jet::<9>::var(x[a][c], 3 * a + c)));
