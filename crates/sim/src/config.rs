@@ -29,7 +29,8 @@ pub enum ConfigError {
 pub enum Geometry {
     /// spherical cap of half-angle `cap_angle` about the indented pole
     Cap,
-    /// whole sphere resting on a point support at the south pole
+    /// whole sphere resting on a point support at the south pole (the support carries the
+    /// same force as the indenter; the mesh is graded about both poles)
     Sphere,
 }
 
@@ -199,6 +200,9 @@ impl SimConfig {
         let m = &self.mesh;
         if !(m.cap_angle > 0.0 && m.cap_angle <= std::f64::consts::PI) {
             return Err(bad("mesh.cap_angle", m.cap_angle, "an angle in (0, pi] radians"));
+        }
+        if m.geometry == Geometry::Cap && m.edge == EdgeCondition::Free && m.cap_angle < std::f64::consts::PI {
+            return Err(bad("mesh.edge", "free", "clamped or pinned for a cap (a free cap has rigid-body modes)"));
         }
         positive("mesh.h_min", m.h_min)?;
         positive("mesh.h_max", m.h_max)?;

@@ -77,6 +77,18 @@ struct RingSpec {
     ghost: usize,
     multiple: usize,
     aligned: bool,
+    /// size measured from the nearer pole (refined at both poles)
+    mirror: bool,
+}
+
+impl RingSpec {
+    fn h(&self, sizing: &Sizing, s: f64) -> f64 {
+        if self.mirror {
+            sizing.h(s.min(std::f64::consts::PI * self.radius - s))
+        } else {
+            sizing.h(s)
+        }
+    }
 }
 
 impl Mesh {
@@ -93,14 +105,33 @@ impl Mesh {
                 ghost: if closed { 0 } else { ghost_rings },
                 multiple: 1,
                 aligned: false,
+                mirror: false,
             },
             sizing,
         )
     }
 
-    /// The whole sphere.
+    /// The whole sphere, graded about the north pole.
     pub fn sphere(radius: f64, sizing: &Sizing) -> Self {
         Self::cap(radius, std::f64::consts::PI, sizing, 0)
+    }
+
+    /// The whole sphere graded about both poles (`sizing` applied to the distance from the
+    /// nearer pole), e.g. for an indenter at the north pole and a point support at the south.
+    pub fn sphere_two_poles(radius: f64, sizing: &Sizing) -> Self {
+        build(
+            &RingSpec {
+                radius,
+                s_start: 0.0,
+                s_end: radius * std::f64::consts::PI,
+                south_pole: true,
+                ghost: 0,
+                multiple: 1,
+                aligned: false,
+                mirror: true,
+            },
+            sizing,
+        )
     }
 
     /// Zone between polar angles `theta0 < theta1` (e.g. the hemisphere with an 18° hole:
@@ -116,6 +147,7 @@ impl Mesh {
                 ghost: 0,
                 multiple: 4,
                 aligned: true,
+                mirror: false,
             },
             sizing,
         )
@@ -208,7 +240,7 @@ fn ring_positions(spec: &RingSpec, sizing: &Sizing) -> Vec<f64> {
     let mut cum = vec![0.0; m + 1];
     for i in 0..m {
         let s = a + (i as f64 + 0.5) * ds;
-        cum[i + 1] = cum[i] + ds / (0.5 * 3f64.sqrt() * sizing.h(s));
+        cum[i + 1] = cum[i] + ds / (0.5 * 3f64.sqrt() * spec.h(sizing, s));
     }
     let total = cum[m];
     let k = (total.round() as usize).max(1);
@@ -257,7 +289,7 @@ fn build(spec: &RingSpec, sizing: &Sizing) -> Mesh {
             phases.push(0.0);
             continue;
         }
-        let h = sizing.h(s);
+        let h = spec.h(sizing, s);
         let mut n = ((2.0 * std::f64::consts::PI * rho / h).round() as usize).max(3);
         if spec.multiple > 1 {
             n = n.div_ceil(spec.multiple).max(1) * spec.multiple;
@@ -377,6 +409,18 @@ mod tests {
         assert!((area - exact).abs() / exact < 5e-3, "area {area}");
         let q = m.quality();
         assert!(q.min_angle_deg > 25.0, "{q:?}");
+    }
+
+    #[test]
+    fn sphere_graded_at_both_poles() {
+        let s = Sizing { h_min: 0.01, h_max: 0.1, r_fine: 0.05, growth: 0.2 };
+        let m = Mesh::sphere_two_poles(1.0, &s);
+        assert_eq!(euler_characteristic(&m), 2);
+        let q = m.quality();
+        assert!(q.min_angle_deg >= 25.0, "{q:?}");
+        // rings next to both poles are equally fine
+        let (a, b) = (m.ring_s[1], std::f64::consts::PI - m.ring_s[m.ring_s.len() - 2]);
+        assert!((a - b).abs() < 0.2 * a, "{a} {b}");
     }
 
     #[test]

@@ -128,7 +128,7 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
     let m = &cfg.mesh;
     let sizing = Sizing { h_min: m.h_min, h_max: m.h_max, r_fine: m.r_fine, growth: m.growth };
     let sphere = m.geometry == Geometry::Sphere || m.cap_angle >= std::f64::consts::PI - 1e-9;
-    let mut mesh = if sphere { Mesh::sphere(s.radius, &sizing) } else { Mesh::cap(s.radius, m.cap_angle, &sizing, 0) };
+    let mut mesh = if sphere { Mesh::sphere_two_poles(s.radius, &sizing) } else { Mesh::cap(s.radius, m.cap_angle, &sizing, 0) };
     if sphere {
         // put a node of the ring next to the south pole at azimuth 0
         let k = mesh.rings.len() - 2;
