@@ -347,6 +347,32 @@ mod tests {
         assert!(err < 1e-6, "max deviation {err}");
     }
 
+    /// Nested dissection gives a permutation, and the same Newton step as AMD.
+    #[test]
+    fn nested_dissection_and_amd_agree() {
+        let (m, x) = crumpled();
+        let fwd = m.nested_dissection_order();
+        let mut sorted = fwd.clone();
+        sorted.sort_unstable();
+        assert!(sorted.iter().enumerate().all(|(i, &v)| i == v));
+        let mut g = vec![0.0; m.ndof()];
+        let mut h = vec![0.0; m.pattern.nnz()];
+        m.assemble(&m.x_ref, &mut g, &mut h);
+        let _ = x;
+        let rhs: Vec<f64> = (0..m.ndof()).map(|i| if m.fixed[i] { 0.0 } else { (i as f64 * 0.1).cos() }).collect();
+        let mut sols = vec![];
+        for ord in [Ordering::NestedDissection, Ordering::Amd] {
+            let mut f = Factorizer::with_ordering(&m, ord).expect("symbolic");
+            assert!(f.factorize(&m, &h));
+            let mut r = rhs.clone();
+            f.solve(&mut r);
+            sols.push(r);
+        }
+        let scale = sols[1].iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let diff = sols[0].iter().zip(&sols[1]).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        assert!(diff <= 1e-8 * scale, "{diff} vs {scale}");
+    }
+
     /// Running out of iterations is reported as a status, not a panic.
     #[test]
     fn iteration_limit_is_a_status() {
