@@ -21,26 +21,29 @@ fn main() {
     let s = &cfg.shell;
     let lp2 = s.pressure * s.radius.powi(3) / (s.young * s.thickness);
     let t0 = std::time::Instant::now();
+    let mut pvd: Vec<(f64, String)> = Vec::new();
+    if let Some(dir) = &out {
+        let _ = std::fs::create_dir_all(dir);
+    }
     println!("{:>4} {:>10} {:>8} {:>12} {:>6} {:>5} {:>6} {:>7} {:>8}", "step", "delta[m]", "Delta", "F[N]", "iters", "shift", "stable", "solves", "time[s]");
     let res = run(&cfg, None, &mut |p| match p {
         Progress::Setup { nodes, dofs } => println!("# nodes {nodes}, dofs {dofs}"),
-        Progress::Step(r) => println!(
-            "{:>4} {:>10.3e} {:>8.3} {:>12.5e} {:>6} {:>5} {:>6} {:>7} {:>8.1}",
-            r.step, r.depth, r.depth * s.radius / lp2, r.force, r.stats.iterations, r.stats.shifts, r.stats.stable, r.solves, t0.elapsed().as_secs_f64()
-        ),
-    });
-    match res {
-        Ok(r) => {
-            if let Some(dir) = out {
-                if std::fs::create_dir_all(&dir).is_ok() {
-                    let name = "final.vtu".to_string();
-                    if write_vtu(&dir.join(&name), &r.model, &r.x).is_ok() {
-                        let _ = write_pvd(&dir.join("run.pvd"), &[(cfg.indent.depth, name)]);
-                    }
-                    let _ = r.checkpoint.save(&dir.join("checkpoint.json"));
+        Progress::Step { result: r, model, checkpoint } => {
+            println!(
+                "{:>4} {:>10.3e} {:>8.3} {:>12.5e} {:>6} {:>5} {:>6} {:>7} {:>8.1}",
+                r.step, r.depth, r.depth * s.radius / lp2, r.force, r.stats.iterations, r.stats.shifts, r.stats.stable, r.solves, t0.elapsed().as_secs_f64()
+            );
+            if let Some(dir) = &out {
+                let name = format!("step{:04}.vtu", r.step);
+                if write_vtu(&dir.join(&name), model, &checkpoint.x).is_ok() {
+                    pvd.push((r.depth, name));
+                    let _ = write_pvd(&dir.join("run.pvd"), &pvd);
                 }
+                let _ = checkpoint.save(&dir.join("checkpoint.json"));
             }
         }
-        Err(e) => println!("run failed: {e}"),
+    });
+    if let Err(e) = res {
+        println!("run failed: {e}");
     }
 }

@@ -567,6 +567,33 @@ mod tests {
     use super::*;
     use crate::mesh::Sizing;
 
+    /// Tip penalty gradient and Hessian against central differences (error ∝ ε²).
+    #[test]
+    fn tip_penalty_derivatives_match_finite_differences() {
+        let tip = Tip { centre: [0.1, -0.2, 0.3], radius: 1.0, stiffness: 7.0 };
+        let x = [0.4, 0.1, -0.2];
+        let (_, g, h) = tip.node_terms(x).expect("contact");
+        let e = |y: [f64; 3]| tip.node_terms(y).map(|t| t.0).unwrap_or(0.0);
+        let gr = |y: [f64; 3]| tip.node_terms(y).map(|t| t.1).unwrap_or([0.0; 3]);
+        let mut errs = vec![];
+        for eps in [1e-3, 5e-4] {
+            let mut err: f64 = 0.0;
+            for k in 0..3 {
+                let (mut p, mut m) = (x, x);
+                p[k] += eps;
+                m[k] -= eps;
+                err = err.max(((e(p) - e(m)) / (2.0 * eps) - g[k]).abs());
+                let (gp, gm) = (gr(p), gr(m));
+                for l in 0..3 {
+                    err = err.max(((gp[l] - gm[l]) / (2.0 * eps) - h[l][k]).abs());
+                }
+            }
+            errs.push(err);
+        }
+        assert!(errs[0] < 1e-4 && errs[0] / errs[1] > 3.0, "{errs:?}");
+        assert!(tip.node_terms([5.0, 0.0, 0.0]).is_none());
+    }
+
     fn model() -> ShellModel {
         let mesh = Mesh::cap(1.0, 0.8, &Sizing::uniform(0.25), 0);
         let mat = Material { young: 1.0, poisson: 0.3, thickness: 0.05 };

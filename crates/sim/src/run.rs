@@ -45,8 +45,16 @@ pub enum Progress<'a> {
         /// degrees of freedom
         dofs: usize,
     },
-    /// a step converged
-    Step(&'a StepResult),
+    /// a step converged: its result, the model and a checkpoint holding the state (save it
+    /// to resume from this step; write `checkpoint.x` with [`crate::output::write_vtu`])
+    Step {
+        /// the step
+        result: &'a StepResult,
+        /// the model (mesh, constraints, tip)
+        model: &'a ShellModel,
+        /// the state after this step, with all results so far
+        checkpoint: &'a Checkpoint,
+    },
 }
 
 /// Why a run ended early.
@@ -273,8 +281,9 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
         }
         let st = last.ok_or(RunError::Linear("no inflation solve".into()))?;
         let r = step_result(&model, &x, newton.gradient(), pole, 0, 0.0, st, solves);
-        observer(Progress::Step(&r));
         steps.push(r);
+        let ck = Checkpoint { config: cfg.clone(), steps: steps.clone(), z_inflated: x[pole_z], x: x.clone(), x_prev: None };
+        observer(Progress::Step { result: &steps[steps.len() - 1], model: &model, checkpoint: &ck });
         z0 = x[pole_z];
         model.fixed[pole_z] = point;
     }
@@ -327,9 +336,10 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
                     continue;
                 }
                 let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
-                observer(Progress::Step(&r));
                 steps.push(r);
                 recorded = true;
+                let ck = Checkpoint { config: cfg.clone(), steps: steps.clone(), z_inflated: z0, x: x.clone(), x_prev: x_prev.clone() };
+                observer(Progress::Step { result: &steps[steps.len() - 1], model: &model, checkpoint: &ck });
             } else {
                 halvings += 1;
                 inc *= 0.5;

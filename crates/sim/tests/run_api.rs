@@ -23,13 +23,23 @@ fn small_paper_shell() -> SimConfig {
 fn checkpoint_resume_reproduces_run() {
     let cfg = small_paper_shell();
     let mut seen = 0;
+    let mut after_two: Option<shellindent_sim::run::Checkpoint> = None;
     let full = run(&cfg, None, &mut |p| {
-        if let Progress::Step(_) = p {
+        if let Progress::Step { result, checkpoint, .. } = p {
             seen += 1;
+            assert_eq!(checkpoint.steps.last(), Some(result));
+            if result.step == 2 {
+                after_two = Some(checkpoint.clone());
+            }
         }
     })
     .expect("run");
     assert_eq!(seen, 5);
+    // resuming from the checkpoint handed to the observer after step 2 gives the same run
+    let from_observer = run(&cfg, after_two, &mut |_| {}).expect("resume from observer checkpoint");
+    for (a, b) in from_observer.steps.iter().zip(&full.steps) {
+        assert!((a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9));
+    }
     assert_eq!(full.steps.len(), 5);
     for w in full.steps.windows(2) {
         assert!(w[1].force > w[0].force, "{:?}", full.steps);
