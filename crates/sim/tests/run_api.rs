@@ -1,0 +1,121 @@
+//! The run protocol: observer, checkpoint/resume, nonlinear indentation of the paper shell.
+
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
+
+mod common;
+use shellindent_sim::config::SimConfig;
+use shellindent_sim::run::{run, Progress};
+
+fn small_paper_shell() -> SimConfig {
+    let mut cfg = SimConfig::default();
+    cfg.mesh.cap_angle = 0.3;
+    cfg.mesh.h_min = 1e-3;
+    cfg.mesh.r_fine = 5e-3;
+    cfg.mesh.h_max = 1.5e-2;
+    cfg.indent.depth = 2e-3;
+    cfg.indent.steps = 4;
+    cfg
+}
+
+/// Resuming from the checkpoint after step 2 reproduces steps 3..4 of a straight run; the
+/// force grows with depth and the observer sees every step.
+#[test]
+fn checkpoint_resume_reproduces_run() {
+    let cfg = small_paper_shell();
+    let mut seen = 0;
+    let mut after_two: Option<shellindent_sim::run::Checkpoint> = None;
+    let full = run(&cfg, None, &mut |p| {
+        if let Progress::Step { result, checkpoint, .. } = p {
+            seen += 1;
+            assert_eq!(checkpoint.steps.last(), Some(result));
+            if result.step == 2 {
+                after_two = Some(checkpoint.clone());
+            }
+        }
+    })
+    .expect("run");
+    assert_eq!(seen, 5);
+    // resuming from the checkpoint handed to the observer after step 2 gives the same run
+    let from_observer = run(&cfg, after_two, &mut |_| {}).expect("resume from observer checkpoint");
+    for (a, b) in from_observer.steps.iter().zip(&full.steps) {
+        assert!((a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9));
+    }
+    assert_eq!(full.steps.len(), 5);
+    for w in full.steps.windows(2) {
+        assert!(w[1].force > w[0].force, "{:?}", full.steps);
+        assert!(w[1].stats.status.is_success());
+    }
+    let mut half = cfg.clone();
+    half.indent.steps = 2;
+    half.indent.depth = cfg.indent.depth / 2.0;
+    let first = run(&half, None, &mut |_| {}).expect("run");
+    let dir = std::env::temp_dir().join(format!("shellindent-ck-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("ck.json");
+    let mut ck = first.checkpoint.clone();
+    ck.config = cfg.clone();
+    ck.save(&path).expect("save");
+    let ck = shellindent_sim::run::Checkpoint::load(&path).expect("load");
+    let resumed = run(&cfg, Some(ck), &mut |_| {}).expect("resume");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(resumed.steps.len(), 5);
+    for (a, b) in resumed.steps.iter().zip(&full.steps) {
+        assert!((a.depth - b.depth).abs() < 1e-15);
+        assert!((a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9), "{} vs {}", a.force, b.force);
+    }
+    // a checkpoint of another configuration is refused
+    let mut other = cfg.clone();
+    other.shell.pressure *= 2.0;
+    assert!(run(&other, Some(resumed.checkpoint.clone()), &mut |_| {}).is_err());
+}
+
+/// Every geometry / edge condition runs through the protocol: the force is positive and
+/// grows with depth, every state is converged.
+#[test]
+fn sphere_and_edge_conditions_run() {
+    use shellindent_sim::config::{EdgeCondition, Geometry};
+    let mut base = SimConfig::default();
+    base.shell.thickness = 1e-2;
+    base.shell.pressure = 1e6;
+    base.mesh.h_min = 0.03;
+    base.mesh.r_fine = 0.1;
+    base.mesh.h_max = 0.12;
+    base.mesh.growth = 0.3;
+    base.indent.depth = 2e-3;
+    base.indent.steps = 2;
+    let mut cases = vec![];
+    let mut c = base.clone();
+    c.mesh.geometry = Geometry::Sphere;
+    cases.push(c);
+    for edge in [EdgeCondition::Pinned, EdgeCondition::Clamped] {
+        let mut c = base.clone();
+        c.mesh.cap_angle = 1.0;
+        c.mesh.edge = edge;
+        c.mesh.edge_follows_inflation = false;
+        cases.push(c);
+    }
+    for c in cases {
+        let r = run(&c, None, &mut |_| {}).expect("run");
+        assert_eq!(r.steps.len(), 3);
+        assert!(r.steps.iter().all(|s| s.stats.status.is_success()), "{:?}", r.steps);
+        assert!(r.steps[1].force > 0.0 && r.steps[2].force > r.steps[1].force, "{:?} {:?}", c.mesh, r.steps);
+    }
+}
+
+/// A rigid spherical tip much smaller than the bending length acts as a point load:
+/// same stiffness within 1 % (small indentation of the paper shell).
+#[test]
+fn small_spherical_tip_matches_point_indenter() {
+    let mut cfg = small_paper_shell();
+    cfg.indent.depth = 1e-5;
+    cfg.indent.steps = 1;
+    cfg.solver.rtol = 1e-12;
+    cfg.solver.stagnation_rtol = 1e-10;
+    let point = run(&cfg, None, &mut |_| {}).expect("point");
+    let mut tip = cfg.clone();
+    tip.indent.tip_radius = 0.3 * cfg.mesh.h_min;
+    let sphere = run(&tip, None, &mut |_| {}).expect("tip");
+    let (fp, ft) = (point.steps[1].force, sphere.steps[1].force);
+    println!("point {fp:.6e} N, tip {ft:.6e} N");
+    assert!(fp > 0.0 && (ft / fp - 1.0).abs() < 1e-2, "{fp} {ft}");
+}
