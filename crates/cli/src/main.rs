@@ -32,6 +32,8 @@ enum Command {
     Paper(commands::paper::PaperArgs),
     /// The force curve of a physical shell in SI units (defaults: the paper's sphere).
     Curve(commands::curve::CurveArgs),
+    /// Simulate the indented shell (geometrically nonlinear thin-shell finite elements).
+    Simulate(commands::simulate::SimulateArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -42,6 +44,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Wrinkles(a) => commands::wrinkles::run(a),
         Command::Paper(a) => commands::paper::run(a),
         Command::Curve(a) => commands::curve::run(a),
+        Command::Simulate(a) => commands::simulate::run(a),
     }
 }
 

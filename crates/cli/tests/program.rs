@@ -192,3 +192,85 @@ fn paper_refuses_an_unwritable_folder_before_working() {
     assert!(t0.elapsed().as_secs_f64() < 5.0);
     let _ = std::fs::remove_file(&file);
 }
+
+#[test]
+fn simulate_rejects_bad_configurations_in_one_line() {
+    let dir = std::env::temp_dir().join(format!("shellindent-simcfg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let cases = [
+        ("unknown.toml", "colour = 3\n", "colour"),
+        (
+            "hmin.toml",
+            "[mesh]\nh_min = 0.1\nh_max = 0.01\n",
+            "mesh.h_min",
+        ),
+        ("angle.toml", "[mesh]\ncap_angle = 4.0\n", "mesh.cap_angle"),
+        ("young.toml", "[shell]\nyoung = -1.0\n", "shell.young"),
+    ];
+    for (name, body, needle) in cases {
+        let p = dir.join(name);
+        std::fs::write(&p, body).expect("write");
+        let out = run(&[
+            "simulate",
+            p.to_str().expect("utf-8"),
+            "--out",
+            dir.join("out").to_str().expect("utf-8"),
+        ]);
+        assert!(!out.status.success(), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(needle), "{name}: {err}");
+    }
+    let out = run(&["simulate", "/nonexistent/config.toml"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/config.toml"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A small run writes F(δ), VTU files with a PVD index and a summary, and a second run of
+/// the same configuration resumes from the checkpoint instead of starting again.
+#[test]
+fn simulate_writes_its_outputs_and_resumes() {
+    let dir = std::env::temp_dir().join(format!("shellindent-sim-{}", std::process::id()));
+    let cfg = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/small_indentation.toml"
+    );
+    let out = run(&["simulate", cfg, "--out", dir.to_str().expect("utf-8")]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("force.csv")).expect("force.csv");
+    assert_eq!(csv.lines().count(), 6, "{csv}");
+    assert!(csv.starts_with("step,depth (m),force (N)"));
+    for f in [
+        "simulation.pvd",
+        "summary.json",
+        "checkpoint.json",
+        "step_0004.vtu",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    // The force at 2 mm is within 2 % of the axisymmetric model with bending, the
+    // independent theory of the same shell (a coarse mesh).
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .expect("row")
+        .split(',')
+        .map(|v| v.parse().expect("number"))
+        .collect();
+    let theory = json(&["curve", "--depth", "0.002:0.003:2", "--json"]);
+    let f_theory = theory["points"][0]["force"].as_f64().expect("number");
+    assert!(
+        (last[2] / f_theory - 1.0).abs() < 0.02,
+        "F = {} vs {f_theory}",
+        last[2]
+    );
+    let again = run(&["simulate", cfg, "--out", dir.to_str().expect("utf-8")]);
+    assert!(again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("resuming after load step 4"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

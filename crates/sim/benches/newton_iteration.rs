@@ -20,12 +20,19 @@ fn main() {
     let theta: f64 = 0.5;
     let area = 2.0 * std::f64::consts::PI * (1.0 - theta.cos());
     println!("threads: {}", rayon::current_num_threads());
-    println!("{:>8} {:>9} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10}", "nodes", "dofs", "L nnz", "symb [s]", "asm [s]", "fact [s]", "solve [s]", "iter [s]");
+    println!(
+        "{:>8} {:>9} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "nodes", "dofs", "L nnz", "symb [s]", "asm [s]", "fact [s]", "solve [s]", "iter [s]"
+    );
     let mut rows: Vec<(f64, [f64; 4])> = Vec::new();
     for &n in &sizes {
         let h = (area / (0.866 * n as f64)).sqrt();
         let mesh = Mesh::cap(1.0, theta, &Sizing::uniform(h), 0);
-        let mat = Material { young: 70e9, poisson: 0.3, thickness: 3e-4 };
+        let mat = Material {
+            young: 70e9,
+            poisson: 0.3,
+            thickness: 3e-4,
+        };
         let mut m = ShellModel::new(mesh, mat, 1e5);
         let e = m.mesh.edge_ring();
         m.clamp_ring(e);
@@ -35,7 +42,11 @@ fn main() {
         if std::env::var_os("SHELLINDENT_BENCH_AMD").is_some() {
             let t = Instant::now();
             if let Ok(f) = Factorizer::with_ordering(&m, Ordering::Amd) {
-                println!("(AMD on DOFs: L nnz {} symbolic {:.3} s)", f.factor_nnz(), t.elapsed().as_secs_f64());
+                println!(
+                    "(AMD on DOFs: L nnz {} symbolic {:.3} s)",
+                    f.factor_nnz(),
+                    t.elapsed().as_secs_f64()
+                );
             }
         }
         let mut fact = match Factorizer::new(&m) {
@@ -66,12 +77,24 @@ fn main() {
             ts = ts.min(t.elapsed().as_secs_f64());
         }
         let nn = m.n_nodes();
-        println!("{:>8} {:>9} {:>11} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>10.3}", nn, m.ndof(), fact.factor_nnz(), t_symb, ta, tf, ts, ta + tf + ts);
+        println!(
+            "{:>8} {:>9} {:>11} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>10.3}",
+            nn,
+            m.ndof(),
+            fact.factor_nnz(),
+            t_symb,
+            ta,
+            tf,
+            ts,
+            ta + tf + ts
+        );
         rows.push((nn as f64, [ta, tf, ts, ta + tf + ts]));
     }
     for w in rows.windows(2) {
         let r = (w[1].0 / w[0].0).ln();
-        let ex: Vec<String> = (0..4).map(|k| format!("{:.2}", (w[1].1[k] / w[0].1[k]).ln() / r)).collect();
+        let ex: Vec<String> = (0..4)
+            .map(|k| format!("{:.2}", (w[1].1[k] / w[0].1[k]).ln() / r))
+            .collect();
         println!("growth exponent {:.0} -> {:.0} nodes: assembly {}, factorization {}, solve {}, iteration {}", w[0].0, w[1].0, ex[0], ex[1], ex[2], ex[3]);
     }
 }

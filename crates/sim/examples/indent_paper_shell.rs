@@ -25,13 +25,28 @@ fn main() {
     if let Some(dir) = &out {
         let _ = std::fs::create_dir_all(dir);
     }
-    println!("{:>4} {:>10} {:>8} {:>12} {:>6} {:>5} {:>6} {:>7} {:>8}", "step", "delta[m]", "Delta", "F[N]", "iters", "shift", "stable", "solves", "time[s]");
+    println!(
+        "{:>4} {:>10} {:>8} {:>12} {:>6} {:>5} {:>6} {:>7} {:>8}",
+        "step", "delta[m]", "Delta", "F[N]", "iters", "shift", "stable", "solves", "time[s]"
+    );
     let res = run(&cfg, None, &mut |p| match p {
         Progress::Setup { nodes, dofs } => println!("# nodes {nodes}, dofs {dofs}"),
-        Progress::Step { result: r, model, checkpoint } => {
+        Progress::Step {
+            result: r,
+            model,
+            checkpoint,
+        } => {
             println!(
                 "{:>4} {:>10.3e} {:>8.3} {:>12.5e} {:>6} {:>5} {:>6} {:>7} {:>8.1}",
-                r.step, r.depth, r.depth * s.radius / lp2, r.force, r.stats.iterations, r.stats.shifts, r.stats.stable, r.solves, t0.elapsed().as_secs_f64()
+                r.step,
+                r.depth,
+                r.depth * s.radius / lp2,
+                r.force,
+                r.stats.iterations,
+                r.stats.shifts,
+                r.stats.stable,
+                r.solves,
+                t0.elapsed().as_secs_f64()
             );
             if let Some(dir) = &out {
                 let name = format!("step{:04}.vtu", r.step);

@@ -65,7 +65,13 @@ pub struct ShellConfig {
 
 impl Default for ShellConfig {
     fn default() -> Self {
-        ShellConfig { young: 70e9, poisson: 0.3, thickness: 3e-4, radius: 1.0, pressure: 1e5 }
+        ShellConfig {
+            young: 70e9,
+            poisson: 0.3,
+            thickness: 3e-4,
+            radius: 1.0,
+            pressure: 1e5,
+        }
     }
 }
 
@@ -123,7 +129,12 @@ pub struct IndentConfig {
 
 impl Default for IndentConfig {
     fn default() -> Self {
-        IndentConfig { depth: 1e-2, steps: 20, tip_radius: 0.0, tip_penalty: 1e3 }
+        IndentConfig {
+            depth: 1e-2,
+            steps: 20,
+            tip_radius: 0.0,
+            tip_penalty: 1e3,
+        }
     }
 }
 
@@ -144,7 +155,12 @@ pub struct SolverConfig {
 
 impl Default for SolverConfig {
     fn default() -> Self {
-        SolverConfig { rtol: 1e-9, max_iter: 50, max_halvings: 6, stagnation_rtol: 1e-6 }
+        SolverConfig {
+            rtol: 1e-9,
+            max_iter: 50,
+            max_halvings: 6,
+            stagnation_rtol: 1e-6,
+        }
     }
 }
 
@@ -163,7 +179,11 @@ pub struct SimConfig {
 }
 
 fn bad(key: &str, value: impl std::fmt::Display, expected: &str) -> ConfigError {
-    ConfigError::Invalid { key: key.into(), value: value.to_string(), expected: expected.into() }
+    ConfigError::Invalid {
+        key: key.into(),
+        value: value.to_string(),
+        expected: expected.into(),
+    }
 }
 
 fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
@@ -192,22 +212,41 @@ impl SimConfig {
         positive("shell.thickness", s.thickness)?;
         positive("shell.radius", s.radius)?;
         if s.thickness >= 0.1 * s.radius {
-            return Err(bad("shell.thickness", s.thickness, "thin shell: thickness < 0.1 * radius"));
+            return Err(bad(
+                "shell.thickness",
+                s.thickness,
+                "thin shell: thickness < 0.1 * radius",
+            ));
         }
         if !(s.pressure.is_finite() && s.pressure >= 0.0) {
             return Err(bad("shell.pressure", s.pressure, "a finite number >= 0"));
         }
         let m = &self.mesh;
         if !(m.cap_angle > 0.0 && m.cap_angle <= std::f64::consts::PI) {
-            return Err(bad("mesh.cap_angle", m.cap_angle, "an angle in (0, pi] radians"));
+            return Err(bad(
+                "mesh.cap_angle",
+                m.cap_angle,
+                "an angle in (0, pi] radians",
+            ));
         }
-        if m.geometry == Geometry::Cap && m.edge == EdgeCondition::Free && m.cap_angle < std::f64::consts::PI {
-            return Err(bad("mesh.edge", "free", "clamped or pinned for a cap (a free cap has rigid-body modes)"));
+        if m.geometry == Geometry::Cap
+            && m.edge == EdgeCondition::Free
+            && m.cap_angle < std::f64::consts::PI
+        {
+            return Err(bad(
+                "mesh.edge",
+                "free",
+                "clamped or pinned for a cap (a free cap has rigid-body modes)",
+            ));
         }
         positive("mesh.h_min", m.h_min)?;
         positive("mesh.h_max", m.h_max)?;
         if m.h_min > m.h_max {
-            return Err(bad("mesh.h_min", m.h_min, &format!("<= mesh.h_max = {}", m.h_max)));
+            return Err(bad(
+                "mesh.h_min",
+                m.h_min,
+                &format!("<= mesh.h_max = {}", m.h_max),
+            ));
         }
         if !(m.r_fine.is_finite() && m.r_fine >= 0.0) {
             return Err(bad("mesh.r_fine", m.r_fine, "a finite number >= 0"));
@@ -215,20 +254,47 @@ impl SimConfig {
         if !(m.growth.is_finite() && m.growth > 0.0 && m.growth <= 1.0) {
             return Err(bad("mesh.growth", m.growth, "a number in (0, 1]"));
         }
-        let extent = if m.geometry == Geometry::Sphere { std::f64::consts::PI } else { m.cap_angle } * s.radius;
+        let extent = if m.geometry == Geometry::Sphere {
+            std::f64::consts::PI
+        } else {
+            m.cap_angle
+        } * s.radius;
         if m.h_max > 0.5 * extent {
-            return Err(bad("mesh.h_max", m.h_max, &format!("<= half the meridian length {}", 0.5 * extent)));
+            return Err(bad(
+                "mesh.h_max",
+                m.h_max,
+                &format!("<= half the meridian length {}", 0.5 * extent),
+            ));
         }
-        let est = 2.0 * std::f64::consts::PI * s.radius * s.radius * (1.0 - (extent / s.radius).cos())
-            / (0.433 * m.h_min * m.h_min);
+        let est =
+            2.0 * std::f64::consts::PI * s.radius * s.radius * (1.0 - (extent / s.radius).cos())
+                / (0.433 * m.h_min * m.h_min);
         if m.h_min < 1e-6 * s.radius || (m.h_min == m.h_max && est > 5e7) {
-            return Err(bad("mesh.h_min", m.h_min, "a size giving fewer than ~5e7 nodes"));
+            return Err(bad(
+                "mesh.h_min",
+                m.h_min,
+                "a size giving fewer than ~5e7 nodes",
+            ));
         }
-        if !(self.indent.depth.is_finite() && self.indent.depth >= 0.0 && self.indent.depth < s.radius) {
-            return Err(bad("indent.depth", self.indent.depth, "a depth in [0, radius)"));
+        if !(self.indent.depth.is_finite()
+            && self.indent.depth >= 0.0
+            && self.indent.depth < s.radius)
+        {
+            return Err(bad(
+                "indent.depth",
+                self.indent.depth,
+                "a depth in [0, radius)",
+            ));
         }
-        if !(self.indent.tip_radius.is_finite() && self.indent.tip_radius >= 0.0 && self.indent.tip_radius < s.radius) {
-            return Err(bad("indent.tip_radius", self.indent.tip_radius, "a radius in [0, shell.radius)"));
+        if !(self.indent.tip_radius.is_finite()
+            && self.indent.tip_radius >= 0.0
+            && self.indent.tip_radius < s.radius)
+        {
+            return Err(bad(
+                "indent.tip_radius",
+                self.indent.tip_radius,
+                "a radius in [0, shell.radius)",
+            ));
         }
         positive("indent.tip_penalty", self.indent.tip_penalty)?;
         if self.indent.steps == 0 {
@@ -238,7 +304,11 @@ impl SimConfig {
             return Err(bad("solver.rtol", self.solver.rtol, "a number in (0, 1)"));
         }
         if !(self.solver.stagnation_rtol >= self.solver.rtol && self.solver.stagnation_rtol < 1.0) {
-            return Err(bad("solver.stagnation_rtol", self.solver.stagnation_rtol, "a number in [solver.rtol, 1)"));
+            return Err(bad(
+                "solver.stagnation_rtol",
+                self.solver.stagnation_rtol,
+                "a number in [solver.rtol, 1)",
+            ));
         }
         if self.solver.max_iter == 0 {
             return Err(bad("solver.max_iter", 0, "an integer >= 1"));
@@ -264,12 +334,22 @@ mod tests {
 
     #[test]
     fn errors_name_key_and_value() {
-        let e = SimConfig::from_toml_str("[mesh]\nh_min = 0.1\nh_max = 0.01\n").expect_err("invalid");
-        assert!(matches!(&e, ConfigError::Invalid { key, value, .. } if key == "mesh.h_min" && value == "0.1"), "{e}");
+        let e =
+            SimConfig::from_toml_str("[mesh]\nh_min = 0.1\nh_max = 0.01\n").expect_err("invalid");
+        assert!(
+            matches!(&e, ConfigError::Invalid { key, value, .. } if key == "mesh.h_min" && value == "0.1"),
+            "{e}"
+        );
         let e = SimConfig::from_toml_str("[mesh]\ncap_angle = 4.0\n").expect_err("invalid");
-        assert!(matches!(&e, ConfigError::Invalid { key, .. } if key == "mesh.cap_angle"), "{e}");
+        assert!(
+            matches!(&e, ConfigError::Invalid { key, .. } if key == "mesh.cap_angle"),
+            "{e}"
+        );
         let e = SimConfig::from_toml_str("[shell]\npoisson = 0.7\n").expect_err("invalid");
-        assert!(e.to_string().contains("shell.poisson") && e.to_string().contains("0.7"), "{e}");
+        assert!(
+            e.to_string().contains("shell.poisson") && e.to_string().contains("0.7"),
+            "{e}"
+        );
         let e = SimConfig::from_toml_str("[shell]\nyoung = -1.0\n").expect_err("invalid");
         assert!(e.to_string().contains("shell.young"), "{e}");
         let e = SimConfig::from_toml_str("[shell]\nyoungs = 1.0\n").expect_err("invalid");

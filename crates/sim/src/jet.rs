@@ -84,7 +84,11 @@ impl<const N: usize> Jet<N> {
         for a in 0..M {
             j.g[map[a]] = src.g[a];
             for b in a..M {
-                let (x, y) = if map[a] <= map[b] { (map[a], map[b]) } else { (map[b], map[a]) };
+                let (x, y) = if map[a] <= map[b] {
+                    (map[a], map[b])
+                } else {
+                    (map[b], map[a])
+                };
                 j.h[x][y] = src.h[a][b];
             }
         }
@@ -119,7 +123,11 @@ impl<const N: usize> Jet<N> {
 impl<const N: usize> Real for Jet<N> {
     #[inline]
     fn cst(v: f64) -> Self {
-        Jet { v, g: [0.0; N], h: [[0.0; N]; N] }
+        Jet {
+            v,
+            g: [0.0; N],
+            h: [[0.0; N]; N],
+        }
     }
     #[inline]
     fn sqrt(self) -> Self {
@@ -210,10 +218,7 @@ impl<const N: usize> Mul for Jet<N> {
         for a in 0..N {
             let (sa, oa) = (self.g[a], o.g[a]);
             for b in a..N {
-                r.h[a][b] = self.v * o.h[a][b]
-                    + o.v * self.h[a][b]
-                    + sa * o.g[b]
-                    + oa * self.g[b];
+                r.h[a][b] = self.v * o.h[a][b] + o.v * self.h[a][b] + sa * o.g[b] + oa * self.g[b];
             }
         }
         r
@@ -281,8 +286,8 @@ mod tests {
         let gx = (f(x + e, y) - f(x - e, y)) / (2.0 * e);
         let gy = (f(x, y + e) - f(x, y - e)) / (2.0 * e);
         assert!((j.g[0] - gx).abs() < 1e-8 && (j.g[1] - gy).abs() < 1e-8);
-        let hxy = (f(x + e, y + e) - f(x + e, y - e) - f(x - e, y + e) + f(x - e, y - e))
-            / (4.0 * e * e);
+        let hxy =
+            (f(x + e, y + e) - f(x + e, y - e) - f(x - e, y + e) + f(x - e, y - e)) / (4.0 * e * e);
         assert!((j.h[0][1] - hxy).abs() < 1e-5);
         assert!((j.h[0][1] - j.h[1][0]).abs() < 1e-14);
     }

@@ -36,7 +36,12 @@ pub struct Sizing {
 impl Sizing {
     /// Uniform size `h`.
     pub fn uniform(h: f64) -> Self {
-        Sizing { h_min: h, h_max: h, r_fine: 0.0, growth: 0.0 }
+        Sizing {
+            h_min: h,
+            h_max: h,
+            r_fine: 0.0,
+            growth: 0.0,
+        }
     }
     /// `h(s)`.
     pub fn h(&self, s: f64) -> f64 {
@@ -229,7 +234,11 @@ fn norm(a: [f64; 3]) -> f64 {
     dot(a, a).sqrt()
 }
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// Ring positions s_0 < ... < s_K from s_start to s_end, spacing ≈ √3/2 h(s).
@@ -295,7 +304,11 @@ fn build(spec: &RingSpec, sizing: &Sizing) -> Mesh {
             n = n.div_ceil(spec.multiple).max(1) * spec.multiple;
         }
         let dphi = 2.0 * std::f64::consts::PI / n as f64;
-        let phase = if spec.aligned { 0.0 } else { prev_phase + 0.5 * dphi };
+        let phase = if spec.aligned {
+            0.0
+        } else {
+            prev_phase + 0.5 * dphi
+        };
         prev_phase = phase;
         let mut ring = Vec::with_capacity(n);
         for i in 0..n {
@@ -325,12 +338,23 @@ fn build(spec: &RingSpec, sizing: &Sizing) -> Mesh {
     for t in &mut tris {
         let p = [nodes[t[0]], nodes[t[1]], nodes[t[2]]];
         let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-        let c = [p[0][0] + p[1][0] + p[2][0], p[0][1] + p[1][1] + p[2][1], p[0][2] + p[1][2] + p[2][2]];
+        let c = [
+            p[0][0] + p[1][0] + p[2][0],
+            p[0][1] + p[1][1] + p[2][1],
+            p[0][2] + p[1][2] + p[2][2],
+        ];
         if dot(n, c) < 0.0 {
             t.swap(1, 2);
         }
     }
-    Mesh { radius: r, nodes, tris, rings, ring_s: s_list, ghost_rings: spec.ghost }
+    Mesh {
+        radius: r,
+        nodes,
+        tris,
+        rings,
+        ring_s: s_list,
+        ghost_rings: spec.ghost,
+    }
 }
 
 fn azimuth(p: [f64; 3]) -> f64 {
@@ -413,19 +437,32 @@ mod tests {
 
     #[test]
     fn sphere_graded_at_both_poles() {
-        let s = Sizing { h_min: 0.01, h_max: 0.1, r_fine: 0.05, growth: 0.2 };
+        let s = Sizing {
+            h_min: 0.01,
+            h_max: 0.1,
+            r_fine: 0.05,
+            growth: 0.2,
+        };
         let m = Mesh::sphere_two_poles(1.0, &s);
         assert_eq!(euler_characteristic(&m), 2);
         let q = m.quality();
         assert!(q.min_angle_deg >= 25.0, "{q:?}");
         // rings next to both poles are equally fine
-        let (a, b) = (m.ring_s[1], std::f64::consts::PI - m.ring_s[m.ring_s.len() - 2]);
+        let (a, b) = (
+            m.ring_s[1],
+            std::f64::consts::PI - m.ring_s[m.ring_s.len() - 2],
+        );
         assert!((a - b).abs() < 0.2 * a, "{a} {b}");
     }
 
     #[test]
     fn graded_cap_quality() {
-        let s = Sizing { h_min: 0.002, h_max: 0.02, r_fine: 0.02, growth: 0.2 };
+        let s = Sizing {
+            h_min: 0.002,
+            h_max: 0.02,
+            r_fine: 0.02,
+            growth: 0.2,
+        };
         let m = Mesh::cap(1.0, 0.3, &s, 1);
         let q = m.quality();
         assert_eq!(euler_characteristic(&m), 1);
@@ -438,7 +475,12 @@ mod tests {
 
     #[test]
     fn zone_has_nodes_at_quarter_azimuths() {
-        let m = Mesh::zone(10.0, 18f64.to_radians(), 90f64.to_radians(), &Sizing::uniform(0.6));
+        let m = Mesh::zone(
+            10.0,
+            18f64.to_radians(),
+            90f64.to_radians(),
+            &Sizing::uniform(0.6),
+        );
         assert_eq!(euler_characteristic(&m), 0);
         let eq = m.rings.last().expect("rings");
         assert_eq!(eq.len() % 4, 0);

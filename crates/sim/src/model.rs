@@ -50,7 +50,11 @@ pub struct Tip {
 impl Tip {
     /// Penalty energy, gradient and Hessian (3×3) of a node at `x`; `None` without contact.
     pub fn node_terms(&self, x: [f64; 3]) -> Option<(f64, [f64; 3], [[f64; 3]; 3])> {
-        let r = [x[0] - self.centre[0], x[1] - self.centre[1], x[2] - self.centre[2]];
+        let r = [
+            x[0] - self.centre[0],
+            x[1] - self.centre[1],
+            x[2] - self.centre[2],
+        ];
         let d = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
         let gap = self.radius - d;
         if gap <= 0.0 || d == 0.0 {
@@ -153,7 +157,13 @@ impl Pattern {
                 col_ptr[d0 + c + 1] = row_idx.len();
             }
         }
-        Pattern { n, col_ptr, row_idx, nbr, nbr_off }
+        Pattern {
+            n,
+            col_ptr,
+            row_idx,
+            nbr,
+            nbr_off,
+        }
     }
 
     /// Position in the value array of entry (row dof `r` of entity `i` comp `ri`, column of
@@ -316,7 +326,9 @@ impl ShellModel {
             }
         });
         let nn = self.n_nodes();
-        let th = std::array::from_fn(|i| self.topo.face_edge_sign[f][i] * x[3 * nn + self.topo.face_edges[f][i]]);
+        let th = std::array::from_fn(|i| {
+            self.topo.face_edge_sign[f][i] * x[3 * nn + self.topo.face_edges[f][i]]
+        });
         (p, has, th)
     }
 
@@ -325,7 +337,11 @@ impl ShellModel {
         let mut c = self.mesh.nodes.clone();
         for e in &self.topo.edges {
             let (a, b) = (self.mesh.nodes[e[0]], self.mesh.nodes[e[1]]);
-            c.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])]);
+            c.push([
+                0.5 * (a[0] + b[0]),
+                0.5 * (a[1] + b[1]),
+                0.5 * (a[2] + b[2]),
+            ]);
         }
         c
     }
@@ -483,8 +499,11 @@ impl ShellModel {
         let big = CHUNK * rayon::current_num_threads().max(1) * 4;
         while start < nf {
             let end = (start + big).min(nf);
-            let block: Vec<(shell::ElementDerivs, [usize; 9])> =
-                (start..end).into_par_iter().with_min_len(64).map(|f| self.element(x, f)).collect();
+            let block: Vec<(shell::ElementDerivs, [usize; 9])> = (start..end)
+                .into_par_iter()
+                .with_min_len(64)
+                .map(|f| self.element(x, f))
+                .collect();
             for (d, ent) in &block {
                 energy += d.e;
                 for a in 0..NDOF {
@@ -558,7 +577,13 @@ impl ShellModel {
 /// Stencil positions of a face from the reference node list.
 pub fn stencil_positions(nodes: &[[f64; 3]], st: &[usize; 6]) -> ([[f64; 3]; 6], [bool; 3]) {
     let has = [st[3] != NONE, st[4] != NONE, st[5] != NONE];
-    let x = std::array::from_fn(|k| if st[k] == NONE { [0.0; 3] } else { nodes[st[k]] });
+    let x = std::array::from_fn(|k| {
+        if st[k] == NONE {
+            [0.0; 3]
+        } else {
+            nodes[st[k]]
+        }
+    });
     (x, has)
 }
 
@@ -570,7 +595,11 @@ mod tests {
     /// Tip penalty gradient and Hessian against central differences (error ∝ ε²).
     #[test]
     fn tip_penalty_derivatives_match_finite_differences() {
-        let tip = Tip { centre: [0.1, -0.2, 0.3], radius: 1.0, stiffness: 7.0 };
+        let tip = Tip {
+            centre: [0.1, -0.2, 0.3],
+            radius: 1.0,
+            stiffness: 7.0,
+        };
         let x = [0.4, 0.1, -0.2];
         let (_, g, h) = tip.node_terms(x).expect("contact");
         let e = |y: [f64; 3]| tip.node_terms(y).map(|t| t.0).unwrap_or(0.0);
@@ -596,14 +625,22 @@ mod tests {
 
     fn model() -> ShellModel {
         let mesh = Mesh::cap(1.0, 0.8, &Sizing::uniform(0.25), 0);
-        let mat = Material { young: 1.0, poisson: 0.3, thickness: 0.05 };
+        let mat = Material {
+            young: 1.0,
+            poisson: 0.3,
+            thickness: 0.05,
+        };
         let mut m = ShellModel::new(mesh, mat, 0.01);
         m.point_loads.push((0, [0.0, 0.01, -0.02]));
         m
     }
 
     fn perturbed(m: &ShellModel) -> Vec<f64> {
-        m.x_ref.iter().enumerate().map(|(i, v)| v + 0.02 * ((i as f64) * 0.37).sin()).collect()
+        m.x_ref
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 0.02 * ((i as f64) * 0.37).sin())
+            .collect()
     }
 
     /// Assembled gradient and Hessian (all DOFs free) against central differences of the
@@ -649,7 +686,10 @@ mod tests {
             errs.push((eg, eh));
         }
         let gs = g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        assert!(errs[0].0 < 1e-5 * gs && errs[0].1 < 1e-5 * gs / 0.01, "{errs:?} {gs}");
+        assert!(
+            errs[0].0 < 1e-5 * gs && errs[0].1 < 1e-5 * gs / 0.01,
+            "{errs:?} {gs}"
+        );
         let (rg, rh) = (errs[0].0 / errs[1].0, errs[0].1 / errs[1].1);
         assert!(rg > 3.0 && rg < 5.0 && rh > 3.0 && rh < 5.0, "{errs:?}");
     }

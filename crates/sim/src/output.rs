@@ -50,14 +50,26 @@ pub fn face_stresses(model: &ShellModel, x: &[f64], f: usize) -> (f64, f64) {
     }
     let c = {
         let (a, b, cc) = (q(t[0]), q(t[1]), q(t[2]));
-        [(a[0] + b[0] + cc[0]) / 3.0, (a[1] + b[1] + cc[1]) / 3.0, (a[2] + b[2] + cc[2]) / 3.0]
+        [
+            (a[0] + b[0] + cc[0]) / 3.0,
+            (a[1] + b[1] + cc[1]) / 3.0,
+            (a[2] + b[2] + cc[2]) / 3.0,
+        ]
     };
     let rho = (c[0] * c[0] + c[1] * c[1]).sqrt();
     let theta = rho.atan2(c[2]);
     let phi = c[1].atan2(c[0]);
-    let er = [theta.cos() * phi.cos(), theta.cos() * phi.sin(), -theta.sin()];
+    let er = [
+        theta.cos() * phi.cos(),
+        theta.cos() * phi.sin(),
+        -theta.sin(),
+    ];
     let et = [-phi.sin(), phi.cos(), 0.0];
-    let nr = [r1[1] * r2[2] - r1[2] * r2[1], r1[2] * r2[0] - r1[0] * r2[2], r1[0] * r2[1] - r1[1] * r2[0]];
+    let nr = [
+        r1[1] * r2[2] - r1[2] * r2[1],
+        r1[2] * r2[0] - r1[0] * r2[2],
+        r1[0] * r2[1] - r1[1] * r2[0],
+    ];
     let nn = dot(nr, nr).sqrt();
     let nr = [nr[0] / nn, nr[1] / nn, nr[2] / nn];
     let comp = |u: [f64; 3]| {
@@ -84,22 +96,46 @@ pub fn write_vtu(path: &Path, model: &ShellModel, x: &[f64]) -> std::io::Result<
     let nt = model.mesh.tris.len();
     let mut s = String::with_capacity(200 * n);
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(s, "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">");
-    let _ = writeln!(s, "<UnstructuredGrid><Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{nt}\">");
-    let _ = writeln!(s, "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">"
+    );
+    let _ = writeln!(
+        s,
+        "<UnstructuredGrid><Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{nt}\">"
+    );
+    let _ = writeln!(
+        s,
+        "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">"
+    );
     for i in 0..n {
-        let _ = writeln!(s, "{:.12e} {:.12e} {:.12e}", x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+        let _ = writeln!(
+            s,
+            "{:.12e} {:.12e} {:.12e}",
+            x[3 * i],
+            x[3 * i + 1],
+            x[3 * i + 2]
+        );
     }
     let _ = writeln!(s, "</DataArray></Points>");
-    let _ = writeln!(s, "<Cells><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "<Cells><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">"
+    );
     for t in &model.mesh.tris {
         let _ = writeln!(s, "{} {} {}", t[0], t[1], t[2]);
     }
-    let _ = writeln!(s, "</DataArray><DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "</DataArray><DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">"
+    );
     for k in 0..nt {
         let _ = writeln!(s, "{}", 3 * (k + 1));
     }
-    let _ = writeln!(s, "</DataArray><DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "</DataArray><DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">"
+    );
     for _ in 0..nt {
         let _ = writeln!(s, "5");
     }
@@ -107,7 +143,13 @@ pub fn write_vtu(path: &Path, model: &ShellModel, x: &[f64]) -> std::io::Result<
     let _ = writeln!(s, "<PointData Vectors=\"displacement\"><DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">");
     for i in 0..n {
         let p = model.mesh.nodes[i];
-        let _ = writeln!(s, "{:.12e} {:.12e} {:.12e}", x[3 * i] - p[0], x[3 * i + 1] - p[1], x[3 * i + 2] - p[2]);
+        let _ = writeln!(
+            s,
+            "{:.12e} {:.12e} {:.12e}",
+            x[3 * i] - p[0],
+            x[3 * i + 1] - p[1],
+            x[3 * i + 2] - p[2]
+        );
     }
     let _ = writeln!(s, "</DataArray></PointData>");
     let _ = writeln!(s, "<CellData>");
@@ -121,8 +163,19 @@ pub fn write_vtu(path: &Path, model: &ShellModel, x: &[f64]) -> std::io::Result<
         cols[2].push(wm / a);
         cols[3].push(wb / a);
     }
-    for (name, col) in ["sigma_rr", "sigma_tt", "membrane_energy_density", "bending_energy_density"].iter().zip(&cols) {
-        let _ = writeln!(s, "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">");
+    for (name, col) in [
+        "sigma_rr",
+        "sigma_tt",
+        "membrane_energy_density",
+        "bending_energy_density",
+    ]
+    .iter()
+    .zip(&cols)
+    {
+        let _ = writeln!(
+            s,
+            "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">"
+        );
         for v in col {
             let _ = writeln!(s, "{v:.9e}");
         }
@@ -136,9 +189,15 @@ pub fn write_vtu(path: &Path, model: &ShellModel, x: &[f64]) -> std::io::Result<
 pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> {
     let mut s = String::new();
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(s, "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\"><Collection>");
+    let _ = writeln!(
+        s,
+        "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\"><Collection>"
+    );
     for (t, f) in entries {
-        let _ = writeln!(s, "<DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{f}\"/>");
+        let _ = writeln!(
+            s,
+            "<DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{f}\"/>"
+        );
     }
     let _ = writeln!(s, "</Collection></VTKFile>");
     std::fs::write(path, s)
@@ -154,7 +213,11 @@ mod tests {
     #[test]
     fn stresses_of_uniform_expansion_and_vtu_is_written() {
         let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.1), 0);
-        let mat = Material { young: 2.0, poisson: 0.3, thickness: 0.01 };
+        let mat = Material {
+            young: 2.0,
+            poisson: 0.3,
+            thickness: 0.01,
+        };
         let m = ShellModel::new(mesh, mat, 0.0);
         let eps = 1e-3;
         let mut x = m.x_ref.clone();
@@ -164,14 +227,21 @@ mod tests {
         let exact = mat.stretching() * (eps + 0.5 * eps * eps) / (1.0 - mat.poisson);
         for f in 0..m.mesh.tris.len() {
             let (a, b) = face_stresses(&m, &x, f);
-            assert!((a / exact - 1.0).abs() < 1e-9 && (b / exact - 1.0).abs() < 1e-9, "{a} {b} {exact}");
+            assert!(
+                (a / exact - 1.0).abs() < 1e-9 && (b / exact - 1.0).abs() < 1e-9,
+                "{a} {b} {exact}"
+            );
         }
         let dir = std::env::temp_dir().join(format!("shellindent-vtu-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("tmp dir");
         write_vtu(&dir.join("s.vtu"), &m, &x).expect("vtu");
         write_pvd(&dir.join("s.pvd"), &[(0.0, "s.vtu".into())]).expect("pvd");
         let text = std::fs::read_to_string(dir.join("s.vtu")).expect("read");
-        assert!(text.contains("NumberOfCells") && text.contains("sigma_tt") && text.trim_end().ends_with("</VTKFile>"));
+        assert!(
+            text.contains("NumberOfCells")
+                && text.contains("sigma_tt")
+                && text.trim_end().ends_with("</VTKFile>")
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

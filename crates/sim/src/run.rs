@@ -132,11 +132,24 @@ pub fn inflation_radius_change(mat: &Material, radius: f64, pressure: f64) -> f6
 pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), RunError> {
     cfg.validate()?;
     let s = &cfg.shell;
-    let mat = Material { young: s.young, poisson: s.poisson, thickness: s.thickness };
+    let mat = Material {
+        young: s.young,
+        poisson: s.poisson,
+        thickness: s.thickness,
+    };
     let m = &cfg.mesh;
-    let sizing = Sizing { h_min: m.h_min, h_max: m.h_max, r_fine: m.r_fine, growth: m.growth };
+    let sizing = Sizing {
+        h_min: m.h_min,
+        h_max: m.h_max,
+        r_fine: m.r_fine,
+        growth: m.growth,
+    };
     let sphere = m.geometry == Geometry::Sphere || m.cap_angle >= std::f64::consts::PI - 1e-9;
-    let mut mesh = if sphere { Mesh::sphere_two_poles(s.radius, &sizing) } else { Mesh::cap(s.radius, m.cap_angle, &sizing, 0) };
+    let mut mesh = if sphere {
+        Mesh::sphere_two_poles(s.radius, &sizing)
+    } else {
+        Mesh::cap(s.radius, m.cap_angle, &sizing, 0)
+    };
     if sphere {
         // put a node of the ring next to the south pole at azimuth 0
         let k = mesh.rings.len() - 2;
@@ -150,7 +163,12 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
     // initial guess: the uniformly inflated sphere (membrane theory)
     let eps = inflation_radius_change(&mat, s.radius, s.pressure) / s.radius;
     if sphere {
-        let sp = *model.mesh.rings.last().and_then(|r| r.first()).unwrap_or(&0);
+        let sp = *model
+            .mesh
+            .rings
+            .last()
+            .and_then(|r| r.first())
+            .unwrap_or(&0);
         let k = model.mesh.rings.len() - 2;
         let n0 = model.mesh.rings[k][0];
         for c in 0..3 {
@@ -196,7 +214,16 @@ fn force_scale(cfg: &SimConfig) -> f64 {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn step_result(model: &ShellModel, x: &[f64], grad: &[f64], pole: usize, step: usize, depth: f64, stats: NewtonStats, solves: usize) -> StepResult {
+fn step_result(
+    model: &ShellModel,
+    x: &[f64],
+    grad: &[f64],
+    pole: usize,
+    step: usize,
+    depth: f64,
+    stats: NewtonStats,
+    solves: usize,
+) -> StepResult {
     let (mut wm, mut wb) = (0.0, 0.0);
     for f in 0..model.topo.stencils.len() {
         let (a, b, _) = model.face_terms(x, f);
@@ -220,9 +247,16 @@ fn step_result(model: &ShellModel, x: &[f64], grad: &[f64], pole: usize, step: u
 
 /// Runs inflation and indentation; `resume` continues from a checkpoint of the same
 /// configuration. The observer sees every converged step.
-pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut(Progress<'_>)) -> Result<RunResult, RunError> {
+pub fn run(
+    cfg: &SimConfig,
+    resume: Option<Checkpoint>,
+    observer: &mut dyn FnMut(Progress<'_>),
+) -> Result<RunResult, RunError> {
     let (mut model, pole, mut x) = build_model(cfg)?;
-    observer(Progress::Setup { nodes: model.n_nodes(), dofs: model.ndof() });
+    observer(Progress::Setup {
+        nodes: model.n_nodes(),
+        dofs: model.ndof(),
+    });
     let mut newton = Newton::new(&model).map_err(RunError::Linear)?;
     let moment_arm = cfg.mesh.h_min;
     let opts = NewtonOptions {
@@ -244,7 +278,11 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
             return Err(RunError::Checkpoint("configuration differs".into()));
         }
         if ck.x.len() != x.len() {
-            return Err(RunError::Checkpoint(format!("state has {} values, model {}", ck.x.len(), x.len())));
+            return Err(RunError::Checkpoint(format!(
+                "state has {} values, model {}",
+                ck.x.len(),
+                x.len()
+            )));
         }
         x = ck.x;
         x_prev = ck.x_prev;
@@ -275,15 +313,29 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
             } else {
                 dp *= 0.5;
                 if solves > 4 * cfg.solver.max_halvings + 4 {
-                    return Err(RunError::Solver { step: 0, depth: 0.0, stats: st });
+                    return Err(RunError::Solver {
+                        step: 0,
+                        depth: 0.0,
+                        stats: st,
+                    });
                 }
             }
         }
         let st = last.ok_or(RunError::Linear("no inflation solve".into()))?;
         let r = step_result(&model, &x, newton.gradient(), pole, 0, 0.0, st, solves);
         steps.push(r);
-        let ck = Checkpoint { config: cfg.clone(), steps: steps.clone(), z_inflated: x[pole_z], x: x.clone(), x_prev: None };
-        observer(Progress::Step { result: &steps[steps.len() - 1], model: &model, checkpoint: &ck });
+        let ck = Checkpoint {
+            config: cfg.clone(),
+            steps: steps.clone(),
+            z_inflated: x[pole_z],
+            x: x.clone(),
+            x_prev: None,
+        };
+        observer(Progress::Step {
+            result: &steps[steps.len() - 1],
+            model: &model,
+            checkpoint: &ck,
+        });
         z0 = x[pole_z];
         model.fixed[pole_z] = point;
     }
@@ -338,17 +390,42 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
                 let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
                 steps.push(r);
                 recorded = true;
-                let ck = Checkpoint { config: cfg.clone(), steps: steps.clone(), z_inflated: z0, x: x.clone(), x_prev: x_prev.clone() };
-                observer(Progress::Step { result: &steps[steps.len() - 1], model: &model, checkpoint: &ck });
+                let ck = Checkpoint {
+                    config: cfg.clone(),
+                    steps: steps.clone(),
+                    z_inflated: z0,
+                    x: x.clone(),
+                    x_prev: x_prev.clone(),
+                };
+                observer(Progress::Step {
+                    result: &steps[steps.len() - 1],
+                    model: &model,
+                    checkpoint: &ck,
+                });
             } else {
                 halvings += 1;
                 inc *= 0.5;
                 if halvings > cfg.solver.max_halvings {
-                    return Err(RunError::Solver { step: k, depth: d_done, stats: st });
+                    return Err(RunError::Solver {
+                        step: k,
+                        depth: d_done,
+                        stats: st,
+                    });
                 }
             }
         }
     }
-    let checkpoint = Checkpoint { config: cfg.clone(), steps: steps.clone(), z_inflated: z0, x: x.clone(), x_prev };
-    Ok(RunResult { steps, model, x, checkpoint })
+    let checkpoint = Checkpoint {
+        config: cfg.clone(),
+        steps: steps.clone(),
+        z_inflated: z0,
+        x: x.clone(),
+        x_prev,
+    };
+    Ok(RunResult {
+        steps,
+        model,
+        x,
+        checkpoint,
+    })
 }

@@ -132,8 +132,10 @@ impl Topology {
                 face_edge_sign[f][i] = if a < b { 1.0 } else { -1.0 };
             }
         }
-        let mut stencils: Vec<[usize; 6]> =
-            tris.iter().map(|t| [t[0], t[1], t[2], NONE, NONE, NONE]).collect();
+        let mut stencils: Vec<[usize; 6]> = tris
+            .iter()
+            .map(|t| [t[0], t[1], t[2], NONE, NONE, NONE])
+            .collect();
         for list in &edge_faces {
             if list.len() == 2 {
                 let ((f, i), (g, j)) = (list[0], list[1]);
@@ -142,7 +144,13 @@ impl Topology {
             }
         }
         let edge_valence = edge_faces.iter().map(|l| l.len() as u8).collect();
-        Topology { stencils, edges, face_edges, face_edge_sign, edge_valence }
+        Topology {
+            stencils,
+            edges,
+            face_edges,
+            face_edge_sign,
+            edge_valence,
+        }
     }
 }
 
@@ -155,7 +163,13 @@ fn unit_normal<T: Real>(x0: [T; 3], x1: [T; 3], x2: [T; 3]) -> [T; 3] {
 /// `(x0,x1,x2)` (see module doc); `w` is the opposite vertex across edge `i` if any,
 /// `theta` the edge angle times its orientation sign.
 #[inline]
-fn midedge<T: Real>(x: [[T; 3]; 3], nf: [T; 3], i: usize, w: Option<[T; 3]>, theta: T) -> (T, [T; 3]) {
+fn midedge<T: Real>(
+    x: [[T; 3]; 3],
+    nf: [T; 3],
+    i: usize,
+    w: Option<[T; 3]>,
+    theta: T,
+) -> (T, [T; 3]) {
     let e = v3::sub(x[(i + 2) % 3], x[(i + 1) % 3]);
     let t = v3::normalize(v3::cross(e, nf));
     let (c2, s2) = match w {
@@ -192,7 +206,14 @@ pub fn forms<T: Real>(x: &[[T; 3]; 6], has: [bool; 3], theta: [T; 3]) -> [T; 6] 
     let a11 = v3::dot(e[2], e[2]);
     let a22 = v3::dot(e[1], e[1]);
     let a12 = -v3::dot(e[2], e[1]);
-    [a11, a12, a22, beta[2], (beta[1] + beta[2] - beta[0]) * 0.5, beta[1]]
+    [
+        a11,
+        a12,
+        a22,
+        beta[2],
+        (beta[1] + beta[2] - beta[0]) * 0.5,
+        beta[1],
+    ]
 }
 
 /// `λ/2 tr²(X) + μ tr(X²)` for the mixed tensor `X = ā⁻¹ S`, `S = [s11, s12, s22]`.
@@ -212,8 +233,16 @@ fn stvk_density<T: Real>(ainv: &[[f64; 2]; 2], s: [T; 3], lam: f64, mu: f64) -> 
 pub fn face_energy_from_forms<T: Real>(s: [T; 6], r: &FaceRef, mat: &Material) -> (T, T) {
     let (lam, mu) = mat.lame();
     let t = mat.thickness;
-    let m = [(s[0] + (-r.abar[0])) * 0.5, (s[1] + (-r.abar[1])) * 0.5, (s[2] + (-r.abar[2])) * 0.5];
-    let k = [s[3] + (-r.bbar[0]), s[4] + (-r.bbar[1]), s[5] + (-r.bbar[2])];
+    let m = [
+        (s[0] + (-r.abar[0])) * 0.5,
+        (s[1] + (-r.abar[1])) * 0.5,
+        (s[2] + (-r.abar[2])) * 0.5,
+    ];
+    let k = [
+        s[3] + (-r.bbar[0]),
+        s[4] + (-r.bbar[1]),
+        s[5] + (-r.bbar[2]),
+    ];
     let wm = stvk_density(&r.abar_inv, m, lam, mu) * (t * r.area);
     let wb = stvk_density(&r.abar_inv, k, lam, mu) * (t * t * t / 12.0 * r.area);
     (wm, wb)
@@ -317,15 +346,34 @@ pub fn face_elastic_derivs(
     let beta0 = (qv[3] - qv[4]) * 2.0; // m1·e0 − m2·e0
     let beta1 = (qv[5] - qv[6]) * 2.0; // m2·e1 − m0·e1
     let beta2 = (qv[7] - qv[8]) * 2.0; // m0·e2 − m1·e2
-    let s = [qv[0], qv[1], qv[2], beta2, (beta1 + beta2 - beta0) * 0.5, beta1];
+    let s = [
+        qv[0],
+        qv[1],
+        qv[2],
+        beta2,
+        (beta1 + beta2 - beta0) * 0.5,
+        beta1,
+    ];
     let (wm, wb) = face_energy_from_forms(s, r, mat);
     let mut w = wm + wb;
     w.symmetrize();
     // local maps of the 13 variables of mid-edge j into the 21 element DOFs (θ with sign)
     let maps: [[usize; 13]; 3] = std::array::from_fn(|j| {
-        std::array::from_fn(|k| if k < 9 { k } else if k < 12 { 9 + 3 * j + (k - 9) } else { 18 + j })
+        std::array::from_fn(|k| {
+            if k < 9 {
+                k
+            } else if k < 12 {
+                9 + 3 * j + (k - 9)
+            } else {
+                18 + j
+            }
+        })
     });
-    let mut out = ElementDerivs { e: w.v, g: [0.0; NDOF], h: [[0.0; NDOF]; NDOF] };
+    let mut out = ElementDerivs {
+        e: w.v,
+        g: [0.0; NDOF],
+        h: [[0.0; NDOF]; NDOF],
+    };
     let mut jac = [[0.0f64; NDOF]; 9];
     for k in 0..9 {
         let j = qj[k];
@@ -368,7 +416,13 @@ pub fn face_elastic_derivs(
 }
 
 /// Elastic energy (membrane, bending) of one face, value only.
-pub fn face_elastic_energy(x: &[[f64; 3]; 6], has: [bool; 3], theta: [f64; 3], r: &FaceRef, mat: &Material) -> (f64, f64) {
+pub fn face_elastic_energy(
+    x: &[[f64; 3]; 6],
+    has: [bool; 3],
+    theta: [f64; 3],
+    r: &FaceRef,
+    mat: &Material,
+) -> (f64, f64) {
     face_energy_from_forms(forms(x, has, theta), r, mat)
 }
 
@@ -394,7 +448,13 @@ mod tests {
 
     fn stencil_x(m_nodes: &[[f64; 3]], st: &[usize; 6]) -> ([[f64; 3]; 6], [bool; 3]) {
         let has = [st[3] != NONE, st[4] != NONE, st[5] != NONE];
-        let x = std::array::from_fn(|k| if st[k] == NONE { [0.0; 3] } else { m_nodes[st[k]] });
+        let x = std::array::from_fn(|k| {
+            if st[k] == NONE {
+                [0.0; 3]
+            } else {
+                m_nodes[st[k]]
+            }
+        });
         (x, has)
     }
 
@@ -414,7 +474,10 @@ mod tests {
             let s11 = ai[0][0] * b[0] + ai[0][1] * b[1];
             let s12 = ai[0][0] * b[1] + ai[0][1] * b[2];
             let s22 = ai[1][0] * b[1] + ai[1][1] * b[2];
-            err = err.max((s11 * r - 1.0).abs()).max((s22 * r - 1.0).abs()).max((s12 * r).abs());
+            err = err
+                .max((s11 * r - 1.0).abs())
+                .max((s22 * r - 1.0).abs())
+                .max((s12 * r).abs());
         }
         err
     }
@@ -424,7 +487,10 @@ mod tests {
     #[test]
     fn shape_operator_of_sphere_converges_to_identity_over_r() {
         let r = 2.0;
-        let e: Vec<f64> = [0.2, 0.1, 0.05].iter().map(|&h| shape_err(r, h, true)).collect();
+        let e: Vec<f64> = [0.2, 0.1, 0.05]
+            .iter()
+            .map(|&h| shape_err(r, h, true))
+            .collect();
         assert!(e[2] < 1e-2, "{e:?}");
         assert!(e[0] / e[1] > 3.0 && e[1] / e[2] > 3.0, "{e:?}");
         assert!(shape_err(r, 0.05, false) > 0.05);
@@ -453,17 +519,24 @@ mod tests {
         let nf = m.tris.len();
         for face in [20usize, nf - 1] {
             let (x0, x, has, sign) = perturbed_stencil(face);
-            let mat = Material { young: 1.0, poisson: 0.3, thickness: 0.1 };
+            let mat = Material {
+                young: 1.0,
+                poisson: 0.3,
+                thickness: 0.1,
+            };
             let th0: [f64; 3] = std::array::from_fn(|i| reference_edge_angle(&x0, has, i));
             let fr = face_ref(&x0, has, th0);
             // unsigned DOFs u_i = s_i·theta_i
-            let u0: [f64; 3] = std::array::from_fn(|i| sign[i] * (th0[i] + 0.05 * (i as f64 + 1.0)));
+            let u0: [f64; 3] =
+                std::array::from_fn(|i| sign[i] * (th0[i] + 0.05 * (i as f64 + 1.0)));
             let pack = |x: &[[f64; 3]; 6], u: &[f64; 3]| -> [f64; NDOF] {
                 std::array::from_fn(|k| if k < 18 { x[k / 3][k % 3] } else { u[k - 18] })
             };
             let unpack = |y: &[f64; NDOF]| -> ([[f64; 3]; 6], [f64; 3]) {
-                (std::array::from_fn(|a| std::array::from_fn(|c| y[3 * a + c])),
-                 std::array::from_fn(|i| y[18 + i] * sign[i]))
+                (
+                    std::array::from_fn(|a| std::array::from_fn(|c| y[3 * a + c])),
+                    std::array::from_fn(|i| y[18 + i] * sign[i]),
+                )
             };
             let y0 = pack(&x, &u0);
             let derivs = |y: &[f64; NDOF]| {
@@ -501,8 +574,10 @@ mod tests {
             }
             let gscale = d.g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             let hscale = d.h.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-            assert!(errs_g[0] < 1e-4 * gscale && errs_h[0] < 1e-4 * hscale,
-                "face {face}: {errs_g:?} {errs_h:?} scales {gscale} {hscale}");
+            assert!(
+                errs_g[0] < 1e-4 * gscale && errs_h[0] < 1e-4 * hscale,
+                "face {face}: {errs_g:?} {errs_h:?} scales {gscale} {hscale}"
+            );
             let rg = errs_g[0] / errs_g[1];
             let rh = errs_h[0] / errs_h[1];
             assert!(rg > 3.0 && rg < 5.0, "gradient FD ratio {rg}");
@@ -518,7 +593,11 @@ mod tests {
     #[test]
     fn rest_state_has_zero_energy_and_gradient() {
         let (x0, _, has, sign) = perturbed_stencil(20);
-        let mat = Material { young: 1.0, poisson: 0.3, thickness: 0.1 };
+        let mat = Material {
+            young: 1.0,
+            poisson: 0.3,
+            thickness: 0.1,
+        };
         let th0: [f64; 3] = std::array::from_fn(|i| reference_edge_angle(&x0, has, i));
         let fr = face_ref(&x0, has, th0);
         let d = face_elastic_derivs(&x0, has, th0, sign, &fr, &mat);
@@ -536,7 +615,8 @@ mod tests {
             let mut xm = x;
             xp[k / 3][k % 3] += eps;
             xm[k / 3][k % 3] -= eps;
-            let fd = (face_volume(xp[0], xp[1], xp[2]) - face_volume(xm[0], xm[1], xm[2])) / (2.0 * eps);
+            let fd =
+                (face_volume(xp[0], xp[1], xp[2]) - face_volume(xm[0], xm[1], xm[2])) / (2.0 * eps);
             assert!((fd - j.g[k]).abs() < 1e-9);
             let gp = face_volume_derivs(&xp).g;
             let gm = face_volume_derivs(&xm).g;

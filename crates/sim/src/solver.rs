@@ -13,7 +13,8 @@ use crate::model::ShellModel;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
@@ -79,7 +80,13 @@ pub struct NewtonOptions {
 impl NewtonOptions {
     /// Options with `rtol`, 50 iterations and `stagnation_tol = 1e-5`.
     pub fn new(force_scale: f64, rtol: f64, moment_arm: f64) -> Self {
-        NewtonOptions { force_scale, rtol, moment_arm, max_iter: 50, stagnation_tol: 1e-5 }
+        NewtonOptions {
+            force_scale,
+            rtol,
+            moment_arm,
+            max_iter: 50,
+            stagnation_tol: 1e-5,
+        }
     }
 }
 
@@ -134,12 +141,21 @@ impl Factorizer {
             }
         }
         .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
-        let par = if rayon::current_num_threads() > 1 { Par::rayon(0) } else { Par::Seq };
+        let par = if rayon::current_num_threads() > 1 {
+            Par::rayon(0)
+        } else {
+            Par::Seq
+        };
         let req = symbolic
             .factorize_numeric_llt_scratch::<f64>(par, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, par));
         let l_values = vec![0.0; symbolic.len_val()];
-        Ok(Factorizer { symbolic, l_values, mem: MemBuffer::new(req), par })
+        Ok(Factorizer {
+            symbolic,
+            l_values,
+            mem: MemBuffer::new(req),
+            par,
+        })
     }
 
     /// Entries of the Cholesky factor.
@@ -171,7 +187,12 @@ impl Factorizer {
         let n = rhs.len();
         let llt = LltRef::new(&self.symbolic, &self.l_values);
         let stack = MemStack::new(&mut self.mem);
-        llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(rhs, n, 1), self.par, stack);
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            self.par,
+            stack,
+        );
     }
 }
 
@@ -204,7 +225,11 @@ impl Newton {
             if model.fixed[d] {
                 continue;
             }
-            let v = if model.is_angle(d) { g.abs() / opt.moment_arm } else { g.abs() };
+            let v = if model.is_angle(d) {
+                g.abs() / opt.moment_arm
+            } else {
+                g.abs()
+            };
             r = r.max(v);
         }
         r / opt.force_scale
@@ -286,7 +311,10 @@ impl Newton {
                     dir[d] = 0.0;
                 }
             }
-            let slope: f64 = (0..n).filter(|&d| !model.fixed[d]).map(|d| self.grad[d] * dir[d]).sum();
+            let slope: f64 = (0..n)
+                .filter(|&d| !model.fixed[d])
+                .map(|d| self.grad[d] * dir[d])
+                .sum();
             let (e0, mag) = model.energy(x);
             let slack = 1e-10 * mag;
             let mut alpha = 1.0;
@@ -320,7 +348,11 @@ mod tests {
 
     fn crumpled() -> (ShellModel, Vec<f64>) {
         let mesh = Mesh::cap(1.0, 0.6, &Sizing::uniform(0.08), 0);
-        let mat = Material { young: 1.0, poisson: 0.3, thickness: 0.02 };
+        let mat = Material {
+            young: 1.0,
+            poisson: 0.3,
+            thickness: 0.02,
+        };
         let mut m = ShellModel::new(mesh, mat, 0.0);
         let e = m.mesh.edge_ring();
         m.clamp_ring(e);
@@ -343,7 +375,11 @@ mod tests {
         assert!(st.status.is_success(), "{st:?}");
         assert!(st.shifts > 0, "expected an indefinite start: {st:?}");
         assert!(st.stable);
-        let err = x.iter().zip(&m.x_ref).take(3 * m.n_nodes()).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        let err = x
+            .iter()
+            .zip(&m.x_ref)
+            .take(3 * m.n_nodes())
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
         assert!(err < 1e-6, "max deviation {err}");
     }
 
@@ -359,7 +395,15 @@ mod tests {
         let mut h = vec![0.0; m.pattern.nnz()];
         m.assemble(&m.x_ref, &mut g, &mut h);
         let _ = x;
-        let rhs: Vec<f64> = (0..m.ndof()).map(|i| if m.fixed[i] { 0.0 } else { (i as f64 * 0.1).cos() }).collect();
+        let rhs: Vec<f64> = (0..m.ndof())
+            .map(|i| {
+                if m.fixed[i] {
+                    0.0
+                } else {
+                    (i as f64 * 0.1).cos()
+                }
+            })
+            .collect();
         let mut sols = vec![];
         for ord in [Ordering::NestedDissection, Ordering::Amd] {
             let mut f = Factorizer::with_ordering(&m, ord).expect("symbolic");
@@ -369,7 +413,10 @@ mod tests {
             sols.push(r);
         }
         let scale = sols[1].iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        let diff = sols[0].iter().zip(&sols[1]).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        let diff = sols[0]
+            .iter()
+            .zip(&sols[1])
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
         assert!(diff <= 1e-8 * scale, "{diff} vs {scale}");
     }
 

@@ -25,7 +25,10 @@ fn checkpoint_resume_reproduces_run() {
     let mut seen = 0;
     let mut after_two: Option<shellindent_sim::run::Checkpoint> = None;
     let full = run(&cfg, None, &mut |p| {
-        if let Progress::Step { result, checkpoint, .. } = p {
+        if let Progress::Step {
+            result, checkpoint, ..
+        } = p
+        {
             seen += 1;
             assert_eq!(checkpoint.steps.last(), Some(result));
             if result.step == 2 {
@@ -61,7 +64,12 @@ fn checkpoint_resume_reproduces_run() {
     assert_eq!(resumed.steps.len(), 5);
     for (a, b) in resumed.steps.iter().zip(&full.steps) {
         assert!((a.depth - b.depth).abs() < 1e-15);
-        assert!((a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9), "{} vs {}", a.force, b.force);
+        assert!(
+            (a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9),
+            "{} vs {}",
+            a.force,
+            b.force
+        );
     }
     // a checkpoint of another configuration is refused
     let mut other = cfg.clone();
@@ -97,8 +105,17 @@ fn sphere_and_edge_conditions_run() {
     for c in cases {
         let r = run(&c, None, &mut |_| {}).expect("run");
         assert_eq!(r.steps.len(), 3);
-        assert!(r.steps.iter().all(|s| s.stats.status.is_success()), "{:?}", r.steps);
-        assert!(r.steps[1].force > 0.0 && r.steps[2].force > r.steps[1].force, "{:?} {:?}", c.mesh, r.steps);
+        assert!(
+            r.steps.iter().all(|s| s.stats.status.is_success()),
+            "{:?}",
+            r.steps
+        );
+        assert!(
+            r.steps[1].force > 0.0 && r.steps[2].force > r.steps[1].force,
+            "{:?} {:?}",
+            c.mesh,
+            r.steps
+        );
     }
 }
 

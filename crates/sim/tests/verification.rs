@@ -14,7 +14,13 @@ use shellindent_sim::config::{Geometry, SimConfig};
 #[test]
 fn inflation_of_whole_sphere() {
     let mut cfg = SimConfig::default();
-    cfg.shell = shellindent_sim::config::ShellConfig { young: 1e9, poisson: 0.3, thickness: 0.03, radius: 1.0, pressure: 1e3 };
+    cfg.shell = shellindent_sim::config::ShellConfig {
+        young: 1e9,
+        poisson: 0.3,
+        thickness: 0.03,
+        radius: 1.0,
+        pressure: 1e3,
+    };
     cfg.mesh.geometry = Geometry::Sphere;
     cfg.mesh.h_min = 0.08;
     cfg.mesh.h_max = 0.08;
@@ -31,7 +37,12 @@ fn inflation_of_whole_sphere() {
         }
     }
     let radii: Vec<f64> = (0..nn)
-        .map(|i| ((res.x[3 * i] - c[0]).powi(2) + (res.x[3 * i + 1] - c[1]).powi(2) + (res.x[3 * i + 2] - c[2]).powi(2)).sqrt())
+        .map(|i| {
+            ((res.x[3 * i] - c[0]).powi(2)
+                + (res.x[3 * i + 1] - c[1]).powi(2)
+                + (res.x[3 * i + 2] - c[2]).powi(2))
+            .sqrt()
+        })
         .collect();
     let dr = radii.iter().sum::<f64>() / nn as f64 - 1.0;
     let exact = 1e3 * 0.7 / (2.0 * 1e9 * cfg.shell.thickness);
@@ -83,6 +94,10 @@ fn pressurized_stiffness_tau_10() {
 #[test]
 fn pinched_hemisphere_macneal_harder() {
     let (u, nodes) = pinched_hemisphere(0.25);
-    println!("pinched hemisphere: nodes {nodes} u = {u:.5} (0.094: {:+.2}%, 0.0924: {:+.2}%)", 100.0 * (u / 0.094 - 1.0), 100.0 * (u / 0.0924 - 1.0));
+    println!(
+        "pinched hemisphere: nodes {nodes} u = {u:.5} (0.094: {:+.2}%, 0.0924: {:+.2}%)",
+        100.0 * (u / 0.094 - 1.0),
+        100.0 * (u / 0.0924 - 1.0)
+    );
     assert!((u / 0.094 - 1.0).abs() < 0.02);
 }

@@ -4,6 +4,7 @@ pub mod axisym;
 pub mod constants;
 pub mod curve;
 pub mod paper;
+pub mod simulate;
 pub mod tension_field;
 pub mod wrinkles;
 

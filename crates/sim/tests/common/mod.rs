@@ -38,7 +38,11 @@ pub fn reissner_k(cap_lb: f64, fine: f64, hmax_lb: f64) -> (f64, usize) {
     let q = res.model.mesh.quality();
     assert!(q.min_angle_deg >= 25.0, "graded cap quality {q:?}");
     let last = res.steps.last().expect("steps");
-    assert!(last.stats.status.is_success() && last.stats.stable, "{:?}", last.stats);
+    assert!(
+        last.stats.status.is_success() && last.stats.stable,
+        "{:?}",
+        last.stats
+    );
     let e = cfg.shell.young;
     let k_reissner = 4.0 * e * t * t / (r * (3.0 * (1.0 - nu * nu)).sqrt());
     (last.force / last.depth / k_reissner, res.model.n_nodes())
@@ -51,9 +55,19 @@ pub fn pressurized_k(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64) -> (f64
 }
 
 /// As [`pressurized_k`] at depth `depth_t` times the thickness.
-pub fn pressurized_k_at(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64, depth_t: f64) -> (f64, usize, f64) {
+pub fn pressurized_k_at(
+    tau: f64,
+    fine: f64,
+    cap_slow: f64,
+    hmax_slow: f64,
+    depth_t: f64,
+) -> (f64, usize, f64) {
     let mut cfg = SimConfig::default();
-    let mat = Material { young: cfg.shell.young, poisson: cfg.shell.poisson, thickness: cfg.shell.thickness };
+    let mat = Material {
+        young: cfg.shell.young,
+        poisson: cfg.shell.poisson,
+        thickness: cfg.shell.thickness,
+    };
     let (y, b, r) = (mat.stretching(), mat.bending(), cfg.shell.radius);
     let p = tau * (y * b).sqrt() / (r * r);
     cfg.shell.pressure = p;
@@ -76,13 +90,21 @@ pub fn pressurized_k_at(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64, dept
     let q = res.model.mesh.quality();
     assert!(q.min_angle_deg >= 25.0, "graded cap quality {q:?}");
     let last = res.steps.last().expect("steps");
-    assert!(last.stats.status.is_success() && last.stats.stable, "{:?}", last.stats);
+    assert!(
+        last.stats.status.is_success() && last.stats.stable,
+        "{:?}",
+        last.stats
+    );
     let k = std::f64::consts::PI * p * r * disc / disc.atanh();
     // inflation of the cap is uniform: pole moved by ΔR
     let pole = res.model.mesh.rings[0][0];
     let dz = res.checkpoint.z_inflated - r;
     let dr = p * r * r * (1.0 - mat.poisson) / (2.0 * y);
-    (last.force / last.depth / k, res.model.n_nodes(), dz / dr - 1.0 + 0.0 * pole as f64)
+    (
+        last.force / last.depth / k,
+        res.model.n_nodes(),
+        dz / dr - 1.0 + 0.0 * pole as f64,
+    )
 }
 
 /// Pinched hemisphere with an 18° hole (MacNeal & Harder, Finite Elem. Anal. Des. 1, 1985):
@@ -92,20 +114,41 @@ pub fn pressurized_k_at(tau: f64, fine: f64, cap_slow: f64, hmax_slow: f64, dept
 /// Solved in the linear regime (loads scaled by 1e-3, displacement scaled back).
 pub fn pinched_hemisphere(h: f64) -> (f64, usize) {
     let r = 10.0;
-    let mesh = Mesh::zone(r, 18f64.to_radians(), 90f64.to_radians(), &Sizing::uniform(h));
-    let mat = Material { young: 6.825e7, poisson: 0.3, thickness: 0.04 };
+    let mesh = Mesh::zone(
+        r,
+        18f64.to_radians(),
+        90f64.to_radians(),
+        &Sizing::uniform(h),
+    );
+    let mat = Material {
+        young: 6.825e7,
+        poisson: 0.3,
+        thickness: 0.04,
+    };
     let mut m = ShellModel::new(mesh, mat, 0.0);
     let eq = m.mesh.rings.last().expect("rings").clone();
     let nq = eq.len() / 4;
     let (a, b, c, d) = (eq[0], eq[nq], eq[2 * nq], eq[3 * nq]);
     let scale = 1e-3;
     let f = 2.0 * scale;
-    m.point_loads = vec![(a, [f, 0.0, 0.0]), (c, [-f, 0.0, 0.0]), (b, [0.0, -f, 0.0]), (d, [0.0, f, 0.0])];
+    m.point_loads = vec![
+        (a, [f, 0.0, 0.0]),
+        (c, [-f, 0.0, 0.0]),
+        (b, [0.0, -f, 0.0]),
+        (d, [0.0, f, 0.0]),
+    ];
     // 3-2-1 support on the free top edge (statically determinate: zero reactions)
     let top = m.mesh.rings[0].clone();
     let tq = top.len() / 4;
     let (p1, p3, p2) = (top[0], top[tq], top[2 * tq]);
-    for dof in [3 * p1, 3 * p1 + 1, 3 * p1 + 2, 3 * p2 + 1, 3 * p2 + 2, 3 * p3 + 2] {
+    for dof in [
+        3 * p1,
+        3 * p1 + 1,
+        3 * p1 + 2,
+        3 * p2 + 1,
+        3 * p2 + 2,
+        3 * p3 + 2,
+    ] {
         m.fixed[dof] = true;
     }
     let mut x = m.x_ref.clone();
@@ -115,4 +158,3 @@ pub fn pinched_hemisphere(h: f64) -> (f64, usize) {
     let u = 0.5 * ((x[3 * a] - x[3 * c]) - (m.x_ref[3 * a] - m.x_ref[3 * c])) / scale;
     (u, m.n_nodes())
 }
-

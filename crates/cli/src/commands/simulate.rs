@@ -1,0 +1,207 @@
+//! `shellindent simulate`: the thin-shell simulation of an indented pressurized shell.
+
+use crate::figure::{write_atomic, write_csv};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use serde_json::json;
+use shellindent_sim::config::SimConfig;
+use shellindent_sim::output::{write_pvd, write_vtu};
+use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError};
+use std::path::{Path, PathBuf};
+
+/// Simulate the inflation and point indentation of a thin elastic shell (geometrically
+/// nonlinear Kirchhoff–Love shell on a triangle mesh), from a TOML configuration in SI
+/// units (unknown keys are rejected; missing ones take the paper's shell: E = 70 GPa,
+/// ν = 0.3, R = 1 m, t = 0.3 mm, p = 0.1 MPa).
+///
+/// Writes into the output folder: force.csv (F(δ) per load step, N and m), summary.json
+/// (resolved configuration, version, solver statistics), step_NNNN.vtu with a
+/// simulation.pvd index for ParaView, and checkpoint.json, from which an interrupted run
+/// resumes at its last converged load step.
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// The configuration (TOML).
+    pub config: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "out/simulate")]
+    pub out: PathBuf,
+    /// Ignore a checkpoint in the output folder and start afresh.
+    #[arg(long)]
+    pub fresh: bool,
+}
+
+/// Write a VTU file atomically: to a temporary name in the same folder, then rename.
+fn write_vtu_atomic(
+    path: &Path,
+    model: &shellindent_sim::model::ShellModel,
+    x: &[f64],
+) -> Result<()> {
+    let tmp = path.with_extension("vtu.tmp");
+    write_vtu(&tmp, model, x).with_context(|| format!("cannot write {}", path.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+pub fn run(a: SimulateArgs) -> Result<()> {
+    let text = std::fs::read_to_string(&a.config)
+        .with_context(|| format!("cannot read the configuration {}", a.config.display()))?;
+    let cfg = SimConfig::from_toml_str(&text).map_err(|e| {
+        // TOML errors draw the offending line over several lines: keep the location and
+        // the message.
+        let full = e.to_string();
+        let lines: Vec<&str> = full
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        let msg = if lines.len() > 1 {
+            format!(
+                "{} — {}",
+                lines[0],
+                lines[lines.len() - 1].trim_start_matches('^').trim()
+            )
+        } else {
+            full.clone()
+        };
+        anyhow::anyhow!("{}: {msg}", a.config.display())
+    })?;
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create the output folder {}", a.out.display()))?;
+    let probe = a.out.join(".shellindent-write-test");
+    write_atomic(&probe, b"")
+        .with_context(|| format!("the output folder {} is not writable", a.out.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    let ck_path = a.out.join("checkpoint.json");
+    let resume = if !a.fresh && ck_path.exists() {
+        let ck = Checkpoint::load(&ck_path)
+            .with_context(|| format!("cannot read the checkpoint {}", ck_path.display()))?;
+        if ck.config != cfg {
+            bail!(
+                "{} holds a run of another configuration: pass --fresh to start again, or another --out",
+                ck_path.display()
+            );
+        }
+        eprintln!(
+            "resuming after load step {} of {}",
+            ck.steps.len().saturating_sub(1),
+            cfg.indent.steps
+        );
+        Some(ck)
+    } else {
+        None
+    };
+    use std::io::IsTerminal;
+    let tty = std::io::stderr().is_terminal();
+    let total = cfg.indent.steps;
+    let mut pvd: Vec<(f64, String)> = vec![];
+    let mut io_error: Option<anyhow::Error> = None;
+    let out = a.out.clone();
+    let mut observer = |p: Progress<'_>| {
+        if io_error.is_some() {
+            return;
+        }
+        match p {
+            Progress::Setup { nodes, dofs } => {
+                if tty {
+                    eprintln!("mesh: {nodes} nodes, {dofs} degrees of freedom");
+                }
+            }
+            Progress::Step {
+                result,
+                model,
+                checkpoint,
+            } => {
+                let name = format!("step_{:04}.vtu", result.step);
+                let r = (|| -> Result<()> {
+                    write_vtu_atomic(&out.join(&name), model, &checkpoint.x)?;
+                    pvd.retain(|(_, n)| n != &name);
+                    pvd.push((result.depth, name.clone()));
+                    let pvd_tmp = out.join("simulation.pvd.tmp");
+                    write_pvd(&pvd_tmp, &pvd)?;
+                    std::fs::rename(&pvd_tmp, out.join("simulation.pvd"))?;
+                    let rows: Vec<[f64; 5]> = checkpoint
+                        .steps
+                        .iter()
+                        .map(|s| {
+                            [
+                                s.step as f64,
+                                s.depth,
+                                s.force,
+                                s.membrane_energy,
+                                s.bending_energy,
+                            ]
+                        })
+                        .collect();
+                    write_csv(
+                        out.join("force.csv"),
+                        &[
+                            "step",
+                            "depth (m)",
+                            "force (N)",
+                            "membrane energy (J)",
+                            "bending energy (J)",
+                        ],
+                        rows,
+                    )?;
+                    let s = serde_json::to_string(checkpoint)?;
+                    write_atomic(out.join("checkpoint.json"), s.as_bytes())?;
+                    Ok(())
+                })();
+                if let Err(e) = r {
+                    io_error = Some(e);
+                }
+                if tty {
+                    eprint!(
+                        "\rsimulate: load step {}/{total}, δ = {:.4e} m, F = {:.4e} N ",
+                        result.step, result.depth, result.force
+                    );
+                    if result.step == total {
+                        eprintln!();
+                    }
+                }
+            }
+        }
+    };
+    let result = run_sim(&cfg, resume, &mut observer);
+    if let Some(e) = io_error {
+        return Err(e);
+    }
+    let summary_path = a.out.join("summary.json");
+    match result {
+        Ok(res) => {
+            let summary = json!({
+                "version": env!("CARGO_PKG_VERSION"),
+                "status": "converged",
+                "config": cfg,
+                "steps": res.steps,
+            });
+            write_atomic(
+                &summary_path,
+                serde_json::to_string_pretty(&summary)?.as_bytes(),
+            )?;
+            println!("{}", a.out.join("force.csv").display());
+            println!("{}", a.out.join("simulation.pvd").display());
+            println!("{}", summary_path.display());
+            Ok(())
+        }
+        Err(e) => {
+            let summary = json!({
+                "version": env!("CARGO_PKG_VERSION"),
+                "status": "failed",
+                "error": e.to_string(),
+                "config": cfg,
+            });
+            write_atomic(
+                &summary_path,
+                serde_json::to_string_pretty(&summary)?.as_bytes(),
+            )?;
+            match e {
+                RunError::Solver { step, depth, stats } => bail!(
+                    "the simulation did not converge at load step {step} (δ = {depth} m): {stats:?}; the converged steps are kept in {} and a rerun resumes from the last one",
+                    a.out.display()
+                ),
+                other => Err(other.into()),
+            }
+        }
+    }
+}
