@@ -184,3 +184,32 @@ impl Progress {
         }
     }
 }
+
+/// Create an output folder and check that it is writable, before any work is done.
+pub fn prepare_folder(dir: &std::path::Path) -> anyhow::Result<()> {
+    use anyhow::Context;
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    let probe = dir.join(".shellindent-write-test");
+    crate::figure::write_atomic(&probe, b"")
+        .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// The `--json` / `--csv` flags shared by the commands.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct FormatArgs {
+    /// Print JSON.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+impl FormatArgs {
+    pub fn format(&self) -> Format {
+        Format::from_flags(self.json, self.csv)
+    }
+}

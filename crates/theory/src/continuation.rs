@@ -41,3 +41,21 @@ pub fn march<S>(
         }
     }
 }
+
+/// Solve at each depth in turn, every solution the guess of the next (a failed depth is
+/// reported and skipped: the next starts from the last success).
+pub fn sweep<S: Clone>(
+    deltas: &[f64],
+    mut solve: impl FnMut(f64, Option<&S>) -> Result<S, TheoryError>,
+) -> Vec<Result<S, TheoryError>> {
+    let mut out: Vec<Result<S, TheoryError>> = Vec::with_capacity(deltas.len());
+    let mut last: Option<S> = None;
+    for &d in deltas {
+        let r = solve(d, last.as_ref());
+        if let Ok(s) = &r {
+            last = Some(s.clone());
+        }
+        out.push(r);
+    }
+    out
+}

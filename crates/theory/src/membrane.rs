@@ -479,16 +479,7 @@ impl MembraneShell {
 
     /// Solve at several depths by continuation (each solution the next one's guess).
     pub fn sweep(&self, deltas: &[f64]) -> Vec<Result<MembraneSolution, TheoryError>> {
-        let mut out: Vec<Result<MembraneSolution, TheoryError>> = Vec::with_capacity(deltas.len());
-        let mut last: Option<MembraneSolution> = None;
-        for &d in deltas {
-            let r = self.solve_depth(d, last.as_ref());
-            if let Ok(s) = &r {
-                last = Some(s.clone());
-            }
-            out.push(r);
-        }
-        out
+        crate::continuation::sweep(deltas, |d, prev| self.solve_depth(d, prev))
     }
 }
 

@@ -530,16 +530,7 @@ impl TensionField {
 
     /// Solve at several depths by continuation.
     pub fn sweep(&self, deltas: &[f64]) -> Vec<Result<TensionFieldSolution, TheoryError>> {
-        let mut out: Vec<Result<TensionFieldSolution, TheoryError>> = Vec::new();
-        let mut last: Option<TensionFieldSolution> = None;
-        for &d in deltas {
-            let r = self.solve_depth(d, last.as_ref());
-            if let Ok(s) = &r {
-                last = Some(s.clone());
-            }
-            out.push(r);
-        }
-        out
+        crate::continuation::sweep(deltas, |d, prev| self.solve_depth(d, prev))
     }
 }
 

@@ -41,12 +41,8 @@ pub struct AxisymArgs {
         allow_hyphen_values = true
     )]
     pub nu: f64,
-    /// Print JSON.
-    #[arg(long, conflicts_with = "csv")]
-    pub json: bool,
-    /// Print CSV.
-    #[arg(long)]
-    pub csv: bool,
+    #[command(flatten)]
+    pub output: crate::output::FormatArgs,
 }
 
 fn membrane_record(s: &MembraneSolution, nu: f64) -> Map<String, Value> {
@@ -68,7 +64,7 @@ fn membrane_record(s: &MembraneSolution, nu: f64) -> Map<String, Value> {
 }
 
 pub fn run(a: AxisymArgs) -> Result<()> {
-    let format = Format::from_flags(a.json, a.csv);
+    let format = a.output.format();
     if !(a.nu > -1.0 && a.nu < 0.5) || !a.nu.is_finite() {
         bail!(
             "--nu = {} is out of range: Poisson's ratio must lie in (-1, 0.5)",

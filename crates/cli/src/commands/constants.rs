@@ -1,7 +1,7 @@
 //! `shellindent constants`: the large-indentation constants of the wrinkly isometry.
 
 use super::{num, record};
-use crate::output::{self, Format};
+use crate::output;
 use anyhow::Result;
 use clap::Args;
 use serde_json::json;
@@ -11,12 +11,8 @@ use shellindent_theory::asymptotics::Constants;
 /// (SI "Analytical results in the limit of large indentations").
 #[derive(Args, Debug)]
 pub struct ConstantsArgs {
-    /// Print JSON.
-    #[arg(long, conflicts_with = "csv")]
-    pub json: bool,
-    /// Print CSV.
-    #[arg(long)]
-    pub csv: bool,
+    #[command(flatten)]
+    pub output: crate::output::FormatArgs,
 }
 
 pub fn run(a: ConstantsArgs) -> Result<()> {
@@ -35,7 +31,7 @@ pub fn run(a: ConstantsArgs) -> Result<()> {
     ]);
     output::print(
         &[rec],
-        Format::from_flags(a.json, a.csv),
+        a.output.format(),
         &[],
         Some("L_O = λ_O (δR)^{1/2}, C = μ p δ^{1/2} R^{3/2}, F = stiffness·pRδ, L_I/ℓ_p = λ_I (ℓ_p²/δR)^{1/2}, U_gas = gas_work·pRδ²"),
     )

@@ -78,12 +78,8 @@ pub struct CurveArgs {
     /// Also draw the curve into FILE.svg or FILE.png.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
-    /// Print JSON.
-    #[arg(long, conflicts_with = "csv")]
-    pub json: bool,
-    /// Print CSV.
-    #[arg(long)]
-    pub csv: bool,
+    #[command(flatten)]
+    pub output: crate::output::FormatArgs,
 }
 
 const UNITS: &[(&str, &str)] = &[
@@ -96,7 +92,7 @@ const UNITS: &[(&str, &str)] = &[
 ];
 
 pub fn run(a: CurveArgs) -> Result<()> {
-    let format = Format::from_flags(a.json, a.csv);
+    let format = a.output.format();
     let scales = Scales::new(Shell {
         young: a.young,
         thickness: a.thickness,

@@ -165,12 +165,7 @@ pub fn run(a: PaperArgs) -> Result<()> {
         Some(p) => read_sim(p)?,
         None => vec![],
     };
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create the output folder {}", a.out.display()))?;
-    let probe = a.out.join(".shellindent-write-test");
-    write_atomic(&probe, b"")
-        .with_context(|| format!("the output folder {} is not writable", a.out.display()))?;
-    let _ = std::fs::remove_file(&probe);
+    crate::output::prepare_folder(&a.out)?;
 
     let progress = Progress::new("paper", 6);
     let consts = Constants::compute();

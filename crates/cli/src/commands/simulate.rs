@@ -65,12 +65,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         };
         anyhow::anyhow!("{}: {msg}", a.config.display())
     })?;
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create the output folder {}", a.out.display()))?;
-    let probe = a.out.join(".shellindent-write-test");
-    write_atomic(&probe, b"")
-        .with_context(|| format!("the output folder {} is not writable", a.out.display()))?;
-    let _ = std::fs::remove_file(&probe);
+    crate::output::prepare_folder(&a.out)?;
     let ck_path = a.out.join("checkpoint.json");
     let resume = if !a.fresh && ck_path.exists() {
         let ck = Checkpoint::load(&ck_path)

@@ -1,7 +1,7 @@
 //! `shellindent ft`: the wrinkled shell in tension-field theory.
 
 use super::{num, record, UNITS};
-use crate::output::{self, Format, Progress};
+use crate::output::{self, Progress};
 use crate::ranges;
 use anyhow::{bail, Result};
 use clap::Args;
@@ -24,12 +24,8 @@ pub struct FtArgs {
     /// Space the sweep geometrically.
     #[arg(long)]
     pub log: bool,
-    /// Print JSON.
-    #[arg(long, conflicts_with = "csv")]
-    pub json: bool,
-    /// Print CSV.
-    #[arg(long)]
-    pub csv: bool,
+    #[command(flatten)]
+    pub output: crate::output::FormatArgs,
 }
 
 pub fn ft_record(s: &TensionFieldSolution) -> Map<String, Value> {
@@ -43,7 +39,7 @@ pub fn ft_record(s: &TensionFieldSolution) -> Map<String, Value> {
 }
 
 pub fn run(a: FtArgs) -> Result<()> {
-    let format = Format::from_flags(a.json, a.csv);
+    let format = a.output.format();
     let deltas = match (&a.delta, &a.sweep) {
         (Some(d), None) => ranges::list(d, "--delta")?,
         (None, Some(s)) => ranges::range(s, "--sweep", a.log)?,

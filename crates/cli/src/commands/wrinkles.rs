@@ -1,7 +1,7 @@
 //! `shellindent wrinkles`: energies of the wrinkled shell and the predicted wrinkle number.
 
 use super::{num, record, UNITS};
-use crate::output::{self, Format};
+use crate::output;
 use crate::ranges;
 use anyhow::{bail, Result};
 use clap::Args;
@@ -33,12 +33,8 @@ pub struct WrinklesArgs {
         allow_hyphen_values = true
     )]
     pub nu: f64,
-    /// Print JSON.
-    #[arg(long, conflicts_with = "csv")]
-    pub json: bool,
-    /// Print CSV.
-    #[arg(long)]
-    pub csv: bool,
+    #[command(flatten)]
+    pub output: crate::output::FormatArgs,
 }
 
 pub fn run(a: WrinklesArgs) -> Result<()> {
@@ -79,7 +75,7 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
     ]);
     output::print(
         &[rec],
-        Format::from_flags(a.json, a.csv),
+        a.output.format(),
         UNITS,
         Some(
             "energies in units of pℓ_p⁴/R; m* minimises U_s + U_b (SI \"The sub-dominant energy\")",
