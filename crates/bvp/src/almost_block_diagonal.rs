@@ -304,11 +304,16 @@ impl Factorization {
                 perm.swap(col, best);
             }
             let piv = lu[col * nb + col];
-            for r in col + 1..nb {
-                let factor = lu[r * nb + col] / piv;
-                lu[r * nb + col] = factor;
-                for c in col + 1..nb {
-                    lu[r * nb + c] -= factor * lu[col * nb + c];
+            let (top, bottom) = lu.split_at_mut((col + 1) * nb);
+            let prow = &top[col * nb + col + 1..(col + 1) * nb];
+            for row in bottom.chunks_exact_mut(nb) {
+                if row[col] == 0.0 {
+                    continue;
+                }
+                let factor = row[col] / piv;
+                row[col] = factor;
+                for (v, pv) in row[col + 1..].iter_mut().zip(prow) {
+                    *v -= factor * pv;
                 }
             }
         }
