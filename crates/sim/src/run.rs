@@ -218,6 +218,30 @@ fn step_result(model: &ShellModel, x: &[f64], grad: &[f64], pole: usize, step: u
     }
 }
 
+/// `dx/dδ` at the converged state `x` with the pole prescribed: `H_ff t_f = −∂g_f/∂δ`, the
+/// right-hand side by a forward difference of the gradient (a predictor only).
+fn first_step_tangent(model: &ShellModel, newton: &mut Newton, x: &[f64], pole_z: usize, eps: f64) -> Option<Vec<f64>> {
+    let n = x.len();
+    let mut g0 = vec![0.0; n];
+    let mut h = vec![0.0; model.pattern.nnz()];
+    model.assemble(x, &mut g0, &mut h);
+    if !newton.fact.factorize(model, &h) {
+        return None;
+    }
+    let mut xp = x.to_vec();
+    xp[pole_z] -= eps;
+    let mut g1 = vec![0.0; n];
+    model.assemble(&xp, &mut g1, &mut h);
+    let mut t: Vec<f64> = (0..n).map(|d| if model.fixed[d] { 0.0 } else { -(g1[d] - g0[d]) / eps }).collect();
+    newton.fact.solve(&mut t);
+    for (d, v) in t.iter_mut().enumerate() {
+        if model.fixed[d] || !v.is_finite() {
+            *v = 0.0;
+        }
+    }
+    Some(t)
+}
+
 /// Runs inflation and indentation; `resume` continues from a checkpoint of the same
 /// configuration. The observer sees every converged step.
 pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut(Progress<'_>)) -> Result<RunResult, RunError> {
@@ -287,6 +311,12 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
         z0 = x[pole_z];
         model.fixed[pole_z] = point;
     }
+    // tangent predictor for the first indentation step (no history for the secant yet)
+    let tangent = if point && x_prev.is_none() {
+        first_step_tangent(&model, &mut newton, &x, pole_z, 1e-3 * cfg.mesh.h_min)
+    } else {
+        None
+    };
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
     let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
@@ -300,6 +330,13 @@ pub fn run(cfg: &SimConfig, resume: Option<Checkpoint>, observer: &mut dyn FnMut
         while !recorded {
             let d_try = (d_done + inc).min(d_goal);
             let mut xt = x.clone();
+            if let (None, Some(tg)) = (&x_prev, &tangent) {
+                for d in 0..xt.len() {
+                    if !model.fixed[d] {
+                        xt[d] += (d_try - d_done) * tg[d];
+                    }
+                }
+            }
             if let Some(xp) = &x_prev {
                 // secant predictor from the last two converged states
                 let prev_d = steps.len().checked_sub(2).map(|i| steps[i].depth);
