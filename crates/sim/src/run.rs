@@ -247,7 +247,13 @@ fn step_result(
 
 /// `dx/dδ` at the converged state `x` with the pole prescribed: `H_ff t_f = −∂g_f/∂δ`, the
 /// right-hand side by a forward difference of the gradient (a predictor only).
-fn first_step_tangent(model: &ShellModel, newton: &mut Newton, x: &[f64], pole_z: usize, eps: f64) -> Option<Vec<f64>> {
+fn first_step_tangent(
+    model: &ShellModel,
+    newton: &mut Newton,
+    x: &[f64],
+    pole_z: usize,
+    eps: f64,
+) -> Option<Vec<f64>> {
     let n = x.len();
     let mut g0 = vec![0.0; n];
     let mut h = vec![0.0; model.pattern.nnz()];
@@ -259,7 +265,15 @@ fn first_step_tangent(model: &ShellModel, newton: &mut Newton, x: &[f64], pole_z
     xp[pole_z] -= eps;
     let mut g1 = vec![0.0; n];
     model.assemble(&xp, &mut g1, &mut h);
-    let mut t: Vec<f64> = (0..n).map(|d| if model.fixed[d] { 0.0 } else { -(g1[d] - g0[d]) / eps }).collect();
+    let mut t: Vec<f64> = (0..n)
+        .map(|d| {
+            if model.fixed[d] {
+                0.0
+            } else {
+                -(g1[d] - g0[d]) / eps
+            }
+        })
+        .collect();
     newton.fact.solve(&mut t);
     for (d, v) in t.iter_mut().enumerate() {
         if model.fixed[d] || !v.is_finite() {

@@ -1,0 +1,62 @@
+//! Below the onset of wrinkling the simulated shell follows the axisymmetric model with
+//! bending of `shellindent-theory` (SI eq. fvk1:p>0, fvk2:p>0): F(Δ) within 1 % for
+//! Δ < 2.4 at τ = 52.5 (the paper's shell: E = 70 GPa, ν = 0.3, R = 1 m, t = 0.3 mm,
+//! p = 0.1 MPa), computed in the same run.
+
+mod common;
+
+use shellindent_sim::config::{EdgeCondition, SimConfig};
+use shellindent_theory::bending::BendingShell;
+use shellindent_theory::{Scales, Shell};
+
+#[test]
+fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
+    let mut cfg = SimConfig::default();
+    let s = &cfg.shell;
+    let scales = Scales::new(Shell {
+        young: s.young,
+        thickness: s.thickness,
+        radius: s.radius,
+        poisson: s.poisson,
+        pressure: s.pressure,
+    })
+    .expect("physical");
+    let tau = scales.tau;
+    assert!((tau - 52.5).abs() < 0.1);
+    // The mesh recipe of the pressurized-stiffness verification (tests/verification.rs).
+    let (y, b, r) = (scales.stretching, scales.bending, s.radius);
+    let sig = s.pressure * r / 2.0;
+    let disc = (1.0 - 16.0 / (tau * tau)).sqrt();
+    let l_fast = (2.0 * b / (sig * (1.0 + disc))).sqrt();
+    let l_slow = (2.0 * b / (sig * (1.0 - disc))).sqrt();
+    let _ = y;
+    cfg.mesh.cap_angle = 12.0 * l_slow / r;
+    cfg.mesh.h_min = l_fast / 8.0;
+    cfg.mesh.r_fine = 3.0 * l_fast;
+    cfg.mesh.h_max = 0.5 * l_slow;
+    cfg.mesh.edge = EdgeCondition::Clamped;
+    cfg.mesh.edge_follows_inflation = true;
+    let delta_max = 2.2;
+    cfg.indent.depth = scales.depth_to_si(delta_max);
+    cfg.indent.steps = 4;
+    let res = common::quiet(&cfg);
+    let theory = BendingShell::new(tau, s.poisson).expect("valid");
+    let mut prev = None;
+    let mut worst: f64 = 0.0;
+    for st in res.steps.iter().filter(|st| st.depth > 0.0) {
+        let delta = scales.depth_to_dimensionless(st.depth);
+        let th = theory
+            .solve_depth(delta, prev.as_ref(), 1e-8)
+            .expect("theory converges");
+        let f_theory = scales.force_to_si(th.force);
+        let rel = st.force / f_theory - 1.0;
+        println!(
+            "Δ = {delta:.3}: F = {:.6e} N (simulation), {f_theory:.6e} N (theory), {rel:+.3e}",
+            st.force
+        );
+        assert!(st.stats.stable, "Δ = {delta}: unstable state");
+        worst = worst.max(rel.abs());
+        prev = Some(th);
+    }
+    assert!(worst < 0.01, "largest relative difference {worst}");
+}
