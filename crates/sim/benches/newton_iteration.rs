@@ -97,4 +97,25 @@ fn main() {
             .collect();
         println!("growth exponent {:.0} -> {:.0} nodes: assembly {}, factorization {}, solve {}, iteration {}", w[0].0, w[1].0, ex[0], ex[1], ex[2], ex[3]);
     }
+    // Least-squares slope of log(time) against log(nodes) over all sizes.
+    if rows.len() >= 2 {
+        let fit = |k: usize| {
+            let xs: Vec<f64> = rows.iter().map(|r| r.0.ln()).collect();
+            let ys: Vec<f64> = rows.iter().map(|r| r.1[k].ln()).collect();
+            let (mx, my) = (
+                xs.iter().sum::<f64>() / xs.len() as f64,
+                ys.iter().sum::<f64>() / ys.len() as f64,
+            );
+            let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+            let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+            sxy / sxx
+        };
+        println!(
+            "growth exponent, least-squares over all sizes: assembly {:.2}, factorization {:.2}, solve {:.2}, iteration {:.2}",
+            fit(0),
+            fit(1),
+            fit(2),
+            fit(3)
+        );
+    }
 }
