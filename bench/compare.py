@@ -6,8 +6,8 @@ and print a table: problem | scipy median | shellindent median | ratio | errors.
 
 Each line: {"problem", "median_s", "repeats", "nodes", "max_error", "status", ...}.
 Non-JSON lines (cargo chatter, log lines) are ignored. A problem present on only
-one side is still listed, with "-" for the missing side. ratio = shellindent
-median / scipy median (< 1 means shellindent is faster).
+one side is still listed, with "-" for the missing side. speed-up = scipy time / shellindent
+median (> 1 means shellindent is faster).
 """
 import argparse
 import json
@@ -77,13 +77,13 @@ def fmt_side(r):
 def table(a, b, markdown=False):
     names = [n for n in ORDER if n in a or n in b]
     names += sorted(n for n in set(a) | set(b) if n not in ORDER)
-    head = ["problem", "scipy median", "shellindent median", "ratio",
+    head = ["problem", "scipy median", "shellindent median", "speed-up",
             "err scipy", "err shellindent", "scipy", "shellindent"]
     rows = []
     for n in names:
         ra, rb = a.get(n), b.get(n)
         ta, tb = num(ra, "median_s"), num(rb, "median_s")
-        ratio = f"{tb / ta:.3f}" if ta and tb is not None else "-"
+        ratio = f"{ta / tb:.1f}x" if ta and tb else "-"
         rows.append([n, fmt_time(ta), fmt_time(tb), ratio,
                      fmt_err(num(ra, "max_error")), fmt_err(num(rb, "max_error")),
                      fmt_side(ra), fmt_side(rb)])
