@@ -109,8 +109,10 @@ fn displacement_jump(s: &TensionFieldSolution, nu: f64) -> f64 {
 #[test]
 fn radial_displacement_is_continuous_and_hoop_stress_tensile() {
     let ft = TensionField::default();
-    let deltas: Vec<f64> = (0..12)
-        .map(|i| 2.6 * (1000.0f64 / 2.6).powf(i as f64 / 11.0))
+    // The 200-point sweep of the benchmark (`examples/sweeps.rs`, `shellindent ft --sweep
+    // 2.6:1000:200 --log`).
+    let deltas: Vec<f64> = (0..200)
+        .map(|i| 2.6 * (1000.0f64 / 2.6).powf(i as f64 / 199.0))
         .collect();
     for (d, s) in deltas.iter().zip(ft.sweep(&deltas)) {
         let s = s.expect("converges");
