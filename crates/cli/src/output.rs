@@ -213,3 +213,49 @@ impl FormatArgs {
         Format::from_flags(self.json, self.csv)
     }
 }
+
+/// Write profiles (ρ, Z, Z', Ψ, σ_rr, σ_θθ, u_r) as CSV with units in the header.
+pub fn write_profiles(
+    path: &std::path::Path,
+    p: &shellindent_theory::membrane::Profiles,
+) -> anyhow::Result<()> {
+    let rows: Vec<[f64; 7]> = (0..p.rho.len())
+        .filter(|&i| {
+            [
+                p.rho[i],
+                p.z[i],
+                p.slope[i],
+                p.psi[i],
+                p.sigma_rr[i],
+                p.sigma_qq[i],
+                p.u_r[i],
+            ]
+            .iter()
+            .all(|v| v.is_finite())
+        })
+        .map(|i| {
+            [
+                p.rho[i],
+                p.z[i],
+                p.slope[i],
+                p.psi[i],
+                p.sigma_rr[i],
+                p.sigma_qq[i],
+                p.u_r[i],
+            ]
+        })
+        .collect();
+    crate::figure::write_csv(
+        path,
+        &[
+            "rho (r/l_p)",
+            "Z (R zeta/l_p^2)",
+            "dZ/drho",
+            "Psi (psi/(p R l_p))",
+            "sigma_rr (pR)",
+            "sigma_thth (pR)",
+            "u_r (u_r Et/(p R l_p))",
+        ],
+        rows,
+    )
+}

@@ -274,3 +274,41 @@ fn simulate_writes_its_outputs_and_resumes() {
     assert!(String::from_utf8_lossy(&again.stderr).contains("resuming after load step 4"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn profiles_are_written_as_csv() {
+    let dir = std::env::temp_dir().join(format!("shellindent-prof-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    for (args, name) in [
+        (vec!["ft", "--delta", "10"], "ft.csv"),
+        (vec!["axisym", "--delta", "4"], "membrane.csv"),
+        (
+            vec!["axisym", "--delta", "4", "--tau", "52.5"],
+            "bending.csv",
+        ),
+    ] {
+        let path = dir.join(name);
+        let mut a = args.clone();
+        a.extend(["--profile", path.to_str().expect("utf-8")]);
+        let out = run(&a);
+        assert!(
+            out.status.success(),
+            "{a:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(&path).expect("profile written");
+        let mut lines = text.lines();
+        assert!(lines.next().expect("header").starts_with("rho (r/l_p),Z"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+            .collect();
+        assert!(rows.len() > 50);
+        // Far from the indenter the shell is undeformed: Z → 0 and σ_rr, σ_θθ → 1/2.
+        let last = rows.last().expect("row");
+        assert!(
+            last[1].abs() < 1e-6 && (last[4] - 0.5).abs() < 0.05 && (last[5] - 0.5).abs() < 0.05,
+            "{last:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -41,6 +41,9 @@ pub struct AxisymArgs {
         allow_hyphen_values = true
     )]
     pub nu: f64,
+    /// Also write the profiles (ρ, Z, Z', Ψ, σ_rr, σ_θθ, u_r) of the last depth to FILE.csv.
+    #[arg(long, value_name = "FILE.csv")]
+    pub profile: Option<std::path::PathBuf>,
     #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
@@ -86,8 +89,11 @@ pub fn run(a: AxisymArgs) -> Result<()> {
         (_, Some(s)) => ranges::range(s, "--sweep", a.log)?,
         _ => vec![],
     };
+    if a.profile.is_some() && a.onset {
+        bail!("--profile goes with --delta or --sweep, not --onset");
+    }
     if let Some(tau) = a.tau {
-        return crate::commands::axisym::bending(tau, a.nu, &deltas, a.onset, format);
+        return bending(tau, a.nu, &deltas, a.onset, format, a.profile.as_deref());
     }
     let model = MembraneShell::default();
     if a.onset {
@@ -112,6 +118,9 @@ pub fn run(a: AxisymArgs) -> Result<()> {
         records.push(membrane_record(&s, a.nu));
         last = Some(s);
         progress.tick(i + 1);
+    }
+    if let (Some(path), Some(s)) = (&a.profile, &last) {
+        output::write_profiles(path, &s.profiles(a.nu))?;
     }
     output::print(&records, format, UNITS, Some("membrane shell (τ = ∞)"))
 }
@@ -167,7 +176,14 @@ fn bending_record(s: &BendingSolution) -> Map<String, Value> {
 }
 
 /// The model with bending (finite τ).
-pub fn bending(tau: f64, nu: f64, deltas: &[f64], onset: bool, format: Format) -> Result<()> {
+pub fn bending(
+    tau: f64,
+    nu: f64,
+    deltas: &[f64],
+    onset: bool,
+    format: Format,
+    profile: Option<&std::path::Path>,
+) -> Result<()> {
     let model = BendingShell::new(tau, nu)?;
     let note = format!(
         "with bending, τ = {tau}; linear stiffness F/Δ = {:.6} (small Δ)",
@@ -191,6 +207,18 @@ pub fn bending(tau: f64, nu: f64, deltas: &[f64], onset: bool, format: Format) -
         records.push(bending_record(&s));
         last = Some(s);
         progress.tick(i + 1);
+    }
+    if let (Some(path), Some(s)) = (profile, &last) {
+        let p = shellindent_theory::membrane::Profiles {
+            rho: s.rho.clone(),
+            z: s.z.clone(),
+            slope: s.slope.clone(),
+            psi: s.psi.clone(),
+            sigma_rr: s.sigma_rr.clone(),
+            sigma_qq: s.sigma_tt.clone(),
+            u_r: s.u_r.clone(),
+        };
+        output::write_profiles(path, &p)?;
     }
     output::print(&records, format, UNITS, Some(&note))
 }

@@ -24,6 +24,10 @@ pub struct FtArgs {
     /// Space the sweep geometrically.
     #[arg(long)]
     pub log: bool,
+    /// Also write the profiles (ρ, Z (the mean shape), Z', Ψ, σ_rr, σ_θθ, u_r for ν = 0.3)
+    /// of the last depth to FILE.csv.
+    #[arg(long, value_name = "FILE.csv")]
+    pub profile: Option<std::path::PathBuf>,
     #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
@@ -60,6 +64,9 @@ pub fn run(a: FtArgs) -> Result<()> {
         records.push(ft_record(&s));
         last = Some(s);
         progress.tick(i + 1);
+    }
+    if let (Some(path), Some(s)) = (&a.profile, &last) {
+        output::write_profiles(path, &s.profiles(0.3, 200))?;
     }
     output::print(
         &records,
