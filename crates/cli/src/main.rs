@@ -77,6 +77,15 @@ fn main() -> std::process::ExitCode {
     };
     match run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            // The reader of our output went away (e.g. `| head`): not an error.
+            std::process::ExitCode::SUCCESS
+        }
         Err(e) => {
             // One line: the error and its causes, joined.
             let msg = e

@@ -63,6 +63,7 @@ fn membrane_record(s: &MembraneSolution, nu: f64) -> Map<String, Value> {
                 .map(|(a, b)| json!([a, b]))
                 .unwrap_or(Value::Null),
         ),
+        ("solver", super::solver_stats(&s.bvp.stats)),
     ])
 }
 

@@ -39,3 +39,14 @@ pub const UNITS: &[(&str, &str)] = &[
     ("l_outer", "ℓ_p"),
     ("c", "pRℓ_p"),
 ];
+
+/// The solver statistics of a record (JSON only: tables and CSV leave objects out).
+pub fn solver_stats(stats: &shellindent_bvp::Stats) -> Value {
+    json!({
+        "nodes": stats.nodes,
+        "newton_iterations": stats.newton_iterations,
+        "rounds": stats.rounds,
+        "max_rms_residual": num(stats.max_rms_residual),
+        "max_bc_residual": num(stats.max_bc_residual),
+    })
+}

@@ -39,6 +39,7 @@ pub fn ft_record(s: &TensionFieldSolution) -> Map<String, Value> {
         ("l_outer", num(s.l_outer)),
         ("force", num(s.force)),
         ("c", num(s.c)),
+        ("solver", super::solver_stats(&s.bvp.stats)),
     ])
 }
 
