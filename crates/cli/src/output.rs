@@ -259,3 +259,12 @@ pub fn write_profiles(
         rows,
     )
 }
+
+/// Print one line on standard output, returning the error (a closed pipe included) instead
+/// of panicking as `println!` does.
+pub fn line(text: impl std::fmt::Display) -> anyhow::Result<()> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    writeln!(out, "{text}")?;
+    Ok(())
+}

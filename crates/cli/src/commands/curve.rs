@@ -306,7 +306,7 @@ pub fn run(a: CurveArgs) -> Result<()> {
                 "warnings": warnings,
                 "points": records,
             });
-            println!("{}", serde_json::to_string_pretty(&doc)?);
+            crate::output::line(serde_json::to_string_pretty(&doc)?)?;
             Ok(())
         }
         _ => {

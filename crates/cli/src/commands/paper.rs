@@ -561,7 +561,7 @@ pub fn run(a: PaperArgs) -> Result<()> {
     written.push(table_json);
     progress.tick(6);
     for w in &written {
-        println!("{}", w.display());
+        crate::output::line(w.display())?;
     }
     Ok(())
 }

@@ -174,9 +174,9 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 &summary_path,
                 serde_json::to_string_pretty(&summary)?.as_bytes(),
             )?;
-            println!("{}", a.out.join("force.csv").display());
-            println!("{}", a.out.join("simulation.pvd").display());
-            println!("{}", summary_path.display());
+            crate::output::line(a.out.join("force.csv").display())?;
+            crate::output::line(a.out.join("simulation.pvd").display())?;
+            crate::output::line(summary_path.display())?;
             Ok(())
         }
         Err(e) => {
