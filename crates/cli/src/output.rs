@@ -51,14 +51,38 @@ fn cell(v: &Value) -> String {
     match v {
         Value::Null => String::new(),
         Value::Number(n) => match n.as_f64() {
-            Some(x) if n.is_f64() => format!("{x:.10}")
-                .trim_end_matches('0')
-                .trim_end_matches('.')
-                .to_string(),
+            Some(x) if n.is_f64() => significant(x, 9),
             _ => n.to_string(),
         },
         Value::String(s) => s.clone(),
         other => other.to_string(),
+    }
+}
+
+/// `x` to `digits` significant digits: fixed notation between 1e-4 and 1e9, scientific
+/// beyond; trailing zeros trimmed. (Tables show what the solvers resolve; JSON keeps every
+/// digit.)
+pub fn significant(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if !(-4..9).contains(&mag) {
+        let s = format!("{:.*e}", digits - 1, x);
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        };
+        return format!("{m}e{e}");
+    }
+    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -267,4 +291,18 @@ pub fn line(text: impl std::fmt::Display) -> anyhow::Result<()> {
     let mut out = stdout.lock();
     writeln!(out, "{text}")?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::significant;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(184430.39672570, 9), "184430.397");
+        assert_eq!(significant(0.0265, 9), "0.0265");
+        assert_eq!(significant(1.5e-7, 3), "1.5e-7");
+        assert_eq!(significant(-2.0, 9), "-2");
+        assert_eq!(significant(123456789012.0, 4), "1.235e11");
+    }
 }
