@@ -336,16 +336,20 @@ impl Factorization {
         let (n, k, m) = (self.n, self.k, self.m);
         let nb = n + k;
         let rows = nb + n;
-        // Forward elimination, window by window.
-        let mut carried: Vec<f64> = rhs[(m - 1) * n..].to_vec();
+        // Forward elimination, window by window; the rows carried from one window to the
+        // next stay at the head of the window buffer.
         let mut pivot_rhs = vec![0.0; (m - 1) * n];
         let mut wr = vec![0.0; rows];
+        wr[..nb].copy_from_slice(&rhs[(m - 1) * n..]);
         for i in 0..m - 1 {
-            wr[..nb].copy_from_slice(&carried);
+            if i > 0 {
+                wr.copy_within(n..rows, 0);
+            }
             wr[nb..].copy_from_slice(&rhs[i * n..(i + 1) * n]);
             let lower = &self.lower[i * rows * n..(i + 1) * rows * n];
+            let swaps = &self.swaps[i * n..(i + 1) * n];
             for col in 0..n {
-                wr.swap(col, self.swaps[i * n + col]);
+                wr.swap(col, swaps[col]);
                 let v = wr[col];
                 if v != 0.0 {
                     let l = &lower[col * rows + col + 1..(col + 1) * rows];
@@ -355,8 +359,8 @@ impl Factorization {
                 }
             }
             pivot_rhs[i * n..(i + 1) * n].copy_from_slice(&wr[..n]);
-            carried.copy_from_slice(&wr[n..]);
         }
+        let carried = &wr[n..];
         // Border system.
         let lu = &self.border_lu;
         let mut w: Vec<f64> = self.border_perm.iter().map(|&r| carried[r]).collect();
@@ -377,26 +381,22 @@ impl Factorization {
         let mut z = vec![0.0; m * n + k];
         z[(m - 1) * n..].copy_from_slice(&w);
         // Back substitution.
+        let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
         for i in (0..m - 1).rev() {
             let has_next = i + 1 < m - 1;
             let width = n + if has_next { n } else { 0 } + nb;
             let off_border = width - nb;
             let upper = &self.upper[self.upper_offset[i]..self.upper_offset[i] + n * width];
+            let (head, tail) = z.split_at_mut((i + 1) * n);
+            let zi = &mut head[i * n..];
             for r in (0..n).rev() {
                 let row = &upper[r * width..(r + 1) * width];
-                let mut s = pivot_rhs[i * n + r];
-                for c in r + 1..n {
-                    s -= row[c] * z[i * n + c];
-                }
+                let mut s = pivot_rhs[i * n + r] - dot(&row[r + 1..n], &zi[r + 1..n]);
                 if has_next {
-                    for c in 0..n {
-                        s -= row[n + c] * z[(i + 1) * n + c];
-                    }
+                    s -= dot(&row[n..2 * n], &tail[..n]);
                 }
-                for c in 0..nb {
-                    s -= row[off_border + c] * w[c];
-                }
-                z[i * n + r] = s / row[r];
+                s -= dot(&row[off_border..], &w);
+                zi[r] = s / row[r];
             }
         }
         z
