@@ -60,6 +60,32 @@ pub fn range(s: &str, what: &str, geometric: bool) -> Result<Vec<f64>> {
         .collect())
 }
 
+/// The depth arguments shared by `axisym` and `ft`: `--delta LIST` or `--sweep A:B:N [--log]`.
+#[derive(clap::Args, Debug)]
+pub struct DepthArgs {
+    /// Depth(s) Δ = δR/ℓ_p², comma-separated (several are solved by continuation).
+    #[arg(long, value_name = "Δ[,Δ...]", allow_hyphen_values = true)]
+    pub delta: Option<String>,
+    /// A sweep of depths start:stop:count (linear spacing; see --log).
+    #[arg(long, value_name = "START:STOP:COUNT", allow_hyphen_values = true)]
+    pub sweep: Option<String>,
+    /// Space the sweep geometrically.
+    #[arg(long)]
+    pub log: bool,
+}
+
+impl DepthArgs {
+    /// The depths asked for, or `None` when neither `--delta` nor `--sweep` was given.
+    pub fn depths(&self) -> Result<Option<Vec<f64>>> {
+        match (&self.delta, &self.sweep) {
+            (Some(_), Some(_)) => bail!("give --delta or --sweep, not both"),
+            (Some(d), None) => Ok(Some(list(d, "--delta")?)),
+            (None, Some(s)) => Ok(Some(range(s, "--sweep", self.log)?)),
+            (None, None) => Ok(None),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

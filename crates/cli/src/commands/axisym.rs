@@ -17,15 +17,8 @@ use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
 /// hoop stress may turn compressive (the "perfectly axisymmetric" shell).
 #[derive(Args, Debug)]
 pub struct AxisymArgs {
-    /// Depth(s) Δ = δR/ℓ_p², comma-separated (several are solved by continuation).
-    #[arg(long, value_name = "Δ[,Δ...]", allow_hyphen_values = true)]
-    pub delta: Option<String>,
-    /// A sweep of depths start:stop:count (linear spacing; see --log).
-    #[arg(long, value_name = "START:STOP:COUNT", allow_hyphen_values = true)]
-    pub sweep: Option<String>,
-    /// Space the sweep geometrically.
-    #[arg(long)]
-    pub log: bool,
+    #[command(flatten)]
+    pub depths: crate::ranges::DepthArgs,
     /// Find the onset of wrinkling: Δ_c where the hoop stress first vanishes, and ρ_c.
     #[arg(long)]
     pub onset: bool,
@@ -78,17 +71,12 @@ pub fn run(a: AxisymArgs) -> Result<()> {
     if let Some(t) = a.tau {
         ranges::positive(t, "--tau")?;
     }
-    let chosen = [a.delta.is_some(), a.sweep.is_some(), a.onset]
-        .iter()
-        .filter(|x| **x)
-        .count();
-    if chosen != 1 {
-        bail!("give exactly one of --delta, --sweep or --onset (see `shellindent axisym --help`)");
-    }
-    let deltas = match (&a.delta, &a.sweep) {
-        (Some(d), _) => ranges::list(d, "--delta")?,
-        (_, Some(s)) => ranges::range(s, "--sweep", a.log)?,
-        _ => vec![],
+    let deltas = match (a.depths.depths()?, a.onset) {
+        (Some(d), false) => d,
+        (None, true) => vec![],
+        _ => bail!(
+            "give exactly one of --delta, --sweep or --onset (see `shellindent axisym --help`)"
+        ),
     };
     if a.profile.is_some() && a.onset {
         bail!("--profile goes with --delta or --sweep, not --onset");

@@ -2,7 +2,6 @@
 
 use super::{num, record, UNITS};
 use crate::output::{self, Progress};
-use crate::ranges;
 use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::{Map, Value};
@@ -15,15 +14,8 @@ use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
 /// pRℓ_p. Only depths above the onset of wrinkling Δ_c ≈ 2.52 are wrinkled.
 #[derive(Args, Debug)]
 pub struct FtArgs {
-    /// Depth(s) Δ = δR/ℓ_p² > Δ_c, comma-separated (several are solved by continuation).
-    #[arg(long, value_name = "Δ[,Δ...]", allow_hyphen_values = true)]
-    pub delta: Option<String>,
-    /// A sweep of depths start:stop:count (linear spacing; see --log).
-    #[arg(long, value_name = "START:STOP:COUNT", allow_hyphen_values = true)]
-    pub sweep: Option<String>,
-    /// Space the sweep geometrically.
-    #[arg(long)]
-    pub log: bool,
+    #[command(flatten)]
+    pub depths: crate::ranges::DepthArgs,
     /// Also write the profiles (ρ, Z (the mean shape), Z', Ψ, σ_rr, σ_θθ, u_r for ν = 0.3)
     /// of the last depth to FILE.csv.
     #[arg(long, value_name = "FILE.csv")]
@@ -45,10 +37,8 @@ pub fn ft_record(s: &TensionFieldSolution) -> Map<String, Value> {
 
 pub fn run(a: FtArgs) -> Result<()> {
     let format = a.output.format();
-    let deltas = match (&a.delta, &a.sweep) {
-        (Some(d), None) => ranges::list(d, "--delta")?,
-        (None, Some(s)) => ranges::range(s, "--sweep", a.log)?,
-        _ => bail!("give exactly one of --delta or --sweep (see `shellindent ft --help`)"),
+    let Some(deltas) = a.depths.depths()? else {
+        bail!("give exactly one of --delta or --sweep (see `shellindent ft --help`)");
     };
     let dc = shellindent_theory::tension_field::onset_depth()?;
     if let Some(d) = deltas.iter().find(|&&d| d <= dc) {
