@@ -163,6 +163,14 @@ impl Factorizer {
         self.symbolic.len_val()
     }
 
+    /// Whether faer chose the supernodal (rather than simplicial) factorization.
+    pub fn is_supernodal(&self) -> bool {
+        matches!(
+            self.symbolic.raw(),
+            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
+        )
+    }
+
     /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
     pub fn factorize(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
         let p = &model.pattern;
