@@ -24,7 +24,7 @@ work="${CHOLMOD_BENCH_DIR:-$root/target/cholmod}"
 exp="$work/export"
 mkdir -p "$work" "$exp"
 
-if [ ! -f /usr/include/suitesparse/cholmod.h ] || ! ldconfig -p | grep -q 'libopenblas\.so\b'; then
+if [ ! -f /usr/include/suitesparse/cholmod.h ] || ! compgen -G '/usr/lib/*/libopenblas.so' >/dev/null; then
     echo "== apt-get install libsuitesparse-dev libopenblas-dev" >&2
     apt-get update >&2
     DEBIAN_FRONTEND=noninteractive apt-get install -y libsuitesparse-dev libopenblas-dev >&2
@@ -40,7 +40,7 @@ echo "== SHELLINDENT_BENCH_EXPORT=$exp cargo bench -p shellindent-sim --bench ne
 (cd "$root" && SHELLINDENT_BENCH_EXPORT="$exp" cargo bench -p shellindent-sim --bench newton_iteration) \
     | tee "$work/faer_bench.txt"
 
-for js in $(ls "$exp"/faer_*.json | sort -t_ -k2 -n); do
+for js in "$exp"/faer_*.json; do
     nn="$(basename "$js" .json)"; nn="${nn#faer_}"
     reps="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["reps"])' "$js")"
     echo "== cholmod_factor hessian_$nn.mtx amd,metis,given $reps" >&2
