@@ -7,11 +7,11 @@
 # 1. installs libsuitesparse-dev and libopenblas-dev with apt-get when cholmod.h or
 #    libopenblas is missing (needs root);
 # 2. compiles bench/cholmod/cholmod_factor.c with gcc against CHOLMOD and OpenBLAS;
-# 3. runs `cargo bench -p shellindent-sim --bench newton_iteration` with
-#    SHELLINDENT_BENCH_EXPORT, which writes each size's factorized Hessian (Matrix Market),
-#    faer's nested-dissection ordering and faer's timing (JSON);
-# 4. factorizes each matrix with CHOLMOD: AMD, METIS, and faer's own ordering ("given"),
-#    with as many repeats as the Rust bench (minimum time);
+# 3. per size, runs `cargo bench -p shellindent-sim --bench newton_iteration` with
+#    SHELLINDENT_BENCH_NODES=<size> and SHELLINDENT_BENCH_EXPORT, which writes the factorized
+#    Hessian (Matrix Market), faer's nested-dissection ordering and faer's timing (JSON),
+# 4. and right after it factorizes that matrix with CHOLMOD: AMD, METIS, and faer's own
+#    ordering ("given"), with as many repeats as the Rust bench (minimum time);
 # 5. prints the table.
 #
 # Environment: SHELLINDENT_BENCH_NODES (sizes, default the bench's 10k,40k,160k),
@@ -23,6 +23,7 @@ root="$(cd "$here/.." && pwd)"
 work="${CHOLMOD_BENCH_DIR:-$root/target/cholmod}"
 exp="$work/export"
 mkdir -p "$work" "$exp"
+load_start="$(cut -d' ' -f1-3 /proc/loadavg)"
 
 if [ ! -f /usr/include/suitesparse/cholmod.h ] || ! compgen -G '/usr/lib/*/libopenblas.so' >/dev/null; then
     echo "== apt-get install libsuitesparse-dev libopenblas-dev" >&2
@@ -36,17 +37,25 @@ echo "== ${CC:-gcc} -O2 bench/cholmod/cholmod_factor.c" >&2
     -lcholmod -lopenblas -lm
 
 rm -f "$exp"/hessian_*.mtx "$exp"/perm_*.txt "$exp"/faer_*.json "$exp"/cholmod_*.jsonl
-echo "== SHELLINDENT_BENCH_EXPORT=$exp cargo bench -p shellindent-sim --bench newton_iteration" >&2
-(cd "$root" && SHELLINDENT_BENCH_EXPORT="$exp" cargo bench -p shellindent-sim --bench newton_iteration) \
-    | tee "$work/faer_bench.txt"
-
-for js in "$exp"/faer_*.json; do
-    nn="$(basename "$js" .json)"; nn="${nn#faer_}"
-    reps="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["reps"])' "$js")"
-    echo "== cholmod_factor hessian_$nn.mtx amd,metis,given $reps" >&2
-    "$bin" "$exp/hessian_$nn.mtx" amd,metis,given "$reps" "$exp/perm_$nn.txt" \
-        > "$exp/cholmod_$nn.jsonl"
-    cat "$exp/cholmod_$nn.jsonl" >&2
+(cd "$root" && cargo bench -q -p shellindent-sim --bench newton_iteration --no-run) >&2
+: > "$work/faer_bench.txt"
+# One size at a time, CHOLMOD right after faer on the same matrix, so that the two timings of a
+# ratio are taken within a minute or two of each other on this shared machine.
+sizes="${SHELLINDENT_BENCH_NODES:-10000,40000,160000}"
+for n in ${sizes//,/ }; do
+    echo "== SHELLINDENT_BENCH_NODES=$n SHELLINDENT_BENCH_EXPORT=$exp cargo bench -p shellindent-sim --bench newton_iteration" >&2
+    (cd "$root" && SHELLINDENT_BENCH_NODES="$n" SHELLINDENT_BENCH_EXPORT="$exp" \
+        cargo bench -q -p shellindent-sim --bench newton_iteration) | tee -a "$work/faer_bench.txt"
+    for js in "$exp"/faer_*.json; do
+        nn="$(basename "$js" .json)"; nn="${nn#faer_}"
+        [ -f "$exp/cholmod_$nn.jsonl" ] && continue
+        reps="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["reps"])' "$js")"
+        echo "== cholmod_factor hessian_$nn.mtx amd,metis,given $reps" >&2
+        "$bin" "$exp/hessian_$nn.mtx" amd,metis,given "$reps" "$exp/perm_$nn.txt" \
+            > "$exp/cholmod_$nn.jsonl.tmp"
+        mv "$exp/cholmod_$nn.jsonl.tmp" "$exp/cholmod_$nn.jsonl"
+        cat "$exp/cholmod_$nn.jsonl" >&2
+    done
 done
 
 python3 - "$exp" <<'PY'
@@ -114,3 +123,5 @@ for nn, f, ch, _ in rows:
     if not f.get("spd", True):
         print(f"note: {nn} nodes: faer reported the Hessian not positive definite")
 PY
+echo
+echo "load average (1, 5, 15 min) at the start: $load_start; at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
