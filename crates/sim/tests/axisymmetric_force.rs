@@ -24,12 +24,11 @@ fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
     let tau = scales.tau;
     assert!((tau - 52.5).abs() < 0.1);
     // The mesh recipe of the pressurized-stiffness verification (tests/verification.rs).
-    let (y, b, r) = (scales.stretching, scales.bending, s.radius);
+    let (b, r) = (scales.bending, s.radius);
     let sig = s.pressure * r / 2.0;
     let disc = (1.0 - 16.0 / (tau * tau)).sqrt();
     let l_fast = (2.0 * b / (sig * (1.0 + disc))).sqrt();
     let l_slow = (2.0 * b / (sig * (1.0 - disc))).sqrt();
-    let _ = y;
     cfg.mesh.cap_angle = 12.0 * l_slow / r;
     cfg.mesh.h_min = l_fast / 8.0;
     cfg.mesh.r_fine = 3.0 * l_fast;

@@ -343,7 +343,6 @@ impl TensionFieldSolution {
         let mp = Multipoint::new(&pb);
         let (mut inner, mut outer) = (f64::INFINITY, f64::INFINITY);
         let (a0, b0) = mp.intervals(&self.bvp.p)[0];
-        let (a1, b1) = mp.intervals(&self.bvp.p)[1];
         for (i, w) in self.bvp.x.windows(2).enumerate() {
             for q in 0..4 {
                 let s = w[0] + (w[1] - w[0]) * q as f64 / 4.0;
@@ -353,7 +352,7 @@ impl TensionFieldSolution {
                 let y = self.bvp.eval(s);
                 let t = a0 + s * (b0 - a0);
                 inner = inner.min(core::hoop_times_t(t, &y, self.force) / t);
-                let _ = (a1, b1);
+                // The outer region's Ψ' at the same s.
                 outer = outer.min(y[5]);
             }
         }
