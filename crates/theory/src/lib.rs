@@ -34,7 +34,7 @@ pub enum TheoryError {
         value: f64,
         range: &'static str,
     },
-    #[error("the solver did not converge at {what}: {status:?}, {message} (Newton iterations {iterations}, mesh nodes {nodes}, max RMS residual {residual:.2e})")]
+    #[error("the solver did not converge for {what}: {status:?}, {message} (Newton iterations {iterations}, mesh nodes {nodes}, max RMS residual {residual:.2e})")]
     NotConverged {
         what: String,
         status: shellindent_bvp::Status,

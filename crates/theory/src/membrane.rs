@@ -369,10 +369,11 @@ impl MembraneShell {
         let sol = solve(&problem, guess, &Options::with_tol(self.tol))?;
         let (force, delta) = problem.force_depth(&sol.p);
         if !sol.converged() {
-            return Err(TheoryError::not_converged(
-                format!("membrane shell, {control:?}"),
-                &sol,
-            ));
+            let at = match control {
+                Control::Depth(d) => format!("the membrane shell at Δ = {d}"),
+                Control::Force(f) => format!("the membrane shell at F = {f}"),
+            };
+            return Err(TheoryError::not_converged(at, &sol));
         }
         Ok(MembraneSolution {
             delta,

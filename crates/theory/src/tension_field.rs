@@ -398,7 +398,7 @@ impl TensionField {
         let sol = solve(&mp, guess, &Options::with_tol(self.tol))?;
         if !sol.converged() {
             return Err(TheoryError::not_converged(
-                format!("tension field, Δ = {delta}"),
+                format!("the tension-field shell at Δ = {delta}"),
                 &sol,
             ));
         }
