@@ -92,22 +92,26 @@ fn wrinkle_number_follows_the_scaling_law() {
 }
 
 /// The stretching energy of the mean state approaches the paper's annulus estimate
-/// π C² ln(L_O/L_I) (eq. FTUelast), and both grow like Δ ln Δ.
+/// π C² ln(L_O/L_I) (eq. FTUelast), and that approaches its large-Δ form
+/// π μ² Δ ln(λ_O λ_I Δ) (C = μΔ^{1/2}, L_O/L_I = λ_O λ_I Δ): the Δ ln Δ scaling of the paper.
 #[test]
 fn stretching_energy_approaches_the_annulus_estimate() {
+    let c = Constants::compute();
     let sols = solutions(&[100.0, 1000.0, 10000.0]);
-    let mut last = f64::INFINITY;
+    let (mut last, mut last_asym) = (f64::INFINITY, f64::INFINITY);
     for s in &sols {
         let e = energies(s, 52.5, 0.3).expect("valid");
         let gap = (e.strain / e.strain_annulus - 1.0).abs();
-        assert!(gap < last, "Δ = {}: {gap}", s.delta);
-        last = gap;
-        let scaled = e.strain / (s.delta * s.delta.ln());
+        let d = s.delta;
+        let asym =
+            std::f64::consts::PI * c.mu * c.mu * d * (c.lambda_outer * c.lambda_inner * d).ln();
+        let gap_asym = (e.strain_annulus / asym - 1.0).abs();
         assert!(
-            (0.3..1.0).contains(&scaled),
-            "Δ = {}: U/(Δ ln Δ) = {scaled}",
-            s.delta
+            gap < last && gap_asym < last_asym,
+            "Δ = {d}: {gap}, {gap_asym}"
         );
+        last = gap;
+        last_asym = gap_asym;
     }
-    assert!(last < 0.06);
+    assert!(last < 0.06 && last_asym < 0.05, "{last}, {last_asym}");
 }
