@@ -17,17 +17,10 @@ root="$(cd "$here/.." && pwd)"
 rust_root="${RUST_ROOT:-$root}"
 R="${1:-5}"
 RS="${2:-$R}"
-venv="$here/.venv"
 out="${BENCH_OUT:-$here/out}"
 mkdir -p "$out"
-
-if [ ! -x "$venv/bin/python" ]; then
-    "${PYTHON:-python3}" -m venv "$venv" || { echo "cannot create venv $venv" >&2; exit 1; }
-fi
-if ! "$venv/bin/python" -c 'import numpy, scipy' 2>/dev/null; then
-    "$venv/bin/python" -m pip install --quiet --upgrade pip >/dev/null 2>&1 || true
-    "$venv/bin/python" -m pip install --quiet numpy scipy || { echo "pip install numpy scipy failed" >&2; exit 1; }
-fi
+# shellcheck source=venv.sh
+source "$here/venv.sh"
 
 rust_json="$out/sweeps_rust.jsonl"
 scipy_json="$out/sweeps_scipy.jsonl"
