@@ -5,6 +5,7 @@
 //! `MembraneSolution::profiles` with `MembraneSolution::state` at Δ = 4 (profiles reads the
 //! unknowns (Z, ω, σ) as if they were (Z, W, U): its Ψ, σ_rr, σ_θθ, u_r are wrong).
 use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::Model;
 use shellindent_theory::tension_field::TensionField;
 fn main() {
     let m = MembraneShell::default();
@@ -25,7 +26,7 @@ fn main() {
         prev = Some(s);
     }
     let s = m.solve_depth(4.0, None).expect("axisym");
-    let p = s.profiles(0.3);
+    let p = s.profiles_for(0.3);
     for &r in &[0.1f64, 0.5, 1.0, 2.0, 4.0] {
         let i = (0..p.rho.len())
             .min_by(|&a, &b| (p.rho[a] - r).abs().total_cmp(&(p.rho[b] - r).abs()))
@@ -33,7 +34,7 @@ fn main() {
         let st = s.state(p.rho[i]);
         println!(
             "Δ = 4, ρ = {:.4}: profiles() Ψ {:.6} σ_rr {:.6} σ_θθ {:.6} | state() Ψ {:.6} σ_rr {:.6} σ_θθ {:.6}",
-            p.rho[i], p.psi[i], p.sigma_rr[i], p.sigma_qq[i], st[2], st[3], st[4]
+            p.rho[i], p.psi[i], p.sigma_rr[i], p.sigma_tt[i], st[2], st[3], st[4]
         );
     }
 }

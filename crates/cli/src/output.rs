@@ -241,7 +241,7 @@ impl FormatArgs {
 /// Write profiles (ρ, Z, Z', Ψ, σ_rr, σ_θθ, u_r) as CSV with units in the header.
 pub fn write_profiles(
     path: &std::path::Path,
-    p: &shellindent_theory::membrane::Profiles,
+    p: &shellindent_theory::Profiles,
 ) -> anyhow::Result<()> {
     let rows: Vec<[f64; 7]> = (0..p.rho.len())
         .filter(|&i| {
@@ -251,7 +251,7 @@ pub fn write_profiles(
                 p.slope[i],
                 p.psi[i],
                 p.sigma_rr[i],
-                p.sigma_qq[i],
+                p.sigma_tt[i],
                 p.u_r[i],
             ]
             .iter()
@@ -264,7 +264,7 @@ pub fn write_profiles(
                 p.slope[i],
                 p.psi[i],
                 p.sigma_rr[i],
-                p.sigma_qq[i],
+                p.sigma_tt[i],
                 p.u_r[i],
             ]
         })
@@ -277,7 +277,7 @@ pub fn write_profiles(
             "dZ/drho",
             "Psi (psi/(p R l_p))",
             "sigma_rr (pR)",
-            "sigma_thth (pR)",
+            "sigma_tt (pR)",
             "u_r (u_r Et/(p R l_p))",
         ],
         rows,

@@ -7,7 +7,7 @@ mod common;
 
 use shellindent_sim::config::{EdgeCondition, SimConfig};
 use shellindent_theory::bending::BendingShell;
-use shellindent_theory::{Scales, Shell};
+use shellindent_theory::{Model, Scales, Shell};
 
 #[test]
 fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
@@ -39,13 +39,15 @@ fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
     cfg.indent.depth = scales.depth_to_si(delta_max);
     cfg.indent.steps = 4;
     let res = common::quiet(&cfg);
-    let theory = BendingShell::new(tau, s.poisson).expect("valid");
+    let theory = BendingShell::new(tau, s.poisson)
+        .and_then(|b| b.with_tol(1e-8))
+        .expect("valid");
     let mut prev = None;
     let mut worst: f64 = 0.0;
     for st in res.steps.iter().filter(|st| st.depth > 0.0) {
         let delta = scales.depth_to_dimensionless(st.depth);
         let th = theory
-            .solve_depth(delta, prev.as_ref(), 1e-8)
+            .solve_depth(delta, prev.as_ref())
             .expect("theory converges");
         let f_theory = scales.force_to_si(th.force);
         let rel = st.force / f_theory - 1.0;

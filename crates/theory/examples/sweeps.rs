@@ -10,6 +10,7 @@
 
 use shellindent_theory::membrane::MembraneShell;
 use shellindent_theory::tension_field::TensionField;
+use shellindent_theory::Model;
 use std::time::Instant;
 
 fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
@@ -55,7 +56,10 @@ fn main() {
     let mut last = vec![];
     for _ in 0..repeat.max(1) {
         let t0 = Instant::now();
-        let r = MembraneShell::default().sweep(&axi);
+        let r = MembraneShell::default()
+            .sweep(&axi)
+            .into_iter()
+            .collect::<Vec<_>>();
         times.push(t0.elapsed().as_secs_f64());
         last = r
             .iter()
@@ -79,7 +83,10 @@ fn main() {
     let mut last = vec![];
     for _ in 0..repeat.max(1) {
         let t0 = Instant::now();
-        let r = TensionField::default().sweep(&ft);
+        let r = TensionField::default()
+            .sweep(&ft)
+            .into_iter()
+            .collect::<Vec<_>>();
         times.push(t0.elapsed().as_secs_f64());
         last = r
             .iter()

@@ -10,7 +10,7 @@
 //! `F/(2πΔ) = λ(λ − 2μ)/2` (SI eq. F) and `μ = 2λ³/[3(2 + λ²)]` (SI eq. mu). The closure
 //! condition loses its logarithm at leading order (SI eq. DispCancel):
 //! `∫_0^λ (ω'²/2 − ξω') dξ = 0`, which fixes λ. We solve that integral condition by Simpson
-//! quadrature and bisection ([`lambda_outer`]); the SI states that it reduces to
+//! quadrature and Brent's method ([`lambda_outer`]); the SI states that it reduces to
 //! `λ⁴ + 24λ² − 36 = 0`, whose root `λ = [6(√5 − 2)]^{1/2}` (the SI misprints it without the
 //! square root) a test compares with.
 //!
@@ -35,36 +35,18 @@
 //! `U_gas = p ΔV = 2π p ∫ r |ζ̄| dr` (main text eq. FTUgas): in units of `p R δ²` it is
 //! `2π |∫_0^λ ξ ω dξ|`; mirror buckling (`ω = −1 + ξ²` on `ξ < 1`) gives `π/2`.
 
+use crate::quadrature::simpson;
+use crate::roots::brent_infallible;
 use serde::Serialize;
 use std::f64::consts::PI;
 
-/// Simpson's rule with `n` (even) intervals.
-fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-    let h = (b - a) / n as f64;
-    let mut s = f(a) + f(b);
-    for i in 1..n {
-        let w = if i % 2 == 1 { 4.0 } else { 2.0 };
-        s += w * f(a + i as f64 * h);
-    }
-    s * h / 3.0
-}
-
-/// Bisection for a root of `f` in `[a, b]`.
-fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let fa = f(a);
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        let fm = f(m);
-        if (fm > 0.0) == (fa > 0.0) {
-            a = m;
-        } else {
-            b = m;
-        }
-        if b - a < 1e-15 * b.abs().max(1.0) {
-            break;
-        }
-    }
-    0.5 * (a + b)
+/// The root of `f` on `[a, b]` by Brent's method to 1e-15. The brackets below are fixed
+/// and hold one sign change of their defining equations (tested), so no input can make
+/// this fail.
+fn root(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    brent_infallible(f, a, b, 1e-15, 200)
+        .expect("the fixed bracket holds a sign change")
+        .x
 }
 
 /// `μ(λ) = 2λ³/[3(2 + λ²)]` (SI eq. mu).
@@ -102,7 +84,7 @@ pub fn lambda_outer() -> f64 {
             2000,
         )
     };
-    bisect(closure, 0.5, 2.0)
+    root(closure, 0.5, 2.0)
 }
 
 /// The core constant A (< 0), root of `A/(2√(1+A)) = √(1+A) − A^{-1/2} asinh A^{1/2}`, with
@@ -120,7 +102,7 @@ pub fn core_a() -> f64 {
         };
         a / (2.0 * s) - s + term
     };
-    bisect(g, -0.99, -0.3)
+    root(g, -0.99, -0.3)
 }
 
 /// All the constants of the large-indentation limit, with the paper's printed values.

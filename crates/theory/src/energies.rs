@@ -73,14 +73,8 @@ pub fn slaving(s: &TensionFieldSolution, rho: f64) -> f64 {
 
 /// Energies of `s` for the dimensionless pressure τ and Poisson's ratio ν.
 pub fn energies(s: &TensionFieldSolution, tau: f64, nu: f64) -> Result<Energies, TheoryError> {
-    crate::membrane::check_positive("τ", tau)?;
-    if !(nu > -1.0 && nu < 0.5) {
-        return Err(TheoryError::OutOfRange {
-            name: "Poisson's ratio ν",
-            value: nu,
-            range: "(-1, 0.5)",
-        });
-    }
+    crate::model::check_positive("τ", tau)?;
+    crate::model::check_poisson(nu)?;
     let (li, lo) = (s.l_inner, s.l_outer);
     // Gas work over the three regions.
     let pieces = 64;

@@ -60,19 +60,14 @@
 //! which hold up to terms of relative size ρ⁻² times a quantity that has decayed like
 //! `e^{−√2 ρ}`: the result does not depend on ρ_∞ (a test doubles it).
 
+use crate::model::{check_poisson, Model, ModelSolution};
+pub use crate::model::{Control, Profiles};
+use crate::onset::{hoop_stress_onset, Bracket, Onset};
 use crate::point_load_core as core;
+use crate::roots::golden_minimum;
 use crate::TheoryError;
-use shellindent_bvp::{solve, BvpProblem, Guess, Options, Solution};
+use shellindent_bvp::{solve, BvpProblem, Guess, Options, Solution, Stats};
 use std::f64::consts::PI;
-
-/// What is imposed at the indenter.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Control {
-    /// The depth Δ; the force F is found.
-    Depth(f64),
-    /// The force F; the depth Δ is found.
-    Force(f64),
-}
 
 /// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, ω, σ)` of
 /// [`crate::point_load_core`], the one
@@ -152,6 +147,8 @@ pub struct MembraneSolution {
     /// Depth Δ and force F.
     pub delta: f64,
     pub force: f64,
+    /// Poisson's ratio ν of the model (it enters the radial displacement only).
+    pub nu: f64,
     pub rho_inf: f64,
     /// The collocation solution in `t = ρ^{2/3}`.
     pub bvp: Solution,
@@ -171,31 +168,12 @@ pub(crate) fn core_state(t: f64, y: &[f64], force: f64) -> [f64; 5] {
     ]
 }
 
-/// The profiles of a solution on its mesh (the node at ρ = 0 left out: Z', σ_rr and σ_θθ
-/// are singular under a point force).
-#[derive(Debug, Clone, Default, serde::Serialize)]
-pub struct Profiles {
-    pub rho: Vec<f64>,
-    pub z: Vec<f64>,
-    pub slope: Vec<f64>,
-    pub psi: Vec<f64>,
-    pub sigma_rr: Vec<f64>,
-    pub sigma_qq: Vec<f64>,
-    pub u_r: Vec<f64>,
-}
-
 impl Profiles {
     /// Append a point of the point-load core at `t > 0`, `U_r = ρσ_θθ − νΨ − ρZ`.
     pub(crate) fn push_core(&mut self, t: f64, y: &[f64], force: f64, nu: f64) {
-        let [z, slope, psi, srr, sqq] = core_state(t, y, force);
+        let [z, slope, psi, srr, stt] = core_state(t, y, force);
         let rho = t.powf(1.5);
-        self.rho.push(rho);
-        self.z.push(z);
-        self.slope.push(slope);
-        self.psi.push(psi);
-        self.sigma_rr.push(srr);
-        self.sigma_qq.push(sqq);
-        self.u_r.push(rho * sqq - nu * psi - rho * z);
+        self.push(rho, z, slope, psi, srr, stt, rho * stt - nu * psi - rho * z);
     }
 }
 
@@ -212,13 +190,19 @@ impl MembraneSolution {
         self.state(rho)[4]
     }
 
-    /// The profiles on the mesh, with the radial displacement for Poisson's ratio ν.
-    pub fn profiles(&self, nu: f64) -> Profiles {
+    /// The profiles on the mesh (the node at ρ = 0 left out: Z', σ_rr and σ_θθ are singular
+    /// under a point force), with the radial displacement for Poisson's ratio ν.
+    pub fn profiles_for(&self, nu: f64) -> Profiles {
         let mut p = Profiles::default();
         for (i, &t) in self.bvp.x.iter().enumerate().skip(1) {
             p.push_core(t, &self.bvp.y[3 * i..3 * i + 3], self.force, nu);
         }
         p
+    }
+
+    /// The annulus `[ρ₁, ρ₂]` where σ_θθ < 0, or `None` below the onset.
+    pub fn compressive_zone(&self) -> Option<(f64, f64)> {
+        crate::onset::compressive_zone(|r| self.hoop(r), self.hoop_minimum(), self.rho_inf)
     }
 
     /// The minimum of the hoop stress over ρ > 0 and where it is: located on the mesh, then
@@ -227,9 +211,9 @@ impl MembraneSolution {
         let x = &self.bvp.x;
         let n = 3;
         let mut best = (f64::INFINITY, 1);
-        for i in 1..x.len() {
+        for (i, &xi) in x.iter().enumerate().skip(1) {
             let y = &self.bvp.y[n * i..n * i + n];
-            let s = core::hoop_times_t(x[i], y, self.force) / x[i];
+            let s = core::hoop_times_t(xi, y, self.force) / xi;
             if s < best.0 {
                 best = (s, i);
             }
@@ -267,39 +251,13 @@ pub(crate) fn extend_mesh(x: &[f64], end: f64) -> Vec<f64> {
     out
 }
 
-/// Golden-section search for the minimum of a unimodal `f` on `[a, b]`.
-pub(crate) fn golden_minimum(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..200 {
-        if (b - a).abs() < 1e-13 * (1.0 + a.abs()) {
-            break;
-        }
-        if fc < fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d);
-        }
-    }
-    let x = 0.5 * (a + b);
-    (x, f(x))
-}
-
 /// The axisymmetric membrane model.
 #[derive(Debug, Clone, Copy)]
 pub struct MembraneShell {
     /// Relative tolerance of the collocation solver.
     pub tol: f64,
+    /// Poisson's ratio ν (enters the radial displacement only; default 0.3).
+    pub nu: f64,
     /// Override of the truncation radius ρ_∞ (default: `2√Δ + 24`, where the deflection has
     /// decayed by `e^{-34}`).
     pub rho_inf: Option<f64>,
@@ -309,21 +267,9 @@ impl Default for MembraneShell {
     fn default() -> Self {
         MembraneShell {
             tol: 1e-6,
+            nu: 0.3,
             rho_inf: None,
         }
-    }
-}
-
-/// Check that a depth or force is a finite positive number.
-pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<(), TheoryError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(TheoryError::OutOfRange {
-            name,
-            value: v,
-            range: "(0, ∞)",
-        })
     }
 }
 
@@ -378,6 +324,7 @@ impl MembraneShell {
         Ok(MembraneSolution {
             delta,
             force,
+            nu: self.nu,
             rho_inf,
             bvp: sol,
         })
@@ -410,29 +357,18 @@ impl MembraneShell {
         })
     }
 
-    /// Solve at depth Δ, from a previous solution if one is given (continuation), else by
-    /// continuation in Δ from a small depth.
-    pub fn solve_depth(
-        &self,
-        delta: f64,
-        previous: Option<&MembraneSolution>,
-    ) -> Result<MembraneSolution, TheoryError> {
-        check_positive("depth Δ", delta)?;
-        self.solve_control(Control::Depth(delta), delta, previous)
-    }
-
-    /// Solve at force F (the depth is found).
-    pub fn solve_force(
-        &self,
-        force: f64,
-        previous: Option<&MembraneSolution>,
-    ) -> Result<MembraneSolution, TheoryError> {
-        check_positive("force F", force)?;
-        // Mirror buckling bounds F < πΔ... and F/Δ ≥ 1.99: a depth estimate for the far field.
-        let delta_est = previous
-            .map(|p| p.delta * force / p.force)
-            .unwrap_or(force / 2.0);
-        self.solve_control(Control::Force(force), delta_est, previous)
+    /// Δ_c, ρ_c and F_c, with Δ found to `xtol` (default use: 1e-9) by Brent's method on
+    /// `[2.2, 2.9]` (the paper's 2.52 lies inside).
+    pub fn onset(&self, xtol: f64) -> Result<Onset<MembraneSolution>, TheoryError> {
+        hoop_stress_onset(
+            self,
+            Bracket::Known {
+                start: 2.0,
+                a: 2.2,
+                b: 2.9,
+            },
+            xtol,
+        )
     }
 
     fn solve_control(
@@ -477,16 +413,80 @@ impl MembraneShell {
             }
         }
     }
+}
 
-    /// Solve at several depths by continuation (each solution the next one's guess).
-    pub fn sweep(&self, deltas: &[f64]) -> Vec<Result<MembraneSolution, TheoryError>> {
-        crate::continuation::sweep(deltas, |d, prev| self.solve_depth(d, prev))
+impl Model for MembraneShell {
+    type Solution = MembraneSolution;
+
+    fn name(&self) -> String {
+        "the membrane shell (τ = ∞)".into()
+    }
+
+    fn tol(&self) -> f64 {
+        self.tol
+    }
+
+    /// Solve at depth Δ or force F, from a previous solution if one is given
+    /// (continuation), else by continuation in Δ from a small depth. At a prescribed force
+    /// the far field is placed for a depth estimate: from the previous solution's F/Δ, or
+    /// `F/2` (mirror buckling bounds F/Δ below π, and F/Δ ≥ 1.99).
+    fn solve(
+        &self,
+        control: Control,
+        previous: Option<&MembraneSolution>,
+    ) -> Result<MembraneSolution, TheoryError> {
+        control.check()?;
+        check_poisson(self.nu)?;
+        let delta_est = match control {
+            Control::Depth(d) => d,
+            Control::Force(force) => previous
+                .map(|p| p.delta * force / p.force)
+                .unwrap_or(force / 2.0),
+        };
+        self.solve_control(control, delta_est, previous)
+    }
+}
+
+impl ModelSolution for MembraneSolution {
+    fn depth(&self) -> f64 {
+        self.delta
+    }
+    fn force(&self) -> f64 {
+        self.force
+    }
+    fn profiles(&self) -> Profiles {
+        self.profiles_for(self.nu)
+    }
+    fn hoop_minimum(&self) -> (f64, f64) {
+        MembraneSolution::hoop_minimum(self)
+    }
+    fn hoop_zone(&self) -> Option<(f64, f64)> {
+        self.compressive_zone()
+    }
+    fn stats(&self) -> &Stats {
+        &self.bvp.stats
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn compressive_zone_brackets_the_minimum_and_grows() {
+        let m = MembraneShell::default();
+        let below = m.solve_depth(2.0, None).expect("converges");
+        assert!(below.compressive_zone().is_none());
+        let at4 = m.solve_depth(4.0, Some(&below)).expect("converges");
+        let at10 = m.solve_depth(10.0, Some(&at4)).expect("converges");
+        let (a1, a2) = at4.compressive_zone().expect("compressive at Δ = 4");
+        let (b1, b2) = at10.compressive_zone().expect("compressive at Δ = 10");
+        let (_, rmin) = at4.hoop_minimum();
+        assert!(a1 < rmin && rmin < a2);
+        assert!(at4.hoop(a1).abs() < 1e-9 && at4.hoop(a2).abs() < 1e-9);
+        // The axisymmetric annulus widens on both sides as Δ grows (fig. 2, dotted).
+        assert!(b2 - b1 > a2 - a1 && b2 > a2);
+    }
 
     /// Near the indenter the stress follows Föppl's point-loaded membrane,
     /// σ_rr ≈ a ρ^{-2/3} with a³ = 9F²/(64π²), and σ_θθ/σ_rr → 1/3.
@@ -531,11 +531,11 @@ mod tests {
         let s = MembraneShell::default()
             .solve_depth(4.0, None)
             .expect("converges");
-        let p = s.profiles(0.3);
+        let p = s.profiles_for(0.3);
         for k in (0..p.rho.len()).step_by(7) {
             let st = s.state(p.rho[k]);
             assert!((p.psi[k] - st[2]).abs() < 1e-9 * (1.0 + st[2].abs()));
-            assert!((p.sigma_qq[k] - st[4]).abs() < 1e-9 * (1.0 + st[4].abs()));
+            assert!((p.sigma_tt[k] - st[4]).abs() < 1e-9 * (1.0 + st[4].abs()));
             assert!((p.sigma_rr[k] - st[3]).abs() < 1e-9 * (1.0 + st[3].abs()));
         }
     }

@@ -1,18 +1,25 @@
-//! The onset of wrinkling in the axisymmetric membrane shell (main text: "Above a critical
+//! The onset of hoop compression in an axisymmetric model (main text: "Above a critical
 //! value, Δ > Δ_c ≈ 2.52, the hoop stress becomes compressive, beginning a distance
-//! r_c ≈ 0.58 ℓ_p from the indenter"; Vella et al. 2011).
+//! r_c ≈ 0.58 ℓ_p from the indenter"; Vella et al. 2011), and the compressive annulus past it.
 //!
-//! `h(Δ) = min_ρ σ_θθ(ρ; Δ)` decreases through zero at Δ_c; Brent's method finds the root
-//! and ρ_c is where the minimum sits there. Beyond Δ_c the compressive annulus
-//! `[ρ₁, ρ₂]` is bracketed around the minimum and its ends found by bisection on the
-//! interpolant.
+//! `h(Δ) = min_ρ σ_θθ(ρ; Δ)` ([`ModelSolution::hoop_minimum`]) decreases through zero at
+//! Δ_c; [`crate::roots::brent`] finds the root (each evaluation a solve, warm-started from the
+//! last), and ρ_c is where the minimum sits there. The one function [`hoop_stress_onset`]
+//! serves the membrane shell (a known bracket) and the shell with bending (a bracket found
+//! by stepping in Δ). Beyond Δ_c the compressive annulus `[ρ₁, ρ₂]` is bracketed around
+//! the minimum and its ends found by the same root finder on the interpolant
+//! ([`compressive_zone`]).
+//!
+//! This is the *hoop-stress* onset: where wrinkling may start. The linear-stability onset
+//! (issue 12) lies above it at finite τ; [`crate::curve`] takes either.
 
-use crate::membrane::{MembraneShell, MembraneSolution};
+use crate::model::{Model, ModelSolution};
+use crate::roots::{brent_bracketed, RootError};
 use crate::TheoryError;
 
-/// Where the hoop stress of the axisymmetric membrane shell first vanishes.
+/// Where the hoop stress of an axisymmetric model first vanishes.
 #[derive(Debug, Clone)]
-pub struct Onset {
+pub struct Onset<S> {
     /// Δ_c.
     pub delta_c: f64,
     /// ρ_c = r_c/ℓ_p.
@@ -20,174 +27,152 @@ pub struct Onset {
     /// F at Δ_c.
     pub force_c: f64,
     /// The solution at Δ_c.
-    pub solution: MembraneSolution,
-    /// Solves spent by the root finder.
+    pub solution: S,
+    /// Solves spent by the search.
     pub evaluations: usize,
 }
 
-/// Brent's root finder on `[a, b]` with `f(a) f(b) < 0`, to absolute tolerance `xtol`.
-pub(crate) fn brent(
-    mut f: impl FnMut(f64) -> Result<f64, TheoryError>,
-    mut a: f64,
-    mut b: f64,
+/// How the root of `min σ_θθ(Δ)` is bracketed.
+#[derive(Debug, Clone, Copy)]
+pub enum Bracket {
+    /// A bracket `[a, b]` known to hold the root; the first solve, at `start`, is the warm
+    /// start of the one at `a`.
+    Known { start: f64, a: f64, b: f64 },
+    /// Step from the depth `from` by factors `factor` until the hoop stress turns
+    /// compressive, up to `up_to`.
+    Search { from: f64, factor: f64, up_to: f64 },
+}
+
+fn root_error(e: RootError<TheoryError>) -> TheoryError {
+    match e {
+        RootError::Evaluation(e) => e,
+        RootError::NoSignChange { a, b, fa, fb } => TheoryError::NotApplicable(format!(
+            "the onset of hoop compression is not in [Δ = {a}, {b}]: min σ_θθ = {fa}, {fb} there"
+        )),
+        RootError::MaxIterations { iterations, x, fx } => TheoryError::NotApplicable(format!(
+            "the onset search did not converge in {iterations} iterations (Δ = {x}, min σ_θθ = {fx})"
+        )),
+    }
+}
+
+/// Δ_c, ρ_c and F_c of `model`, Δ found to `xtol` by Brent's method.
+pub fn hoop_stress_onset<M: Model>(
+    model: &M,
+    bracket: Bracket,
     xtol: f64,
-) -> Result<f64, TheoryError> {
-    let mut fa = f(a)?;
-    let mut fb = f(b)?;
-    if fa * fb > 0.0 {
-        return Err(TheoryError::NotApplicable(format!(
-            "no sign change on [{a}, {b}]: f = {fa}, {fb}"
-        )));
-    }
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..200 {
-        if fb * fc > 0.0 {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
+) -> Result<Onset<M::Solution>, TheoryError> {
+    let mut evaluations = 0;
+    let (mut last, lo, hi) = match bracket {
+        Bracket::Known { start, a, b } => {
+            let mut last = model.solve_depth(start, None)?;
+            evaluations += 1;
+            let mut h = |d: f64| -> Result<f64, TheoryError> {
+                let s = model.solve_depth(d, Some(&last))?;
+                evaluations += 1;
+                let v = s.hoop_minimum().0;
+                last = s;
+                Ok(v)
+            };
+            let (fa, fb) = (h(a)?, h(b)?);
+            (last, (a, fa), (b, fb))
         }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * xtol;
-        let m = 0.5 * (c - b);
-        if m.abs() <= tol || fb == 0.0 {
-            return Ok(b);
-        }
-        if e.abs() >= tol && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+        Bracket::Search {
+            from,
+            factor,
+            up_to,
+        } => {
+            let mut lo = model.solve_depth(from, None)?;
+            evaluations += 1;
+            if lo.hoop_minimum().0 <= 0.0 {
+                return Err(TheoryError::NotApplicable(format!(
+                    "the hoop stress of {} is already compressive at Δ = {from} (min σ_θθ = {})",
+                    model.name(),
+                    lo.hoop_minimum().0
+                )));
             }
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
+            loop {
+                let next = model.solve_depth(lo.depth() * factor, Some(&lo))?;
+                evaluations += 1;
+                let h = next.hoop_minimum().0;
+                if h <= 0.0 {
+                    let a = (lo.depth(), lo.hoop_minimum().0);
+                    break (next.clone(), a, (next.depth(), h));
+                }
+                if next.depth() > up_to {
+                    return Err(TheoryError::NotApplicable(format!(
+                        "the hoop stress of {} stays tensile up to Δ = {up_to}",
+                        model.name()
+                    )));
+                }
+                lo = next;
             }
-            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = m;
-                e = m;
-            }
-        } else {
-            d = m;
-            e = m;
         }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol { d } else { tol.copysign(m) };
-        fb = f(b)?;
-    }
-    Ok(b)
+    };
+    let root = brent_bracketed(
+        |d: f64| -> Result<f64, TheoryError> {
+            let s = model.solve_depth(d, Some(&last))?;
+            evaluations += 1;
+            let v = s.hoop_minimum().0;
+            last = s;
+            Ok(v)
+        },
+        lo,
+        hi,
+        xtol,
+        200,
+    )
+    .map_err(root_error)?;
+    let delta_c = root.x;
+    let solution = model.solve_depth(delta_c, Some(&last))?;
+    let (_, rho_c) = solution.hoop_minimum();
+    Ok(Onset {
+        delta_c,
+        rho_c,
+        force_c: solution.force(),
+        solution,
+        evaluations: evaluations + 1,
+    })
 }
 
-impl MembraneShell {
-    /// Δ_c, ρ_c and F_c, with Δ found to `xtol` (default use: 1e-9).
-    pub fn onset(&self, xtol: f64) -> Result<Onset, TheoryError> {
-        let mut last = self.solve_depth(2.0, None)?;
-        let mut evaluations = 1;
-        let hoop_min = |d: f64,
-                        last: &mut MembraneSolution,
-                        evaluations: &mut usize|
-         -> Result<f64, TheoryError> {
-            let s = self.solve_depth(d, Some(last))?;
-            *evaluations += 1;
-            let h = s.hoop_minimum().0;
-            *last = s;
-            Ok(h)
-        };
-        // Bracket: the paper's 2.52 lies inside [2.2, 2.9].
-        let delta_c = brent(|d| hoop_min(d, &mut last, &mut evaluations), 2.2, 2.9, xtol)?;
-        let solution = self.solve_depth(delta_c, Some(&last))?;
-        let (_, rho_c) = solution.hoop_minimum();
-        Ok(Onset {
-            delta_c,
-            rho_c,
-            force_c: solution.force,
-            solution,
-            evaluations: evaluations + 1,
-        })
-    }
+/// The point between `pos` (where `hoop` is tensile) and `neg` (where it is compressive)
+/// where it vanishes, by Brent's method to `xtol`.
+pub(crate) fn sign_change(hoop: impl Fn(f64) -> f64, pos: f64, neg: f64, xtol: f64) -> Option<f64> {
+    brent_bracketed(
+        |r| Ok::<f64, std::convert::Infallible>(hoop(r)),
+        (pos, hoop(pos)),
+        (neg, hoop(neg)),
+        xtol,
+        200,
+    )
+    .ok()
+    .map(|r| r.x)
 }
 
-impl MembraneSolution {
-    /// The annulus `[ρ₁, ρ₂]` where σ_θθ < 0, or `None` below the onset.
-    pub fn compressive_zone(&self) -> Option<(f64, f64)> {
-        let (hmin, rmin) = self.hoop_minimum();
-        if hmin >= 0.0 {
+/// The compressive annulus of a hoop stress `hoop(ρ)` with its minimum at `rho_min`, found by
+/// stepping out from the minimum (σ_θθ → +∞ at the indenter and → 1/2 far away) up to
+/// `rho_max`; `None` when the minimum is not negative or the annulus does not close by then.
+pub fn compressive_zone(
+    hoop: impl Fn(f64) -> f64,
+    (hmin, rho_min): (f64, f64),
+    rho_max: f64,
+) -> Option<(f64, f64)> {
+    if hmin >= 0.0 {
+        return None;
+    }
+    let mut lo = rho_min;
+    while hoop(lo) < 0.0 {
+        lo *= 0.5;
+    }
+    let mut hi = rho_min;
+    while hoop(hi) < 0.0 {
+        hi = hi * 1.5 + 0.1;
+        if hi > rho_max {
             return None;
         }
-        let h = |r: f64| self.hoop(r);
-        // σ_θθ → +∞ at the indenter and → 1/2 far away: step out from the minimum.
-        let mut lo = rmin;
-        while h(lo) < 0.0 {
-            lo *= 0.5;
-        }
-        let mut hi = rmin;
-        while h(hi) < 0.0 {
-            hi = hi * 1.5 + 0.1;
-            if hi > self.rho_inf {
-                return None;
-            }
-        }
-        let bisect = |mut pos: f64, mut neg: f64| {
-            for _ in 0..200 {
-                let mid = 0.5 * (pos + neg);
-                if h(mid) < 0.0 {
-                    neg = mid;
-                } else {
-                    pos = mid;
-                }
-                if (pos - neg).abs() < 1e-14 * (1.0 + mid) {
-                    break;
-                }
-            }
-            0.5 * (pos + neg)
-        };
-        Some((bisect(lo, rmin), bisect(hi, rmin)))
     }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn brent_finds_a_cubic_root() {
-        let r = brent(|x| Ok(x * x * x - 2.0), 0.0, 2.0, 1e-14).expect("bracketed");
-        assert!((r - 2f64.cbrt()).abs() < 1e-13);
-    }
-
-    #[test]
-    fn compressive_zone_brackets_the_minimum_and_grows() {
-        let m = MembraneShell::default();
-        let below = m.solve_depth(2.0, None).expect("converges");
-        assert!(below.compressive_zone().is_none());
-        let at4 = m.solve_depth(4.0, Some(&below)).expect("converges");
-        let at10 = m.solve_depth(10.0, Some(&at4)).expect("converges");
-        let (a1, a2) = at4.compressive_zone().expect("compressive at Δ = 4");
-        let (b1, b2) = at10.compressive_zone().expect("compressive at Δ = 10");
-        let (_, rmin) = at4.hoop_minimum();
-        assert!(a1 < rmin && rmin < a2);
-        assert!(at4.hoop(a1).abs() < 1e-9 && at4.hoop(a2).abs() < 1e-9);
-        // The axisymmetric annulus widens on both sides as Δ grows (fig. 2, dotted).
-        assert!(b2 - b1 > a2 - a1 && b2 > a2);
-    }
+    let xtol = 1e-14 * (1.0 + rho_min);
+    Some((
+        sign_change(&hoop, lo, rho_min, xtol)?,
+        sign_change(&hoop, hi, rho_min, xtol)?,
+    ))
 }

@@ -1,4 +1,20 @@
-//! Composite Gauss–Legendre quadrature for the energies.
+//! The quadrature rules of the theory: composite Simpson (for the smooth integrands of the
+//! large-indentation constants, [`crate::asymptotics`]) and composite Gauss–Legendre (for the
+//! energies, [`crate::energies`], with graded or geometric panels for the singular and
+//! logarithmic integrands there).
+
+/// Composite Simpson's rule `∫_a^b f` with `n` intervals (`n` rounded up to an even number
+/// ≥ 2): error `−(b − a)h⁴ f⁗/180`, exact for cubics.
+pub fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let n = n.max(2).next_multiple_of(2);
+    let h = (b - a) / n as f64;
+    let mut s = f(a) + f(b);
+    for i in 1..n {
+        let w = if i % 2 == 1 { 4.0 } else { 2.0 };
+        s += w * f(a + i as f64 * h);
+    }
+    s * h / 3.0
+}
 
 /// Nodes and weights of the 5-point Gauss–Legendre rule on [−1, 1].
 const NODES: [f64; 5] = [
@@ -55,6 +71,21 @@ pub fn gauss_legendre(f: impl Fn(f64) -> f64, a: f64, b: f64, pieces: usize, gra
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Exact for cubics; fourth order on a smooth integrand: the error falls by 2⁴ = 16 per
+    /// halving of h (measured ratios 16.00, 16.00 for ∫_0^1 eˣ).
+    #[test]
+    fn simpson_is_exact_for_cubics_and_fourth_order() {
+        let v = simpson(|x| x.powi(3) - 2.0 * x, 0.0, 2.0, 2);
+        assert!((v - 0.0).abs() < 1e-14, "{v}");
+        let err = |n| (simpson(f64::exp, 0.0, 1.0, n) - (1f64.exp() - 1.0)).abs();
+        let (e1, e2, e3) = (err(8), err(16), err(32));
+        for r in [e1 / e2, e2 / e3] {
+            assert!((r - 16.0).abs() < 0.1, "ratio {r}");
+        }
+        // Odd n is rounded up.
+        assert_eq!(simpson(|x| x, 0.0, 1.0, 3), simpson(|x| x, 0.0, 1.0, 4));
+    }
 
     #[test]
     fn integrates_polynomials_singularities_and_logs() {

@@ -55,11 +55,12 @@
 //! condition at `t = 0`, `Ψ(L_I⁻) = C`, `σ_θθ(L_I⁻) = 0`, Z-continuity, `Ψ(L_O⁺) = C`,
 //! `Ψ'(L_O⁺) = 0`, the closure, and the two far-field conditions.
 
-use crate::membrane::{far_field, MembraneShell, Profiles};
+use crate::membrane::{far_field, MembraneShell};
+use crate::model::{check_poisson, Control, Model, ModelSolution, Profiles};
 use crate::point_load_core as core;
 use crate::TheoryError;
 use shellindent_bvp::multipoint::{Multipoint, MultipointProblem};
-use shellindent_bvp::{solve, Guess, Options, Solution};
+use shellindent_bvp::{solve, Guess, Options, Solution, Stats};
 use std::f64::consts::PI;
 
 /// The parameters' order in the collocation problem.
@@ -213,6 +214,8 @@ pub struct TensionFieldSolution {
     pub l_inner: f64,
     pub l_outer: f64,
     pub rho_inf: f64,
+    /// Poisson's ratio ν of the model (it enters the radial displacement only).
+    pub nu: f64,
     /// The stacked collocation solution (inner core in t, outer region in ρ, on s ∈ [0, 1]).
     pub bvp: Solution,
 }
@@ -285,9 +288,10 @@ impl TensionFieldSolution {
     }
 
     /// Profiles across the three regions: the core and outer meshes, and `annulus_points`
-    /// geometrically spaced points in the annulus. The radial displacement in the annulus is
-    /// integrated from `U_r' = C/ρ − Z'²/2 − Z` by the closed-form primitives.
-    pub fn profiles(&self, nu: f64, annulus_points: usize) -> Profiles {
+    /// geometrically spaced points in the annulus, with the radial displacement for Poisson's
+    /// ratio ν. The radial displacement in the annulus is integrated from
+    /// `U_r' = C/ρ − Z'²/2 − Z` by the closed-form primitives.
+    pub fn profiles_with(&self, nu: f64, annulus_points: usize) -> Profiles {
         let pb = self.problem();
         let mp = Multipoint::new(&pb);
         let mut p = Profiles::default();
@@ -311,13 +315,13 @@ impl TensionFieldSolution {
         };
         for k in 1..annulus_points.max(2) {
             let r = li * (lo / li).powf(k as f64 / annulus_points.max(2) as f64);
-            p.rho.push(r);
-            p.z.push(zi + a.rise(r) - a.rise(li));
-            p.slope.push(a.slope(r));
-            p.psi.push(self.c);
-            p.sigma_rr.push(self.c / r);
-            p.sigma_qq.push(0.0);
-            p.u_r.push(
+            p.push(
+                r,
+                zi + a.rise(r) - a.rise(li),
+                a.slope(r),
+                self.c,
+                self.c / r,
+                0.0,
                 u_i + self.c * (r / li).ln() - (half_sq(r) - half_sq(li)) - (int_z(r) - int_z(li)),
             );
         }
@@ -325,13 +329,15 @@ impl TensionFieldSolution {
         for (&r, y) in rx.iter().zip(&ry) {
             let mut f = [0.0; 3];
             outer_rhs(r, y, self.force, &mut f);
-            p.rho.push(r);
-            p.z.push(y[0]);
-            p.slope.push(f[0]);
-            p.psi.push(y[1]);
-            p.sigma_rr.push(y[1] / r);
-            p.sigma_qq.push(y[2]);
-            p.u_r.push(r * y[2] - nu * y[1] - r * y[0]);
+            p.push(
+                r,
+                y[0],
+                f[0],
+                y[1],
+                y[1] / r,
+                y[2],
+                r * y[2] - nu * y[1] - r * y[0],
+            );
         }
         p
     }
@@ -364,6 +370,8 @@ impl TensionFieldSolution {
 #[derive(Debug, Clone, Copy)]
 pub struct TensionField {
     pub tol: f64,
+    /// Poisson's ratio ν (enters the radial displacement only; default 0.3).
+    pub nu: f64,
     /// Length of the outer region beyond L_O (default 30: the deflection decays like
     /// `e^{−√2(ρ−L_O)}`).
     pub outer_length: f64,
@@ -373,6 +381,7 @@ impl Default for TensionField {
     fn default() -> Self {
         TensionField {
             tol: 1e-6,
+            nu: 0.3,
             outer_length: 30.0,
         }
     }
@@ -404,7 +413,7 @@ impl TensionField {
         }
         let p = &sol.p;
         if !(p[LI] > 0.0 && p[LO] > p[LI] && p[C] > 0.0) {
-            return Err(TheoryError::NotApplicable(format!(
+            return Err(TheoryError::NonPhysical(format!(
                 "the tension-field solver reached a non-physical state at Δ = {delta}: L_I = {}, L_O = {}, C = {}",
                 p[LI], p[LO], p[C]
             )));
@@ -416,13 +425,14 @@ impl TensionField {
             l_inner: p[LI],
             l_outer: p[LO],
             rho_inf,
+            nu: self.nu,
             bvp: sol,
         })
     }
 
     /// The first wrinkled state, just above the onset, from the axisymmetric membrane
     /// solution: L_I and L_O at the ends of its compressive annulus, C the mean of Ψ there.
-    fn from_axisymmetric(&self, delta: f64) -> Result<TensionFieldSolution, TheoryError> {
+    fn first_wrinkled_state(&self, delta: f64) -> Result<TensionFieldSolution, TheoryError> {
         let axi = MembraneShell::default().solve_depth(delta, None)?;
         let (r1, r2) = axi.compressive_zone().ok_or_else(|| {
             TheoryError::NotApplicable(format!(
@@ -491,12 +501,13 @@ impl TensionField {
     }
 
     /// Solve at depth Δ, from a previous solution (continuation) or from the onset.
-    pub fn solve_depth(
+    fn solve_at(
         &self,
         delta: f64,
         previous: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
-        crate::membrane::check_positive("depth Δ", delta)?;
+        Control::Depth(delta).check()?;
+        check_poisson(self.nu)?;
         let dc = onset_depth()?;
         if delta <= dc {
             return Err(TheoryError::NotApplicable(format!(
@@ -517,7 +528,7 @@ impl TensionField {
         }
         // From just above the onset.
         let start = if delta < dc + 0.1 { delta } else { dc + 0.1 };
-        let first = self.from_axisymmetric(start)?;
+        let first = self.first_wrinkled_state(start)?;
         crate::continuation::march(
             first,
             delta,
@@ -526,10 +537,56 @@ impl TensionField {
             |s, d| self.continue_from(s, d),
         )
     }
+}
 
-    /// Solve at several depths by continuation.
-    pub fn sweep(&self, deltas: &[f64]) -> Vec<Result<TensionFieldSolution, TheoryError>> {
-        crate::continuation::sweep(deltas, |d, prev| self.solve_depth(d, prev))
+impl Model for TensionField {
+    type Solution = TensionFieldSolution;
+
+    fn name(&self) -> String {
+        "the tension-field shell (τ = ∞)".into()
+    }
+
+    fn tol(&self) -> f64 {
+        self.tol
+    }
+
+    /// Solve at depth Δ > Δ_c (the force is not prescribable here: the model is solved at
+    /// a depth only).
+    fn solve(
+        &self,
+        control: Control,
+        previous: Option<&TensionFieldSolution>,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        match control {
+            Control::Depth(delta) => self.solve_at(delta, previous),
+            Control::Force(f) => Err(TheoryError::NotApplicable(format!(
+                "the tension-field model is solved at a prescribed depth, not at a force (F = {f})"
+            ))),
+        }
+    }
+}
+
+impl ModelSolution for TensionFieldSolution {
+    fn depth(&self) -> f64 {
+        self.delta
+    }
+    fn force(&self) -> f64 {
+        self.force
+    }
+    /// The profiles with 200 points in the annulus ([`Self::profiles_with`]).
+    fn profiles(&self) -> Profiles {
+        self.profiles_with(self.nu, 200)
+    }
+    /// σ_θθ = 0 in the annulus and is tensile outside it: the minimum is 0, at L_I.
+    fn hoop_minimum(&self) -> (f64, f64) {
+        (0.0, self.l_inner)
+    }
+    /// The wrinkled annulus `[L_I, L_O]`.
+    fn hoop_zone(&self) -> Option<(f64, f64)> {
+        Some((self.l_inner, self.l_outer))
+    }
+    fn stats(&self) -> &Stats {
+        &self.bvp.stats
     }
 }
 
@@ -572,24 +629,7 @@ mod tests {
             c: 1.3,
         };
         let (l0, l1) = (0.2, 3.1);
-        let n = 2000;
-        let h = (l1 - l0) / n as f64;
-        let simpson = |f: &dyn Fn(f64) -> f64| {
-            (0..=n)
-                .map(|i| {
-                    let w = if i == 0 || i == n {
-                        1.0
-                    } else if i % 2 == 1 {
-                        4.0
-                    } else {
-                        2.0
-                    };
-                    w * f(l0 + i as f64 * h)
-                })
-                .sum::<f64>()
-                * h
-                / 3.0
-        };
+        let simpson = |f: &dyn Fn(f64) -> f64| crate::quadrature::simpson(f, l0, l1, 2000);
         let rise = simpson(&|r| a.slope(r));
         assert!((rise - (a.rise(l1) - a.rise(l0))).abs() < 1e-10);
         let clo = simpson(&|r| 0.5 * a.slope(r).powi(2) - r * a.slope(r));

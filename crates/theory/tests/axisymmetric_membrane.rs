@@ -4,6 +4,7 @@
 //! converged to ~1e-10).
 
 use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::Model;
 
 /// (Δ, F) from `bench/REFERENCE.md`, section (B).
 const FORCES: [(f64, f64); 5] = [

@@ -3,6 +3,7 @@
 use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::energies::{energies, slaving};
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+use shellindent_theory::Model;
 
 fn solutions(deltas: &[f64]) -> Vec<TensionFieldSolution> {
     TensionField::default()

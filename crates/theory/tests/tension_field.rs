@@ -5,7 +5,9 @@
 
 use shellindent_theory::asymptotics::{asymptotes, Constants};
 use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::quadrature::simpson;
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+use shellindent_theory::Model;
 
 /// (Δ, F, C, L_I, L_O) from `bench/REFERENCE.md`, section (D).
 const REFERENCE: [(f64, f64, f64, f64, f64); 4] = [
@@ -67,7 +69,7 @@ fn matches_the_independent_computation() {
 fn displacement_jump(s: &TensionFieldSolution, nu: f64) -> f64 {
     let (li, lo) = (s.l_inner, s.l_outer);
     let u_inner = {
-        let p = s.profiles(nu, 4);
+        let p = s.profiles_with(nu, 4);
         // The core's last mesh node is at L_I.
         let i = p
             .rho
@@ -87,16 +89,9 @@ fn displacement_jump(s: &TensionFieldSolution, nu: f64) -> f64 {
         let slope = (s.mean_shape(r + h) - s.mean_shape(r - h)) / (2.0 * h);
         (s.c / r - 0.5 * slope * slope - s.mean_shape(r)) * r
     };
-    let hu = (u1 - u0) / n as f64;
-    let mut sum = g(u0) + g(u1);
-    let mut size = 0.0;
-    for k in 1..n {
-        let v = g(u0 + k as f64 * hu);
-        sum += if k % 2 == 1 { 4.0 } else { 2.0 } * v;
-        size += v.abs() * hu;
-    }
-    let u_at_lo = u_inner + sum * hu / 3.0;
-    let p = s.profiles(nu, 4);
+    let u_at_lo = u_inner + simpson(g, u0, u1, n);
+    let size = simpson(|u| g(u).abs(), u0, u1, n);
+    let p = s.profiles_with(nu, 4);
     let j = p
         .rho
         .iter()

@@ -6,8 +6,10 @@ use crate::ranges;
 use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::{json, Map, Value};
-use shellindent_theory::bending::{linear_stiffness, BendingShell, BendingSolution};
-use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
+use shellindent_theory::bending::{linear_stiffness, BendingShell};
+use shellindent_theory::continuation::sweep_from;
+use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::{Model, ModelSolution};
 
 /// The axisymmetric (unwrinkled) shell: force, hoop stress and the compressive zone.
 ///
@@ -41,28 +43,49 @@ pub struct AxisymArgs {
     pub output: crate::output::FormatArgs,
 }
 
-fn membrane_record(s: &MembraneSolution, nu: f64) -> Map<String, Value> {
+/// The record of one depth, the same for both models.
+fn record_of<S: ModelSolution>(s: &S, tau: Option<f64>, nu: f64) -> Map<String, Value> {
     let (h, r) = s.hoop_minimum();
     record(vec![
-        ("delta", num(s.delta)),
-        ("tau", Value::Null),
+        ("delta", num(s.depth())),
+        ("tau", tau.map(num).unwrap_or(Value::Null)),
         ("nu", num(nu)),
-        ("force", num(s.force)),
+        ("force", num(s.force())),
         ("hoop_min", num(h)),
         ("rho_hoop_min", num(r)),
         (
             "compressive_zone",
-            s.compressive_zone()
+            s.hoop_zone()
                 .map(|(a, b)| json!([a, b]))
                 .unwrap_or(Value::Null),
         ),
-        ("solver", super::solver_stats(&s.bvp.stats)),
+        ("solver", super::solver_stats(s.stats())),
     ])
+}
+
+/// Solve `model` at `deltas` by continuation, print a record per depth and write the
+/// profiles of the last one.
+fn solve_and_print<M: Model>(
+    model: &M,
+    deltas: &[f64],
+    tau: Option<f64>,
+    nu: f64,
+    format: Format,
+    profile: Option<&std::path::Path>,
+    note: &str,
+) -> Result<()> {
+    let progress = Progress::new("axisym", deltas.len());
+    let sols = sweep_from(model, deltas, None, |i, _| progress.tick(i + 1)).into_result()?;
+    let records: Vec<_> = sols.iter().map(|s| record_of(s, tau, nu)).collect();
+    if let (Some(path), Some(s)) = (profile, sols.last()) {
+        output::write_profiles(path, &s.profiles())?;
+    }
+    output::print(&records, format, UNITS, Some(note))
 }
 
 pub fn run(a: AxisymArgs) -> Result<()> {
     let format = a.output.format();
-    if !(a.nu > -1.0 && a.nu < 0.5) || !a.nu.is_finite() {
+    if !(a.nu > -1.0 && a.nu < 0.5) {
         bail!(
             "--nu = {} is out of range: Poisson's ratio must lie in (-1, 0.5)",
             a.nu
@@ -84,7 +107,10 @@ pub fn run(a: AxisymArgs) -> Result<()> {
     if let Some(tau) = a.tau {
         return bending(tau, a.nu, &deltas, a.onset, format, a.profile.as_deref());
     }
-    let model = MembraneShell::default();
+    let model = MembraneShell {
+        nu: a.nu,
+        ..MembraneShell::default()
+    };
     if a.onset {
         let o = model.onset(1e-10)?;
         let rec = record(vec![
@@ -99,69 +125,15 @@ pub fn run(a: AxisymArgs) -> Result<()> {
             Some("membrane shell (τ = ∞); the paper: Δ_c ≈ 2.52, r_c ≈ 0.58 ℓ_p"),
         );
     }
-    let progress = Progress::new("axisym", deltas.len());
-    let mut records = vec![];
-    let mut last: Option<MembraneSolution> = None;
-    for (i, &d) in deltas.iter().enumerate() {
-        let s = model.solve_depth(d, last.as_ref())?;
-        records.push(membrane_record(&s, a.nu));
-        last = Some(s);
-        progress.tick(i + 1);
-    }
-    if let (Some(path), Some(s)) = (&a.profile, &last) {
-        output::write_profiles(path, &s.profiles(a.nu))?;
-    }
-    output::print(&records, format, UNITS, Some("membrane shell (τ = ∞)"))
-}
-
-/// The annulus where σ_θθ < 0 in a solution of the model with bending, from its mesh
-/// (ends refined by bisection on the interpolant).
-pub fn bending_zone(s: &BendingSolution) -> Option<(f64, f64)> {
-    if s.min_hoop_stress >= 0.0 {
-        return None;
-    }
-    let hoop = |r: f64| s.eval(r)[3];
-    let i = s.sigma_tt.iter().position(|&v| v < 0.0)?;
-    let j = s.sigma_tt.iter().rposition(|&v| v < 0.0)?;
-    let root = |mut pos: f64, mut neg: f64| {
-        for _ in 0..100 {
-            let mid = 0.5 * (pos + neg);
-            if hoop(mid) < 0.0 {
-                neg = mid;
-            } else {
-                pos = mid;
-            }
-        }
-        0.5 * (pos + neg)
-    };
-    let lo = if i > 0 {
-        root(s.rho[i - 1], s.rho[i])
-    } else {
-        s.rho[0]
-    };
-    let hi = if j + 1 < s.rho.len() {
-        root(s.rho[j + 1], s.rho[j])
-    } else {
-        s.rho[j]
-    };
-    Some((lo, hi))
-}
-
-fn bending_record(s: &BendingSolution) -> Map<String, Value> {
-    record(vec![
-        ("delta", num(s.delta)),
-        ("tau", num(s.tau)),
-        ("nu", num(s.nu)),
-        ("force", num(s.force)),
-        ("hoop_min", num(s.min_hoop_stress)),
-        ("rho_hoop_min", num(s.min_hoop_at)),
-        (
-            "compressive_zone",
-            bending_zone(s)
-                .map(|(a, b)| json!([a, b]))
-                .unwrap_or(Value::Null),
-        ),
-    ])
+    solve_and_print(
+        &model,
+        &deltas,
+        None,
+        a.nu,
+        format,
+        a.profile.as_deref(),
+        "membrane shell (τ = ∞)",
+    )
 }
 
 /// The model with bending (finite τ).
@@ -179,35 +151,14 @@ pub fn bending(
         linear_stiffness(tau)
     );
     if onset {
-        let s = model.compression_onset(1e-8)?;
+        let o = model.with_tol(1e-8)?.onset(1e-10)?;
         let rec = record(vec![
-            ("delta_c", num(s.delta)),
-            ("rho_c", num(s.min_hoop_at)),
-            ("force_c", num(s.force)),
+            ("delta_c", num(o.delta_c)),
+            ("rho_c", num(o.rho_c)),
+            ("force_c", num(o.force_c)),
             ("tau", num(tau)),
         ]);
         return output::print(&[rec], format, UNITS, Some(&note));
     }
-    let progress = Progress::new("axisym", deltas.len());
-    let mut records = vec![];
-    let mut last: Option<BendingSolution> = None;
-    for (i, &d) in deltas.iter().enumerate() {
-        let s = model.solve_depth(d, last.as_ref(), 1e-6)?;
-        records.push(bending_record(&s));
-        last = Some(s);
-        progress.tick(i + 1);
-    }
-    if let (Some(path), Some(s)) = (profile, &last) {
-        let p = shellindent_theory::membrane::Profiles {
-            rho: s.rho.clone(),
-            z: s.z.clone(),
-            slope: s.slope.clone(),
-            psi: s.psi.clone(),
-            sigma_rr: s.sigma_rr.clone(),
-            sigma_qq: s.sigma_tt.clone(),
-            u_r: s.u_r.clone(),
-        };
-        output::write_profiles(path, &p)?;
-    }
-    output::print(&records, format, UNITS, Some(&note))
+    solve_and_print(&model, deltas, Some(tau), nu, format, profile, &note)
 }

@@ -7,10 +7,7 @@ use crate::ranges;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::{json, Map, Value};
-use shellindent_theory::asymptotics::Constants;
-use shellindent_theory::bending::{linear_stiffness, BendingShell, BendingSolution};
-use shellindent_theory::energies::energies;
-use shellindent_theory::tension_field::{onset_depth, TensionField, TensionFieldSolution};
+use shellindent_theory::curve::force_curve;
 use shellindent_theory::{Scales, Shell};
 use std::path::PathBuf;
 
@@ -18,10 +15,11 @@ use std::path::PathBuf;
 /// with the regime at each depth, the onset of wrinkling, the wrinkled zone and the
 /// predicted number of wrinkles.
 ///
-/// Regimes: "linear" (F within 1% of the linear pressurized stiffness with bending),
-/// "axisymmetric" (below the onset of wrinkling, the model with bending), "wrinkled"
-/// (tension-field theory), "isometry" (wrinkled, F within 1% of 1.99 pRδ). Defaults: the
-/// paper's aluminium sphere.
+/// Regimes (decided by `shellindent_theory::curve`): "linear" (F within 1% of the linear
+/// pressurized stiffness with bending), "axisymmetric" (below the onset of wrinkling, the
+/// model with bending), "wrinkled" (tension-field theory; "wrinkled (onset)" past the onset
+/// with bending but below the membrane's, solved with bending), "isometry" (wrinkled, F
+/// within 1% of 1.99 pRδ). Defaults: the paper's aluminium sphere.
 #[derive(Args, Debug)]
 pub struct CurveArgs {
     /// Young's modulus E (Pa).
@@ -123,98 +121,43 @@ pub fn run(a: CurveArgs) -> Result<()> {
         }
     }
     let tau = scales.tau;
-    let nu = a.poisson;
-    let consts = Constants::compute();
-    let k_lin = linear_stiffness(tau);
-    let bending = BendingShell::new(tau, nu)?;
-    let onset = bending.compression_onset(1e-8)?;
-    let delta_c_membrane = onset_depth()?;
-    // The shell wrinkles where the hoop stress of the axisymmetric shell turns compressive;
-    // tension-field theory (τ = ∞) describes it beyond its own onset.
-    let delta_c = onset.delta;
-    let mut warnings: Vec<String> = vec![];
-    if tau < 10.0 {
-        warnings.push(format!(
-            "τ = {tau:.3} is not ≫ 1: bending matters, and tension-field theory (τ = ∞) is only indicative"
-        ));
-    }
-    let d_max = scales.depth_to_dimensionless(depths[depths.len() - 1]);
-    if tau * tau < 700.0 && d_max > 0.01 * (tau * tau).exp() {
-        warnings.push(format!(
-            "Δ up to {d_max:.3e} is not ≪ exp(τ²) = {:.3e}: the wrinkle energy is not negligible (main text eq. 19)",
-            (tau * tau).exp()
-        ));
-    }
-    if depths[depths.len() - 1] > 0.1 * a.radius {
-        warnings.push(format!(
-            "depths up to {} m are not ≪ R = {} m: the shallow-shell equations assume δ ≪ R",
-            depths[depths.len() - 1],
-            a.radius
-        ));
-    }
     let progress = Progress::new("curve", depths.len());
-    let ft_model = TensionField::default();
-    let mut last_b: Option<BendingSolution> = None;
-    let mut last_ft: Option<TensionFieldSolution> = None;
-    let mut records: Vec<Map<String, Value>> = vec![];
-    let mut points = vec![];
-    for (i, &depth) in depths.iter().enumerate() {
-        let d = scales.depth_to_dimensionless(depth);
-        let (force, regime, li, lo, m) = if d > delta_c && d > delta_c_membrane {
-            let s = ft_model.solve_depth(d, last_ft.as_ref())?;
-            let e = energies(&s, tau, nu)?;
-            let regime = if (s.force / (consts.stiffness * d) - 1.0).abs() < 0.01 {
-                "isometry"
-            } else {
-                "wrinkled"
-            };
-            let r = (
-                s.force,
-                regime,
-                Some(s.l_inner),
-                Some(s.l_outer),
-                Some(e.wrinkle_number),
-            );
-            last_ft = Some(s);
-            r
-        } else {
-            let s = bending.solve_depth(d, last_b.as_ref(), 1e-6)?;
-            let regime = if (s.force / (k_lin * d) - 1.0).abs() < 0.01 {
-                "linear"
-            } else if d > delta_c {
-                "wrinkled (onset)"
-            } else {
-                "axisymmetric"
-            };
-            let r = (s.force, regime, None, None, None);
-            last_b = Some(s);
-            r
-        };
-        let f_si = scales.force_to_si(force);
-        points.push((depth, f_si, regime));
-        records.push(record(vec![
-            ("depth", num(depth)),
-            ("delta", num(d)),
-            ("force", num(f_si)),
-            ("stiffness", num(f_si / depth)),
-            ("regime", json!(regime)),
-            (
-                "l_inner",
-                li.map(|v| num(scales.radius_to_si(v)))
-                    .unwrap_or(Value::Null),
-            ),
-            (
-                "l_outer",
-                lo.map(|v| num(scales.radius_to_si(v)))
-                    .unwrap_or(Value::Null),
-            ),
-            (
-                "wrinkle_number",
-                m.map(|v| num(v.round())).unwrap_or(Value::Null),
-            ),
-        ]));
-        progress.tick(i + 1);
-    }
+    let curve = force_curve(&scales, &depths, |done| progress.tick(done))?;
+    let (k_lin, delta_c) = (curve.linear_stiffness, curve.onset.delta_c);
+    let warnings = curve.warnings.clone();
+    let records: Vec<Map<String, Value>> = curve
+        .points
+        .iter()
+        .zip(&depths)
+        .map(|(p, &depth)| {
+            let f_si = scales.force_to_si(p.force);
+            record(vec![
+                ("depth", num(depth)),
+                ("delta", num(p.delta)),
+                ("force", num(f_si)),
+                ("stiffness", num(f_si / depth)),
+                ("regime", json!(p.label())),
+                (
+                    "l_inner",
+                    p.l_inner
+                        .map(|v| num(scales.radius_to_si(v)))
+                        .unwrap_or(Value::Null),
+                ),
+                (
+                    "l_outer",
+                    p.l_outer
+                        .map(|v| num(scales.radius_to_si(v)))
+                        .unwrap_or(Value::Null),
+                ),
+                (
+                    "wrinkle_number",
+                    p.wrinkle_number
+                        .map(|v| num(v.round()))
+                        .unwrap_or(Value::Null),
+                ),
+            ])
+        })
+        .collect();
     let onset_si = scales.depth_to_si(delta_c);
     let summary = format!(
         "shell: E = {} Pa, t = {} m, R = {} m, ν = {}, p = {} Pa; ℓ_p = {:.6e} m, τ = {:.4}; \
@@ -231,16 +174,18 @@ pub fn run(a: CurveArgs) -> Result<()> {
         k_lin,
         onset_si,
         delta_c,
-        scales.stiffness_to_si(consts.stiffness),
+        scales.stiffness_to_si(curve.wrinkled_stiffness),
     );
     if let Some(p) = &a.plot {
         // Both branches meet at the onset.
-        let f_on = scales.force_to_si(onset.force);
-        let line = |pred: &dyn Fn(&str) -> bool| -> Vec<(f64, f64)> {
-            let mut v: Vec<(f64, f64)> = points
+        let f_on = scales.force_to_si(curve.onset.force_c);
+        let line = |wrinkled: bool| -> Vec<(f64, f64)> {
+            let mut v: Vec<(f64, f64)> = curve
+                .points
                 .iter()
-                .filter(|(_, _, r)| pred(r))
-                .map(|&(x, y, _)| (x, y))
+                .zip(&depths)
+                .filter(|(p, _)| p.regime.is_wrinkled() == wrinkled)
+                .map(|(p, &x)| (x, scales.force_to_si(p.force)))
                 .collect();
             if !v.is_empty() && onset_si > depths[0] && onset_si < depths[depths.len() - 1] {
                 v.push((onset_si, f_on));
@@ -255,14 +200,8 @@ pub fn run(a: CurveArgs) -> Result<()> {
             Axis::linear("depth δ").unit("m"),
             Axis::linear("force f").unit("N"),
         )
-        .with_series(Series::line(
-            "unwrinkled (with bending)",
-            line(&|r| !r.starts_with("wrinkled") && r != "isometry"),
-        ))
-        .with_series(Series::line(
-            "wrinkled (tension field)",
-            line(&|r| r.starts_with("wrinkled") || r == "isometry"),
-        ))
+        .with_series(Series::line("unwrinkled (with bending)", line(false)))
+        .with_series(Series::line("wrinkled (tension field)", line(true)))
         .with_series(
             Series::line(
                 "linear stiffness",
@@ -277,8 +216,14 @@ pub fn run(a: CurveArgs) -> Result<()> {
             Series::line(
                 "f = 1.99 pRδ",
                 [
-                    (dmin, scales.stiffness_to_si(consts.stiffness) * dmin),
-                    (dmax, scales.stiffness_to_si(consts.stiffness) * dmax),
+                    (
+                        dmin,
+                        scales.stiffness_to_si(curve.wrinkled_stiffness) * dmin,
+                    ),
+                    (
+                        dmax,
+                        scales.stiffness_to_si(curve.wrinkled_stiffness) * dmax,
+                    ),
                 ],
             )
             .style(Style::Dashed),

@@ -12,6 +12,7 @@ use serde_json::json;
 use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+use shellindent_theory::Model;
 use std::path::{Path, PathBuf};
 
 /// Reproduce the paper's figures 2, 3 and 4 (SVG, PNG and the CSV of every curve) and its

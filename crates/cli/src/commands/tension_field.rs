@@ -5,7 +5,9 @@ use crate::output::{self, Progress};
 use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::{Map, Value};
+use shellindent_theory::continuation::sweep_from;
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+use shellindent_theory::ModelSolution;
 
 /// The wrinkled shell (tension-field theory, τ = ∞): the wrinkled annulus L_I < ρ < L_O,
 /// the force and C (Ψ = C in the annulus, σ_rr = C/ρ).
@@ -48,16 +50,10 @@ pub fn run(a: FtArgs) -> Result<()> {
     }
     let model = TensionField::default();
     let progress = Progress::new("ft", deltas.len());
-    let mut records = vec![];
-    let mut last: Option<TensionFieldSolution> = None;
-    for (i, &d) in deltas.iter().enumerate() {
-        let s = model.solve_depth(d, last.as_ref())?;
-        records.push(ft_record(&s));
-        last = Some(s);
-        progress.tick(i + 1);
-    }
-    if let (Some(path), Some(s)) = (&a.profile, &last) {
-        output::write_profiles(path, &s.profiles(0.3, 200))?;
+    let sols = sweep_from(&model, &deltas, None, |i, _| progress.tick(i + 1)).into_result()?;
+    let records: Vec<_> = sols.iter().map(ft_record).collect();
+    if let (Some(path), Some(s)) = (&a.profile, sols.last()) {
+        output::write_profiles(path, &s.profiles())?;
     }
     output::print(
         &records,

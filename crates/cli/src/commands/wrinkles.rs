@@ -7,6 +7,7 @@ use anyhow::{bail, Result};
 use clap::Args;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::TensionField;
+use shellindent_theory::Model;
 
 /// Energies of the wrinkled shell at depth Δ and the wrinkle number m* that minimises the
 /// sub-dominant (stretching + bending) energy of the wrinkles (main text eq. 18).

@@ -2,6 +2,8 @@
 //! stiffness, truncation independence, the membrane limit (scipy reference), mirror buckling.
 
 use super::*;
+use crate::continuation::Sweep;
+use shellindent_bvp::BvpProblem;
 
 /// F(Δ = 4) of the membrane shell (τ = ∞), from the independent scipy computation in
 /// `bench/REFERENCE.md` (section B, `bench/ref_axisym.py`; trusted to ~1e-10).
@@ -11,6 +13,11 @@ const MEMBRANE_MIN_HOOP4: (f64, f64) = (-0.1656789019, 0.8336788714);
 
 fn shell(tau: f64) -> BendingShell {
     BendingShell::new(tau, 0.3).expect("valid parameters")
+}
+
+/// The shell at τ solved to `tol`.
+fn shell_tol(tau: f64, tol: f64) -> BendingShell {
+    shell(tau).with_tol(tol).expect("valid tolerance")
 }
 
 #[test]
@@ -34,11 +41,11 @@ fn linear_stiffness_formula_limits() {
 #[test]
 fn linear_stiffness_matches_hankel_transform() {
     for &tau in &[0.5, 2.0, 5.0, 10.0, 52.5, 378.0] {
-        let sh = shell(tau);
+        let (sh, fine) = (shell_tol(tau, 1e-8), shell_tol(tau, 1e-10));
         let k = linear_stiffness(tau);
-        let s0 = sh.solve_depth(1e-3, None, 1e-8).expect("converges");
-        let s1 = sh.solve_depth(1e-4, Some(&s0), 1e-10).expect("converges");
-        let s2 = sh.solve_depth(2e-4, Some(&s1), 1e-10).expect("converges");
+        let s0 = sh.solve_depth(1e-3, None).expect("converges");
+        let s1 = fine.solve_depth(1e-4, Some(&s0)).expect("converges");
+        let s2 = fine.solve_depth(2e-4, Some(&s1)).expect("converges");
         let raw = s0.stiffness() / k - 1.0;
         let extrap = (2.0 * s1.stiffness() - s2.stiffness()) / k - 1.0;
         eprintln!(
@@ -58,19 +65,17 @@ fn linear_stiffness_matches_hankel_transform() {
 #[test]
 fn truncation_radius_is_invisible() {
     for &tau in &[5.0, 52.5] {
-        let base = shell(tau);
+        let base = shell_tol(tau, 1e-8);
         let mut prev: Option<BendingSolution> = None;
         let mut prev_wide: Option<BendingSolution> = None;
         for &d in &[1.0, 4.0, 20.0] {
-            let s1 = base.solve_depth(d, prev.as_ref(), 1e-8).expect("converges");
+            let s1 = base.solve_depth(d, prev.as_ref()).expect("converges");
             // The wide solve follows its own continuation path, so its mesh is its own.
             let wide = base
                 .clone()
                 .with_rho_inf(2.0 * s1.rho_inf)
                 .expect("valid radius");
-            let s2 = wide
-                .solve_depth(d, prev_wide.as_ref(), 1e-8)
-                .expect("converges");
+            let s2 = wide.solve_depth(d, prev_wide.as_ref()).expect("converges");
             let rel = (s2.force / s1.force - 1.0).abs();
             eprintln!(
                 "tau {tau} Delta {d}: rho_inf {:.2} F = {:.12}, rho_inf {:.2} F = {:.12}, rel {rel:.2e}",
@@ -78,8 +83,9 @@ fn truncation_radius_is_invisible() {
             );
             assert!(rel < 1e-6, "tau {tau}, Delta {d}: rel change {rel:e}");
             // The far field really is reached: Z(ρ∞) and Z'(ρ∞) vanish.
-            let n = s1.z.len() - 1;
-            assert!(s1.z[n].abs() < 1e-8 * d && s1.slope[n].abs() < 1e-8 * d);
+            let p = &s1.profile;
+            let n = p.z.len() - 1;
+            assert!(p.z[n].abs() < 1e-8 * d && p.slope[n].abs() < 1e-8 * d);
             prev = Some(s1);
             prev_wide = Some(s2);
         }
@@ -93,8 +99,8 @@ fn large_tau_approaches_membrane() {
     let mut diffs = vec![];
     let mut hoop = vec![];
     for &tau in &[100.0, 300.0, 1000.0, 3000.0] {
-        let s = shell(tau)
-            .solve_depth(4.0, prev.as_ref(), 1e-7)
+        let s = shell_tol(tau, 1e-7)
+            .solve_depth(4.0, prev.as_ref())
             .expect("converges");
         let diff = s.force - MEMBRANE_F4;
         let dh = (s.min_hoop_stress - MEMBRANE_MIN_HOOP4.0).abs()
@@ -130,8 +136,11 @@ fn mirror_buckling_trend() {
     for &tau in &[52.5, 378.0] {
         let sh = shell(tau);
         let deltas = [5.0, 10.0, 20.0, 50.0, 100.0];
-        let (sols, err) = sh.sweep_depth(&deltas, 1e-6);
-        assert!(err.is_none(), "tau {tau}: {err:?}");
+        let Sweep {
+            solutions: sols,
+            failure,
+        } = sh.sweep(&deltas);
+        assert!(failure.is_none(), "tau {tau}: {failure:?}");
         eprintln!("tau = {tau}");
         eprintln!("  Delta      F/Delta     pi - F/Delta   min sigma_tt (at rho)   nodes");
         for s in &sols {
@@ -155,50 +164,33 @@ fn mirror_buckling_trend() {
 
 #[test]
 fn bad_input_is_a_typed_error() {
-    assert!(matches!(
-        BendingShell::new(0.0, 0.3),
-        Err(BendingError::Tau { .. })
-    ));
-    assert!(matches!(
-        BendingShell::new(f64::NAN, 0.3),
-        Err(BendingError::Tau { .. })
-    ));
-    assert!(matches!(
-        BendingShell::new(-1.0, 0.3),
-        Err(BendingError::Tau { .. })
-    ));
-    assert!(matches!(
-        BendingShell::new(10.0, 0.5),
-        Err(BendingError::Nu { .. })
-    ));
-    assert!(matches!(
-        BendingShell::new(10.0, -1.0),
-        Err(BendingError::Nu { .. })
-    ));
-    assert!(matches!(
-        BendingShell::new(10.0, f64::NAN),
-        Err(BendingError::Nu { .. })
-    ));
+    let out_of_range = |r: Result<BendingShell, TheoryError>, what: &str| match r {
+        Err(TheoryError::OutOfRange { name, .. }) => assert!(name.contains(what), "{name}"),
+        other => panic!("expected OutOfRange for {what}, got {other:?}"),
+    };
+    for tau in [0.0, f64::NAN, -1.0] {
+        out_of_range(BendingShell::new(tau, 0.3), "τ");
+    }
+    for nu in [0.5, -1.0, f64::NAN] {
+        out_of_range(BendingShell::new(10.0, nu), "ν");
+    }
     let sh = shell(10.0);
     for d in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         assert!(matches!(
-            sh.solve_depth(d, None, 1e-6),
-            Err(BendingError::Depth { .. })
+            sh.solve_depth(d, None),
+            Err(TheoryError::OutOfRange { name, .. }) if name.contains("depth")
         ));
         assert!(matches!(
-            sh.solve_force(d, None, 1e-6),
-            Err(BendingError::Force { .. })
+            sh.solve_force(d, None),
+            Err(TheoryError::OutOfRange { name, .. }) if name.contains("force")
         ));
     }
     for tol in [0.0, 1e-13, 0.1, f64::NAN] {
-        assert!(matches!(
-            sh.solve_depth(1.0, None, tol),
-            Err(BendingError::Tolerance { .. })
-        ));
+        out_of_range(sh.clone().with_tol(tol), "tol");
     }
     assert!(matches!(
         sh.clone().with_rho_inf(0.1),
-        Err(BendingError::Truncation { .. })
+        Err(TheoryError::NotApplicable(_))
     ));
     let msg = BendingShell::new(10.0, 0.7)
         .err()
@@ -210,17 +202,18 @@ fn bad_input_is_a_typed_error() {
 /// A solve that cannot converge is an error value with status and statistics, not a panic.
 #[test]
 fn failure_is_reported_not_panicked() {
-    let sh = shell(52.5);
+    let sh = shell_tol(52.5, 1e-8);
     let control = Control::Depth(4.0);
-    match sh.attempt(control, None, 1e-8, 300) {
-        Err(BendingError::NotConverged {
+    match sh.attempt(control, None, 300) {
+        Err(TheoryError::NotConverged {
             status,
-            stats,
+            nodes,
+            rounds,
             message,
             ..
         }) => {
             assert_eq!(status, Status::TooManyNodes, "{message}");
-            assert!(stats.nodes > 0 && stats.rounds > 0);
+            assert!(nodes > 0 && rounds > 0);
         }
         other => panic!("expected NotConverged, got {:?}", other.map(|s| s.force)),
     }
@@ -271,24 +264,27 @@ fn rhs_jacobian_matches_differences() {
 fn boundary_values_and_poisson_ratio() {
     let d = 3.0;
     let a = BendingShell::new(30.0, 0.0)
+        .and_then(|s| s.with_tol(1e-8))
         .expect("valid")
-        .solve_depth(d, None, 1e-8)
+        .solve_depth(d, None)
         .expect("converges");
     let b = BendingShell::new(30.0, 0.45)
+        .and_then(|s| s.with_tol(1e-8))
         .expect("valid")
-        .solve_depth(d, None, 1e-8)
+        .solve_depth(d, None)
         .expect("converges");
     assert!((a.force / b.force - 1.0).abs() < 1e-12);
-    for s in [&a, &b] {
+    for sol in [&a, &b] {
+        let s = &sol.profile;
         // The first mesh node is the core radius ρ₀ (the ρ = 0 entry is the limit).
         // (there Z' ≈ (c/2)ρ₀ ln(1/ρ₀) ≈ 4e-7 and u_r = O(ρ₀)).
         assert!((s.z[1] + d).abs() < 1e-12 && s.slope[1].abs() < 1e-6);
         assert!(s.u_r[1].abs() < 1e-8 && s.u_r[1].is_finite());
-        assert!(s.rho[1] == s.core_radius());
+        assert!(s.rho[1] == sol.core_radius());
         // Far field: the exact membrane state Ψ₀ = ρ/2 − F/(2πρ).
         let n = s.rho.len() - 1;
         let r = s.rho[n];
-        let a = s.force / (2.0 * PI);
+        let a = sol.force / (2.0 * PI);
         assert!((s.sigma_rr[n] - (0.5 - a / (r * r))).abs() < 1e-9);
         assert!((s.sigma_tt[n] - (0.5 + a / (r * r))).abs() < 1e-9);
         assert!(s.z[n].abs() < 1e-9);
@@ -299,6 +295,7 @@ fn boundary_values_and_poisson_ratio() {
             .chain(&s.sigma_tt)
             .all(|v| v.is_finite()));
     }
+    let (a, b) = (&a.profile, &b.profile);
     let i = a.rho.iter().position(|&r| r > 1.0).expect("mesh reaches 1");
     assert!((a.u_r[i] - b.u_r[i]).abs() > 1e-3, "nu must change u_r");
     // u_r = ρ(σ_θθ − νσ_rr − Z) by definition; check against the stored profiles.
@@ -309,18 +306,16 @@ fn boundary_values_and_poisson_ratio() {
 /// Prescribing the force returns the depth that produced it.
 #[test]
 fn force_control_inverts_depth_control() {
-    let sh = shell(52.5);
-    let by_depth = sh.solve_depth(2.0, None, 1e-8).expect("converges");
-    let by_force = sh
-        .solve_force(by_depth.force, None, 1e-8)
-        .expect("converges");
+    let sh = shell_tol(52.5, 1e-8);
+    let by_depth = sh.solve_depth(2.0, None).expect("converges");
+    let by_force = sh.solve_force(by_depth.force, None).expect("converges");
     assert!(
         (by_force.delta - 2.0).abs() < 1e-6,
         "Delta = {}",
         by_force.delta
     );
     let again = sh
-        .solve_force(1.5 * by_depth.force, Some(&by_depth), 1e-8)
+        .solve_force(1.5 * by_depth.force, Some(&by_depth))
         .expect("converges");
     assert!(again.delta > 2.0);
 }
@@ -329,9 +324,9 @@ fn force_control_inverts_depth_control() {
 /// Δ_c = 2.5196, ρ_c = 0.5725 in bench/REFERENCE.md); bending delays it slightly.
 #[test]
 fn hoop_stress_turns_compressive_near_membrane_threshold() {
-    let sh = shell(1000.0);
-    let below = sh.solve_depth(2.4, None, 1e-7).expect("converges");
-    let above = sh.solve_depth(2.7, Some(&below), 1e-7).expect("converges");
+    let sh = shell_tol(1000.0, 1e-7);
+    let below = sh.solve_depth(2.4, None).expect("converges");
+    let above = sh.solve_depth(2.7, Some(&below)).expect("converges");
     eprintln!(
         "min hoop: {} at {} (Delta 2.4), {} at {} (Delta 2.7)",
         below.min_hoop_stress, below.min_hoop_at, above.min_hoop_stress, above.min_hoop_at
@@ -343,14 +338,14 @@ fn hoop_stress_turns_compressive_near_membrane_threshold() {
 /// short ρ∞ is visible), about like exp(−2μρ∞), μ = √2 here.
 #[test]
 fn truncation_error_decays_exponentially() {
-    let base = shell(52.5);
-    let reference = base.solve_depth(4.0, None, 1e-8).expect("converges");
+    let base = shell_tol(52.5, 1e-8);
+    let reference = base.solve_depth(4.0, None).expect("converges");
     let mut errs = vec![];
     for r in [3.0, 4.0, 5.0, 6.0, 8.0] {
         let s = base
             .clone()
             .with_rho_inf(r)
-            .and_then(|b| b.solve_depth(4.0, None, 1e-8))
+            .and_then(|b| b.solve_depth(4.0, None))
             .expect("converges");
         errs.push((s.force / reference.force - 1.0).abs());
     }
@@ -368,7 +363,8 @@ fn compression_onset_approaches_membrane_threshold() {
     let (dc_mem, rc_mem) = (2.51960731518, 0.5724518122);
     let mut gaps = vec![];
     for &tau in &[100.0, 300.0, 1000.0] {
-        let s = shell(tau).compression_onset(1e-6).expect("converges");
+        let o = shell_tol(tau, 1e-6).onset(1e-10).expect("converges");
+        let s = &o.solution;
         eprintln!(
             "tau {tau}: Delta_c = {:.6}, rho_c = {:.5}, min sigma_tt = {:.1e}",
             s.delta, s.min_hoop_at, s.min_hoop_stress
