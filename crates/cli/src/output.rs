@@ -215,7 +215,7 @@ pub fn prepare_folder(dir: &std::path::Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
     let probe = dir.join(".shellindent-write-test");
-    crate::figure::write_atomic(&probe, b"")
+    shellindent_files::write_atomic(&probe, b"")
         .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
@@ -269,7 +269,7 @@ pub fn write_profiles(
             ]
         })
         .collect();
-    crate::figure::write_csv(
+    shellindent_files::write_csv(
         path,
         &[
             "rho (r/l_p)",
@@ -281,7 +281,8 @@ pub fn write_profiles(
             "u_r (u_r Et/(p R l_p))",
         ],
         rows,
-    )
+    )?;
+    Ok(())
 }
 
 /// Print one line on standard output, returning the error (a closed pipe included) instead

@@ -90,7 +90,7 @@ pub fn face_stresses(model: &ShellModel, x: &[f64], f: usize) -> (f64, f64) {
     (comp(er), comp(et))
 }
 
-/// Writes the state `x` of `model` as an ASCII VTU file.
+/// Writes the state `x` of `model` as an ASCII VTU file (atomically: a reader never sees half of it).
 pub fn write_vtu(path: &Path, model: &ShellModel, x: &[f64]) -> std::io::Result<()> {
     let n = model.n_nodes();
     let nt = model.mesh.tris.len();
@@ -182,10 +182,10 @@ pub fn write_vtu(path: &Path, model: &ShellModel, x: &[f64]) -> std::io::Result<
         let _ = writeln!(s, "</DataArray>");
     }
     let _ = writeln!(s, "</CellData></Piece></UnstructuredGrid></VTKFile>");
-    std::fs::write(path, s)
+    shellindent_files::write_atomic(path, s.as_bytes())
 }
 
-/// Writes a PVD collection: `(time, file name relative to the PVD)` entries.
+/// Writes a PVD collection: `(time, file name relative to the PVD)` entries (atomically).
 pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> {
     let mut s = String::new();
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
@@ -200,7 +200,7 @@ pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> 
         );
     }
     let _ = writeln!(s, "</Collection></VTKFile>");
-    std::fs::write(path, s)
+    shellindent_files::write_atomic(path, s.as_bytes())
 }
 
 #[cfg(test)]

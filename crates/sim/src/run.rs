@@ -97,10 +97,10 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
-    /// Writes JSON.
+    /// Writes JSON, atomically (see `shellindent_files::write_atomic`).
     pub fn save(&self, path: &std::path::Path) -> std::io::Result<()> {
         let s = serde_json::to_string(self).map_err(std::io::Error::other)?;
-        std::fs::write(path, s)
+        shellindent_files::write_atomic(path, s.as_bytes())
     }
     /// Reads JSON.
     pub fn load(path: &std::path::Path) -> std::io::Result<Self> {

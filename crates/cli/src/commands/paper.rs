@@ -2,13 +2,14 @@
 //! theory models.
 
 use crate::figure::{
-    write_atomic, write_csv, write_png, write_svg, Axis, Colour, Figure, Inset, Marker,
-    MarkerShape, Placement, Series, Style,
+    write_png, write_svg, Axis, Colour, Figure, Inset, Marker, MarkerShape, Placement, Series,
+    Style,
 };
 use crate::output::Progress;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
+use shellindent_files::{write_atomic, write_csv};
 use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};

@@ -1,13 +1,13 @@
 //! `shellindent simulate`: the thin-shell simulation of an indented pressurized shell.
 
-use crate::figure::{write_atomic, write_csv};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
+use shellindent_files::{write_atomic, write_csv};
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Simulate the inflation and point indentation of a thin elastic shell (geometrically
 /// nonlinear Kirchhoff–Love shell on a triangle mesh), from a TOML configuration in SI
@@ -28,18 +28,6 @@ pub struct SimulateArgs {
     /// Ignore a checkpoint in the output folder and start afresh.
     #[arg(long)]
     pub fresh: bool,
-}
-
-/// Write a VTU file atomically: to a temporary name in the same folder, then rename.
-fn write_vtu_atomic(
-    path: &Path,
-    model: &shellindent_sim::model::ShellModel,
-    x: &[f64],
-) -> Result<()> {
-    let tmp = path.with_extension("vtu.tmp");
-    write_vtu(&tmp, model, x).with_context(|| format!("cannot write {}", path.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
 }
 
 pub fn run(a: SimulateArgs) -> Result<()> {
@@ -108,12 +96,11 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             } => {
                 let name = format!("step_{:04}.vtu", result.step);
                 let r = (|| -> Result<()> {
-                    write_vtu_atomic(&out.join(&name), model, &checkpoint.x)?;
+                    // The simulator's writers are atomic (shellindent_files).
+                    write_vtu(&out.join(&name), model, &checkpoint.x)?;
                     pvd.retain(|(_, n)| n != &name);
                     pvd.push((result.depth, name.clone()));
-                    let pvd_tmp = out.join("simulation.pvd.tmp");
-                    write_pvd(&pvd_tmp, &pvd)?;
-                    std::fs::rename(&pvd_tmp, out.join("simulation.pvd"))?;
+                    write_pvd(&out.join("simulation.pvd"), &pvd)?;
                     let rows: Vec<[f64; 5]> = checkpoint
                         .steps
                         .iter()
@@ -138,8 +125,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                         ],
                         rows,
                     )?;
-                    let s = serde_json::to_string(checkpoint)?;
-                    write_atomic(out.join("checkpoint.json"), s.as_bytes())?;
+                    checkpoint.save(&out.join("checkpoint.json"))?;
                     Ok(())
                 })();
                 if let Err(e) = r {

@@ -3,8 +3,8 @@
 //! A [`Figure`] describes a plot in data units: two [`Axis`] (linear or log10, each with a
 //! label and a unit), a list of [`Series`] (lines or markers), point [`Marker`]s with a label,
 //! an optional [`Inset`] (another figure drawn in a corner of the plot area) and a legend.
-//! [`to_svg`] turns it into a self-contained SVG document; [`write_svg`], [`write_png`] and
-//! [`write_csv`] write files atomically (a temporary file in the same directory, then a
+//! [`to_svg`] turns it into a self-contained SVG document; [`write_svg`] and [`write_png`]
+//! write files atomically (through `shellindent_files`; tables go through its `write_csv`) (a temporary file in the same directory, then a
 //! rename), so an error never leaves a half-written file under the requested name.
 //!
 //! ```ignore
@@ -39,7 +39,6 @@
 //! * Style: a closed frame with inward major and minor ticks on all four sides, no grid,
 //!   a colour-blind-safe palette (Okabe & Ito) for series without a colour of their own.
 
-mod atomic_file;
 mod png;
 mod svg;
 mod text;
@@ -52,9 +51,9 @@ use std::path::Path;
 
 use anyhow::{bail, Result};
 
-pub use atomic_file::{write_atomic, write_csv};
 #[allow(unused_imports)]
 pub use png::{png_size, render_png, write_png};
+use shellindent_files::write_atomic;
 pub use svg::to_svg;
 
 /// How data values are placed along an axis.
@@ -438,13 +437,14 @@ impl Figure {
     }
 }
 
-/// Writes `figure` as an SVG document to `path` (atomically, see [`write_atomic`]).
+/// Writes `figure` as an SVG document to `path` (atomically, see
+/// [`shellindent_files::write_atomic`]).
 pub fn write_svg(figure: &Figure, path: impl AsRef<Path>) -> Result<()> {
     let path = path.as_ref();
     figure
         .check()
         .map_err(|e| e.context(format!("cannot draw {}", path.display())))?;
-    write_atomic(path, to_svg(figure).as_bytes())
+    Ok(write_atomic(path, to_svg(figure).as_bytes())?)
 }
 
 /// Escapes `&`, `<`, `>`, `"` and `'` for XML text and attribute values, and drops the

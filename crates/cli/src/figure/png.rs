@@ -10,7 +10,8 @@ use std::path::Path;
 use anyhow::{anyhow, bail, Context, Result};
 use resvg::tiny_skia::{Color, Pixmap, Transform};
 
-use super::{to_svg, write_atomic, Figure};
+use super::{to_svg, Figure};
+use shellindent_files::write_atomic;
 
 /// Largest PNG side we agree to allocate.
 const MAX_SIDE: u32 = 16_384;
@@ -47,9 +48,9 @@ pub fn render_png(figure: &Figure) -> Result<Vec<u8>> {
     pixmap.encode_png().context("PNG encoding failed")
 }
 
-/// Writes `figure` as a PNG to `path` (atomically, see [`write_atomic`]).
+/// Writes `figure` as a PNG to `path` (atomically, see [`shellindent_files::write_atomic`]).
 pub fn write_png(figure: &Figure, path: impl AsRef<Path>) -> Result<()> {
     let path = path.as_ref();
     let bytes = render_png(figure).with_context(|| format!("cannot draw {}", path.display()))?;
-    write_atomic(path, &bytes)
+    Ok(write_atomic(path, &bytes)?)
 }

@@ -1,7 +1,7 @@
 //! Tests of the figure writer through its public API.
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use resvg::tiny_skia::Pixmap;
 
@@ -301,37 +301,19 @@ fn png_has_the_requested_size_and_its_text_is_rendered() {
 
 #[test]
 fn atomic_writes_leave_only_the_finished_files() {
+    // The atomic write itself is tested in shellindent-files; here, that the figure
+    // writers go through it.
     let dir = Scratch::new("atomic");
     let fig = log_log_demo();
     write_svg(&fig, dir.path("f.svg")).expect("SVG");
     write_png(&fig, dir.path("f.png")).expect("PNG");
-    write_csv(
-        dir.path("f.csv"),
-        &["delta (m)", "F (N)"],
-        [[1.0, 2.0], [3.0, 4.0]],
-    )
-    .expect("CSV");
-    // Overwriting replaces the old contents whole.
-    write_csv(dir.path("f.csv"), &["delta (m)", "F (N)"], [[5.0, 6.0]]).expect("CSV again");
-    assert_eq!(dir.entries(), ["f.csv", "f.png", "f.svg"]);
-    assert_eq!(
-        std::fs::read_to_string(dir.path("f.csv")).expect("read"),
-        "delta (m),F (N)\n5,6\n"
-    );
-    // A failed write leaves neither a file nor a temporary.
-    let err = write_csv(
-        dir.path("g.csv"),
-        &["a (1)", "b (1)"],
-        [vec![1.0, 2.0], vec![3.0]],
-    )
-    .expect_err("ragged row");
-    assert!(format!("{err:#}").contains("row 1"), "{err:#}");
-    assert_eq!(dir.entries(), ["f.csv", "f.png", "f.svg"]);
+    write_svg(&fig, dir.path("f.svg")).expect("SVG again");
+    assert_eq!(dir.entries(), ["f.png", "f.svg"]);
     // A directory in the way of the rename: error, and the temporary is removed.
     std::fs::create_dir(dir.path("d.svg")).expect("mkdir");
     std::fs::write(dir.path("d.svg").join("x"), "x").expect("fill it");
     assert!(write_svg(&fig, dir.path("d.svg")).is_err());
-    assert_eq!(dir.entries(), ["d.svg", "f.csv", "f.png", "f.svg"]);
+    assert_eq!(dir.entries(), ["d.svg", "f.png", "f.svg"]);
 }
 
 #[test]
@@ -342,10 +324,8 @@ fn writing_into_a_missing_directory_is_an_error_naming_the_path() {
     let errors = [
         write_svg(&fig, target("a.svg")).expect_err("svg"),
         write_png(&fig, target("a.png")).expect_err("png"),
-        write_csv(target("a.csv"), &["x (m)"], [[1.0]]).expect_err("csv"),
-        write_atomic(Path::new("/"), b"x").expect_err("no file name"),
     ];
-    for (e, name) in errors.iter().zip(["a.svg", "a.png", "a.csv", "/"]) {
+    for (e, name) in errors.iter().zip(["a.svg", "a.png"]) {
         let msg = format!("{e:#}");
         assert!(msg.contains(name), "{msg}");
     }
@@ -379,41 +359,6 @@ fn unusable_settings_are_refused_by_the_writers() {
         "{e}"
     );
     assert!(dir.entries().is_empty());
-}
-
-#[test]
-fn csv_numbers_read_back_exactly() {
-    let dir = Scratch::new("csv");
-    let values = [
-        0.0,
-        -0.0,
-        1.0,
-        PI,
-        -2.5e-7,
-        6.02214076e23,
-        1e-300,
-        f64::MAX,
-        f64::NAN,
-        f64::INFINITY,
-        -f64::INFINITY,
-    ];
-    write_csv(
-        dir.path("v.csv"),
-        &["v (1)", "name, quoted \"x\""],
-        values.iter().map(|&v| [v, 1.0]),
-    )
-    .expect("CSV");
-    let text = std::fs::read_to_string(dir.path("v.csv")).expect("read");
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("v (1),\"name, quoted \"\"x\"\"\""));
-    for (line, want) in lines.zip(values) {
-        let field = line.split(',').next().expect("field");
-        let got: f64 = field.parse().expect("parses as f64");
-        assert!(
-            got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
-            "{field} != {want}"
-        );
-    }
 }
 
 /// Writes the demonstration figure for looking at by eye:
