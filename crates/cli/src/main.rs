@@ -2,9 +2,6 @@
 use clap::{Parser, Subcommand};
 
 mod commands;
-// The figure writer for `paper` and `curve` (parts of its API serve tests only).
-#[allow(dead_code)]
-mod figure;
 mod output;
 mod ranges;
 

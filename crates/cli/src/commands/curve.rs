@@ -1,12 +1,12 @@
 //! `shellindent curve`: the force curve of a physical shell, in SI units.
 
 use super::{num, record};
-use crate::figure::{write_png, write_svg, Axis, Figure, Marker, Series, Style};
 use crate::output::{self, Format, Progress};
 use crate::ranges;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::{json, Map, Value};
+use shellindent_figure::{write_png, write_svg, Axis, Figure, Marker, Series, Style};
 use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::bending::{linear_stiffness, BendingShell, BendingSolution};
 use shellindent_theory::energies::energies;

@@ -1,14 +1,14 @@
 //! `shellindent paper`: the paper's figures 2–4 and its table of constants, from the
 //! theory models.
 
-use crate::figure::{
-    write_png, write_svg, Axis, Colour, Figure, Inset, Marker, MarkerShape, Placement, Series,
-    Style,
-};
 use crate::output::Progress;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
+use shellindent_figure::{
+    write_png, write_svg, Axis, Colour, Figure, Inset, Marker, MarkerShape, Placement, Series,
+    Style,
+};
 use shellindent_files::{write_atomic, write_csv};
 use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::membrane::{MembraneShell, MembraneSolution};

@@ -10,8 +10,9 @@ use std::path::Path;
 use anyhow::{anyhow, bail, Context, Result};
 use resvg::tiny_skia::{Color, Pixmap, Transform};
 
-use super::{to_svg, Figure};
 use shellindent_files::write_atomic;
+
+use crate::{to_svg, Figure};
 
 /// Largest PNG side we agree to allocate.
 const MAX_SIDE: u32 = 16_384;

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use resvg::tiny_skia::Pixmap;
 
-use super::*;
+use shellindent_figure::*;
 
 /// A fresh, empty directory under the system's temporary directory, removed on drop.
 struct Scratch(PathBuf);
@@ -362,7 +362,7 @@ fn unusable_settings_are_refused_by_the_writers() {
 }
 
 /// Writes the demonstration figure for looking at by eye:
-/// `cargo test -p shellindent --release -- --ignored figure_demo`, to the path in
+/// `cargo test -p shellindent-figure --release -- --ignored figure_demo`, to the path in
 /// `SHELLINDENT_FIGURE_DEMO` (default: `shellindent-figure-demo.png` in the temporary
 /// directory), with its SVG beside it.
 #[test]

@@ -11,7 +11,7 @@
 //!   are dropped. An automatic range is widened outwards to whole decades. A range shorter
 //!   than two decades also labels 2 and 5 (or every integer multiple) of each decade.
 
-use super::Scale;
+use crate::Scale;
 
 /// A tick: its position in data units and its label (markup, see `text`), empty for none.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,6 +1,6 @@
 //! Text of a figure, drawn as glyph outlines of the embedded DejaVu Sans.
 //!
-//! The SVG that [`super::to_svg`] writes contains no `<text>` element: every glyph that a
+//! The SVG that [`crate::to_svg`] writes contains no `<text>` element: every glyph that a
 //! figure uses is written once, in font units, as a `<path>` in `<defs>`, and each
 //! occurrence is a `<use>` of it with a transform. So the SVG looks the same in every
 //! viewer, and the PNG rasterizer needs no font machinery and never looks up a system font.
@@ -22,10 +22,10 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::sync::OnceLock;
 
-use super::svg_number as num;
+use crate::svg::{svg_number as num, xml_escape};
 
 /// DejaVu Sans 2.37, from Debian's `fonts-dejavu-core`; licence in `assets/LICENSE-DejaVu.txt`.
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
 /// Size of a superscript or subscript relative to the surrounding text.
 const SCRIPT_SCALE: f64 = 0.7;
@@ -278,7 +278,7 @@ impl GlyphSet {
         let _ = write!(
             out,
             "<g aria-label=\"{}\" fill=\"{}\"",
-            super::xml_escape(label),
+            xml_escape(label),
             paint.fill
         );
         let mut transform = format!("translate({} {})", num(x), num(y));
