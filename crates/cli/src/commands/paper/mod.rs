@@ -1,0 +1,175 @@
+//! `shellindent paper`: the paper's figures 2–4 and its table of constants, from the
+//! theory models. One module per figure (`fig2`, `fig3`, `fig4`) and for the `table`; the
+//! simulation points overlaid on the figures come from `overlay` (the hook for `--sim`).
+
+mod fig2;
+mod fig3;
+mod fig4;
+pub mod overlay;
+mod table;
+
+use crate::output::Progress;
+use anyhow::Result;
+use clap::Args;
+use shellindent_figure::{write_png, write_svg, Figure, Series};
+use shellindent_files::write_csv;
+use shellindent_theory::asymptotics::Constants;
+use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
+use shellindent_theory::onset::Onset;
+use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+use std::path::{Path, PathBuf};
+
+/// Reproduce the paper's figures 2, 3 and 4 (SVG, PNG and the CSV of every curve) and its
+/// table of constants (Markdown and JSON) from the theory.
+///
+/// fig2: L_I/ℓ_p and L_O/ℓ_p against Δ = δR/ℓ_p²; fig3: F/(pℓ_p²) against Δ with the stiffness
+/// k = F/(pRδ) in an inset; fig4: cross-sections ζ/δ against r/(δR)^{1/2} at Δ = 6.1, 15 and
+/// 90.3. Simulation points, where the paper shows them, come from --sim.
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "out/paper")]
+    pub out: PathBuf,
+    /// Simulation points to overlay: a CSV with the header `figure,label,x,y`, where figure
+    /// is fig2, fig3 or fig4 and x, y are in the figure's units.
+    #[arg(long, value_name = "FILE")]
+    pub sim: Option<PathBuf>,
+}
+
+fn slug(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect::<String>()
+        .split('-')
+        .filter(|p| !p.is_empty())
+        .collect::<Vec<_>>()
+        .join("-")
+}
+
+/// Write a figure as SVG and PNG, and each of its curves as CSV.
+fn write_figure(dir: &Path, name: &str, fig: &Figure, xh: &str, yh: &str) -> Result<Vec<PathBuf>> {
+    fig.check()?;
+    let mut written = vec![];
+    let svg = dir.join(format!("{name}.svg"));
+    write_svg(fig, &svg)?;
+    let png = dir.join(format!("{name}.png"));
+    write_png(fig, &png)?;
+    written.push(svg);
+    written.push(png);
+    let mut all: Vec<&Series> = fig.series.iter().collect();
+    if let Some(inset) = &fig.inset {
+        all.extend(inset.figure.series.iter());
+    }
+    for s in all {
+        let path = dir.join(format!("{name}_{}.csv", slug(&s.label)));
+        let rows: Vec<[f64; 2]> = s
+            .points
+            .iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|&(x, y)| [x, y])
+            .collect();
+        write_csv(&path, &[xh, yh], rows)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// What the figures and the table are drawn from.
+pub struct Theory {
+    /// The constants of the large-indentation limit.
+    pub consts: Constants,
+    /// The onset of wrinkling of the membrane shell.
+    pub onset: Onset,
+    /// The axisymmetric membrane shell at 61 depths 0.1 <= Δ <= 50, geometrically spaced.
+    pub axi: Vec<MembraneSolution>,
+    /// The tension-field model, and its solutions at 90 depths from just above the onset
+    /// to Δ = 1000.
+    pub ft_model: TensionField,
+    pub ft: Vec<TensionFieldSolution>,
+}
+
+/// The simulation points to overlay: today those of the `--sim` CSV.
+fn simulation_points(a: &PaperArgs) -> Result<Vec<overlay::SimPoint>> {
+    match &a.sim {
+        Some(p) => overlay::read_sim(p),
+        None => Ok(vec![]),
+    }
+}
+
+pub fn run(a: PaperArgs) -> Result<()> {
+    // Check everything we can before any work.
+    let sim = simulation_points(&a)?;
+    crate::output::prepare_folder(&a.out)?;
+
+    let progress = Progress::new("paper", 6);
+    let consts = Constants::compute();
+    let membrane = MembraneShell::default();
+    let onset = membrane.onset(1e-10)?;
+    progress.tick(1);
+    // The axisymmetric membrane shell: F and the compressive annulus.
+    let axi_deltas: Vec<f64> = (0..61)
+        .map(|i| 0.1 * (500.0f64).powf(i as f64 / 60.0))
+        .collect();
+    let axi: Vec<MembraneSolution> = membrane
+        .sweep(&axi_deltas)
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
+    progress.tick(2);
+    // The tension field from just above the onset to Δ = 1000.
+    let dc = onset.delta_c;
+    let ft_deltas: Vec<f64> = (0..90)
+        .map(|i| dc + 2e-3 * ((1000.0 - dc) / 2e-3f64).powf(i as f64 / 89.0))
+        .collect();
+    let ft_model = TensionField::default();
+    let ft: Vec<TensionFieldSolution> = ft_model
+        .sweep(&ft_deltas)
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
+    progress.tick(3);
+    let theory = Theory {
+        consts,
+        onset,
+        axi,
+        ft_model,
+        ft,
+    };
+    let mut written = vec![];
+    let fig2 = fig2::figure(&theory, &sim);
+    written.extend(write_figure(
+        &a.out,
+        "fig2",
+        &fig2,
+        "delta (dR/l_p^2)",
+        "L (l_p)",
+    )?);
+    progress.tick(4);
+    let fig3 = fig3::figure(&theory, &sim);
+    written.extend(write_figure(
+        &a.out,
+        "fig3",
+        &fig3,
+        "delta (dR/l_p^2)",
+        "F (p l_p^2)",
+    )?);
+    progress.tick(5);
+    let fig4 = fig4::figure(&theory, &sim)?;
+    written.extend(write_figure(
+        &a.out,
+        "fig4",
+        &fig4,
+        "r/(dR)^(1/2)",
+        "zeta/delta",
+    )?);
+    written.extend(table::write(&theory, &a.out)?);
+    progress.tick(6);
+    for w in &written {
+        crate::output::line(w.display())?;
+    }
+    Ok(())
+}

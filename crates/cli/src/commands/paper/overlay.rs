@@ -1,0 +1,81 @@
+//! The simulation points overlaid on the figures: read from the `--sim` CSV.
+
+use anyhow::{bail, Context, Result};
+use shellindent_figure::{Figure, MarkerShape, Series};
+use std::path::Path;
+
+/// A simulation point from `--sim`.
+pub struct SimPoint {
+    /// `fig2`, `fig3` or `fig4`.
+    pub figure: String,
+    /// The legend entry ("τ = 52.5").
+    pub label: String,
+    /// In the figure's units.
+    pub x: f64,
+    pub y: f64,
+}
+
+/// Reads the `--sim` CSV: the header `figure,label,x,y`, then one point a line.
+pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the simulation file {}", path.display()))?;
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or("").trim();
+    if header != "figure,label,x,y" {
+        bail!(
+            "{}: the first line must be the header figure,label,x,y (found {header:?})",
+            path.display()
+        );
+    }
+    let mut out = vec![];
+    for (i, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+        let parse = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
+        match (f.len(), f.get(2).and_then(|s| parse(s)), f.get(3).and_then(|s| parse(s))) {
+            (4, Some(x), Some(y)) if ["fig2", "fig3", "fig4"].contains(&f[0]) => out.push(SimPoint {
+                figure: f[0].to_string(),
+                label: f[1].to_string(),
+                x,
+                y,
+            }),
+            _ => bail!(
+                "{} line {}: expected figure (fig2|fig3|fig4),label,x,y with finite numbers, found {line:?}",
+                path.display(),
+                i + 2
+            ),
+        }
+    }
+    Ok(out)
+}
+
+/// Add the simulation series of one figure, one marker shape per label.
+pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
+    let mut labels: Vec<&str> = vec![];
+    for p in sim.iter().filter(|p| p.figure == figure) {
+        if !labels.contains(&p.label.as_str()) {
+            labels.push(&p.label);
+        }
+    }
+    let shapes = [
+        MarkerShape::Triangle,
+        MarkerShape::Square,
+        MarkerShape::Circle,
+        MarkerShape::Diamond,
+    ];
+    for (i, l) in labels.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = sim
+            .iter()
+            .filter(|p| p.figure == figure && p.label == *l)
+            .map(|p| (p.x, p.y))
+            .collect();
+        fig = fig.with_series(Series::markers(
+            format!("simulation {l}"),
+            pts,
+            shapes[i % 4],
+        ));
+    }
+    fig
+}
