@@ -262,7 +262,38 @@ if __name__ == "__main__":
     ap.add_argument("--constants", action="store_true", help="print asymptotic constants")
     ap.add_argument("--onset", action="store_true",
                     help="march down from Delta=3 towards Delta_c (consistency with ref_axisym)")
+    ap.add_argument("--near-onset", action="store_true",
+                    help="solve at each of --deltas (all in (Delta_c, 3.5]) by continuation from "
+                         "Delta = 3 in steps of at most 0.01, down for those below 3 and up for "
+                         "those above; one JSON line per depth, in the order of --deltas")
     args = ap.parse_args()
+    if args.near_onset:
+        m = FT(xi0=args.xi0, X=args.X, tol=args.tol)
+        xi, y, p = m.guess(3.0, F=4.46, C=0.376, LI=0.46, LO=0.88, ZI=-1.87, ZO=-1.05)
+        m.solve(3.0, xi, y, p, tol=1e-6)
+        m.solve(3.0, *resample(m, m.sol), list(m.sol.p))
+        start = m.sol
+        found = {}
+        for side in (sorted([d for d in args.deltas if d < 3.0], reverse=True),
+                     sorted([d for d in args.deltas if d >= 3.0])):
+            m.sol, m.Delta = start, 3.0
+            for T in side:
+                while m.Delta != T:
+                    D = m.Delta
+                    Dn = T if abs(T - D) <= 0.01 else D + 0.01 * np.sign(T - D)
+                    sol = m.sol
+                    xi, y = resample(m, sol)
+                    y[2] *= Dn / D
+                    y[5] *= Dn / D
+                    m.solve(Dn, xi, y, list(sol.p))
+                r = {k: (float(v) if not isinstance(v, int) else v) for k, v in m.result().items()}
+                r["width"] = r["L_O"] - r["L_I"]
+                r["min_sigma_tt_inner"], r["min_sigma_tt_outer"] = m.check_tension()
+                r.update({"xi0": args.xi0, "X": args.X, "tol": args.tol})
+                found[T] = r
+        for d in args.deltas:
+            print(json.dumps(found[d]), flush=True)
+        sys.exit(0)
     if args.constants:
         print(json.dumps({k: float(v) for k, v in asymptotes(1.0).items()}))
         sys.exit(0)

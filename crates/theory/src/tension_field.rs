@@ -47,13 +47,36 @@
 //!   C ln(L_O/L_I) = ∫_{L_I}^{L_O} (Z'²/2 − ρ Z') dρ,                              (closure)
 //! ```
 //!
-//! main text eq. (FTclosure) in dimensionless form (there `C/Y` and `r/R` mix the two
+//! main text eq. (8) (FTclosure) and the SI's eq. (dispcondition) ("The final condition") in dimensionless form (there `C/Y` and `r/R` mix the two
 //! notations), independent of ν. With `a = F/(2πC)` and `b = 1/(2C)`, `Z' = a + ρ − bρ²` and
 //! the integrand has the primitive `a²ρ/2 − ρ³/6 − abρ³/3 + b²ρ⁵/10`.
 //!
+//! # The closure as a mean (why the zero-width annulus is not a solution)
+//!
+//! As written, (closure) is satisfied by `L_I = L_O` for any state: both sides vanish. With
+//! `L_I = L_O = L` the other conditions reduce to an axisymmetric membrane solution with
+//! `Ψ'(L) = σ_θθ(L) = 0`, which exists at every Δ > Δ_c (the ends of the axisymmetric
+//! compressive zone), so the solver could — and near the onset did — return a wrinkled
+//! annulus of zero width. The condition imposed is therefore (closure) divided by
+//! `L_O − L_I`, both sides read as means over the annulus:
+//!
+//! ```text
+//!   C ⟨1/ρ⟩ = ⟨Z'²/2 − ρZ'⟩,   ⟨g⟩ = (L_O − L_I)⁻¹ ∫_{L_I}^{L_O} g dρ,          (mean closure)
+//! ```
+//!
+//! with `⟨1/ρ⟩ = 2 artanh(x)/(x(L_O + L_I))`, `x = (L_O − L_I)/(L_O + L_I)`, and the
+//! polynomial mean from `(L_O^k − L_I^k)/(L_O − L_I) = Σ_{j<k} L_I^j L_O^{k−1−j}`: no
+//! difference of nearly equal numbers, so it stays well conditioned as `L_O − L_I → 0`.
+//! For `L_O > L_I` it has exactly the roots of (closure). At `L_O = L_I = L` it becomes
+//! `C/L = Z'²/2 − LZ'`, and with `Ψ = C`, `Ψ' = 0` this is `Ψ'' = 0` in the tensile
+//! equation `Ψ'' = −Ψ'/ρ + Ψ/ρ² + Z' − Z'²/(2ρ)`: the hoop stress would have a double zero
+//! at `L`. That is the onset condition (σ_θθ of the axisymmetric shell touching zero at
+//! ρ_c, Δ = Δ_c); above the onset the zeros of σ_θθ are simple, so the zero-width state is
+//! no longer a root, and the annulus that grows out of ρ_c has width ∝ (Δ − Δ_c)^{1/2}.
+//!
 //! Boundary conditions (10 for 6 equations and 4 parameters): `Z(0) = −Δ`, the Föppl core
 //! condition at `t = 0`, `Ψ(L_I⁻) = C`, `σ_θθ(L_I⁻) = 0`, Z-continuity, `Ψ(L_O⁺) = C`,
-//! `Ψ'(L_O⁺) = 0`, the closure, and the two far-field conditions.
+//! `Ψ'(L_O⁺) = 0`, the mean closure, and the two far-field conditions.
 
 use crate::membrane::{far_field, MembraneShell, Profiles};
 use crate::point_load_core as core;
@@ -100,6 +123,34 @@ impl Annulus {
     pub fn closure(&self, l_i: f64, l_o: f64) -> f64 {
         self.c * (l_o / l_i).ln() - (self.closure_primitive(l_o) - self.closure_primitive(l_i))
     }
+    /// The closure as a mean over the annulus, [`Annulus::closure`]`/(L_O − L_I)`:
+    /// `C · ⟨1/ρ⟩ − ⟨Z'²/2 − ρZ'⟩` (see "The closure as a mean" in the module docs).
+    /// Both means are written without differences of nearly equal numbers, so the value is
+    /// accurate down to `L_O = L_I`, where it is the local condition `C/L − (Z'²/2 − LZ')`.
+    pub fn mean_closure(&self, l_i: f64, l_o: f64) -> f64 {
+        let (a, b) = self.ab();
+        // ⟨ρ^{k−1}⟩·k = (L_O^k − L_I^k)/(L_O − L_I) = Σ_{j<k} L_I^j L_O^{k−1−j}.
+        let (p, q) = (l_i, l_o);
+        let d3 = p * p + p * q + q * q;
+        let d5 = p.powi(4) + p.powi(3) * q + p * p * q * q + p * q.powi(3) + q.powi(4);
+        let integrand_mean = a * a / 2.0 - (1.0 / 6.0 + a * b / 3.0) * d3 + b * b / 10.0 * d5;
+        self.c * log_mean_inverse(l_i, l_o) - integrand_mean
+    }
+}
+
+/// `⟨1/ρ⟩ = ln(L_O/L_I)/(L_O − L_I) = 2 artanh(x)/(x (L_O + L_I))` with
+/// `x = (L_O − L_I)/(L_O + L_I)`; `artanh(x)/x = 1 + x²/3 + x⁴/5 + …` is evaluated by its
+/// series for small `|x|`, so there is no 0/0 at `L_O = L_I` (value `1/L`).
+fn log_mean_inverse(l_i: f64, l_o: f64) -> f64 {
+    let s = l_o + l_i;
+    let x = (l_o - l_i) / s;
+    let ratio = if x.abs() < 1e-4 {
+        let x2 = x * x;
+        1.0 + x2 / 3.0 + x2 * x2 / 5.0
+    } else {
+        x.atanh() / x
+    };
+    2.0 * ratio / s
 }
 
 /// The tension-field collocation problem at depth Δ.
@@ -169,7 +220,7 @@ impl MultipointProblem for TensionFieldProblem {
         g[4] = edge_o[0] - edge_i[0] - (ann.rise(l_o) - ann.rise(l_i));
         g[5] = edge_o[1] - c;
         g[6] = edge_o[2];
-        g[7] = ann.closure(l_i, l_o);
+        g[7] = ann.mean_closure(l_i, l_o);
         let ff = far_field(self.rho_inf, far[0], far[1], far[2], force);
         g[8] = ff[0];
         g[9] = ff[1];
@@ -561,6 +612,30 @@ mod tests {
         outer_rhs(rho, &y, force - 1e-6, &mut fm);
         for r in 0..3 {
             assert!(((fp[r] - fm[r]) / 2e-6 - df[r]).abs() < 1e-6);
+        }
+    }
+
+    /// The mean closure is the closure over the width where that is well conditioned, and
+    /// tends to the local condition `C/L − (Z'²/2 − LZ')` as the width closes, smoothly
+    /// (no cancellation: its error stays at round-off for widths down to 1e-14).
+    #[test]
+    fn mean_closure_is_the_closure_per_width_down_to_zero_width() {
+        let a = Annulus {
+            force: 4.0,
+            c: 0.35,
+        };
+        let (l_i, l_o) = (0.46, 0.78);
+        let quotient = a.closure(l_i, l_o) / (l_o - l_i);
+        assert!((a.mean_closure(l_i, l_o) - quotient).abs() < 1e-13 * quotient.abs().max(1.0));
+        let l = 0.5;
+        let z = a.slope(l);
+        let local = a.c / l - (z * z / 2.0 - l * z);
+        assert!((a.mean_closure(l, l) - local).abs() < 1e-14 * local.abs());
+        for w in [1e-2, 1e-4, 1e-6, 1e-10, 1e-14] {
+            let (p, q) = (l - w / 2.0, l + w / 2.0);
+            // Second-order in the width about the midpoint value.
+            let err = (a.mean_closure(p, q) - local).abs();
+            assert!(err < 10.0 * w * w + 1e-14, "width {w}: {err}");
         }
     }
 
