@@ -55,6 +55,7 @@ fn main() {
         }
         times.sort_by(f64::total_cmp);
         let median = times[times.len() / 2];
+        let min = times[0];
         match last {
             Some(Ok(sol)) => {
                 let (a, b) = sol.interpolant.domain();
@@ -63,8 +64,8 @@ fn main() {
                     .map(|x| (sol.eval(x)[0] - p.exact(x)).abs())
                     .fold(0.0, f64::max);
                 println!(
-                    "{{\"problem\": \"{}\", \"median_s\": {:e}, \"repeats\": {}, \"nodes\": {}, \"max_error\": {:e}, \"status\": \"{:?}\"}}",
-                    p.name(), median, times.len(), sol.stats.nodes, err, sol.status
+                    "{{\"problem\": \"{}\", \"median_s\": {:e}, \"min_s\": {:e}, \"repeats\": {}, \"nodes\": {}, \"max_error\": {:e}, \"status\": \"{:?}\"}}",
+                    p.name(), median, min, times.len(), sol.stats.nodes, err, sol.status
                 );
             }
             Some(Err(e)) => eprintln!("{}: {e}", p.name()),

@@ -42,7 +42,7 @@
 /// step by step),
 /// and the `n` pivot rows (`upper`, `n × width_i` per window, from `upper_offset[i]`).
 #[derive(Debug, Clone)]
-pub struct Factorization {
+pub struct WindowFactorization {
     n: usize,
     k: usize,
     m: usize,
@@ -128,7 +128,7 @@ impl Drop for BlockJacobian {
     }
 }
 
-impl Drop for Factorization {
+impl Drop for WindowFactorization {
     fn drop(&mut self) {
         crate::scratch::give(std::mem::take(&mut self.lower));
         crate::scratch::give(std::mem::take(&mut self.upper));
@@ -140,9 +140,43 @@ impl Drop for Factorization {
 pub struct Singular;
 
 /// Relative size below which a pivot counts as zero.
-const PIVOT_TOL: f64 = 1e-13;
+pub(crate) const PIVOT_TOL: f64 = 1e-13;
+
+/// A factorized collocation Jacobian: by windows of dense rows (the default), or by sparse
+/// rows ([`crate::sparse_elimination`]) when the blocks are large and mostly zeros.
+#[derive(Debug, Clone)]
+pub enum Factorization {
+    Windows(WindowFactorization),
+    Sparse(crate::sparse_elimination::SparseFactorization),
+}
+
+/// Block size from which sparse rows are considered, and the largest fraction of non-zeros
+/// in the collocation blocks for which they are used.
+const SPARSE_MIN_N: usize = 8;
+const SPARSE_MAX_DENSITY: f64 = 0.2;
 
 impl Factorization {
+    /// Factorize `J` by Gaussian elimination with partial pivoting, choosing the storage.
+    pub fn new(j: &BlockJacobian) -> Result<Self, Singular> {
+        use crate::sparse_elimination::SparseFactorization;
+        if j.n >= SPARSE_MIN_N && SparseFactorization::block_density(j) <= SPARSE_MAX_DENSITY {
+            SparseFactorization::new(j).map(Factorization::Sparse)
+        } else {
+            WindowFactorization::new(j).map(Factorization::Windows)
+        }
+    }
+
+    /// Solve `J z = rhs`, with `rhs` ordered as the rows of `J` (collocation rows, then the
+    /// boundary rows) and `z` as its unknowns (`y_0, …, y_{m-1}, p`).
+    pub fn solve(&self, rhs: &[f64]) -> Vec<f64> {
+        match self {
+            Factorization::Windows(f) => f.solve(rhs),
+            Factorization::Sparse(f) => f.solve(rhs),
+        }
+    }
+}
+
+impl WindowFactorization {
     /// Factorize `J` by windowed Gaussian elimination with partial pivoting.
     pub fn new(j: &BlockJacobian) -> Result<Self, Singular> {
         let (n, k, m) = (j.n, j.k, j.m);
@@ -167,6 +201,8 @@ impl Factorization {
         let mut w_store = crate::scratch::take(rows * full_width);
         let w_all = &mut w_store;
         let mut col_scale = vec![0.0; n];
+        let mut nz_rows: Vec<usize> = Vec::with_capacity(rows);
+        let mut nz_vals: Vec<f64> = Vec::with_capacity(rows);
         for i in 0..m - 1 {
             let has_next = i + 1 < m - 1;
             let width = n + if has_next { n } else { 0 } + nb;
@@ -221,26 +257,34 @@ impl Factorization {
                     }
                 }
                 let piv = w[col * rows + col];
-                // Multipliers, stored in `lower` and in the column below the pivot.
+                // Multipliers, stored in `lower`; the rank-one update then touches only the
+                // rows with a non-zero multiplier and the columns with a non-zero pivot-row
+                // entry, so sparse blocks cost their non-zeros, not the window's size.
+                nz_rows.clear();
+                nz_vals.clear();
                 for r in col + 1..rows {
                     let v = w[col * rows + r];
-                    let l = if v == 0.0 { 0.0 } else { v / piv };
-                    lower[col * rows + r] = l;
-                    w[col * rows + r] = l;
-                }
-                for c in col + 1..width {
-                    let u = w[c * rows + col];
-                    if u == 0.0 {
-                        continue;
-                    }
-                    let (left, right) = w.split_at_mut(c * rows);
-                    let lcol = &left[col * rows + col + 1..col * rows + rows];
-                    for (v, l) in right[col + 1..rows].iter_mut().zip(lcol) {
-                        *v -= l * u;
+                    if v == 0.0 {
+                        lower[col * rows + r] = 0.0;
+                    } else {
+                        let l = v / piv;
+                        lower[col * rows + r] = l;
+                        w[col * rows + r] = 0.0;
+                        nz_rows.push(r);
+                        nz_vals.push(l);
                     }
                 }
-                for r in col + 1..rows {
-                    w[col * rows + r] = 0.0;
+                if !nz_rows.is_empty() {
+                    for c in col + 1..width {
+                        let u = w[c * rows + col];
+                        if u == 0.0 {
+                            continue;
+                        }
+                        let column = &mut w[c * rows..(c + 1) * rows];
+                        for (&r, &l) in nz_rows.iter().zip(&nz_vals) {
+                            column[r] -= l * u;
+                        }
+                    }
                 }
             }
             // Carry the leftover rows to the next window.
@@ -317,7 +361,7 @@ impl Factorization {
                 }
             }
         }
-        Ok(Factorization {
+        Ok(WindowFactorization {
             n,
             k,
             m,
@@ -472,6 +516,65 @@ mod tests {
         for (a, b) in z.iter().zip(&z_true) {
             assert!((a - b).abs() < 1e-10);
         }
+    }
+
+    /// Random blocks with most entries zeroed, as in systems of weakly coupled components:
+    /// the sparse-row elimination, the dense windows and the true solution agree.
+    #[test]
+    fn sparse_rows_and_windows_agree_on_sparse_systems() {
+        use crate::sparse_elimination::SparseFactorization;
+        for &(n, k, m, keep) in &[
+            (8, 0, 5, 0.15),
+            (12, 2, 6, 0.1),
+            (20, 1, 4, 0.05),
+            (3, 1, 7, 0.5),
+        ] {
+            let mut j = random_jacobian(n, k, m, (n * 31 + m) as u64);
+            let mut g = Lcg(11);
+            for v in j.a.iter_mut().chain(j.c.iter_mut()).chain(j.p.iter_mut()) {
+                if g.next().abs() > keep {
+                    *v = 0.0;
+                }
+            }
+            // Keep the collocation rows regular: a strong diagonal in C_i.
+            for i in 0..m - 1 {
+                for r in 0..n {
+                    j.c[(i * n + r) * n + r] = 2.0;
+                    j.a[(i * n + r) * n + r] = -1.0;
+                }
+            }
+            let d = j.to_dense();
+            let z_true: Vec<f64> = (0..m * n + k).map(|_| g.next()).collect();
+            let rhs = dense_matvec(&d, &z_true);
+            let sparse = SparseFactorization::new(&j).expect("regular").solve(&rhs);
+            let windows = WindowFactorization::new(&j).expect("regular").solve(&rhs);
+            for ((a, b), t) in sparse.iter().zip(&windows).zip(&z_true) {
+                assert!((a - t).abs() < 1e-9, "n={n} k={k} m={m}: sparse {a} vs {t}");
+                assert!(
+                    (b - t).abs() < 1e-9,
+                    "n={n} k={k} m={m}: windows {b} vs {t}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sparse_rows_detect_a_singular_matrix() {
+        use crate::sparse_elimination::SparseFactorization;
+        // Two uncoupled copies of y' = 0 with periodic conditions: constants are a null space.
+        let (n, k, m) = (2, 0, 4);
+        let mut j = BlockJacobian::zeros(n, k, m);
+        for i in 0..m - 1 {
+            for r in 0..n {
+                j.a[(i * n + r) * n + r] = -1.0;
+                j.c[(i * n + r) * n + r] = 1.0;
+            }
+        }
+        for r in 0..n {
+            j.ba[r * n + r] = 1.0;
+            j.bb[r * n + r] = -1.0;
+        }
+        assert_eq!(SparseFactorization::new(&j).err(), Some(Singular));
     }
 
     #[test]

@@ -48,6 +48,7 @@ mod problem;
 pub mod reference_problems;
 mod scratch;
 mod solver;
+pub mod sparse_elimination;
 
 pub use interpolant::Interpolant;
 pub use problem::BvpProblem;
