@@ -6,7 +6,7 @@
 //! the same shape as `bench/scipy_bvp.py`, so that `bench/bvp.sh` can print the ratios.
 
 use shellindent_bvp::reference_problems as refp;
-use shellindent_bvp::{solve, Options};
+use shellindent_bvp::{solve, Method, Options};
 use std::time::Instant;
 
 fn main() {
@@ -14,6 +14,7 @@ fn main() {
     let mut repeat = 20usize;
     let mut tol = 1e-6;
     let mut only: Option<String> = None;
+    let mut method = Method::Lobatto4;
     let mut i = 1;
     while i < args.len() {
         match args[i].as_str() {
@@ -28,18 +29,33 @@ fn main() {
                 tol = args.get(i + 1).and_then(|v| v.parse().ok()).unwrap_or(tol);
                 i += 1;
             }
+            "--method" => {
+                method = match args.get(i + 1).map(String::as_str) {
+                    Some("lobatto4") => Method::Lobatto4,
+                    Some("mirk6") => Method::Mirk6,
+                    other => {
+                        eprintln!("bench: --method {other:?}: expected lobatto4 or mirk6");
+                        std::process::exit(2);
+                    }
+                };
+                i += 1;
+            }
             "--only" => {
                 only = args.get(i + 1).cloned();
                 i += 1;
             }
             other => {
-                eprintln!("bench: unknown argument {other:?} (accepted: --repeat N, --tol T, --only NAME)");
+                eprintln!("bench: unknown argument {other:?} (accepted: --repeat N, --tol T, --method lobatto4|mirk6, --only NAME)");
                 std::process::exit(2);
             }
         }
         i += 1;
     }
-    let opt = Options::with_tol(tol);
+    let opt = Options {
+        tol,
+        method,
+        ..Default::default()
+    };
     for p in refp::all() {
         if only.as_deref().is_some_and(|o| o != p.name()) {
             continue;

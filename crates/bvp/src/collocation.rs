@@ -148,6 +148,7 @@ fn left_multiply(a: &[f64], b: &mut [f64], n: usize, cols: usize) {
 }
 
 /// Residuals and intermediate values of the collocation system at one iterate.
+#[derive(Debug, Clone, Default)]
 pub struct Collocation {
     /// `F` at the nodes, `m × n`.
     pub f: Vec<f64>,
@@ -156,6 +157,9 @@ pub struct Collocation {
     pub f_mid: Vec<f64>,
     /// Collocation residuals `r_i`, `(m-1) × n`.
     pub res: Vec<f64>,
+    /// Sixth-order method only: the stages at `h/4` and `3h/4`, `(m-1) × 2 × n`.
+    pub y_q: Vec<f64>,
+    pub f_q: Vec<f64>,
 }
 
 /// Evaluate the collocation residuals.
@@ -170,6 +174,8 @@ pub fn residuals<P: BvpProblem + ?Sized>(
         y_mid: vec![],
         f_mid: vec![],
         res: vec![],
+        y_q: vec![],
+        f_q: vec![],
     };
     residuals_into(rhs, x, y, p, &mut col);
     col
@@ -194,6 +200,7 @@ pub fn residuals_into<P: BvpProblem + ?Sized>(
         y_mid,
         f_mid,
         res,
+        ..
     } = col;
     for i in 0..m {
         rhs.eval(x[i], &y[i * n..(i + 1) * n], p, &mut f[i * n..(i + 1) * n]);
@@ -293,7 +300,7 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
 
 /// `C = A B`, with `A` `r × q` and `B` `q × c`, row-major; zeros of `A` are skipped (the
 /// Jacobians of large systems are often sparse).
-fn matmul(a: &[f64], b: &[f64], out: &mut [f64], r: usize, q: usize, c: usize) {
+pub(crate) fn matmul(a: &[f64], b: &[f64], out: &mut [f64], r: usize, q: usize, c: usize) {
     out[..r * c].iter_mut().for_each(|v| *v = 0.0);
     for i in 0..r {
         let row = &mut out[i * c..(i + 1) * c];

@@ -1,22 +1,55 @@
-//! The C¹ piecewise-cubic (Hermite) solution that collocation produces.
+//! The C¹ piecewise-polynomial solution that collocation produces: the cubic Hermite of
+//! the fourth-order method, or the sixth-order interpolant of [`crate::mirk6`].
 
-/// A piecewise cubic Hermite interpolant through `(x_i, y_i, y'_i)`.
+/// A C¹ piecewise-polynomial interpolant through `(x_i, y_i, y'_i)`.
 ///
-/// Between nodes it is the cubic whose values and slopes match at both ends, the solution
-/// of the collocation method itself (fourth-order accurate in `y`, third in `y'`). Outside
-/// `[x_0, x_{m-1}]` the end cubics are extended.
+/// For the fourth-order method, between nodes it is the cubic whose values and slopes match
+/// at both ends, the solution of the collocation method itself (fourth-order accurate in `y`,
+/// third in `y'`). For the sixth-order method it is the corrected quintic of
+/// [`crate::mirk6`] (sixth order in `y`, fifth in `y'`). Outside `[x_0, x_{m-1}]` the end
+/// pieces are extended.
 #[derive(Debug, Clone)]
 pub struct Interpolant {
     x: Vec<f64>,
     y: Vec<f64>,
     yp: Vec<f64>,
     n: usize,
+    /// Sixth-order method only: `4n` numbers per interval (see [`crate::mirk6`]).
+    interior: Vec<f64>,
 }
 
 impl Interpolant {
-    /// From node-major values and slopes (`y[i * n + j]`).
+    /// The cubic Hermite interpolant, from node-major values and slopes (`y[i * n + j]`).
     pub fn new(x: Vec<f64>, y: Vec<f64>, yp: Vec<f64>, n: usize) -> Self {
-        Interpolant { x, y, yp, n }
+        Interpolant {
+            x,
+            y,
+            yp,
+            n,
+            interior: Vec::new(),
+        }
+    }
+
+    /// The sixth-order interpolant of [`crate::mirk6`].
+    pub(crate) fn sixth_order(
+        x: Vec<f64>,
+        y: Vec<f64>,
+        yp: Vec<f64>,
+        n: usize,
+        interior: Vec<f64>,
+    ) -> Self {
+        Interpolant {
+            x,
+            y,
+            yp,
+            n,
+            interior,
+        }
+    }
+
+    /// The slopes `y'` at the nodes, node-major.
+    pub fn node_slopes(&self) -> &[f64] {
+        &self.yp
     }
 
     /// Number of components.
@@ -42,6 +75,20 @@ impl Interpolant {
         let (x0, x1) = (self.x[i], self.x[i + 1]);
         let h = x1 - x0;
         let s = (t - x0) / h;
+        if !self.interior.is_empty() {
+            crate::mirk6::eval_sixth(
+                n,
+                h,
+                s,
+                &self.y[i * n..(i + 1) * n],
+                &self.yp[i * n..(i + 1) * n],
+                &self.yp[(i + 1) * n..(i + 2) * n],
+                &self.interior[i * 4 * n..(i + 1) * 4 * n],
+                y,
+                dy,
+            );
+            return;
+        }
         let s2 = s * s;
         let s3 = s2 * s;
         let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;

@@ -43,6 +43,7 @@
 pub mod almost_block_diagonal;
 pub mod collocation;
 mod interpolant;
+pub mod mirk6;
 pub mod multipoint;
 mod problem;
 pub mod reference_problems;
@@ -52,7 +53,7 @@ pub mod sparse_elimination;
 
 pub use interpolant::Interpolant;
 pub use problem::BvpProblem;
-pub use solver::{solve, Guess, Options, Solution, Stats, Status};
+pub use solver::{solve, Guess, Method, Options, Solution, Stats, Status};
 
 /// Bad input to [`solve`]: the problem was not attempted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

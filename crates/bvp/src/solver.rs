@@ -15,9 +15,35 @@
 //!    boundary residuals are below `bc_tol`.
 
 use crate::almost_block_diagonal::{BlockJacobian, Factorization};
-use crate::collocation::{jacobian_blocks, residuals, residuals_into, Boundary, Collocation, Rhs};
+use crate::collocation::{jacobian_blocks, residuals_into, Boundary, Collocation, Rhs};
 use crate::problem::BvpProblem;
 use crate::{BvpError, Interpolant};
+
+/// The discretization.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Three-stage Lobatto IIIA collocation with the C¹ cubic (fourth order; `bvp4c`,
+    /// scipy's `solve_bvp`): [`crate::collocation`].
+    #[default]
+    Lobatto4,
+    /// The sixth-order MIRK method of Cash & Singhal with a sixth-order C¹ interpolant
+    /// (BVP_SOLVER): [`crate::mirk6`].
+    Mirk6,
+}
+
+impl Method {
+    /// Order of the error in `y`, at the nodes and between them.
+    pub fn order(self) -> u32 {
+        match self {
+            Method::Lobatto4 => 4,
+            Method::Mirk6 => 6,
+        }
+    }
+    /// Order in `h` of the controlled residual (the defect of the interpolant).
+    pub fn residual_order(self) -> u32 {
+        self.order() - 1
+    }
+}
 
 /// Options of [`solve`]; [`Options::default`] matches scipy's defaults except `max_nodes`.
 #[derive(Debug, Clone)]
@@ -35,6 +61,8 @@ pub struct Options {
     /// `Converged` when Newton's method converged and the boundary residuals are below
     /// `bc_tol`, whatever the RMS residual.
     pub fixed_mesh: bool,
+    /// The discretization (default [`Method::Lobatto4`]).
+    pub method: Method,
 }
 
 impl Default for Options {
@@ -45,6 +73,7 @@ impl Default for Options {
             max_nodes: 100_000,
             max_rounds: 100,
             fixed_mesh: false,
+            method: Method::Lobatto4,
         }
     }
 }
@@ -110,8 +139,10 @@ pub struct Solution {
     pub p: Vec<f64>,
     /// RMS relative residual on each interval.
     pub rms_residuals: Vec<f64>,
-    /// The C¹ cubic solution, to evaluate anywhere on `[a, b]`.
+    /// The C¹ piecewise-polynomial solution, to evaluate anywhere on `[a, b]`.
     pub interpolant: Interpolant,
+    /// The discretization used.
+    pub method: Method,
 }
 
 impl Solution {
@@ -129,9 +160,11 @@ impl Solution {
     }
     /// A coarser mesh for the next solve of a continuation, so that meshes do not only grow:
     /// pairs of neighbouring intervals are merged while the estimate of the merged residual
-    /// stays below a twentieth of `tol`. The residual of the cubic scales like `h³`, so a merge
-    /// is estimated at 8 times the larger of the two; merging repeats on the merged mesh.
+    /// stays below a twentieth of `tol`. The residual scales like `h^q` (`q = 3` for the cubic,
+    /// 5 for the sixth-order method), so a merge is estimated at `2^q` times the larger of the
+    /// two; merging repeats on the merged mesh.
     pub fn coarsened_mesh(&self, tol: f64) -> Vec<f64> {
+        let growth = 2f64.powi(self.method.residual_order() as i32);
         let mut x = self.x.clone();
         let mut r = self.rms_residuals.clone();
         loop {
@@ -141,8 +174,8 @@ impl Solution {
             let mut i = 0;
             let mut merged = false;
             while i < r.len() {
-                if i + 1 < r.len() && 8.0 * r[i].max(r[i + 1]) < tol / 20.0 {
-                    nr.push(8.0 * r[i].max(r[i + 1]));
+                if i + 1 < r.len() && growth * r[i].max(r[i + 1]) < tol / 20.0 {
+                    nr.push(growth * r[i].max(r[i + 1]));
                     nx.push(x[i + 2]);
                     i += 2;
                     merged = true;
@@ -339,16 +372,26 @@ pub fn solve<P: BvpProblem + ?Sized>(
     let mut p = guess.p;
     let mut stats = Stats::default();
     let (status, message);
+    let method = opt.method;
     let mut rms;
-    let mut last_f;
+    let mut spline;
     loop {
         stats.rounds += 1;
-        let (outcome, col, bc_res) = newton(&rhs, &bc, &x, &mut y, &mut p, tol, bc_tol, &mut stats);
+        let (outcome, col, bc_res) = newton(
+            &rhs, &bc, method, &x, &mut y, &mut p, tol, bc_tol, &mut stats,
+        );
         let singular = outcome == Newton::Singular;
         stats.max_bc_residual = bc_res.iter().fold(0.0, |m, v| m.max(v.abs()));
-        let spline = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
-        rms = rms_residuals(&rhs, &spline, &x, &p, &col);
-        last_f = col.f;
+        match method {
+            Method::Lobatto4 => {
+                spline = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
+                rms = rms_residuals(&rhs, &spline, &x, &p, &col);
+            }
+            Method::Mirk6 => {
+                spline = crate::mirk6::interpolant(&rhs, &x, &y, &p, &col);
+                rms = crate::mirk6::rms_residuals(&rhs, &spline, &x, &p);
+            }
+        }
         stats.max_rms_residual = rms.iter().copied().fold(0.0, f64::max);
         if !stats.max_rms_residual.is_finite() {
             stats.max_rms_residual = f64::INFINITY;
@@ -444,17 +487,17 @@ pub fn solve<P: BvpProblem + ?Sized>(
     stats.nodes = x.len();
     stats.function_evaluations = rhs.fevals.get();
     stats.jacobian_evaluations = rhs.jevals.get();
-    let interpolant = Interpolant::new(x.clone(), y.clone(), last_f.clone(), n);
     Ok(Solution {
         status,
         message,
         stats,
-        yp: last_f,
+        yp: spline.node_slopes().to_vec(),
         x,
         y,
         p,
         rms_residuals: rms,
-        interpolant,
+        interpolant: spline,
+        method,
     })
 }
 
@@ -472,6 +515,7 @@ enum Newton {
 fn newton<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
     bc: &Boundary<'_, P>,
+    method: Method,
     x: &[f64],
     y: &mut Vec<f64>,
     p: &mut Vec<f64>,
@@ -492,7 +536,13 @@ fn newton<P: BvpProblem + ?Sized>(
     const TAU: f64 = 0.5;
     const TRIALS: usize = 4;
 
-    let mut col = residuals(rhs, x, y, p);
+    let mut col = Collocation::default();
+    let mut work = crate::mirk6::JacobianWork::default();
+    let residuals_into = |x: &[f64], y: &[f64], p: &[f64], col: &mut Collocation| match method {
+        Method::Lobatto4 => residuals_into(rhs, x, y, p, col),
+        Method::Mirk6 => crate::mirk6::residuals_into(rhs, x, y, p, col),
+    };
+    residuals_into(x, y, p, &mut col);
     let mut bres = bc.eval(&y[..n], &y[(m - 1) * n..], p);
     let mut jac = BlockJacobian::zeros(n, k, m);
     let mut lu: Option<Factorization> = None;
@@ -505,7 +555,12 @@ fn newton<P: BvpProblem + ?Sized>(
     for _ in 0..MAX_ITER {
         stats.newton_iterations += 1;
         if recompute {
-            jacobian_blocks(rhs, x, y, p, &col, &mut jac);
+            match method {
+                Method::Lobatto4 => jacobian_blocks(rhs, x, y, p, &col, &mut jac),
+                Method::Mirk6 => {
+                    crate::mirk6::jacobian_blocks(rhs, x, y, p, &col, &mut jac, &mut work)
+                }
+            }
             bc.jacobian(&y[..n], &y[(m - 1) * n..], p, &bres, &mut jac);
             jacobians += 1;
             stats.factorizations += 1;
@@ -530,7 +585,7 @@ fn newton<P: BvpProblem + ?Sized>(
             for (j, v) in p_new.iter_mut().enumerate() {
                 *v = p[j] - alpha * step[m * n + j];
             }
-            residuals_into(rhs, x, &y_new, &p_new, &mut col);
+            residuals_into(x, &y_new, &p_new, &mut col);
             bres = bc.eval(&y_new[..n], &y_new[(m - 1) * n..], &p_new);
             let r = stack(&col.res, &bres);
             step_new = fact.solve(&r);
