@@ -17,9 +17,10 @@ use crate::model::{Model, ModelSolution};
 use crate::roots::{brent_bracketed, RootError};
 use crate::TheoryError;
 
-/// Where the hoop stress of an axisymmetric model first vanishes.
+/// Where the hoop stress of an axisymmetric model first vanishes (of the membrane shell
+/// unless another solution type is named).
 #[derive(Debug, Clone)]
-pub struct Onset<S> {
+pub struct Onset<S = crate::membrane::MembraneSolution> {
     /// Δ_c.
     pub delta_c: f64,
     /// ρ_c = r_c/ℓ_p.
