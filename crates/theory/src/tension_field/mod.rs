@@ -78,12 +78,18 @@
 //! condition at `t = 0`, `Ψ(L_I⁻) = C`, `σ_θθ(L_I⁻) = 0`, Z-continuity, `Ψ(L_O⁺) = C`,
 //! `Ψ'(L_O⁺) = 0`, the mean closure, and the two far-field conditions.
 
+mod annulus;
+mod solution;
+
+pub use annulus::Annulus;
+pub use solution::TensionFieldSolution;
+
 use crate::membrane::{far_field, MembraneShell};
-use crate::model::{check_poisson, Control, Model, ModelSolution, Profiles};
+use crate::model::{check_poisson, Control, Model};
 use crate::point_load_core as core;
 use crate::TheoryError;
 use shellindent_bvp::multipoint::{Multipoint, MultipointProblem};
-use shellindent_bvp::{solve, Guess, Options, Solution, Stats};
+use shellindent_bvp::{solve, Guess, Options};
 use std::f64::consts::PI;
 
 /// The parameters' order in the collocation problem.
@@ -91,68 +97,6 @@ const F: usize = 0;
 const C: usize = 1;
 const LI: usize = 2;
 const LO: usize = 3;
-
-/// Explicit mean shape of the wrinkled annulus for force `force` and `c`: slope and the
-/// primitives needed for continuity, closure and the radial displacement.
-#[derive(Debug, Clone, Copy)]
-pub struct Annulus {
-    pub force: f64,
-    pub c: f64,
-}
-
-impl Annulus {
-    fn ab(&self) -> (f64, f64) {
-        (self.force / (2.0 * PI * self.c), 0.5 / self.c)
-    }
-    /// `Z'(ρ) = ρ − ρ²/(2C) + F/(2πC)`.
-    pub fn slope(&self, rho: f64) -> f64 {
-        let (a, b) = self.ab();
-        a + rho - b * rho * rho
-    }
-    /// `∫ Z' dρ` (a primitive).
-    pub fn rise(&self, rho: f64) -> f64 {
-        let (a, b) = self.ab();
-        a * rho + rho * rho / 2.0 - b * rho.powi(3) / 3.0
-    }
-    /// A primitive of the closure integrand `Z'²/2 − ρZ'`.
-    pub fn closure_primitive(&self, rho: f64) -> f64 {
-        let (a, b) = self.ab();
-        a * a * rho / 2.0 - rho.powi(3) / 6.0 - a * b * rho.powi(3) / 3.0
-            + b * b * rho.powi(5) / 10.0
-    }
-    /// `C ln(L_O/L_I) − ∫ (Z'²/2 − ρZ')`: zero when the radial displacement is continuous.
-    pub fn closure(&self, l_i: f64, l_o: f64) -> f64 {
-        self.c * (l_o / l_i).ln() - (self.closure_primitive(l_o) - self.closure_primitive(l_i))
-    }
-    /// The closure as a mean over the annulus, [`Annulus::closure`]`/(L_O − L_I)`:
-    /// `C · ⟨1/ρ⟩ − ⟨Z'²/2 − ρZ'⟩` (see "The closure as a mean" in the module docs).
-    /// Both means are written without differences of nearly equal numbers, so the value is
-    /// accurate down to `L_O = L_I`, where it is the local condition `C/L − (Z'²/2 − LZ')`.
-    pub fn mean_closure(&self, l_i: f64, l_o: f64) -> f64 {
-        let (a, b) = self.ab();
-        // ⟨ρ^{k−1}⟩·k = (L_O^k − L_I^k)/(L_O − L_I) = Σ_{j<k} L_I^j L_O^{k−1−j}.
-        let (p, q) = (l_i, l_o);
-        let d3 = p * p + p * q + q * q;
-        let d5 = p.powi(4) + p.powi(3) * q + p * p * q * q + p * q.powi(3) + q.powi(4);
-        let integrand_mean = a * a / 2.0 - (1.0 / 6.0 + a * b / 3.0) * d3 + b * b / 10.0 * d5;
-        self.c * log_mean_inverse(l_i, l_o) - integrand_mean
-    }
-}
-
-/// `⟨1/ρ⟩ = ln(L_O/L_I)/(L_O − L_I) = 2 artanh(x)/(x (L_O + L_I))` with
-/// `x = (L_O − L_I)/(L_O + L_I)`; `artanh(x)/x = 1 + x²/3 + x⁴/5 + …` is evaluated by its
-/// series for small `|x|`, so there is no 0/0 at `L_O = L_I` (value `1/L`).
-fn log_mean_inverse(l_i: f64, l_o: f64) -> f64 {
-    let s = l_o + l_i;
-    let x = (l_o - l_i) / s;
-    let ratio = if x.abs() < 1e-4 {
-        let x2 = x * x;
-        1.0 + x2 / 3.0 + x2 * x2 / 5.0
-    } else {
-        x.atanh() / x
-    };
-    2.0 * ratio / s
-}
 
 /// The tension-field collocation problem at depth Δ.
 pub struct TensionFieldProblem {
@@ -253,168 +197,6 @@ fn outer_jacobian(rho: f64, y: &[f64], force: f64, dy: &mut [f64], df: &mut [f64
     df[0] = dzp_df;
     df[1] = 0.0;
     df[2] = dq_dzp * dzp_df;
-}
-
-/// A solved wrinkled shell.
-#[derive(Debug, Clone)]
-pub struct TensionFieldSolution {
-    pub delta: f64,
-    pub force: f64,
-    /// `C`: Ψ in the annulus (σ_rr = C/ρ there).
-    pub c: f64,
-    pub l_inner: f64,
-    pub l_outer: f64,
-    pub rho_inf: f64,
-    /// Poisson's ratio ν of the model (it enters the radial displacement only).
-    pub nu: f64,
-    /// The stacked collocation solution (inner core in t, outer region in ρ, on s ∈ [0, 1]).
-    pub bvp: Solution,
-}
-
-impl TensionFieldSolution {
-    fn problem(&self) -> TensionFieldProblem {
-        TensionFieldProblem {
-            delta: self.delta,
-            rho_inf: self.rho_inf,
-        }
-    }
-    fn annulus(&self) -> Annulus {
-        Annulus {
-            force: self.force,
-            c: self.c,
-        }
-    }
-    /// `Z(L_I)`.
-    pub fn z_inner_edge(&self) -> f64 {
-        self.bvp.y[self.bvp.y.len() - 6]
-    }
-
-    /// `(Z, Z', Ψ, σ_rr, σ_θθ)` at ρ > 0 in any region (beyond ρ_∞ the exact far field).
-    pub fn state(&self, rho: f64) -> [f64; 5] {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        if rho <= self.l_inner {
-            let t = rho.powf(2.0 / 3.0);
-            crate::membrane::core_state(t, &mp.eval(&self.bvp, 0, t), self.force)
-        } else if rho <= self.l_outer {
-            let a = self.annulus();
-            [
-                self.mean_shape(rho),
-                a.slope(rho),
-                self.c,
-                self.c / rho,
-                0.0,
-            ]
-        } else if rho <= self.rho_inf {
-            let y = mp.eval(&self.bvp, 1, rho);
-            let mut f = [0.0; 3];
-            outer_rhs(rho, &y, self.force, &mut f);
-            [y[0], f[0], y[1], y[1] / rho, y[2]]
-        } else {
-            let psi = 0.5 * rho - self.force / (2.0 * PI * rho);
-            [
-                0.0,
-                0.0,
-                psi,
-                psi / rho,
-                0.5 + self.force / (2.0 * PI * rho * rho),
-            ]
-        }
-    }
-
-    /// The mean shape Z at any ρ ≥ 0.
-    pub fn mean_shape(&self, rho: f64) -> f64 {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        if rho <= self.l_inner {
-            mp.eval(&self.bvp, 0, rho.powf(2.0 / 3.0))[0]
-        } else if rho <= self.l_outer {
-            let a = self.annulus();
-            self.z_inner_edge() + a.rise(rho) - a.rise(self.l_inner)
-        } else if rho <= self.rho_inf {
-            mp.eval(&self.bvp, 1, rho)[0]
-        } else {
-            0.0
-        }
-    }
-
-    /// Profiles across the three regions: the core and outer meshes, and `annulus_points`
-    /// geometrically spaced points in the annulus, with the radial displacement for Poisson's
-    /// ratio ν. The radial displacement in the annulus is integrated from
-    /// `U_r' = C/ρ − Z'²/2 − Z` by the closed-form primitives.
-    pub fn profiles_with(&self, nu: f64, annulus_points: usize) -> Profiles {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        let mut p = Profiles::default();
-        let (tx, ty) = mp.region(&self.bvp, 0);
-        for (&t, y) in tx.iter().zip(&ty).skip(1) {
-            p.push_core(t, y, self.force, nu);
-        }
-        let a = self.annulus();
-        let (li, lo) = (self.l_inner, self.l_outer);
-        let zi = self.z_inner_edge();
-        let u_i = -nu * self.c - li * zi;
-        let (aa, bb) = a.ab();
-        // Primitives: ∫Z'²/2 and ∫Z.
-        let half_sq = |r: f64| {
-            0.5 * (aa * aa * r + r.powi(3) / 3.0 + bb * bb * r.powi(5) / 5.0 + aa * r * r
-                - 2.0 * aa * bb * r.powi(3) / 3.0
-                - bb * r.powi(4) / 2.0)
-        };
-        let int_z = |r: f64| {
-            (zi - a.rise(li)) * r + aa * r * r / 2.0 + r.powi(3) / 6.0 - bb * r.powi(4) / 12.0
-        };
-        for k in 1..annulus_points.max(2) {
-            let r = li * (lo / li).powf(k as f64 / annulus_points.max(2) as f64);
-            p.push(
-                r,
-                zi + a.rise(r) - a.rise(li),
-                a.slope(r),
-                self.c,
-                self.c / r,
-                0.0,
-                u_i + self.c * (r / li).ln() - (half_sq(r) - half_sq(li)) - (int_z(r) - int_z(li)),
-            );
-        }
-        let (rx, ry) = mp.region(&self.bvp, 1);
-        for (&r, y) in rx.iter().zip(&ry) {
-            let mut f = [0.0; 3];
-            outer_rhs(r, y, self.force, &mut f);
-            p.push(
-                r,
-                y[0],
-                f[0],
-                y[1],
-                y[1] / r,
-                y[2],
-                r * y[2] - nu * y[1] - r * y[0],
-            );
-        }
-        p
-    }
-
-    /// The smallest hoop stress in the inner and the outer tensile region, sampled on the
-    /// collocation meshes and between their nodes.
-    pub fn tensile_hoop_minimum(&self) -> (f64, f64) {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        let (mut inner, mut outer) = (f64::INFINITY, f64::INFINITY);
-        let (a0, b0) = mp.intervals(&self.bvp.p)[0];
-        for (i, w) in self.bvp.x.windows(2).enumerate() {
-            for q in 0..4 {
-                let s = w[0] + (w[1] - w[0]) * q as f64 / 4.0;
-                if i == 0 && q == 0 {
-                    continue;
-                }
-                let y = self.bvp.eval(s);
-                let t = a0 + s * (b0 - a0);
-                inner = inner.min(core::hoop_times_t(t, &y, self.force) / t);
-                // The outer region's Ψ' at the same s.
-                outer = outer.min(y[5]);
-            }
-        }
-        (inner, outer)
-    }
 }
 
 /// The tension-field model.
@@ -617,30 +399,6 @@ impl Model for TensionField {
     }
 }
 
-impl ModelSolution for TensionFieldSolution {
-    fn depth(&self) -> f64 {
-        self.delta
-    }
-    fn force(&self) -> f64 {
-        self.force
-    }
-    /// The profiles with 200 points in the annulus ([`Self::profiles_with`]).
-    fn profiles(&self) -> Profiles {
-        self.profiles_with(self.nu, 200)
-    }
-    /// σ_θθ = 0 in the annulus and is tensile outside it: the minimum is 0, at L_I.
-    fn hoop_minimum(&self) -> (f64, f64) {
-        (0.0, self.l_inner)
-    }
-    /// The wrinkled annulus `[L_I, L_O]`.
-    fn hoop_zone(&self) -> Option<(f64, f64)> {
-        Some((self.l_inner, self.l_outer))
-    }
-    fn stats(&self) -> &Stats {
-        &self.bvp.stats
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -670,44 +428,5 @@ mod tests {
         for r in 0..3 {
             assert!(((fp[r] - fm[r]) / 2e-6 - df[r]).abs() < 1e-6);
         }
-    }
-
-    /// The mean closure is the closure over the width where that is well conditioned, and
-    /// tends to the local condition `C/L − (Z'²/2 − LZ')` as the width closes, smoothly
-    /// (no cancellation: its error stays at round-off for widths down to 1e-14).
-    #[test]
-    fn mean_closure_is_the_closure_per_width_down_to_zero_width() {
-        let a = Annulus {
-            force: 4.0,
-            c: 0.35,
-        };
-        let (l_i, l_o) = (0.46, 0.78);
-        let quotient = a.closure(l_i, l_o) / (l_o - l_i);
-        assert!((a.mean_closure(l_i, l_o) - quotient).abs() < 1e-13 * quotient.abs().max(1.0));
-        let l = 0.5;
-        let z = a.slope(l);
-        let local = a.c / l - (z * z / 2.0 - l * z);
-        assert!((a.mean_closure(l, l) - local).abs() < 1e-14 * local.abs());
-        for w in [1e-2, 1e-4, 1e-6, 1e-10, 1e-14] {
-            let (p, q) = (l - w / 2.0, l + w / 2.0);
-            // Second-order in the width about the midpoint value.
-            let err = (a.mean_closure(p, q) - local).abs();
-            assert!(err < 10.0 * w * w + 1e-14, "width {w}: {err}");
-        }
-    }
-
-    /// The closed-form primitives against Simpson quadrature of their integrands.
-    #[test]
-    fn annulus_primitives_match_quadrature() {
-        let a = Annulus {
-            force: 12.0,
-            c: 1.3,
-        };
-        let (l0, l1) = (0.2, 3.1);
-        let simpson = |f: &dyn Fn(f64) -> f64| crate::quadrature::simpson(f, l0, l1, 2000);
-        let rise = simpson(&|r| a.slope(r));
-        assert!((rise - (a.rise(l1) - a.rise(l0))).abs() < 1e-10);
-        let clo = simpson(&|r| 0.5 * a.slope(r).powi(2) - r * a.slope(r));
-        assert!((clo - (a.closure_primitive(l1) - a.closure_primitive(l0))).abs() < 1e-9);
     }
 }
