@@ -33,7 +33,7 @@ enum Command {
     /// (SI "Analytical results in the limit of large indentations").
     Constants(commands::constants::ConstantsArgs),
     /// Energies of the wrinkled shell at depth Δ and the wrinkle number m* that minimises the
-    /// sub-dominant (stretching + bending) energy of the wrinkles (main text eq. 18).
+    /// sub-dominant (stretching + bending) energy of the wrinkles (main text eq. (17), the scaling of m).
     ///
     /// Energies in units of pℓ_p⁴/R (= pRδ² at Δ = 1).
     Wrinkles(commands::wrinkles::WrinklesArgs),

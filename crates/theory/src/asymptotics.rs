@@ -1,14 +1,14 @@
 //! The limit of large indentation, Δ ≫ 1 (SI section "Analytical results in the limit of
-//! large indentations"; main text eqs. FTout, FT_C, FTforcelaw, FTin, UniversalShape,
+//! large indentations"; main text eqs. (10) [FTout], (11) [FT_C], (12) [FTforcelaw], (13) [FTin], (14) [UniversalShape],
 //! FTUgas). Every constant is computed here from its defining equation.
 //!
 //! # The outer constants λ_O, μ and F/Δ
 //!
 //! With `ξ = ρ/Δ^{1/2}`, `C = μΔ^{1/2}`, `L_O = λΔ^{1/2}`, the annulus shape is
-//! `ω = Z/Δ = −1 + bξ + ξ²/2 − ξ³/(6μ)` with `b = F/(2πμΔ)` (SI eq. Z0Prof). The outer
+//! `ω = Z/Δ = −1 + bξ + ξ²/2 − ξ³/(6μ)` with `b = F/(2πμΔ)` (SI eq. (66) [Z0Prof]). The outer
 //! tensile region imposes `ω(λ) = ω'(λ) = 0` at leading order, which give
-//! `F/(2πΔ) = λ(λ − 2μ)/2` (SI eq. F) and `μ = 2λ³/[3(2 + λ²)]` (SI eq. mu). The closure
-//! condition loses its logarithm at leading order (SI eq. DispCancel):
+//! `F/(2πΔ) = λ(λ − 2μ)/2` (SI eq. (53) [F]) and `μ = 2λ³/[3(2 + λ²)]` (SI eq. (54) [mu]). The closure
+//! condition loses its logarithm at leading order (SI eq. (64) [DispCancel]):
 //! `∫_0^λ (ω'²/2 − ξω') dξ = 0`, which fixes λ. We solve that integral condition by Simpson
 //! quadrature and Brent's method ([`lambda_outer`]); the SI states that it reduces to
 //! `λ⁴ + 24λ² − 36 = 0`, whose root `λ = [6(√5 − 2)]^{1/2}` (the SI misprints it without the
@@ -28,11 +28,11 @@
 //! The root has `A < 0`, where `A^{-1/2} asinh A^{1/2}` is continued analytically: with
 //! `A = −β`, `A^{1/2} = i β^{1/2}` and `asinh(iβ^{1/2}) = i asin β^{1/2}`, so the term is
 //! `asin(β^{1/2})/β^{1/2}`, real for `0 < β < 1`. Then `λ_I = f² μ³ / [F/(2πΔ)]²`
-//! (SI eq. lamI).
+//! (SI eq. (55) [lamI]).
 //!
 //! # The gas work
 //!
-//! `U_gas = p ΔV = 2π p ∫ r |ζ̄| dr` (main text eq. FTUgas): in units of `p R δ²` it is
+//! `U_gas = p ΔV = 2π p ∫ r |ζ̄| dr` (main text eq. (19) [FTUgas]): in units of `p R δ²` it is
 //! `2π |∫_0^λ ξ ω dξ|`; mirror buckling (`ω = −1 + ξ²` on `ξ < 1`) gives `π/2`.
 
 use crate::quadrature::simpson;
@@ -49,12 +49,12 @@ fn root(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
         .x
 }
 
-/// `μ(λ) = 2λ³/[3(2 + λ²)]` (SI eq. mu).
+/// `μ(λ) = 2λ³/[3(2 + λ²)]` (SI eq. (54) [mu]).
 pub fn mu_of(lambda: f64) -> f64 {
     2.0 * lambda.powi(3) / (3.0 * (2.0 + lambda * lambda))
 }
 
-/// `F/(2πΔ) = λ(λ − 2μ)/2` (SI eq. F).
+/// `F/(2πΔ) = λ(λ − 2μ)/2` (SI eq. (53) [F]).
 pub fn force_factor(lambda: f64) -> f64 {
     let mu = mu_of(lambda);
     lambda * (lambda - 2.0 * mu) / 2.0
@@ -156,7 +156,7 @@ impl Constants {
     }
 }
 
-/// The asymptotes of the wrinkled shell at depth Δ (main text eqs. FTout, FTin, FT_C,
+/// The asymptotes of the wrinkled shell at depth Δ (main text eqs. (10) [FTout], (13) [FTin], (11) [FT_C],
 /// FTforcelaw): `(L_I, L_O, C, F)`.
 pub fn asymptotes(c: &Constants, delta: f64) -> (f64, f64, f64, f64) {
     (

@@ -10,7 +10,7 @@
 //! - [`Regime::Wrinkled`]: above the onset, the tension field ([`crate::tension_field`], main
 //!   text section "Tension field theory description of wrinkling");
 //! - [`Regime::Isometry`]: wrinkled, with F within 1 % of the wrinkly isometry's
-//!   `F = 1.99Δ` (main text eq. FTforcelaw; [`crate::asymptotics`]).
+//!   `F = 1.99Δ` (main text eq. (12) [FTforcelaw]; [`crate::asymptotics`]).
 //!
 //! # The onset and the models
 //!
@@ -129,7 +129,7 @@ pub struct ForceCurve {
     pub nu: f64,
     /// k(τ) = lim F/Δ as Δ → 0.
     pub linear_stiffness: f64,
-    /// lim F/Δ as Δ → ∞, 1.99 (main text eq. FTforcelaw).
+    /// lim F/Δ as Δ → ∞, 1.99 (main text eq. (12) [FTforcelaw]).
     pub wrinkled_stiffness: f64,
     /// The onset of wrinkling used for the regimes.
     pub onset: WrinklingOnset,
@@ -220,7 +220,7 @@ impl CurveSolver {
     }
 
     /// The warnings on the theory's validity for depths up to `delta_max`: τ not ≫ 1
-    /// (tension-field theory is τ = ∞), Δ not ≪ exp(τ²) (main text eq. Inequalities-regime:
+    /// (tension-field theory is τ = ∞), Δ not ≪ exp(τ²) (main text eq. (20) [Inequalities-regime]:
     /// the wrinkle energy is negligible only there).
     pub fn warnings(&self, delta_max: f64) -> Vec<String> {
         let tau = self.tau;
@@ -232,7 +232,7 @@ impl CurveSolver {
         }
         if tau * tau < 700.0 && delta_max > 0.01 * (tau * tau).exp() {
             w.push(format!(
-                "Δ up to {delta_max:.3e} is not ≪ exp(τ²) = {:.3e}: the wrinkle energy is not negligible (main text eq. 19)",
+                "Δ up to {delta_max:.3e} is not ≪ exp(τ²) = {:.3e}: the wrinkle energy is not negligible (main text eq. (20), 1 ≪ Δ ≪ exp(τ²))",
                 (tau * tau).exp()
             ));
         }

@@ -3,24 +3,24 @@
 //!
 //! Energies are in units of `p ℓ_p⁴/R` (which is `p R δ²` at Δ = 1; see [`crate::scales`]).
 //!
-//! - **Gas work** (main text eq. FTUgas): `U_gas = p ΔV = 2π p ∫ r |ζ̄| dr`, dimensionless
+//! - **Gas work** (main text eq. (19) [FTUgas]): `U_gas = p ΔV = 2π p ∫ r |ζ̄| dr`, dimensionless
 //!   `2π ∫ ρ (−Z) dρ` over the whole shell.
 //! - **Stretching** of the mean state: the change of the elastic energy
 //!   `π ∫ ρ (σ_rr ε_rr + σ_θθ ε_θθ) dρ` from the inflated state (σ = ½ isotropic, in units of
 //!   pR, strains in units of pR/Y): in the tensile regions `σ_rr² + σ_θθ² − 2νσ_rrσ_θθ`, in the
 //!   annulus `σ_rr ε_rr = (C/ρ)²`, minus the uniform state's `(1 − ν)/2`. The difference decays
 //!   like ρ⁻⁴ in the far field (`Ψ = ρ/2 − F/(2πρ)` there), so the integral converges.
-//!   The paper's estimate (eq. FTUelast) counts the annulus only, `π C² ln(L_O/L_I)`; both are
+//!   The paper's estimate (eq. (15) [FTUelast]) counts the annulus only, `π C² ln(L_O/L_I)`; both are
 //!   returned.
-//! - **Slaving** (main text eq. FTslaving; SI eqs. uslave and Slaving, derived here in the
+//! - **Slaving** (main text eq. (16) [FTslaving]; SI eqs. (72) [uslave] and (74) [Slaving], derived here in the
 //!   dimensionless variables): the hoop strain of the mean state is taken up by the wrinkles,
 //!   `(m²/4) f̃²/ρ² = −νC/ρ − Z − U_r/ρ` with `U_r` integrated across the annulus from its value
 //!   `−νC − L_O Z(L_O)` at `L_O`; hence
 //!   `m² f̃² = 4ρ [C ln(L_O/ρ) + ∫_ρ^{L_O} (ρZ' − Z'²/2) dρ]`, which vanishes at `L_O` and, by the
 //!   closure condition, at `L_I`.
-//! - **Sub-dominant energies** (SI eqs. Ustretch2 and the bending energy): with
+//! - **Sub-dominant energies** (SI eqs. (85) [Ustretch2] and the bending energy): with
 //!   `f̃² = A(ρ)/m²`, `A = m² f̃²`,
-//!   `U_s = (π/2) ∫ f̃² (1 − Z'')² ρ dρ = S/m²` (the term the SI keeps, eq. UstretchFinal;
+//!   `U_s = (π/2) ∫ f̃² (1 − Z'')² ρ dρ = S/m²` (the term the SI keeps, eq. (86) [UstretchFinal];
 //!   in the annulus `1 − Z'' = ρ/C`) and `U_b = (π/(2τ²)) m⁴ ∫ f̃²/ρ³ dρ = m² B` (from
 //!   `∇²ζ ≈ −m² f/r²` and `B/(pRℓ_p²) = τ⁻²`). Their sum is least at `m* = (S/B)^{1/4}`.
 //!   The SI's other stretching term `¼ f̃'² C/ρ` is left out as the SI does: it is
@@ -55,7 +55,7 @@ pub struct Energies {
     /// U_s and U_b at m*.
     pub stretch_at_optimum: f64,
     pub bend_at_optimum: f64,
-    /// m* / [τ^{1/2} (Δ²/ln Δ)^{1/4}], the prefactor of main text eq. (scaling-m).
+    /// m* / [τ^{1/2} (Δ²/ln Δ)^{1/4}], the prefactor of main text eq. (17) [scaling-m].
     pub scaling_prefactor: f64,
 }
 

@@ -1,4 +1,4 @@
-//! The axisymmetric membrane shell (τ = ∞): SI eqs. (fvk1:mem) and (fvk2:mem), with the
+//! The axisymmetric membrane shell (τ = ∞): SI eqs. (6) [fvk1:mem] and (7) [fvk2:mem], with the
 //! hoop stress free to turn compressive (the "perfectly axisymmetric" shell of Vella et al.
 //! 2011, the dotted and dash-dotted curves of the paper's figs. 2 and 3).
 //!
@@ -12,7 +12,7 @@
 //! ```
 //!
 //! Compatibility (fvk2:mem) is `ρ[(ρΨ)'/ρ]' = ρZ' − Z'²/2`. With the SI's `Φ = ρΨ`,
-//! `η = ρ²` (its eq. outerPhieqn), (1) and (fvk2:mem) become
+//! `η = ρ²` (its eq. (39) [outerPhieqn]), (1) and (7) [fvk2:mem] become
 //!
 //! ```text
 //!   dZ/dη = 1/2 + (F/π − η)/(4Φ),     d²Φ/dη² = (1/8)[1 − ((F/π − η)/(2Φ))²].     (2)
@@ -42,12 +42,12 @@
 //!
 //! Back in the physical variables: `ρ = t^{3/2}`, `Ψ = t^{1/2} W`, `σ_rr = Ψ/ρ = W/t`,
 //! `σ_θθ = Ψ' = (2U − W)/t`, `Z' = Z_t/(3t^{1/2}/2)` and
-//! `U_r = ρσ_θθ − νΨ − ρZ = t^{1/2}[2U − W − νW − tZ]` (SI eq. Utensile).
+//! `U_r = ρσ_θθ − νΨ − ρZ = t^{1/2}[2U − W − νW − tZ]` (SI eq. (59) [Utensile]).
 //!
 //! # The far field
 //!
 //! `Z = 0`, `Ψ₀ = ρ/2 − F/(2πρ)` is an exact solution of (1) and (fvk2:mem) (the SI's
-//! eq. chiOuter). About it, with `ψ̃ = Ψ − Ψ₀`, (fvk2:mem) integrates exactly to
+//! eq. (42) [chiOuter]). About it, with `ψ̃ = Ψ − Ψ₀`, (7) [fvk2:mem] integrates exactly to
 //! `ψ̃' + ψ̃/ρ − Z = ∫_ρ^∞ Z'²/(2ρ) dρ`, exponentially small, and (1) linearizes to
 //! `Z' = q ψ̃`, `q = 2ρ²/(ρ² − F/π)`, so that `ψ̃'' + ψ̃'/ρ − ψ̃/ρ² = q ψ̃`, whose decaying
 //! solution has `ψ̃'/ψ̃ = −√q − 1/(2ρ) + O(ρ⁻²)` (WKB). At the truncation radius ρ_∞ we

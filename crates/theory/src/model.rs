@@ -15,7 +15,7 @@
 //! (issue 12) or the linear regime (`F = k(τ)Δ`, [`crate::bending::linear_stiffness`])
 //! plugs in the same way: a solution is a state at a depth with its force and profiles.
 //!
-//! All quantities are dimensionless as in the SI (eq. ndim:p>0): Δ = δR/ℓ_p²,
+//! All quantities are dimensionless as in the SI (eq. (1) [ndim:p>0]): Δ = δR/ℓ_p²,
 //! F = f/(pℓ_p²), ρ = r/ℓ_p, stresses in units of pR.
 
 use crate::TheoryError;
@@ -170,7 +170,7 @@ pub trait ModelSolution: Clone {
     fn stats(&self) -> &Stats;
 }
 
-/// Profiles of a solution on its mesh: ρ, Z, Z', Ψ, σ_rr, σ_θθ, U_r (SI eq. Utensile).
+/// Profiles of a solution on its mesh: ρ, Z, Z', Ψ, σ_rr, σ_θθ, U_r (SI eq. (59) [Utensile]).
 /// Every column has the same length. The name of each column is the one used in CSV and
 /// JSON (σ_θθ is `sigma_tt` everywhere).
 #[derive(Debug, Clone, Default, serde::Serialize)]

@@ -178,7 +178,7 @@ mod tests {
         let s = Scales::new(Shell::PAPER).expect("physical");
         let d = 0.0123;
         assert!((s.depth_to_si(s.depth_to_dimensionless(d)) - d).abs() < 1e-15);
-        // Δ = E t δ/(p R²) (main text eq. woNDdefn).
+        // Δ = E t δ/(p R²) (main text eq. (3) [woNDdefn]).
         let sh = s.shell;
         let direct = sh.young * sh.thickness * d / (sh.pressure * sh.radius * sh.radius);
         assert!((s.depth_to_dimensionless(d) - direct).abs() < 1e-12 * direct);

@@ -3,85 +3,101 @@
 //! condition at small ρ₀ and the exact far field; its numbers in `bench/REFERENCE.md`,
 //! converged to ~1e-10).
 
+mod reference;
+
 use shellindent_theory::membrane::MembraneShell;
 use shellindent_theory::Model;
 
-/// (Δ, F) from `bench/REFERENCE.md`, section (B).
-const FORCES: [(f64, f64); 5] = [
-    (1.0, 1.10797200052),
-    (2.0, 2.66967567281),
-    (4.0, 6.40834579865),
-    (10.0, 19.8893193401),
-    (20.0, 45.3269846062),
-];
-
-#[test]
-fn force_matches_the_independent_computation() {
-    let m = MembraneShell::default();
-    let mut prev = None;
-    for (delta, force) in FORCES {
-        let s = m.solve_depth(delta, prev.as_ref()).expect("converges");
-        let rel = (s.force / force - 1.0).abs();
-        assert!(
-            rel < 1e-6,
-            "Δ = {delta}: F = {} vs {force} (rel {rel:e})",
-            s.force
-        );
-        prev = Some(s);
-    }
+/// Relative distance.
+fn rel(a: f64, b: f64) -> f64 {
+    (a / b - 1.0).abs()
 }
 
+/// F(Δ) at the depths of the reference (`F` of `bench/ref_axisym_default.json`).
+/// Measured at the default tol 1e-6: worst relative error 1.0e-9 (Δ = 1).
+#[test]
+fn force_matches_the_independent_computation() {
+    let r = reference::axisym();
+    let mut forces: Vec<(f64, f64)> = r["F"]
+        .as_object()
+        .expect("F is a table")
+        .iter()
+        .map(|(k, v)| (k.parse().expect("a depth"), v.as_f64().expect("a force")))
+        .collect();
+    forces.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(forces.len(), 5);
+    let m = MembraneShell::default();
+    let mut prev = None;
+    let mut worst: f64 = 0.0;
+    for (delta, force) in forces {
+        let s = m.solve_depth(delta, prev.as_ref()).expect("converges");
+        let e = rel(s.force, force);
+        eprintln!("Δ = {delta}: F = {} vs {force}, rel {e:.2e}", s.force);
+        worst = worst.max(e);
+        prev = Some(s);
+    }
+    assert!(worst < TOL_F, "worst relative error of F {worst:e}");
+}
+
+/// 3× the worst measured relative error of F at tol 1e-6 (see above).
+const TOL_F: f64 = 3.0 * TOL_F_MEASURED;
+const TOL_F_MEASURED: f64 = 1.0e-9;
+
+/// Δ_c, ρ_c, F_c against the reference (the paper prints Δ_c ≈ 2.52 and r_c ≈ 0.58 ℓ_p).
+/// Measured: relative errors 1.7e-9 (Δ_c), 6.3e-9 (ρ_c), 1.4e-9 (F_c); bounds 3× those.
 #[test]
 fn onset_matches_the_independent_computation() {
+    let r = reference::axisym();
     let o = MembraneShell::default().onset(1e-10).expect("converges");
-    // Δ_c = 2.51960731518, ρ_c = 0.5724518122, F_c = 3.57744574876 (scipy, another
-    // formulation); the paper prints Δ_c ≈ 2.52 and r_c ≈ 0.58 ℓ_p.
-    assert!(
-        (o.delta_c / 2.51960731518 - 1.0).abs() < 1e-6,
-        "Δ_c = {}",
-        o.delta_c
-    );
-    assert!(
-        (o.rho_c / 0.5724518122 - 1.0).abs() < 1e-6,
-        "ρ_c = {}",
-        o.rho_c
-    );
-    assert!(
-        (o.force_c / 3.57744574876 - 1.0).abs() < 1e-6,
-        "F_c = {}",
-        o.force_c
-    );
+    let errs = [
+        rel(o.delta_c, reference::num(&r, "Delta_c")),
+        rel(o.rho_c, reference::num(&r, "rho_c")),
+        rel(o.force_c, reference::num(&r, "F_c")),
+    ];
+    eprintln!("onset: rel errors Δ_c, ρ_c, F_c = {errs:?}");
+    assert!(errs[0] < 5e-9, "Δ_c = {}: {errs:?}", o.delta_c);
+    assert!(errs[1] < 2e-8 && errs[2] < 4e-9, "{errs:?}");
     assert!((o.delta_c - 2.52).abs() < 0.005);
 }
 
+/// The ends of the compressive annulus at Δ = 4 and 10 (`annulus_4`, `annulus_10`), and the
+/// minimum hoop stress with where it sits (`min_sigma_tt_4`, `min_sigma_tt_10`: ρ, σ_θθ).
+/// Measured relative errors: ends 9.9e-10, minimum 1.7e-9, its place 7.4e-8 (a minimum's
+/// place is conditioned like the square root of its value's error); bounds 3× those.
 #[test]
 fn compressive_annulus_matches_the_independent_computation() {
+    let r = reference::axisym();
     let m = MembraneShell::default();
     let s4 = m.solve_depth(4.0, None).expect("converges");
     let s10 = m.solve_depth(10.0, Some(&s4)).expect("converges");
-    for (s, (r1, r2)) in [
-        (s4, (0.4659260573, 1.2387546642)),
-        (s10, (0.6517701673, 2.5105235547)),
-    ] {
+    let mut worst = [0.0f64; 3];
+    for (s, tag) in [(s4, "4"), (s10, "10")] {
+        let (r1, r2) = reference::pair(&r, &format!("annulus_{tag}"));
+        let (rho_min, hoop_min) = reference::pair(&r, &format!("min_sigma_tt_{tag}"));
         let (a, b) = s.compressive_zone().expect("compressed");
-        assert!(
-            (a / r1 - 1.0).abs() < 1e-6 && (b / r2 - 1.0).abs() < 1e-6,
-            "[{a}, {b}]"
-        );
+        let (h, at) = s.hoop_minimum();
+        let errs = [rel(a, r1), rel(b, r2), rel(h, hoop_min), rel(at, rho_min)];
+        eprintln!("Δ = {tag}: annulus [{a}, {b}], min σ_θθ {h} at {at}: rel errors {errs:?}");
+        worst[0] = worst[0].max(errs[0]).max(errs[1]);
+        worst[1] = worst[1].max(errs[2]);
+        worst[2] = worst[2].max(errs[3]);
     }
+    assert!(
+        worst[0] < 3e-9 && worst[1] < 5e-9 && worst[2] < 2.2e-7,
+        "worst relative errors (ends, minimum, its place) {worst:?}"
+    );
 }
 
 /// Stresses and deflection at given radii against the scipy profiles
 /// (`bench/ref_axisym_profile.jsonl`, same computation as above).
 #[test]
 fn profiles_match_the_independent_computation() {
-    let text = include_str!("../../../bench/ref_axisym_profile.jsonl");
     let m = MembraneShell::default();
     let mut checked = 0;
+    let mut worst: f64 = 0.0;
     let mut cache: Option<shellindent_theory::membrane::MembraneSolution> = None;
-    for line in text.lines().filter(|l| !l.trim().is_empty()) {
-        let v: serde_json::Value = serde_json::from_str(line).expect("valid JSON line");
-        let get = |k: &str| v[k].as_f64().expect("number");
+    for v in reference::lines("ref_axisym_profile.jsonl") {
+        let get = |k: &str| reference::num(&v, k);
         let delta = get("Delta");
         if cache.as_ref().map(|s| s.delta != delta).unwrap_or(true) {
             cache = Some(m.solve_depth(delta, cache.as_ref()).expect("converges"));
@@ -94,13 +110,59 @@ fn profiles_match_the_independent_computation() {
             (st[3], get("sigma_rr"), "σ_rr"),
             (st[4], get("sigma_tt"), "σ_θθ"),
         ] {
+            let e = (got - want).abs() / (1.0 + want.abs());
+            worst = worst.max(e);
             assert!(
-                (got - want).abs() < 1e-6 * (1.0 + want.abs()),
+                e < TOL_PROFILE,
                 "Δ = {delta}, ρ = {}: {what} = {got} vs {want}",
                 get("rho")
             );
         }
         checked += 1;
     }
+    eprintln!("profiles: worst error {worst:.2e} over {checked} points");
     assert!(checked >= 9, "{checked} points");
 }
+
+/// 3× the worst measured error of the profiles at tol 1e-6 (1.0e-8, relative to 1 + |value|).
+const TOL_PROFILE: f64 = 3.0 * TOL_PROFILE_MEASURED;
+const TOL_PROFILE_MEASURED: f64 = 1.0e-8;
+
+/// Convergence study: the error of F(Δ = 4) against the reference as the solver tolerance
+/// is tightened from 1e-3 to 1e-6 falls like a power of tol; the observed exponent
+/// (least squares in log–log) is asserted. The fast check of the default run is
+/// `force_matches_the_independent_computation`.
+#[test]
+#[ignore = "convergence study (run with --ignored --nocapture)"]
+fn force_error_falls_with_the_tolerance_at_the_observed_order() {
+    let want = reference::num(&reference::axisym()["F"], "4");
+    let tols = [1e-3, 1e-4, 1e-5, 1e-6];
+    let mut pts = vec![];
+    for tol in tols {
+        let m = MembraneShell {
+            tol,
+            ..MembraneShell::default()
+        };
+        let s = m.solve_depth(4.0, None).expect("converges");
+        let e = rel(s.force, want);
+        eprintln!(
+            "tol {tol:.0e}: F = {}, rel error {e:.3e}, nodes {}",
+            s.force, s.bvp.stats.nodes
+        );
+        pts.push((tol.ln(), e.ln()));
+    }
+    let n = pts.len() as f64;
+    let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    eprintln!("observed order of the error in tol: {slope:.3}");
+    assert!(
+        (ORDER_MEASURED - 0.25..ORDER_MEASURED + 0.25).contains(&slope),
+        "order {slope}"
+    );
+}
+
+/// The exponent measured by the study above: 1.153 (errors 1.5e-6, 5.7e-7, 2.0e-8, 6.7e-10
+/// at tol 1e-3 … 1e-6).
+const ORDER_MEASURED: f64 = 1.15;

@@ -37,7 +37,12 @@ fn gas_work_is_the_force_potential_at_large_depth() {
         );
         last = (mismatch, distance);
     }
-    assert!(last.0 < 1e-3 && last.1 < 0.01, "{last:?}");
+    eprintln!(
+        "gas work at Δ = 3000: |dU/dΔ / F − 1| = {:.3e}, |U/Δ² / 0.995 − 1| = {:.3e}",
+        last.0, last.1
+    );
+    // Measured 3.2e-4 and 1.8e-3 at Δ = 3000.
+    assert!(last.0 < 1e-3 && last.1 < 5e-3, "{last:?}");
 }
 
 /// The wrinkle amplitude vanishes at both edges of the annulus, is positive inside, and
@@ -64,6 +69,8 @@ fn slaving_condition_has_the_right_zeros_and_limit() {
     }
     // At Δ = 1e4, L_O is still 0.5 % short of its limit (tests/tension_field.rs), and
     // ln[ξ²(1 − ξ²)²] has slope up to 7 in ln ξ on (0.2, 0.8): a few per cent remain.
+    eprintln!("slaving at Δ = 1e4: worst relative distance to the SI form {last:.3e}");
+    // Measured 1.6e-2.
     assert!(last < 0.05, "{last}");
 }
 
@@ -82,6 +89,8 @@ fn wrinkle_number_follows_the_scaling_law() {
     let (lo, hi) = pref
         .iter()
         .fold((f64::INFINITY, 0.0f64), |a, &p| (a.0.min(p), a.1.max(p)));
+    eprintln!("wrinkle number prefactors {pref:?}: max/min {:.4}", hi / lo);
+    // Measured 1.116 (prefactors 0.822, 0.917, 0.896, 0.875).
     assert!(hi / lo < 1.15, "prefactors {pref:?}");
     // At the optimum the two sub-dominant energies are equal (U ∝ S/m² + B m²).
     for x in &e {
@@ -114,5 +123,7 @@ fn stretching_energy_approaches_the_annulus_estimate() {
         last = gap;
         last_asym = gap_asym;
     }
+    eprintln!("stretching at Δ = 1e4: {last:.3e} from the annulus estimate, {last_asym:.3e} from its large-Δ form");
+    // Measured 4.3e-2 and 3.4e-2 at Δ = 1e4 (the approach is logarithmic).
     assert!(last < 0.06 && last_asym < 0.05, "{last}, {last_asym}");
 }

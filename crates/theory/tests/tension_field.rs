@@ -3,65 +3,51 @@
 //! `bench/REFERENCE.md`), the onset of the axisymmetric model, the large-Δ asymptotes of
 //! the SI, and the continuity of the radial displacement integrated numerically.
 
+mod reference;
+
 use shellindent_theory::asymptotics::{asymptotes, Constants};
 use shellindent_theory::membrane::MembraneShell;
 use shellindent_theory::quadrature::simpson;
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
 use shellindent_theory::Model;
 
-/// (Δ, F, C, L_I, L_O) from `bench/REFERENCE.md`, section (D).
-const REFERENCE: [(f64, f64, f64, f64, f64); 4] = [
-    (
-        3.0,
-        4.44612429255,
-        0.377553586483,
-        0.420560505848,
-        0.910434262316,
-    ),
-    (
-        5.0,
-        8.17348183336,
-        0.540351631543,
-        0.324440053283,
-        1.62359402872,
-    ),
-    (
-        10.0,
-        17.7956632315,
-        0.851996168722,
-        0.258164173834,
-        2.80620065464,
-    ),
-    (
-        100.0,
-        195.956785145,
-        3.17276518276,
-        0.108231112803,
-        11.1452929724,
-    ),
-];
-
 fn rel(a: f64, b: f64) -> f64 {
     (a / b - 1.0).abs()
 }
 
+/// F, C, L_I, L_O at Δ = 3, 5, 10, 100, 1000 against `bench/ref_ft_default.jsonl`
+/// (`bench/ref_ft.py`, tol 1e-8; REFERENCE.md section D). Measured at the default tol
+/// 1e-6: worst relative error 1.5e-10 (L_I at Δ = 3).
 #[test]
 fn matches_the_independent_computation() {
     let ft = TensionField::default();
     let mut prev: Option<TensionFieldSolution> = None;
-    for (d, f, c, li, lo) in REFERENCE {
+    let refs = reference::lines("ref_ft_default.jsonl");
+    assert!(refs.len() >= 4);
+    let mut worst: f64 = 0.0;
+    for r in &refs {
+        let d = reference::num(r, "Delta");
         let s = ft.solve_depth(d, prev.as_ref()).expect("converges");
-        for (got, want, what) in [
-            (s.force, f, "F"),
-            (s.c, c, "C"),
-            (s.l_inner, li, "L_I"),
-            (s.l_outer, lo, "L_O"),
+        for (got, key) in [
+            (s.force, "F"),
+            (s.c, "C"),
+            (s.l_inner, "L_I"),
+            (s.l_outer, "L_O"),
         ] {
-            assert!(rel(got, want) < 1e-6, "Δ = {d}: {what} = {got} vs {want}");
+            let want = reference::num(r, key);
+            let e = rel(got, want);
+            eprintln!("Δ = {d}: {key} = {got} vs {want}, rel {e:.2e}");
+            worst = worst.max(e);
+            assert!(e < TOL_FT, "Δ = {d}: {key} = {got} vs {want}");
         }
         prev = Some(s);
     }
+    eprintln!("tension field: worst relative error {worst:.2e}");
 }
+
+/// 3× the worst measured relative error at tol 1e-6.
+const TOL_FT: f64 = 3.0 * TOL_FT_MEASURED;
+const TOL_FT_MEASURED: f64 = 1.5e-10;
 
 /// Radial displacement: the tensile regions give u_r = ρΨ' − νΨ − ρZ; across the annulus
 /// it is integrated here by Simpson's rule from u_r' = C/ρ − Z'²/2 − Z (SI eq. Uwrink),
@@ -180,11 +166,17 @@ fn approaches_the_large_indentation_asymptotes() {
                 "Δ = {d}: not approaching ({err:?} after {prev_err:?})"
             );
         }
-        if *d == 1000.0 {
-            assert!(err.iter().all(|&e| e < 0.02), "Δ = 1e3: {err:?}");
-        }
-        if *d == 10000.0 {
-            assert!(err.iter().all(|&e| e < 0.01), "Δ = 1e4: {err:?}");
+        // Measured distances (L_O, L_I, F, C): 1.67e-2, 1.17e-2, 1.94e-3, 5.19e-3 at Δ = 1e3
+        // and 4.76e-3, 1.56e-3, 2.34e-4, 6.76e-4 at Δ = 1e4; bounds 2× those.
+        let bound = match *d as i64 {
+            1000 => Some([3.4e-2, 2.4e-2, 3.9e-3, 1.04e-2]),
+            10000 => Some([9.6e-3, 3.2e-3, 4.7e-4, 1.36e-3]),
+            _ => None,
+        };
+        if let Some(b) = bound {
+            for k in 0..4 {
+                assert!(err[k] < b[k], "Δ = {d}: {err:?} vs bounds {b:?}");
+            }
         }
         prev_err = err;
     }

@@ -1,7 +1,7 @@
 //! The equations of the shell with bending as they are solved: the first-order system in
 //! `s = ln ρ` with the stresses carried as deviations from the membrane far field, the core
 //! (plate) conditions at ρ₀ and the far-field conditions at ρ∞, all derived in the
-//! documentation of [`super`] from SI eqs. (fvk1:p>0) and (fvk2:p>0) (SI section "Governing
+//! documentation of [`super`] from SI eqs. (2) [fvk1:p>0] and (3) [fvk2:p>0] (SI section "Governing
 //! equations", its second and third displayed equations).
 
 use crate::model::Control;

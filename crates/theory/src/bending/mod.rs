@@ -2,7 +2,7 @@
 //!
 //! # Equations
 //!
-//! The dimensionless shallow-shell equations of the SI, eqs. (fvk1:p>0) and (fvk2:p>0)
+//! The dimensionless shallow-shell equations of the SI, eqs. (2) [fvk1:p>0] and (3) [fvk2:p>0]
 //! (ρ = r/ℓ_p, Z = Rζ/ℓ_p², Ψ = ψ/(pRℓ_p), F = f/(pℓ_p²), Δ = δR/ℓ_p²):
 //!
 //! ```text
@@ -58,7 +58,7 @@
 //!
 //! imposed at ρ₀ with M = M(ρ₀) (neglected terms are O(τ²ρ₀²(1 + P)) relative, below
 //! rounding). They carry `Z(0) = −Δ`, `Z'(0) = 0` and regularity of Ψ. The radial
-//! displacement `u_r = ρ(Q − νP − Z)` (SI eq. (Utensile)) then vanishes at 0 for every ν,
+//! displacement `u_r = ρ(Q − νP − Z)` (SI eq. (59) [Utensile]) then vanishes at 0 for every ν,
 //! because P, Q and Z are finite there: the homogeneous solutions of the Ψ-equation are ρ and
 //! 1/ρ, and the 1/ρ one (P = −Q = A/ρ², ρΨ' − νΨ = −(1 + ν)A/ρ) is exactly what regularity
 //! (D → 0) excludes. So ν enters only u_r, never F(Δ).
@@ -157,7 +157,7 @@ pub struct BendingSolution {
     /// Truncation radius used.
     pub rho_inf: f64,
     /// ρ, Z = Rζ/ℓ_p², Z', Ψ = ρσ_rr, σ_rr, σ_θθ (in units of pR) and
-    /// U_r = ρ(Ψ' − νΨ/ρ − Z) (SI eq. Utensile) on the mesh, the limits at ρ = 0 first.
+    /// U_r = ρ(Ψ' − νΨ/ρ − Z) (SI eq. (59) [Utensile]) on the mesh, the limits at ρ = 0 first.
     pub profile: Profiles,
     /// Minimum of σ_θθ over ρ and where it is attained.
     pub min_hoop_stress: f64,
@@ -348,7 +348,7 @@ impl Model for BendingShell {
     }
 
     /// Solve at prescribed depth Δ > 0 (the unknown is F) or force F > 0 (the unknown is
-    /// Δ), SI eqs. (fvk1:p>0), (fvk2:p>0).
+    /// Δ), SI eqs. (2) [fvk1:p>0], (3) [fvk2:p>0].
     ///
     /// `guess`: a previous solution (any Δ, same or other τ) for continuation; without one,
     /// or when the direct solve fails, the depth is reached by a continuation ladder (and a

@@ -1,7 +1,7 @@
 //! The wrinkled annulus `L_I < ρ < L_O` of the tension field in closed form: σ_θθ = 0,
-//! Ψ = C (SI eq. WrinkledSrr), the slope from vertical force balance (SI eq. WrinkledFB,
-//! main text eq. FTzeta differentiated), the primitives for Z-continuity and the closure
-//! condition (main text eq. FTclosure; derived in [`super`]).
+//! Ψ = C (SI eq. (9) [WrinkledSrr]), the slope from vertical force balance (SI eq. (10) [WrinkledFB],
+//! main text eq. (5) [FTzeta] differentiated), the primitives for Z-continuity and the closure
+//! condition (main text eq. (8) [FTclosure]; derived in [`super`]).
 
 use std::f64::consts::PI;
 

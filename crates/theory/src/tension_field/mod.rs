@@ -7,9 +7,9 @@
 //! - **Inner tensile core** `0 < ρ < L_I`: the membrane equations with the point force, in
 //!   the regular variables `t = ρ^{2/3}`, `(Z, W, U)` of [`crate::membrane`].
 //! - **Wrinkled annulus** `L_I < ρ < L_O`: the hoop stress has collapsed, `σ_θθ = 0`, so
-//!   `Ψ = C` (SI eq. WrinkledSrr) and vertical force balance, integrated as in the tensile
+//!   `Ψ = C` (SI eq. (9) [WrinkledSrr]) and vertical force balance, integrated as in the tensile
 //!   regions (`ρΨ − ΨZ' = ρ²/2 − F/2π`), is explicit:
-//!   `Z' = ρ − ρ²/(2C) + F/(2πC)`, which is main text eq. (FTzeta) differentiated. No
+//!   `Z' = ρ − ρ²/(2C) + F/(2πC)`, which is main text eq. (5) [FTzeta] differentiated. No
 //!   equation is integrated numerically there.
 //! - **Outer tensile region** `ρ > L_O`: the membrane equations in ρ, `y = (Z, Ψ, Ψ')`,
 //!   out to the asymptotic far-field conditions of [`crate::membrane`] at `ρ_∞`.
@@ -23,8 +23,8 @@
 //! Continuity of `Z` across the annulus reads `Z(L_O) − Z(L_I) = ∫_{L_I}^{L_O} Z' dρ`.
 //!
 //! Continuity of the radial displacement gives the last condition (SI "The final
-//! condition"; derived here in the dimensionless variables of SI eq. ndim:p>0). The strains
-//! (SI eqs. epsrr, epsqq) are, with `U_r = u_r Y/(pRℓ_p)` (see [`crate::scales`]),
+//! condition"; derived here in the dimensionless variables of SI eq. (1) [ndim:p>0]). The strains
+//! (SI eqs. (56) [epsrr], (57) [epsqq]) are, with `U_r = u_r Y/(pRℓ_p)` (see [`crate::scales`]),
 //!
 //! ```text
 //!   ε_rr Y/(pR) = U_r' + Z'²/2 + Z = σ_rr − νσ_θθ,
@@ -47,7 +47,7 @@
 //!   C ln(L_O/L_I) = ∫_{L_I}^{L_O} (Z'²/2 − ρ Z') dρ,                              (closure)
 //! ```
 //!
-//! main text eq. (8) (FTclosure) and the SI's eq. (dispcondition) ("The final condition") in dimensionless form (there `C/Y` and `r/R` mix the two
+//! main text eq. (8) (FTclosure) and the SI's eq. (63) [dispcondition] ("The final condition") in dimensionless form (there `C/Y` and `r/R` mix the two
 //! notations), independent of ν. With `a = F/(2πC)` and `b = 1/(2C)`, `Z' = a + ρ − bρ²` and
 //! the integrand has the primitive `a²ρ/2 − ρ³/6 − abρ³/3 + b²ρ⁵/10`.
 //!
@@ -173,7 +173,7 @@ impl MultipointProblem for TensionFieldProblem {
 }
 
 /// Outer membrane equations in ρ: `y = (Z, Ψ, Ψ')`,
-/// `Z' = ρ + (F/π − ρ²)/(2Ψ)`, `Ψ'' = −Ψ'/ρ + Ψ/ρ² + Z' − Z'²/(2ρ)` (SI eq. fvk2:mem).
+/// `Z' = ρ + (F/π − ρ²)/(2Ψ)`, `Ψ'' = −Ψ'/ρ + Ψ/ρ² + Z' − Z'²/(2ρ)` (SI eq. (7) [fvk2:mem]).
 fn outer_rhs(rho: f64, y: &[f64], force: f64, f: &mut [f64]) {
     let (psi, dpsi) = (y[1], y[2]);
     let zp = rho + (force / PI - rho * rho) / (2.0 * psi);
