@@ -5,40 +5,39 @@
 //! `{"problem", "median_s", "repeats", "nodes", "max_error", "status"}`,
 //! the same shape as `bench/scipy_bvp.py`, so that `bench/bvp.sh` can print the ratios.
 
+use clap::Parser;
 use shellindent_bvp::reference_problems as refp;
 use shellindent_bvp::{solve, Options};
 use std::time::Instant;
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let mut repeat = 20usize;
-    let mut tol = 1e-6;
-    let mut only: Option<String> = None;
-    let mut i = 1;
-    while i < args.len() {
-        match args[i].as_str() {
-            "--repeat" => {
-                repeat = args
-                    .get(i + 1)
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(repeat);
-                i += 1;
-            }
-            "--tol" => {
-                tol = args.get(i + 1).and_then(|v| v.parse().ok()).unwrap_or(tol);
-                i += 1;
-            }
-            "--only" => {
-                only = args.get(i + 1).cloned();
-                i += 1;
-            }
-            other => {
-                eprintln!("bench: unknown argument {other:?} (accepted: --repeat N, --tol T, --only NAME)");
-                std::process::exit(2);
-            }
-        }
-        i += 1;
+/// Times the reference problems of shellindent-bvp.
+#[derive(Parser)]
+struct Args {
+    /// Solves per problem (the median time is printed).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    repeat: u32,
+    /// Tolerance of the solver.
+    #[arg(long, default_value_t = 1e-6, value_parser = positive)]
+    tol: f64,
+    /// Only the problem of this name.
+    #[arg(long, value_name = "NAME")]
+    only: Option<String>,
+}
+
+/// A finite number > 0.
+fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!(
+            "{v} is out of range: it must be a finite number > 0"
+        )),
+        Err(_) => Err(format!("{s:?} is not a number")),
     }
+}
+
+fn main() {
+    let args = Args::parse();
+    let (repeat, tol, only) = (args.repeat as usize, args.tol, args.only);
     let opt = Options::with_tol(tol);
     for p in refp::all() {
         if only.as_deref().is_some_and(|o| o != p.name()) {

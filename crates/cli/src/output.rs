@@ -221,14 +221,14 @@ pub fn prepare_folder(dir: &std::path::Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The `--json` / `--csv` flags shared by the commands.
+/// The `--json` / `--csv` flags shared by the commands (an argument group: at most one).
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct FormatArgs {
     /// Print JSON.
-    #[arg(long, conflicts_with = "csv")]
+    #[arg(long, group = "format")]
     pub json: bool,
     /// Print CSV.
-    #[arg(long)]
+    #[arg(long, group = "format")]
     pub csv: bool,
 }
 

@@ -64,6 +64,29 @@ fn ft_and_constants_json() {
     }
 }
 
+/// Every depth argument takes one value, a list or a range (issue 9, item 7).
+#[test]
+fn depth_arguments_take_a_value_a_list_or_a_range() {
+    let one = json(&["curve", "--depth", "0.01", "--json"]);
+    let points = one["points"].as_array().expect("points");
+    assert_eq!(points.len(), 1);
+    assert_eq!(points[0]["depth"].as_f64(), Some(0.01));
+    let two = json(&["curve", "--depth", "0.01,0.02", "--json"]);
+    assert_eq!(two["points"].as_array().map(Vec::len), Some(2));
+    // The first depth of a list is solved as the single depth is.
+    assert_eq!(two["points"][0], points[0]);
+    assert_eq!(two["points"][1]["depth"].as_f64(), Some(0.02));
+    let w = json(&["wrinkles", "--delta", "10,20", "--json"]);
+    let rows = w.as_array().expect("two records");
+    assert_eq!(rows.len(), 2);
+    // F(10) = 17.7956632315 (bench/REFERENCE.md, an independent scipy computation).
+    let f = rows[0]["force"].as_f64().expect("number");
+    assert!((f / 17.7956632315 - 1.0).abs() < 1e-6, "{f}");
+    let ft = json(&["ft", "--delta", "5:10:2", "--json"]);
+    assert_eq!(ft.as_array().map(Vec::len), Some(2));
+    assert!((ft[1]["force"].as_f64().expect("number") / 17.7956632315 - 1.0).abs() < 1e-6);
+}
+
 #[test]
 fn csv_sweep_has_a_header_and_one_row_per_depth() {
     let out = run(&["axisym", "--sweep", "0.5:2:4", "--csv"]);
@@ -94,6 +117,14 @@ fn bad_input_is_a_one_line_error() {
         (&["ft", "--delta", "inf"], "inf"),
         (&["wrinkles", "--delta", "15", "--tau", "-3"], "-3"),
         (&["wrinkles", "--delta", "1"], "axisym"),
+        (&["wrinkles", "--delta", "10,1"], "Δ = 1"),
+        (&["curve", "--depth", "0.02,0.01"], "increase"),
+        (&["curve", "--depth", "0.01,-1"], "-1"),
+        (&["curve", "--depth", "0.01:0.02:1"], "count 1"),
+        (&["axisym", "--delta", "1,2", "--log"], "--log"),
+        (&["axisym", "--delta", "1", "--sweep", "1:2:3"], "--sweep"),
+        (&["axisym", "--onset", "--delta", "2"], "--delta"),
+        (&["axisym", "--delta", "4", "--json", "--csv"], "--csv"),
         (
             &["paper", "--sim", "/nonexistent/sim.csv", "--out", "/tmp"],
             "/nonexistent/sim.csv",
@@ -183,13 +214,14 @@ fn paper_refuses_an_unwritable_folder_before_working() {
     let file = std::env::temp_dir().join(format!("shellindent-file-{}", std::process::id()));
     std::fs::write(&file, "x").expect("write");
     let target = file.join("out");
-    let t0 = std::time::Instant::now();
+    // The folder is prepared before any figure is computed (`paper::run`), so this fails
+    // at once; how fast is not asserted here (no wall time in tests).
     let out = run(&["paper", "--out", target.to_str().expect("utf-8")]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("cannot create the output folder"), "{err}");
-    assert!(t0.elapsed().as_secs_f64() < 5.0);
+    assert!(out.stdout.is_empty());
     let _ = std::fs::remove_file(&file);
 }
 

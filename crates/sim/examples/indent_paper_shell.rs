@@ -4,20 +4,45 @@
 //!
 //! `cargo run -p shellindent-sim --release --example indent_paper_shell -- [depth_m] [steps] [out_dir]`
 
+use clap::Parser;
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::{run, Progress};
 
+/// Indents the paper's shell and prints F(δ) with solver statistics.
+#[derive(Parser)]
+struct Args {
+    /// Final indentation depth δ (m); default that of `SimConfig::default()`.
+    #[arg(value_parser = positive)]
+    depth_m: Option<f64>,
+    /// Load steps; default that of `SimConfig::default()`.
+    #[arg(value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    steps: Option<u32>,
+    /// Write step VTU files, a PVD index and the checkpoint into this folder.
+    out_dir: Option<std::path::PathBuf>,
+}
+
+/// A finite number > 0.
+fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!(
+            "{v} is out of range: it must be a finite number > 0"
+        )),
+        Err(_) => Err(format!("{s:?} is not a number")),
+    }
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
+    let args = Args::parse();
     let mut cfg = SimConfig::default();
-    if let Some(d) = args.get(1).and_then(|s| s.parse().ok()) {
+    if let Some(d) = args.depth_m {
         cfg.indent.depth = d;
     }
-    if let Some(n) = args.get(2).and_then(|s| s.parse().ok()) {
-        cfg.indent.steps = n;
+    if let Some(n) = args.steps {
+        cfg.indent.steps = n as usize;
     }
-    let out = args.get(3).map(std::path::PathBuf::from);
+    let out = args.out_dir;
     let s = &cfg.shell;
     let lp2 = s.pressure * s.radius.powi(3) / (s.young * s.thickness);
     let t0 = std::time::Instant::now();

@@ -8,6 +8,7 @@
 //! The sweeps are those of issues 3 and 4: Δ = 0.05 … 50 (200 depths, linear) for the
 //! membrane model and Δ = 2.6 … 1000 (200 depths, geometric) for the tension field.
 
+use clap::Parser;
 use shellindent_theory::membrane::MembraneShell;
 use shellindent_theory::tension_field::TensionField;
 use std::time::Instant;
@@ -24,31 +25,20 @@ fn geomspace(a: f64, b: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Times the depth sweeps of the membrane and tension-field models.
+#[derive(Parser)]
+struct Args {
+    /// Sweeps per model (the median time is printed).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    repeat: u32,
+    /// Write the forces of the last run to FILE (JSON).
+    #[arg(long, value_name = "FILE")]
+    out: Option<String>,
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let mut repeat = 5usize;
-    let mut out: Option<String> = None;
-    let mut i = 1;
-    while i < args.len() {
-        match args[i].as_str() {
-            "--repeat" => {
-                repeat = args
-                    .get(i + 1)
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(repeat);
-                i += 1;
-            }
-            "--out" => {
-                out = args.get(i + 1).cloned();
-                i += 1;
-            }
-            other => {
-                eprintln!("sweeps: unknown argument {other:?} (accepted: --repeat N, --out FILE)");
-                std::process::exit(2);
-            }
-        }
-        i += 1;
-    }
+    let args = Args::parse();
+    let (repeat, out) = (args.repeat as usize, args.out);
     let mut rows = serde_json::Map::new();
     let axi = linspace(0.05, 50.0, 200);
     let mut times = vec![];

@@ -20,7 +20,7 @@ pub struct AxisymArgs {
     #[command(flatten)]
     pub depths: crate::ranges::DepthArgs,
     /// Find the onset of wrinkling: Δ_c where the hoop stress first vanishes, and ρ_c.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["delta", "sweep"])]
     pub onset: bool,
     /// Dimensionless pressure τ = pR²/(Et·B)^{1/2} (> 0): the model with bending. Without
     /// it, the membrane model (τ = ∞).

@@ -64,15 +64,16 @@ pub struct CurveArgs {
         allow_hyphen_values = true
     )]
     pub pressure: f64,
-    /// Indentation depths start:stop:count in metres (linear spacing; see --log).
+    /// Indentation depth(s) δ in metres: one value 0.01, an increasing list 0.01,0.02 or a
+    /// range start:stop:count (linear spacing; see --log).
     #[arg(
         long,
         default_value = "0.001:0.1:50",
-        value_name = "START:STOP:COUNT",
+        value_name = "δ|δ,δ,...|START:STOP:COUNT",
         allow_hyphen_values = true
     )]
-    pub depth: String,
-    /// Space the depths geometrically.
+    pub depth: ranges::Values,
+    /// Space a range of depths geometrically.
     #[arg(long)]
     pub log: bool,
     /// Also draw the curve into FILE.svg or FILE.png.
@@ -100,7 +101,14 @@ pub fn run(a: CurveArgs) -> Result<()> {
         poisson: a.poisson,
         pressure: a.pressure,
     })?;
-    let depths = ranges::range(&a.depth, "--depth", a.log)?;
+    let depths = a.depth.spaced(a.log, "--depth")?;
+    if let Some(w) = depths.windows(2).find(|w| w[0] >= w[1]) {
+        bail!(
+            "--depth: the depths of a curve must increase, but {} is followed by {}",
+            w[0],
+            w[1]
+        );
+    }
     if let Some(p) = &a.plot {
         match p.extension().and_then(|e| e.to_str()) {
             Some("svg") | Some("png") => {}

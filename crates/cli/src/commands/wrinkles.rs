@@ -6,7 +6,7 @@ use crate::ranges;
 use anyhow::{bail, Result};
 use clap::Args;
 use shellindent_theory::energies::energies;
-use shellindent_theory::tension_field::TensionField;
+use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
 
 /// Energies of the wrinkled shell at depth Δ and the wrinkle number m* that minimises the
 /// sub-dominant (stretching + bending) energy of the wrinkles (main text eq. 18).
@@ -14,9 +14,17 @@ use shellindent_theory::tension_field::TensionField;
 /// Energies in units of pℓ_p⁴/R (= pRδ² at Δ = 1).
 #[derive(Args, Debug)]
 pub struct WrinklesArgs {
-    /// Depth Δ = δR/ℓ_p² (> Δ_c ≈ 2.52).
-    #[arg(long, value_name = "Δ", allow_hyphen_values = true)]
-    pub delta: f64,
+    /// Depth(s) Δ = δR/ℓ_p² (> Δ_c ≈ 2.52): one value 15, a list 10,20 or a range
+    /// start:stop:count (see --log).
+    #[arg(
+        long,
+        value_name = "Δ|Δ,Δ,...|START:STOP:COUNT",
+        allow_hyphen_values = true
+    )]
+    pub delta: ranges::Values,
+    /// Space a range of depths geometrically.
+    #[arg(long)]
+    pub log: bool,
     /// Dimensionless pressure τ = pR²/(Et·B)^{1/2} (> 0); the paper's shell has 52.5.
     #[arg(
         long,
@@ -38,7 +46,7 @@ pub struct WrinklesArgs {
 }
 
 pub fn run(a: WrinklesArgs) -> Result<()> {
-    ranges::positive(a.delta, "--delta")?;
+    let deltas = a.delta.spaced(a.log, "--delta")?;
     ranges::positive(a.tau, "--tau")?;
     if !(a.nu > -1.0 && a.nu < 0.5) {
         bail!(
@@ -47,17 +55,38 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
         );
     }
     let dc = shellindent_theory::tension_field::onset_depth()?;
-    if a.delta <= dc {
+    if let Some(d) = deltas.iter().find(|&&d| d <= dc) {
         bail!(
-            "the shell is not wrinkled at Δ = {}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {}` there",
-            a.delta,
-            a.delta
+            "the shell is not wrinkled at Δ = {d}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {d}` there"
         );
     }
-    let s = TensionField::default().solve_depth(a.delta, None)?;
-    let e = energies(&s, a.tau, a.nu)?;
-    let rec = record(vec![
-        ("delta", num(a.delta)),
+    let model = TensionField::default();
+    let mut records = vec![];
+    let mut last: Option<TensionFieldSolution> = None;
+    for &delta in &deltas {
+        let s = model.solve_depth(delta, last.as_ref())?;
+        records.push(record_of(&s, delta, &a)?);
+        last = Some(s);
+    }
+    output::print(
+        &records,
+        a.output.format(),
+        UNITS,
+        Some(
+            "energies in units of pℓ_p⁴/R; m* minimises U_s + U_b (SI \"The sub-dominant energy\")",
+        ),
+    )
+}
+
+/// The energies and the wrinkle number of the solution `s` at depth `delta`.
+fn record_of(
+    s: &TensionFieldSolution,
+    delta: f64,
+    a: &WrinklesArgs,
+) -> Result<serde_json::Map<String, serde_json::Value>> {
+    let e = energies(s, a.tau, a.nu)?;
+    Ok(record(vec![
+        ("delta", num(delta)),
         ("tau", num(a.tau)),
         ("nu", num(a.nu)),
         ("force", num(s.force)),
@@ -72,13 +101,5 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
         ("wrinkle_number", num(e.wrinkle_number)),
         ("wrinkle_number_rounded", num(e.wrinkle_number.round())),
         ("scaling_prefactor", num(e.scaling_prefactor)),
-    ]);
-    output::print(
-        &[rec],
-        a.output.format(),
-        UNITS,
-        Some(
-            "energies in units of pℓ_p⁴/R; m* minimises U_s + U_b (SI \"The sub-dominant energy\")",
-        ),
-    )
+    ]))
 }
