@@ -7,7 +7,7 @@
 
 use clap::Parser;
 use shellindent_bvp::reference_problems as refp;
-use shellindent_bvp::{solve, Options};
+use shellindent_bvp::{solve, Method, Options};
 use std::time::Instant;
 
 /// Times the reference problems of shellindent-bvp.
@@ -19,6 +19,9 @@ struct Args {
     /// Tolerance of the solver.
     #[arg(long, default_value_t = 1e-6, value_parser = positive)]
     tol: f64,
+    /// The collocation method.
+    #[arg(long, default_value = "lobatto4", value_parser = ["lobatto4", "mirk6"])]
+    method: String,
     /// Only the problem of this name.
     #[arg(long, value_name = "NAME")]
     only: Option<String>,
@@ -28,9 +31,7 @@ struct Args {
 fn positive(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(format!(
-            "{v} is out of range: it must be a finite number > 0"
-        )),
+        Ok(v) => Err(format!("{v} is out of range: it must be a finite number > 0")),
         Err(_) => Err(format!("{s:?} is not a number")),
     }
 }
@@ -38,7 +39,15 @@ fn positive(s: &str) -> Result<f64, String> {
 fn main() {
     let args = Args::parse();
     let (repeat, tol, only) = (args.repeat as usize, args.tol, args.only);
-    let opt = Options::with_tol(tol);
+    let method = match args.method.as_str() {
+        "mirk6" => Method::Mirk6,
+        _ => Method::Lobatto4,
+    };
+    let opt = Options {
+        tol,
+        method,
+        ..Default::default()
+    };
     for p in refp::all() {
         if only.as_deref().is_some_and(|o| o != p.name()) {
             continue;
@@ -54,6 +63,7 @@ fn main() {
         }
         times.sort_by(f64::total_cmp);
         let median = times[times.len() / 2];
+        let min = times[0];
         match last {
             Some(Ok(sol)) => {
                 let (a, b) = sol.interpolant.domain();
@@ -62,8 +72,8 @@ fn main() {
                     .map(|x| (sol.eval(x)[0] - p.exact(x)).abs())
                     .fold(0.0, f64::max);
                 println!(
-                    "{{\"problem\": \"{}\", \"median_s\": {:e}, \"repeats\": {}, \"nodes\": {}, \"max_error\": {:e}, \"status\": \"{:?}\"}}",
-                    p.name(), median, times.len(), sol.stats.nodes, err, sol.status
+                    "{{\"problem\": \"{}\", \"median_s\": {:e}, \"min_s\": {:e}, \"repeats\": {}, \"nodes\": {}, \"max_error\": {:e}, \"status\": \"{:?}\"}}",
+                    p.name(), median, min, times.len(), sol.stats.nodes, err, sol.status
                 );
             }
             Some(Err(e)) => eprintln!("{}: {e}", p.name()),
