@@ -31,7 +31,9 @@ struct Args {
 fn positive(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(format!("{v} is out of range: it must be a finite number > 0")),
+        Ok(v) => Err(format!(
+            "{v} is out of range: it must be a finite number > 0"
+        )),
         Err(_) => Err(format!("{s:?} is not a number")),
     }
 }
