@@ -226,6 +226,18 @@ pub fn residuals_into<P: BvpProblem + ?Sized>(
     }
 }
 
+/// Work arrays of [`jacobian_blocks`], kept between calls.
+#[derive(Debug, Default)]
+pub struct JacobianWork {
+    jy: Vec<f64>,
+    jp: Vec<f64>,
+    jym: Vec<f64>,
+    jpm: Vec<f64>,
+    prod: Vec<f64>,
+    diff: Vec<f64>,
+    md: Vec<f64>,
+}
+
 /// Fill the collocation blocks `A_i`, `C_i`, `P_i` of `jac` (see the module documentation).
 pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
@@ -234,11 +246,26 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
     p: &[f64],
     col: &Collocation,
     jac: &mut crate::almost_block_diagonal::BlockJacobian,
+    work: &mut JacobianWork,
 ) {
     let (n, k) = (rhs.n, rhs.k);
     let m = x.len();
-    let mut jy = vec![0.0; m * n * n];
-    let mut jp = vec![0.0; m * n * k];
+    let JacobianWork {
+        jy,
+        jp,
+        jym,
+        jpm,
+        prod,
+        diff,
+        md,
+    } = work;
+    jy.resize(m * n * n, 0.0);
+    jp.resize(m * n * k, 0.0);
+    jym.resize(n * n, 0.0);
+    jpm.resize(n * k, 0.0);
+    prod.resize(n * n, 0.0);
+    diff.resize(n * k, 0.0);
+    md.resize(n * k, 0.0);
     for i in 0..m {
         rhs.jacobian(
             x[i],
@@ -249,9 +276,6 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
             &mut jp[i * n * k..(i + 1) * n * k],
         );
     }
-    let mut jym = vec![0.0; n * n];
-    let mut jpm = vec![0.0; n * k];
-    let mut prod = vec![0.0; n * n];
     for i in 0..m - 1 {
         let h = x[i + 1] - x[i];
         let xm = x[i] + 0.5 * h;
@@ -260,14 +284,14 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
             &col.y_mid[i * n..(i + 1) * n],
             p,
             &col.f_mid[i * n..(i + 1) * n],
-            &mut jym,
-            &mut jpm,
+            jym,
+            jpm,
         );
         let ji = &jy[i * n * n..(i + 1) * n * n];
         let jn = &jy[(i + 1) * n * n..(i + 2) * n * n];
         let a = &mut jac.a[i * n * n..(i + 1) * n * n];
         // A_i = -I - h/6 (J_i + 2 J_mid + h/2 J_mid J_i)
-        matmul(&jym, ji, &mut prod, n, n, n);
+        matmul(jym, ji, prod, n, n, n);
         for r in 0..n {
             for c in 0..n {
                 let idx = r * n + c;
@@ -276,7 +300,7 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
             a[r * n + r] -= 1.0;
         }
         let cblk = &mut jac.c[i * n * n..(i + 1) * n * n];
-        matmul(&jym, jn, &mut prod, n, n, n);
+        matmul(jym, jn, prod, n, n, n);
         for r in 0..n {
             for c in 0..n {
                 let idx = r * n + c;
@@ -287,9 +311,10 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
         if k > 0 {
             let jpi = &jp[i * n * k..(i + 1) * n * k];
             let jpn = &jp[(i + 1) * n * k..(i + 2) * n * k];
-            let diff: Vec<f64> = jpn.iter().zip(jpi).map(|(a, b)| a - b).collect();
-            let mut md = vec![0.0; n * k];
-            matmul(&jym, &diff, &mut md, n, n, k);
+            for (d, (a, b)) in diff.iter_mut().zip(jpn.iter().zip(jpi.iter())) {
+                *d = a - b;
+            }
+            matmul(jym, diff, md, n, n, k);
             let pblk = &mut jac.p[i * n * k..(i + 1) * n * k];
             for idx in 0..n * k {
                 pblk[idx] = -h / 6.0 * (jpi[idx] + jpn[idx] + 4.0 * jpm[idx] - 0.5 * h * md[idx]);
@@ -345,6 +370,11 @@ impl<'a, P: BvpProblem + ?Sized> Boundary<'a, P> {
         let mut g = vec![0.0; self.n + self.k];
         self.problem.bc(ya, yb, p, &mut g);
         g
+    }
+
+    /// The boundary residuals into `g` (length `n + k`).
+    pub fn eval_into(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
+        self.problem.bc(ya, yb, p, g);
     }
 
     pub fn jacobian(

@@ -50,6 +50,7 @@ pub mod reference_problems;
 mod scratch;
 mod solver;
 pub mod sparse_elimination;
+pub mod window_elimination;
 
 pub use interpolant::Interpolant;
 pub use problem::BvpProblem;

@@ -373,12 +373,26 @@ pub fn solve<P: BvpProblem + ?Sized>(
     let mut stats = Stats::default();
     let (status, message);
     let method = opt.method;
+    let mut ws = Workspace::default();
+    let mut col = Collocation::default();
+    let mut bc_res = Vec::new();
     let mut rms;
     let mut spline;
     loop {
         stats.rounds += 1;
-        let (outcome, col, bc_res) = newton(
-            &rhs, &bc, method, &x, &mut y, &mut p, tol, bc_tol, &mut stats,
+        let outcome = newton(
+            &rhs,
+            &bc,
+            method,
+            &x,
+            &mut y,
+            &mut p,
+            tol,
+            bc_tol,
+            &mut stats,
+            &mut ws,
+            &mut col,
+            &mut bc_res,
         );
         let singular = outcome == Newton::Singular;
         stats.max_bc_residual = bc_res.iter().fold(0.0, |m, v| m.max(v.abs()));
@@ -421,16 +435,27 @@ pub fn solve<P: BvpProblem + ?Sized>(
             }
             break;
         }
-        let mut insert = vec![0u8; x.len() - 1];
+        // Nodes to insert in each interval: for the fourth-order method one, or two where the
+        // residual exceeds 100 tol (bvp4c, solve_bvp); for the sixth-order method as many as
+        // its O(h⁵) defect needs to fall to tol/2, `⌈(r/(tol/2))^{1/5}⌉ − 1`, between 1 and 7.
+        let mut insert = vec![0usize; x.len() - 1];
         let mut added = 0;
         for (i, &r) in rms.iter().enumerate() {
-            if !(r < 100.0 * tol) {
-                insert[i] = 2;
-                added += 2;
-            } else if r > tol {
-                insert[i] = 1;
-                added += 1;
-            }
+            let nodes = match method {
+                Method::Lobatto4 if !(r < 100.0 * tol) => 2,
+                Method::Lobatto4 if r > tol => 1,
+                Method::Mirk6 if !(r <= tol) => {
+                    let pieces = (r / (0.5 * tol)).powf(0.2).ceil();
+                    if pieces.is_finite() {
+                        (pieces as usize).clamp(2, 8) - 1
+                    } else {
+                        7
+                    }
+                }
+                _ => 0,
+            };
+            insert[i] = nodes;
+            added += nodes;
         }
         if x.len() + added > opt.max_nodes {
             status = Status::TooManyNodes;
@@ -456,13 +481,9 @@ pub fn solve<P: BvpProblem + ?Sized>(
             for i in 0..x.len() - 1 {
                 nx.push(x[i]);
                 let h = x[i + 1] - x[i];
-                match insert[i] {
-                    1 => nx.push(x[i] + 0.5 * h),
-                    2 => {
-                        nx.push(x[i] + h / 3.0);
-                        nx.push(x[i] + 2.0 * h / 3.0);
-                    }
-                    _ => {}
+                let pieces = (insert[i] + 1) as f64;
+                for q in 1..=insert[i] {
+                    nx.push(x[i] + h * q as f64 / pieces);
                 }
             }
             nx.push(x[x.len() - 1]);
@@ -509,8 +530,32 @@ enum Newton {
     Singular,
 }
 
+/// Arrays of the Newton iterations, kept across iterations and mesh-refinement rounds so
+/// that an iteration allocates nothing once the mesh is fixed.
+#[derive(Default)]
+struct Workspace {
+    factorization: Option<Factorization>,
+    lobatto: crate::collocation::JacobianWork,
+    mirk: crate::mirk6::JacobianWork,
+    trial: Collocation,
+    residual: Vec<f64>,
+    step: Vec<f64>,
+    step_new: Vec<f64>,
+    solve: Vec<f64>,
+    y_new: Vec<f64>,
+    p_new: Vec<f64>,
+    tol_r: Vec<f64>,
+}
+
+/// `out = (a, b)`.
+fn stack_into(a: &[f64], b: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.extend_from_slice(a);
+    out.extend_from_slice(b);
+}
+
 /// Damped Newton on the collocation equations (scipy's `solve_newton`). Returns how it
-/// ended, with the collocation residuals and boundary residuals of the final iterate.
+/// ended; `col` and `bres` hold the collocation and boundary residuals of the final iterate.
 #[allow(clippy::too_many_arguments)]
 fn newton<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
@@ -522,74 +567,84 @@ fn newton<P: BvpProblem + ?Sized>(
     tol: f64,
     bc_tol: f64,
     stats: &mut Stats,
-) -> (Newton, Collocation, Vec<f64>) {
+    ws: &mut Workspace,
+    col: &mut Collocation,
+    bres: &mut Vec<f64>,
+) -> Newton {
     let (n, k) = (rhs.n, rhs.k);
     let m = x.len();
     // The collocation residual relates to the residual at the midpoint by r_mid = 1.5 r / h;
     // Newton stops 1.5 orders of magnitude below the requested tolerance.
-    let tol_r: Vec<f64> = (0..m - 1)
-        .map(|i| 2.0 / 3.0 * (x[i + 1] - x[i]) * 5e-2 * tol)
-        .collect();
+    ws.tol_r.clear();
+    ws.tol_r
+        .extend((0..m - 1).map(|i| 2.0 / 3.0 * (x[i + 1] - x[i]) * 5e-2 * tol));
     const MAX_JACOBIANS: usize = 4;
     const MAX_ITER: usize = 8;
     const SIGMA: f64 = 0.2;
     const TAU: f64 = 0.5;
     const TRIALS: usize = 4;
 
-    let mut col = Collocation::default();
-    let mut work = crate::mirk6::JacobianWork::default();
     let residuals_into = |x: &[f64], y: &[f64], p: &[f64], col: &mut Collocation| match method {
         Method::Lobatto4 => residuals_into(rhs, x, y, p, col),
         Method::Mirk6 => crate::mirk6::residuals_into(rhs, x, y, p, col),
     };
-    residuals_into(x, y, p, &mut col);
-    let mut bres = bc.eval(&y[..n], &y[(m - 1) * n..], p);
+    residuals_into(x, y, p, col);
+    bres.resize(n + k, 0.0);
+    bc.eval_into(&y[..n], &y[(m - 1) * n..], p, bres);
     let mut jac = BlockJacobian::zeros(n, k, m);
-    let mut lu: Option<Factorization> = None;
-    let mut step = Vec::new();
+    let size = m * n + k;
+    ws.step.resize(size, 0.0);
+    ws.step_new.resize(size, 0.0);
     let mut cost = 0.0;
     let mut jacobians = 0;
     let mut recompute = true;
-    let mut y_new = y.clone();
-    let mut p_new = p.clone();
+    ws.y_new.clone_from(y);
+    ws.p_new.clone_from(p);
     for _ in 0..MAX_ITER {
         stats.newton_iterations += 1;
         if recompute {
             match method {
-                Method::Lobatto4 => jacobian_blocks(rhs, x, y, p, &col, &mut jac),
+                Method::Lobatto4 => jacobian_blocks(rhs, x, y, p, col, &mut jac, &mut ws.lobatto),
                 Method::Mirk6 => {
-                    crate::mirk6::jacobian_blocks(rhs, x, y, p, &col, &mut jac, &mut work)
+                    crate::mirk6::jacobian_blocks(rhs, x, y, p, col, &mut jac, &mut ws.mirk)
                 }
             }
-            bc.jacobian(&y[..n], &y[(m - 1) * n..], p, &bres, &mut jac);
+            bc.jacobian(&y[..n], &y[(m - 1) * n..], p, bres, &mut jac);
             jacobians += 1;
             stats.factorizations += 1;
-            match Factorization::new(&jac) {
-                Ok(f) => lu = Some(f),
-                Err(_) => return (Newton::Singular, col, bres),
+            let factored = match ws.factorization.as_mut() {
+                Some(f) => f.refactor(&jac),
+                None => Factorization::new(&jac).map(|f| {
+                    ws.factorization = Some(f);
+                }),
+            };
+            if factored.is_err() {
+                ws.factorization = None;
+                return Newton::Singular;
             }
-            let r = stack(&col.res, &bres);
-            step = lu.as_ref().map(|f| f.solve(&r)).unwrap_or_default();
-            cost = dot(&step, &step);
+            stack_into(&col.res, bres, &mut ws.residual);
+            if let Some(f) = ws.factorization.as_ref() {
+                f.solve_into(&ws.residual, &mut ws.step, &mut ws.solve);
+            }
+            cost = dot(&ws.step, &ws.step);
         }
-        let Some(fact) = lu.as_ref() else {
-            return (Newton::Singular, col, bres);
+        let Some(fact) = ws.factorization.as_ref() else {
+            return Newton::Singular;
         };
         let mut alpha = 1.0;
-        let mut step_new = Vec::new();
         let mut cost_new = f64::INFINITY;
         for trial in 0..=TRIALS {
-            for (v, (yo, s)) in y_new.iter_mut().zip(y.iter().zip(&step)) {
+            for (v, (yo, s)) in ws.y_new.iter_mut().zip(y.iter().zip(&ws.step)) {
                 *v = yo - alpha * s;
             }
-            for (j, v) in p_new.iter_mut().enumerate() {
-                *v = p[j] - alpha * step[m * n + j];
+            for (j, v) in ws.p_new.iter_mut().enumerate() {
+                *v = p[j] - alpha * ws.step[m * n + j];
             }
-            residuals_into(x, &y_new, &p_new, &mut col);
-            bres = bc.eval(&y_new[..n], &y_new[(m - 1) * n..], &p_new);
-            let r = stack(&col.res, &bres);
-            step_new = fact.solve(&r);
-            cost_new = dot(&step_new, &step_new);
+            residuals_into(x, &ws.y_new, &ws.p_new, &mut ws.trial);
+            bc.eval_into(&ws.y_new[..n], &ws.y_new[(m - 1) * n..], &ws.p_new, bres);
+            stack_into(&ws.trial.res, bres, &mut ws.residual);
+            fact.solve_into(&ws.residual, &mut ws.step_new, &mut ws.solve);
+            cost_new = dot(&ws.step_new, &ws.step_new);
             if !cost_new.is_finite() {
                 cost_new = f64::INFINITY;
             }
@@ -600,29 +655,31 @@ fn newton<P: BvpProblem + ?Sized>(
                 alpha *= TAU;
             }
         }
-        std::mem::swap(y, &mut y_new);
-        std::mem::swap(p, &mut p_new);
+        std::mem::swap(y, &mut ws.y_new);
+        std::mem::swap(p, &mut ws.p_new);
+        std::mem::swap(col, &mut ws.trial);
         // The test has a floor at the rounding error of y_{i+1} - y_i, which on very short
         // intervals is larger than tol_r.
+        let tol_r = &ws.tol_r;
         let converged = col.res.iter().enumerate().all(|(idx, r)| {
             let round = 64.0 * f64::EPSILON * (1.0 + y[idx].abs() + y[idx + n].abs());
             r.abs() < (tol_r[idx / n] * (1.0 + col.f_mid[idx].abs())).max(round)
         }) && bres.iter().all(|r| r.abs() < bc_tol);
         if converged {
-            return (Newton::Converged, col, bres);
+            return Newton::Converged;
         }
         if jacobians == MAX_JACOBIANS {
             break;
         }
         if alpha == 1.0 {
-            step = step_new;
+            std::mem::swap(&mut ws.step, &mut ws.step_new);
             cost = cost_new;
             recompute = false;
         } else {
             recompute = true;
         }
     }
-    (Newton::Stopped, col, bres)
+    Newton::Stopped
 }
 
 /// RMS relative residual of the cubic on each interval, by 5-point Lobatto quadrature.
@@ -661,13 +718,6 @@ fn rms_residuals<P: BvpProblem + ?Sized>(
         out.push((0.5 * (32.0 / 45.0 * rm + 49.0 / 90.0 * side)).sqrt());
     }
     out
-}
-
-fn stack(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut v = Vec::with_capacity(a.len() + b.len());
-    v.extend_from_slice(a);
-    v.extend_from_slice(b);
-    v
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

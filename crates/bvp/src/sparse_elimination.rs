@@ -191,7 +191,16 @@ impl SparseFactorization {
 
     /// Solve `J z = rhs` (rows and unknowns ordered as in [`BlockJacobian`]).
     pub fn solve(&self, rhs: &[f64]) -> Vec<f64> {
-        let mut b = rhs.to_vec();
+        let mut z = vec![0.0; self.size];
+        self.solve_into(rhs, &mut z, &mut Vec::new());
+        z
+    }
+
+    /// [`SparseFactorization::solve`] into `z`, with `work` reused between solves.
+    pub fn solve_into(&self, rhs: &[f64], z: &mut [f64], work: &mut Vec<f64>) {
+        work.clear();
+        work.extend_from_slice(rhs);
+        let b = work;
         for col in 0..self.size {
             let v = b[self.pivot_row[col] as usize];
             if v != 0.0 {
@@ -200,7 +209,6 @@ impl SparseFactorization {
                 }
             }
         }
-        let mut z = vec![0.0; self.size];
         for col in (0..self.size).rev() {
             let row = &self.upper[self.upper_start[col]..self.upper_start[col + 1]];
             let mut s = b[self.pivot_row[col] as usize];
@@ -209,6 +217,5 @@ impl SparseFactorization {
             }
             z[col] = s / row[0].1;
         }
-        z
     }
 }

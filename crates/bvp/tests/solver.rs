@@ -125,7 +125,7 @@ fn analytic_and_difference_jacobians_agree() {
         );
         let col = residuals(&rhs, x, y, par);
         let mut j = BlockJacobian::zeros(p.dimension(), p.parameters(), x.len());
-        jacobian_blocks(&rhs, x, y, par, &col, &mut j);
+        jacobian_blocks(&rhs, x, y, par, &col, &mut j, &mut Default::default());
         j
     }
     let x: Vec<f64> = (0..7).map(|i| 0.05 + i as f64 * 0.15).collect();
