@@ -40,6 +40,10 @@
 //! assert!((sol.eval(1.0)[0] - 1f64.sin()).abs() < 1e-8);
 //! ```
 
+// `!(a < b)` is the NaN-safe form of the tolerance tests (a NaN residual must fail them), and
+// the numerical kernels index several arrays by the same loop variable.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 pub mod almost_block_diagonal;
 pub mod collocation;
 mod interpolant;

@@ -55,13 +55,18 @@ pub trait MultipointProblem {
     }
 }
 
+/// Region intervals `(a_r, b_r)` and their derivatives in each parameter.
+type IntervalsAndDerivatives = (Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>);
+/// The parameters last seen, with their [`IntervalsAndDerivatives`].
+type IntervalCache = (Vec<f64>, Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>);
+
 /// The stacked two-point problem on `[0, 1]` of a [`MultipointProblem`].
 pub struct Multipoint<'a, M: MultipointProblem + ?Sized> {
     pub problem: &'a M,
     offsets: Vec<usize>,
     /// The intervals and their derivatives in p (row c: d(a_r, b_r)/dp_c) for the last p
     /// seen: the same p comes back at every node.
-    cache: std::cell::RefCell<Option<(Vec<f64>, Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>)>>,
+    cache: std::cell::RefCell<Option<IntervalCache>>,
 }
 
 impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
@@ -79,7 +84,7 @@ impl<'a, M: MultipointProblem + ?Sized> Multipoint<'a, M> {
 
     /// Intervals at `p` and their derivatives in each parameter (central differences),
     /// computed once per distinct `p`.
-    fn intervals_and_derivatives(&self, p: &[f64]) -> (Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>) {
+    fn intervals_and_derivatives(&self, p: &[f64]) -> IntervalsAndDerivatives {
         if let Some((cp, iv, d)) = self.cache.borrow().as_ref() {
             if cp.as_slice() == p {
                 return (iv.clone(), d.clone());
