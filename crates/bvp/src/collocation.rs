@@ -323,9 +323,33 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
     }
 }
 
-/// `C = A B`, with `A` `r × q` and `B` `q × c`, row-major; zeros of `A` are skipped (the
-/// Jacobians of large systems are often sparse).
+/// `C = A B` for square `N × N` blocks, with the sizes known at compile time (unrolled).
+fn matmul_square<const N: usize>(a: &[f64], b: &[f64], out: &mut [f64]) {
+    let (a, b, out) = (&a[..N * N], &b[..N * N], &mut out[..N * N]);
+    for i in 0..N {
+        for j in 0..N {
+            let mut s = 0.0;
+            for l in 0..N {
+                s += a[i * N + l] * b[l * N + j];
+            }
+            out[i * N + j] = s;
+        }
+    }
+}
+
+/// `C = A B`, with `A` `r × q` and `B` `q × c`, row-major; small square blocks by unrolled
+/// kernels, others with the zeros of `A` skipped (the Jacobians of large systems are often
+/// sparse).
 pub(crate) fn matmul(a: &[f64], b: &[f64], out: &mut [f64], r: usize, q: usize, c: usize) {
+    if r == q && q == c {
+        match r {
+            1 => return out[0] = a[0] * b[0],
+            2 => return matmul_square::<2>(a, b, out),
+            3 => return matmul_square::<3>(a, b, out),
+            4 => return matmul_square::<4>(a, b, out),
+            _ => {}
+        }
+    }
     out[..r * c].iter_mut().for_each(|v| *v = 0.0);
     for i in 0..r {
         let row = &mut out[i * c..(i + 1) * c];

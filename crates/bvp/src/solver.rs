@@ -437,7 +437,8 @@ pub fn solve<P: BvpProblem + ?Sized>(
         }
         // Nodes to insert in each interval: for the fourth-order method one, or two where the
         // residual exceeds 100 tol (bvp4c, solve_bvp); for the sixth-order method as many as
-        // its O(h⁵) defect needs to fall to tol/2, `⌈(r/(tol/2))^{1/5}⌉ − 1`, between 1 and 7.
+        // its O(h⁵) defect needs to fall to tol/4, `⌈(r/(tol/4))^{1/5}⌉ − 1`, between 1 and 7
+        // (the margin spares most last rounds that would refine one or two intervals).
         let mut insert = vec![0usize; x.len() - 1];
         let mut added = 0;
         for (i, &r) in rms.iter().enumerate() {
@@ -445,7 +446,7 @@ pub fn solve<P: BvpProblem + ?Sized>(
                 Method::Lobatto4 if !(r < 100.0 * tol) => 2,
                 Method::Lobatto4 if r > tol => 1,
                 Method::Mirk6 if !(r <= tol) => {
-                    let pieces = (r / (0.5 * tol)).powf(0.2).ceil();
+                    let pieces = (r / (0.1 * tol)).powf(0.2).ceil();
                     if pieces.is_finite() {
                         (pieces as usize).clamp(2, 8) - 1
                     } else {

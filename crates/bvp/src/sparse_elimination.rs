@@ -16,9 +16,6 @@
 
 use crate::almost_block_diagonal::{BlockJacobian, Singular, PIVOT_TOL};
 
-/// A sparse row: `(column, value)` sorted by column, without zeros.
-type Row = Vec<(u32, f64)>;
-
 /// The factors of a [`BlockJacobian`] by sparse row elimination.
 #[derive(Debug, Clone)]
 pub struct SparseFactorization {
@@ -35,86 +32,107 @@ pub struct SparseFactorization {
     upper: Vec<(u32, f64)>,
 }
 
-/// The rows of `J` (collocation rows, then the boundary rows), sparse.
-fn sparse_rows(j: &BlockJacobian) -> Vec<Row> {
-    let (n, k, m) = (j.n, j.k, j.m);
-    let border = (m * n) as u32;
-    let mut rows = Vec::with_capacity((m - 1) * n + n + k);
-    for i in 0..m - 1 {
-        for r in 0..n {
-            let src = (i * n + r) * n;
-            let mut row = Row::new();
-            for c in 0..n {
-                let v = j.a[src + c];
-                if v != 0.0 {
-                    row.push(((i * n + c) as u32, v));
-                }
-            }
-            for c in 0..n {
-                let v = j.c[src + c];
-                if v != 0.0 {
-                    row.push((((i + 1) * n + c) as u32, v));
-                }
-            }
-            for c in 0..k {
-                let v = j.p[(i * n + r) * k + c];
-                if v != 0.0 {
-                    row.push((border + c as u32, v));
-                }
-            }
-            rows.push(row);
-        }
-    }
-    for r in 0..n + k {
-        let mut row = Row::new();
-        for c in 0..n {
-            let v = j.ba[r * n + c];
-            if v != 0.0 {
-                row.push((c as u32, v));
-            }
-        }
-        for c in 0..n {
-            let v = j.bb[r * n + c];
-            if v != 0.0 {
-                row.push((((m - 1) * n + c) as u32, v));
-            }
-        }
-        for c in 0..k {
-            let v = j.bp[r * k + c];
-            if v != 0.0 {
-                row.push((border + c as u32, v));
-            }
-        }
-        rows.push(row);
-    }
-    rows
+/// The rows of `J` as sparse rows in one arena: row `r` is `arena[start[r]..end[r]]`, sorted
+/// by column, without zeros.
+struct Rows {
+    arena: Vec<(u32, f64)>,
+    start: Vec<usize>,
+    end: Vec<usize>,
 }
 
-/// `out = a − l b` for sorted sparse rows, dropping exact zeros.
-fn axpy_merge(a: &[(u32, f64)], l: f64, b: &[(u32, f64)], out: &mut Row) {
-    out.clear();
-    let (mut i, mut q) = (0, 0);
-    while i < a.len() && q < b.len() {
-        let (ca, va) = a[i];
-        let (cb, vb) = b[q];
-        if ca < cb {
-            out.push((ca, va));
-            i += 1;
-        } else if cb < ca {
-            out.push((cb, -l * vb));
-            q += 1;
-        } else {
-            let v = va - l * vb;
+impl Rows {
+    /// The rows of `J` (collocation rows, then the boundary rows).
+    fn of(j: &BlockJacobian) -> Rows {
+        let (n, k, m) = (j.n, j.k, j.m);
+        let border = (m * n) as u32;
+        let count = (m - 1) * n + n + k;
+        let mut rows = Rows {
+            arena: Vec::with_capacity(4 * count),
+            start: Vec::with_capacity(count),
+            end: Vec::with_capacity(count),
+        };
+        let push = |rows: &mut Rows, col: u32, v: f64| {
             if v != 0.0 {
-                out.push((ca, v));
+                rows.arena.push((col, v));
             }
-            i += 1;
-            q += 1;
+        };
+        for i in 0..m - 1 {
+            for r in 0..n {
+                rows.start.push(rows.arena.len());
+                let src = (i * n + r) * n;
+                for c in 0..n {
+                    push(&mut rows, (i * n + c) as u32, j.a[src + c]);
+                }
+                for c in 0..n {
+                    push(&mut rows, ((i + 1) * n + c) as u32, j.c[src + c]);
+                }
+                for c in 0..k {
+                    push(&mut rows, border + c as u32, j.p[(i * n + r) * k + c]);
+                }
+                rows.end.push(rows.arena.len());
+            }
         }
+        for r in 0..n + k {
+            rows.start.push(rows.arena.len());
+            for c in 0..n {
+                push(&mut rows, c as u32, j.ba[r * n + c]);
+            }
+            for c in 0..n {
+                push(&mut rows, ((m - 1) * n + c) as u32, j.bb[r * n + c]);
+            }
+            for c in 0..k {
+                push(&mut rows, border + c as u32, j.bp[r * k + c]);
+            }
+            rows.end.push(rows.arena.len());
+        }
+        rows
     }
-    out.extend_from_slice(&a[i..]);
-    out.extend(b[q..].iter().map(|&(c, v)| (c, -l * v)));
+
+    fn lead(&self, r: usize) -> Option<(u32, f64)> {
+        (self.start[r] < self.end[r]).then(|| self.arena[self.start[r]])
+    }
+
+    /// Row `r` ← row `r` − `l` · row `q`, both without their leading entries; the result is
+    /// appended to the arena (dropping exact zeros) and becomes row `r`.
+    fn axpy(&mut self, r: usize, l: f64, q: usize) {
+        let (mut i, ie) = (self.start[r] + 1, self.end[r]);
+        let (mut p, pe) = (self.start[q] + 1, self.end[q]);
+        let begin = self.arena.len();
+        while i < ie && p < pe {
+            let (ca, va) = self.arena[i];
+            let (cb, vb) = self.arena[p];
+            if ca < cb {
+                self.arena.push((ca, va));
+                i += 1;
+            } else if cb < ca {
+                self.arena.push((cb, -l * vb));
+                p += 1;
+            } else {
+                let v = va - l * vb;
+                if v != 0.0 {
+                    self.arena.push((ca, v));
+                }
+                i += 1;
+                p += 1;
+            }
+        }
+        while i < ie {
+            let e = self.arena[i];
+            self.arena.push(e);
+            i += 1;
+        }
+        while p < pe {
+            let (c, v) = self.arena[p];
+            self.arena.push((c, -l * v));
+            p += 1;
+        }
+        self.start[r] = begin;
+        self.end[r] = self.arena.len();
+    }
 }
+
+/// No row: the end of a bucket's list.
+const NONE: u32 = u32::MAX;
 
 impl SparseFactorization {
     /// The number of non-zeros of `J`'s collocation blocks as a fraction of their size: the
@@ -126,20 +144,22 @@ impl SparseFactorization {
 
     pub fn new(j: &BlockJacobian) -> Result<Self, Singular> {
         let size = j.m * j.n + j.k;
-        let mut rows = sparse_rows(j);
+        let mut rows = Rows::of(j);
         // Each column's scale in the original matrix: a pivot below PIVOT_TOL times it is
         // roundoff.
         let mut col_scale = vec![0.0f64; size];
-        let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); size];
-        for (r, row) in rows.iter().enumerate() {
-            for &(c, v) in row {
-                let s = &mut col_scale[c as usize];
-                *s = s.max(v.abs());
-            }
-            match row.first() {
-                Some(&(c, _)) => buckets[c as usize].push(r as u32),
-                None => return Err(Singular),
-            }
+        for &(c, v) in &rows.arena {
+            let s = &mut col_scale[c as usize];
+            *s = s.max(v.abs());
+        }
+        // The buckets as intrusive lists: `head[col]` is the first row whose leading entry
+        // is in `col`, `next[row]` the following one.
+        let mut head = vec![NONE; size];
+        let mut next = vec![NONE; size];
+        for r in 0..size {
+            let (c, _) = rows.lead(r).ok_or(Singular)?;
+            next[r] = head[c as usize];
+            head[c as usize] = r as u32;
         }
         let mut f = SparseFactorization {
             size,
@@ -149,40 +169,45 @@ impl SparseFactorization {
             upper_start: Vec::with_capacity(size + 1),
             upper: Vec::new(),
         };
-        let mut scratch = Row::new();
-        let mut candidates: Vec<u32> = Vec::new();
         for col in 0..size {
-            std::mem::swap(&mut candidates, &mut buckets[col]);
-            let best = candidates
-                .iter()
-                .copied()
-                .max_by(|&a, &b| {
-                    rows[a as usize][0]
-                        .1
-                        .abs()
-                        .total_cmp(&rows[b as usize][0].1.abs())
-                })
-                .ok_or(Singular)?;
-            let piv = rows[best as usize][0].1;
+            let (mut best, mut best_val) = (NONE, -1.0f64);
+            let mut r = head[col];
+            while r != NONE {
+                let v = rows.arena[rows.start[r as usize]].1.abs();
+                if v > best_val || v.is_nan() {
+                    best_val = v;
+                    best = r;
+                }
+                r = next[r as usize];
+            }
+            if best == NONE {
+                return Err(Singular);
+            }
+            let b = best as usize;
+            let piv = rows.arena[rows.start[b]].1;
             if !(piv.abs() > PIVOT_TOL * col_scale[col]) || !piv.is_finite() {
                 return Err(Singular);
             }
-            let pivot = std::mem::take(&mut rows[best as usize]);
             f.op_start.push(f.ops.len());
-            for &r in candidates.iter().filter(|&&r| r != best) {
-                let row = &mut rows[r as usize];
-                let l = row[0].1 / piv;
-                f.ops.push((r, l));
-                axpy_merge(&row[1..], l, &pivot[1..], &mut scratch);
-                std::mem::swap(row, &mut scratch);
-                if let Some(&(c, _)) = row.first() {
-                    buckets[c as usize].push(r);
+            let mut r = head[col];
+            while r != NONE {
+                let following = next[r as usize];
+                if r != best {
+                    let ru = r as usize;
+                    let l = rows.arena[rows.start[ru]].1 / piv;
+                    f.ops.push((r, l));
+                    rows.axpy(ru, l, b);
+                    if let Some((c, _)) = rows.lead(ru) {
+                        next[ru] = head[c as usize];
+                        head[c as usize] = r;
+                    }
                 }
+                r = following;
             }
-            candidates.clear();
             f.pivot_row.push(best);
             f.upper_start.push(f.upper.len());
-            f.upper.extend_from_slice(&pivot);
+            f.upper
+                .extend_from_slice(&rows.arena[rows.start[b]..rows.end[b]]);
         }
         f.op_start.push(f.ops.len());
         f.upper_start.push(f.upper.len());
