@@ -28,9 +28,15 @@ fn every_reference_problem_solves_at_tol_1e_6() {
             sol.message
         );
         let err = max_error(p.as_ref(), &sol);
+        eprintln!(
+            "{}: max error {err:.3e}, {} nodes",
+            p.name(),
+            sol.stats.nodes
+        );
         // The residual tolerance bounds the error up to the problem's conditioning; on these
-        // well-conditioned problems the error is within a few times tol.
-        assert!(err < 10.0 * tol, "{}: max error {err:e}", p.name());
+        // well-conditioned problems the error is well below tol: measured at most 4.1e-8
+        // (sturm_liouville; exp 2.2e-8, bratu 1.2e-8, emden 9.1e-9, shock 3.6e-9), bound 3×.
+        assert!(err < 1.2e-7, "{}: max error {err:e}", p.name());
         assert!(sol.stats.max_rms_residual < tol, "{}", p.name());
         for (got, want) in sol.p.iter().zip(p.exact_parameters()) {
             assert!((got - want).abs() < 10.0 * tol, "{}: p = {got}", p.name());

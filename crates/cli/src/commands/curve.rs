@@ -256,6 +256,7 @@ pub fn run(a: CurveArgs) -> Result<()> {
                 "linear_stiffness": scales.stiffness_to_si(k_lin),
                 "onset_depth": onset_si,
                 "onset_delta": delta_c,
+                "onset_criterion": curve.onset.criterion,
                 "warnings": warnings,
                 "points": records,
             });

@@ -5,9 +5,9 @@ use crate::output;
 use crate::ranges;
 use anyhow::{bail, Result};
 use clap::Args;
+use shellindent_theory::continuation::sweep;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
-use shellindent_theory::Model;
 
 /// Energies of the wrinkled shell at depth Δ and the wrinkle number m* that minimises the
 /// sub-dominant (stretching + bending) energy of the wrinkles (main text eq. (17), the scaling of m).
@@ -61,14 +61,12 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
             "the shell is not wrinkled at Δ = {d}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {d}` there"
         );
     }
-    let model = TensionField::default();
-    let mut records = vec![];
-    let mut last: Option<TensionFieldSolution> = None;
-    for &delta in &deltas {
-        let s = model.solve_depth(delta, last.as_ref())?;
-        records.push(record_of(&s, delta, &a)?);
-        last = Some(s);
-    }
+    let sols = sweep(&TensionField::default(), &deltas).into_result()?;
+    let records = sols
+        .iter()
+        .zip(&deltas)
+        .map(|(s, &delta)| record_of(s, delta, &a))
+        .collect::<Result<Vec<_>>>()?;
     output::print(
         &records,
         a.output.format(),

@@ -247,17 +247,18 @@ impl BendingShell {
         // Without a guess, a large τ is reached by continuation in τ from TAU_DIRECT
         // (factors of 3): a fresh guess has no bending layer and costs many more rounds.
         if guess.is_none() && self.tau > TAU_DIRECT {
-            let mut t = TAU_DIRECT;
-            let mut g: Option<BendingSolution> = None;
-            while t < self.tau {
-                let sh = BendingShell {
-                    tau: t,
-                    ..self.clone()
-                };
-                g = Some(sh.solve_controlled(target, g.as_ref())?);
-                t *= 3.0;
-            }
-            return self.solve_controlled(target, g.as_ref());
+            let at = |t: f64| BendingShell {
+                tau: t,
+                ..self.clone()
+            };
+            let first = at(TAU_DIRECT).solve_controlled(target, None)?;
+            return crate::continuation::march(
+                first,
+                self.tau,
+                3.0,
+                |s| s.tau,
+                |s, t| at(t).solve_controlled(target, Some(s)),
+            );
         }
         let first_err = match self.attempt(target, guess, MAX_NODES) {
             Ok(s) => return Ok(s),

@@ -381,7 +381,7 @@ fn truncation_error_decays_exponentially() {
     for w in errs.windows(2) {
         assert!(w[1] < 0.1 * w[0], "{errs:?}");
     }
-    // The observed decay rate d(−ln err)/dρ∞ over ρ∞ = 3 … 8 against 2μ (measured 3.16 and
+    // The observed decay rate d(−ln err)/dρ∞ over ρ∞ = 3 … 8 against 2μ (measured 3.22 and
     // 2μ = 2.83 at τ = 52.5: the rate approaches 2μ from above as ρ∞ grows).
     let rate = (errs[0] / errs[4]).ln() / 5.0;
     let two_mu = 2.0 * base.slowest_decay_rate();
@@ -421,8 +421,16 @@ fn compression_onset_approaches_membrane_threshold() {
     let order = (gaps[0].0 / gaps[2].0).log10();
     eprintln!("Delta_c gap ~ tau^(-{order:.3})");
     assert!((0.9..1.1).contains(&order), "order {order}: {gaps:?}");
+    // ρ_c approaches like 1/τ²: measured exponent 2.01 (gaps 1.21e-4, 1.32e-5, 1.17e-6).
+    let order_rho = (gaps[0].1 / gaps[2].1).log10();
+    eprintln!("rho_c gap ~ tau^(-{order_rho:.3})");
+    assert!(
+        (1.8..2.2).contains(&order_rho),
+        "order {order_rho}: {gaps:?}"
+    );
+    // Measured 2.11e-3 for Δ_c.
     assert!(gaps[2].0 < 4.5e-3 && gaps[2].1 < RHO_C_GAP_1000, "{gaps:?}");
 }
 
-/// 3× the measured |ρ_c(τ = 1000) − ρ_c(membrane)|.
-const RHO_C_GAP_1000: f64 = 3.0 * 2e-2;
+/// 3× the measured |ρ_c(τ = 1000) − ρ_c(membrane)| (1.17e-6).
+const RHO_C_GAP_1000: f64 = 3.5e-6;
