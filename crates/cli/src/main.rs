@@ -5,6 +5,9 @@ mod commands;
 mod output;
 mod ranges;
 
+#[cfg(test)]
+mod bad_input;
+
 /// Indentation and wrinkling of thin, pressurized, elastic shells
 /// (Vella, Ebrahimi, Vaziri & Davidovitch, EPL 2015).
 #[derive(Parser)]
@@ -65,6 +68,22 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
 }
 
+/// A clap error as one line: its first paragraph (the message and, where clap lists them
+/// on the lines below, the arguments it is about), without the usage and the tips.
+fn one_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let parts: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
+    if parts.is_empty() {
+        "error: invalid arguments".to_owned()
+    } else {
+        parts.join(" ")
+    }
+}
+
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Axisym(a) => commands::axisym::run(a),
@@ -95,12 +114,7 @@ fn main() -> std::process::ExitCode {
                     std::process::ExitCode::SUCCESS
                 };
             }
-            // One line: clap's first line names the argument and the value.
-            let text = e.render().to_string();
-            eprintln!(
-                "{}",
-                text.lines().next().unwrap_or("error: invalid arguments")
-            );
+            eprintln!("{}", one_line(&e));
             return std::process::ExitCode::from(2);
         }
     };

@@ -87,20 +87,28 @@ fn parse_range(s: &str) -> Result<Values, String> {
 
 impl Values {
     /// The values: a list as given; a range spaced linearly, or geometrically with
-    /// `geometric` (its ends exact).
+    /// `geometric` (its start exact). The ratio stop/start overflows for ranges such as
+    /// 1e-300:1e300:3; those are spaced in the logarithm instead.
     pub fn values(&self, geometric: bool) -> Vec<f64> {
         match *self {
             Values::List(ref v) => v.clone(),
-            Values::Range { start, stop, count } => (0..count)
-                .map(|i| {
-                    let u = i as f64 / (count - 1) as f64;
-                    if geometric {
-                        start * (stop / start).powf(u)
-                    } else {
-                        start + (stop - start) * u
-                    }
-                })
-                .collect(),
+            Values::Range { start, stop, count } => {
+                let ratio = stop / start;
+                (0..count)
+                    .map(|i| {
+                        let u = i as f64 / (count - 1) as f64;
+                        if !geometric {
+                            start + (stop - start) * u
+                        } else if ratio.is_finite() {
+                            start * ratio.powf(u)
+                        } else if i == 0 {
+                            start
+                        } else {
+                            (start.ln() + u * (stop.ln() - start.ln())).exp()
+                        }
+                    })
+                    .collect()
+            }
         }
     }
 
@@ -112,6 +120,30 @@ impl Values {
         }
         Ok(self.values(geometric))
     }
+}
+
+/// clap's value parser for a number that must be finite and > 0.
+pub fn positive_number(s: &str) -> Result<f64, String> {
+    let p = s.trim();
+    let v: f64 = p.parse().map_err(|_| format!("{p:?} is not a number"))?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(format!(
+            "{v} is out of range: it must be a finite number > 0"
+        ));
+    }
+    Ok(v)
+}
+
+/// clap's value parser for Poisson's ratio ν, in (-1, 0.5).
+pub fn poisson_ratio(s: &str) -> Result<f64, String> {
+    let p = s.trim();
+    let v: f64 = p.parse().map_err(|_| format!("{p:?} is not a number"))?;
+    if !(v > -1.0 && v < 0.5) {
+        return Err(format!(
+            "{v} is out of range: Poisson's ratio must lie in (-1, 0.5)"
+        ));
+    }
+    Ok(v)
 }
 
 /// `v` must be finite and > 0; `what` names it in the message.
@@ -196,6 +228,19 @@ mod tests {
         assert!(e.contains("start 5") && e.contains("stop 1"), "{e}");
         let e = parse("1,abc").expect_err("word");
         assert!(e.contains("\"abc\""), "{e}");
+    }
+
+    /// Found by the property test (`bad_input`): the ratio of 1e-300:1e300 overflowed, and
+    /// geometric spacing gave inf.
+    #[test]
+    fn geometric_spacing_of_a_range_over_600_decades_stays_finite() {
+        let v: Values = "1e-300:1e300:3".parse().expect("valid");
+        let xs = v.values(true);
+        assert_eq!(xs[0], 1e-300);
+        assert!(
+            (xs[1] - 1.0).abs() < 1e-9 && (xs[2] / 1e300 - 1.0).abs() < 1e-9,
+            "{xs:?}"
+        );
     }
 
     #[test]

@@ -263,17 +263,30 @@ impl SimConfig {
             return Err(bad(
                 "mesh.h_max",
                 m.h_max,
-                &format!("<= half the meridian length {}", 0.5 * extent),
+                &format!(
+                    "<= half the meridian length (mesh.cap_angle × shell.radius, π × shell.radius for a sphere), {}",
+                    0.5 * extent
+                ),
             ));
         }
         let est =
             2.0 * std::f64::consts::PI * s.radius * s.radius * (1.0 - (extent / s.radius).cos())
                 / (0.433 * m.h_min * m.h_min);
-        if m.h_min < 1e-6 * s.radius || (m.h_min == m.h_max && est > 5e7) {
+        if m.h_min < 1e-6 * s.radius {
             return Err(bad(
                 "mesh.h_min",
                 m.h_min,
-                "a size giving fewer than ~5e7 nodes",
+                &format!(">= 1e-6 shell.radius = {}", 1e-6 * s.radius),
+            ));
+        }
+        if m.h_min == m.h_max && est > 5e7 {
+            return Err(bad(
+                "mesh.h_min",
+                m.h_min,
+                &format!(
+                    "a size giving fewer than ~5e7 nodes (a uniform mesh of it on shell.radius = {} gives ~{est:.1e})",
+                    s.radius
+                ),
             ));
         }
         if !(self.indent.depth.is_finite()

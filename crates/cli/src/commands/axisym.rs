@@ -24,11 +24,12 @@ pub struct AxisymArgs {
     pub onset: bool,
     /// Dimensionless pressure τ = pR²/(Et·B)^{1/2} (> 0): the model with bending. Without
     /// it, the membrane model (τ = ∞).
-    #[arg(long, value_name = "τ", allow_hyphen_values = true)]
+    #[arg(long, value_parser = ranges::positive_number, value_name = "τ", allow_hyphen_values = true)]
     pub tau: Option<f64>,
     /// Poisson's ratio ν, in (-1, 0.5) (enters the radial displacement only).
     #[arg(
         long,
+        value_parser = ranges::poisson_ratio,
         default_value_t = 0.3,
         value_name = "ν",
         allow_hyphen_values = true

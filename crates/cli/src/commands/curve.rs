@@ -27,6 +27,7 @@ pub struct CurveArgs {
     /// Young's modulus E (Pa).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 70e9,
         value_name = "PA",
         allow_hyphen_values = true
@@ -35,6 +36,7 @@ pub struct CurveArgs {
     /// Shell thickness t (m).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 0.3e-3,
         value_name = "M",
         allow_hyphen_values = true
@@ -43,6 +45,7 @@ pub struct CurveArgs {
     /// Shell radius R (m).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 1.0,
         value_name = "M",
         allow_hyphen_values = true
@@ -51,6 +54,7 @@ pub struct CurveArgs {
     /// Poisson's ratio ν, in (-1, 0.5).
     #[arg(
         long,
+        value_parser = ranges::poisson_ratio,
         default_value_t = 0.3,
         value_name = "ν",
         allow_hyphen_values = true
@@ -59,6 +63,7 @@ pub struct CurveArgs {
     /// Internal pressure p (Pa).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 0.1e6,
         value_name = "PA",
         allow_hyphen_values = true

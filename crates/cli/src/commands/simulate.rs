@@ -4,7 +4,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
 use shellindent_files::{write_atomic, write_csv};
-use shellindent_sim::config::SimConfig;
+use shellindent_sim::config::{ConfigError, SimConfig};
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError};
 use std::path::PathBuf;
@@ -30,29 +30,31 @@ pub struct SimulateArgs {
     pub fresh: bool,
 }
 
+/// A configuration error as one line. TOML errors draw the offending line over several
+/// lines: keep the location and the message.
+pub fn config_error_line(e: &ConfigError) -> String {
+    let full = e.to_string();
+    let lines: Vec<&str> = full
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    if lines.len() > 1 {
+        format!(
+            "{} — {}",
+            lines[0],
+            lines[lines.len() - 1].trim_start_matches('^').trim()
+        )
+    } else {
+        full
+    }
+}
+
 pub fn run(a: SimulateArgs) -> Result<()> {
     let text = std::fs::read_to_string(&a.config)
         .with_context(|| format!("cannot read the configuration {}", a.config.display()))?;
-    let cfg = SimConfig::from_toml_str(&text).map_err(|e| {
-        // TOML errors draw the offending line over several lines: keep the location and
-        // the message.
-        let full = e.to_string();
-        let lines: Vec<&str> = full
-            .lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty())
-            .collect();
-        let msg = if lines.len() > 1 {
-            format!(
-                "{} — {}",
-                lines[0],
-                lines[lines.len() - 1].trim_start_matches('^').trim()
-            )
-        } else {
-            full.clone()
-        };
-        anyhow::anyhow!("{}: {msg}", a.config.display())
-    })?;
+    let cfg = SimConfig::from_toml_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {}", a.config.display(), config_error_line(&e)))?;
     crate::output::prepare_folder(&a.out)?;
     let ck_path = a.out.join("checkpoint.json");
     let resume = if !a.fresh && ck_path.exists() {

@@ -28,6 +28,7 @@ pub struct WrinklesArgs {
     /// Dimensionless pressure τ = pR²/(Et·B)^{1/2} (> 0); the paper's shell has 52.5.
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 52.5,
         value_name = "τ",
         allow_hyphen_values = true
@@ -36,6 +37,7 @@ pub struct WrinklesArgs {
     /// Poisson's ratio ν, in (-1, 0.5).
     #[arg(
         long,
+        value_parser = ranges::poisson_ratio,
         default_value_t = 0.3,
         value_name = "ν",
         allow_hyphen_values = true
