@@ -6,6 +6,7 @@ use super::overlay::{with_sim, SimPoint};
 use super::Theory;
 use anyhow::Result;
 use shellindent_figure::{Axis, Figure, Series, Style};
+use shellindent_theory::Model;
 
 /// The figure, with the simulation points of `fig4`. Solves the three depths, continuing
 /// from the sweep's first solution above Δ = 6.

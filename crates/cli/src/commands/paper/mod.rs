@@ -17,6 +17,7 @@ use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::membrane::{MembraneShell, MembraneSolution};
 use shellindent_theory::onset::Onset;
 use shellindent_theory::tension_field::{TensionField, TensionFieldSolution};
+use shellindent_theory::Model;
 use std::path::{Path, PathBuf};
 
 /// Reproduce the paper's figures 2, 3 and 4 (SVG, PNG and the CSV of every curve) and its
