@@ -3,9 +3,8 @@
 //! Δ < 2.4 at τ = 52.5 (the paper's shell: E = 70 GPa, ν = 0.3, R = 1 m, t = 0.3 mm,
 //! p = 0.1 MPa), computed in the same run.
 
-mod common;
-
 use shellindent_sim::config::{EdgeCondition, SimConfig};
+use shellindent_sim::run::run;
 use shellindent_theory::bending::BendingShell;
 use shellindent_theory::{Model, Scales, Shell};
 
@@ -38,7 +37,7 @@ fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
     let delta_max = 2.2;
     cfg.indent.depth = scales.depth_to_si(delta_max);
     cfg.indent.steps = 4;
-    let res = common::quiet(&cfg);
+    let res = run(&cfg, None, &mut |_| {}).expect("run succeeds");
     let theory = BendingShell::new(tau, s.poisson)
         .and_then(|b| b.with_tol(1e-8))
         .expect("valid");

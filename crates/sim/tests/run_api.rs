@@ -2,7 +2,6 @@
 
 #![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
-mod common;
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::run::{run, Progress};
 

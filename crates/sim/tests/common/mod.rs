@@ -1,5 +1,4 @@
 //! Shared set-ups of the verification problems (closed-form references in the doc comments).
-#![allow(dead_code)]
 
 use shellindent_sim::config::{EdgeCondition, SimConfig};
 use shellindent_sim::mesh::{Mesh, Sizing};
