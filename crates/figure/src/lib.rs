@@ -34,7 +34,7 @@
 //!   with an error naming the axis and the range ([`Figure::check`]).
 //! * Sizes are in SVG user units (CSS pixels): a figure is [`Figure::width`] ×
 //!   [`Figure::height`] units, and its PNG has [`Figure::png_scale`] pixels per unit.
-//! * Text is drawn as outlines of the embedded DejaVu Sans (see [`text`]): the SVG holds no
+//! * Text is drawn as outlines of the embedded DejaVu Sans (see `text`): the SVG holds no
 //!   `<text>` and needs no font, and rasterizing it never consults the system's fonts.
 //!   Labels accept `^{..}` / `_{..}` for superscripts and subscripts.
 //! * Style: a closed frame with inward major and minor ticks on all four sides, no grid,
@@ -42,24 +42,24 @@
 //!
 //! # Modules, by concern
 //!
-//! * [`figure`]: the description of a plot ([`Figure`], [`Inset`], [`Placement`]) and its
-//!   checks; [`axes`]: the axes ([`Axis`], [`Scale`]), their frame, ticks and labels, with
-//!   the tick positions and labels computed in [`ticks`]; [`series`]: the data ([`Series`],
+//! * `figure`: the description of a plot ([`Figure`], [`Inset`], [`Placement`]) and its
+//!   checks; `axes`: the axes ([`Axis`], [`Scale`]), their frame, ticks and labels, with
+//!   the tick positions and labels computed in `ticks`; `series`: the data ([`Series`],
 //!   [`Marker`], [`Style`], [`Colour`]) and how lines and markers are drawn and clipped;
-//!   [`legend`]: the legend and the labels of marked points.
-//! * [`layout`]: rectangles, sizes from the font size, the margins around the plot area and
-//!   the placement of things inside it; [`svg`]: the SVG document; [`text`]: text as glyph
-//!   outlines; [`raster`]: the PNG.
+//!   `legend`: the legend and the labels of marked points.
+//! * `layout`: rectangles, sizes from the font size, the margins around the plot area and
+//!   the placement of things inside it; `svg`: the SVG document; `text`: text as glyph
+//!   outlines; `raster`: the PNG.
 
-pub mod axes;
-pub mod figure;
-pub mod layout;
-pub mod legend;
-pub mod raster;
-pub mod series;
-pub mod svg;
-pub mod text;
-pub mod ticks;
+mod axes;
+mod figure;
+mod layout;
+mod legend;
+mod raster;
+mod series;
+mod svg;
+mod text;
+mod ticks;
 
 use std::path::Path;
 
