@@ -436,17 +436,20 @@ pub fn solve<P: BvpProblem + ?Sized>(
             break;
         }
         // Nodes to insert in each interval: for the fourth-order method one, or two where the
-        // residual exceeds 100 tol (bvp4c, solve_bvp); for the sixth-order method as many as
-        // its O(h⁵) defect needs to fall to tol/4, `⌈(r/(tol/4))^{1/5}⌉ − 1`, between 1 and 7
-        // (the margin spares most last rounds that would refine one or two intervals).
+        // residual exceeds 100 tol (bvp4c, solve_bvp); for the sixth-order method, once
+        // Newton's method has converged on this mesh (its residuals are then those of the
+        // discretization), as many as its O(h⁵) defect needs to fall to tol/4,
+        // `⌈(r/(tol/4))^{1/5}⌉ − 1`, between 1 and 7 (the margin spares most last rounds that
+        // would refine one or two intervals); before that, as the fourth-order method.
+        let predictive = method == Method::Mirk6 && outcome == Newton::Converged;
         let mut insert = vec![0usize; x.len() - 1];
         let mut added = 0;
         for (i, &r) in rms.iter().enumerate() {
             let nodes = match method {
-                Method::Lobatto4 if !(r < 100.0 * tol) => 2,
-                Method::Lobatto4 if r > tol => 1,
-                Method::Mirk6 if !(r <= tol) => {
-                    let pieces = (r / (0.1 * tol)).powf(0.2).ceil();
+                _ if !predictive && !(r < 100.0 * tol) => 2,
+                _ if !predictive && r > tol => 1,
+                Method::Mirk6 if predictive && !(r <= tol) => {
+                    let pieces = (r / (0.25 * tol)).powf(0.2).ceil();
                     if pieces.is_finite() {
                         (pieces as usize).clamp(2, 8) - 1
                     } else {
