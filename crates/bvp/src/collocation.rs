@@ -37,6 +37,9 @@ pub struct Rhs<'a, P: BvpProblem + ?Sized> {
     pub analytic_jacobian: bool,
     pub fevals: std::cell::Cell<usize>,
     pub jevals: std::cell::Cell<usize>,
+    /// Work arrays of the difference Jacobian, and of the singular term at `x = a`.
+    fd_work: std::cell::RefCell<(Vec<f64>, Vec<f64>)>,
+    singular_work: std::cell::RefCell<Vec<f64>>,
 }
 
 impl<'a, P: BvpProblem + ?Sized> Rhs<'a, P> {
@@ -58,6 +61,8 @@ impl<'a, P: BvpProblem + ?Sized> Rhs<'a, P> {
             d,
             analytic_jacobian,
             fevals: std::cell::Cell::new(0),
+            fd_work: std::cell::RefCell::new((vec![0.0; n.max(k)], vec![0.0; n])),
+            singular_work: std::cell::RefCell::new(vec![0.0; n]),
             jevals: std::cell::Cell::new(0),
         }
     }
@@ -69,7 +74,8 @@ impl<'a, P: BvpProblem + ?Sized> Rhs<'a, P> {
         self.problem.rhs(x, y, p, out);
         if let (Some(s), Some(d)) = (&self.s, &self.d) {
             if x == self.a {
-                let f: Vec<f64> = out.to_vec();
+                let mut f = self.singular_work.borrow_mut();
+                f.copy_from_slice(out);
                 for r in 0..n {
                     out[r] = (0..n).map(|c| d[r * n + c] * f[c]).sum();
                 }
@@ -111,8 +117,10 @@ impl<'a, P: BvpProblem + ?Sized> Rhs<'a, P> {
             return;
         }
         // Forward differences of the full F (the singular part included), as scipy does.
-        let mut yy = y.to_vec();
-        let mut f1 = vec![0.0; n];
+        let (mut yy, mut f1) = std::mem::take(&mut *self.fd_work.borrow_mut());
+        yy.clear();
+        yy.extend_from_slice(y);
+        f1.resize(n, 0.0);
         for c in 0..n {
             let h = f64::EPSILON.sqrt() * (1.0 + y[c].abs());
             yy[c] = y[c] + h;
@@ -123,17 +131,21 @@ impl<'a, P: BvpProblem + ?Sized> Rhs<'a, P> {
             }
             yy[c] = y[c];
         }
-        let mut pp = p.to_vec();
+        // The parameters are perturbed in `yy`, free again.
+        let pp = &mut yy;
+        pp.clear();
+        pp.extend_from_slice(p);
         for c in 0..k {
             let h = f64::EPSILON.sqrt() * (1.0 + p[c].abs());
             pp[c] = p[c] + h;
             let h = pp[c] - p[c];
-            self.eval(x, y, &pp, &mut f1);
+            self.eval(x, y, pp, &mut f1);
             for r in 0..n {
                 dfdp[r * k + c] = (f1[r] - f0[r]) / h;
             }
             pp[c] = p[c];
         }
+        *self.fd_work.borrow_mut() = (yy, f1);
     }
 }
 
