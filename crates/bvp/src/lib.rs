@@ -4,7 +4,9 @@
 //! equations, of the kind of MATLAB's `bvp4c` and scipy's `solve_bvp` (Kierzenka &
 //! Shampine 2001): 3-stage Lobatto IIIA collocation with a C¹ cubic solution, control of the
 //! RMS residual estimated by 5-point Lobatto quadrature, mesh refinement by node insertion,
-//! and a damped Newton method with an affine-invariant test.
+//! and a damped Newton method with an affine-invariant test ([`Method::Lobatto4`], the
+//! default). [`Method::Mirk6`] selects the sixth-order MIRK method of BVP_SOLVER instead
+//! ([`mirk6`]: sixth-order interpolant, O(h⁵) defect control, predictive refinement).
 //!
 //! ```text
 //!   y' = f(x, y, p) + S y / (x - a),  a ≤ x ≤ b,     g(y(a), y(b), p) = 0
@@ -15,7 +17,9 @@
 //!
 //! The Newton step is solved by Gaussian elimination with partial pivoting arranged for the
 //! block structure of the collocation Jacobian ([`almost_block_diagonal`]), in time linear in
-//! the number of mesh nodes.
+//! the number of mesh nodes: by windows of dense rows ([`window_elimination`]), or by sparse
+//! rows when the blocks are large and mostly zeros ([`sparse_elimination`]). The work arrays
+//! of the Newton iterations are kept across iterations and refinement rounds.
 //!
 //! ```
 //! use shellindent_bvp::{solve, BvpProblem, Guess, Options};
