@@ -2,17 +2,21 @@
 //!
 //! * [`mesh`]: graded ring meshes of caps, spheres and zones, with quality report;
 //! * [`shell`]: per-element energy (membrane + bending) with gradient and Hessian;
-//! * [`model`]: global DOFs, constraints, assembly into a fixed sparse pattern;
+//! * [`model`]: global DOFs, constraints, energy and its assembly;
+//! * [`pattern`]: the fixed sparse pattern of the Hessian and its fill-reducing ordering;
+//! * [`contact`]: the rigid indenter tip (penalty);
 //! * [`solver`]: Newton with line search, sparse Cholesky, Hessian shifts;
 //! * [`config`], [`run`]: the simulation protocol (inflation, indentation), checkpoints;
 //! * [`output`]: VTU/PVD files for ParaView.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 pub mod config;
+pub mod contact;
 pub mod jet;
 pub mod mesh;
 pub mod model;
 pub mod output;
+pub mod pattern;
 pub mod run;
 pub mod shell;
 pub mod solver;

@@ -7,80 +7,16 @@
 //! assembled Hessian their rows and columns are replaced by the identity (times the mean
 //! diagonal) and their gradient entries are kept (they are the reactions).
 //!
-//! # Sparse pattern
-//! Upper triangle, compressed sparse columns, built once from the element stencils over
-//! *entities* (nodes, then edges: entity order equals DOF order). Column `d` of entity `J`
-//! holds the DOFs of the entities `I < J` that share an element with `J`, in increasing
-//! order, followed by the DOFs of `J` itself up to `d`. An element's entry is located by a
-//! binary search of `I` in `J`'s neighbour list, so no per-element index map is stored.
-//! Assembly computes element derivatives in parallel (rayon, chunks of faces) and scatters
-//! them serially.
+//! # Assembly
+//! Into the fixed [`Pattern`] (see [`crate::pattern`]): element derivatives are computed in
+//! parallel (rayon, chunks of faces) and scattered serially.
 
+pub use crate::contact::Tip;
 use crate::mesh::Mesh;
+use crate::pattern::entity_dofs;
+pub use crate::pattern::Pattern;
 use crate::shell::{self, FaceRef, Material, Topology, NDOF, NONE};
 use rayon::prelude::*;
-
-/// Sparse symmetric matrix pattern (upper triangle, CSC) over all DOFs.
-#[derive(Clone, Debug)]
-pub struct Pattern {
-    /// number of DOFs
-    pub n: usize,
-    /// column pointers
-    pub col_ptr: Vec<usize>,
-    /// row indices
-    pub row_idx: Vec<usize>,
-    /// per entity: sorted lower neighbour entities
-    nbr: Vec<Vec<u32>>,
-    /// per entity: DOF offset of each lower neighbour inside the column
-    nbr_off: Vec<Vec<u32>>,
-}
-
-/// Rigid, frictionless spherical indenter tip, enforced by a node-wise penalty
-/// `κ/2 · max(0, a − |x_i − c|)²` (Wriggers, *Computational Contact Mechanics*, 2006, §6.3).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tip {
-    /// centre c \[m\]
-    pub centre: [f64; 3],
-    /// radius a \[m\]
-    pub radius: f64,
-    /// penalty stiffness κ per node \[N/m\]
-    pub stiffness: f64,
-}
-
-impl Tip {
-    /// Penalty energy, gradient and Hessian (3×3) of a node at `x`; `None` without contact.
-    pub fn node_terms(&self, x: [f64; 3]) -> Option<(f64, [f64; 3], [[f64; 3]; 3])> {
-        let r = [
-            x[0] - self.centre[0],
-            x[1] - self.centre[1],
-            x[2] - self.centre[2],
-        ];
-        let d = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
-        let gap = self.radius - d;
-        if gap <= 0.0 || d == 0.0 {
-            return None;
-        }
-        let n = [r[0] / d, r[1] / d, r[2] / d];
-        let k = self.stiffness;
-        let g = [-k * gap * n[0], -k * gap * n[1], -k * gap * n[2]];
-        let mut h = [[0.0; 3]; 3];
-        for a in 0..3 {
-            for b in 0..3 {
-                let id = if a == b { 1.0 } else { 0.0 };
-                h[a][b] = k * (n[a] * n[b] - gap / d * (id - n[a] * n[b]));
-            }
-        }
-        Some((0.5 * k * gap * gap, g, h))
-    }
-
-    /// Force pushing the tip up (+z) exerted by the shell in state `x` \[N\].
-    pub fn force(&self, x: &[f64]) -> f64 {
-        (0..x.len() / 3)
-            .filter_map(|i| self.node_terms([x[3 * i], x[3 * i + 1], x[3 * i + 2]]))
-            .map(|(_, g, _)| g[2])
-            .sum()
-    }
-}
 
 /// A shell problem: mesh, reference data, material, loads and constraints.
 #[derive(Clone, Debug)]
@@ -105,104 +41,6 @@ pub struct ShellModel {
     pub x_ref: Vec<f64>,
     /// sparse pattern of the Hessian
     pub pattern: Pattern,
-}
-
-fn entity_dofs(e: usize, n_nodes: usize) -> (usize, usize) {
-    if e < n_nodes {
-        (3 * e, 3)
-    } else {
-        (3 * n_nodes + (e - n_nodes), 1)
-    }
-}
-
-impl Pattern {
-    fn new(n_nodes: usize, n_edges: usize, elements: &[[usize; 9]]) -> Self {
-        let ne = n_nodes + n_edges;
-        let mut nbr: Vec<Vec<u32>> = vec![Vec::new(); ne];
-        for el in elements {
-            for &a in el {
-                if a == NONE {
-                    continue;
-                }
-                for &b in el {
-                    if b != NONE && b < a {
-                        nbr[a].push(b as u32);
-                    }
-                }
-            }
-        }
-        let mut nbr_off = Vec::with_capacity(ne);
-        for l in nbr.iter_mut() {
-            l.sort_unstable();
-            l.dedup();
-            let mut off = Vec::with_capacity(l.len());
-            let mut acc = 0u32;
-            for &i in l.iter() {
-                off.push(acc);
-                acc += entity_dofs(i as usize, n_nodes).1 as u32;
-            }
-            nbr_off.push(off);
-        }
-        let n = 3 * n_nodes + n_edges;
-        let mut col_ptr = vec![0usize; n + 1];
-        let mut row_idx = Vec::new();
-        for j in 0..ne {
-            let (d0, k) = entity_dofs(j, n_nodes);
-            for c in 0..k {
-                for &i in &nbr[j] {
-                    let (r0, ki) = entity_dofs(i as usize, n_nodes);
-                    row_idx.extend(r0..r0 + ki);
-                }
-                row_idx.extend(d0..=d0 + c);
-                col_ptr[d0 + c + 1] = row_idx.len();
-            }
-        }
-        Pattern {
-            n,
-            col_ptr,
-            row_idx,
-            nbr,
-            nbr_off,
-        }
-    }
-
-    /// Position in the value array of entry (row dof `r` of entity `i` comp `ri`, column of
-    /// entity `j` comp `cj`), requiring `i <= j` (and `ri <= cj` when `i == j`).
-    #[inline]
-    fn pos(&self, n_nodes: usize, i: usize, ri: usize, j: usize, cj: usize) -> usize {
-        let (d0, _) = entity_dofs(j, n_nodes);
-        let base = self.col_ptr[d0 + cj];
-        if i == j {
-            let own = self.col_ptr[d0 + cj + 1] - base - (cj + 1);
-            base + own + ri
-        } else {
-            let l = &self.nbr[j];
-            let k = l.binary_search(&(i as u32)).unwrap_or(0);
-            base + self.nbr_off[j][k] as usize + ri
-        }
-    }
-
-    /// Position of the diagonal entry of DOF `d`.
-    #[inline]
-    pub fn diag(&self, d: usize) -> usize {
-        self.col_ptr[d + 1] - 1
-    }
-
-    /// Number of stored entries.
-    pub fn nnz(&self) -> usize {
-        self.row_idx.len()
-    }
-
-    /// Symmetric adjacency of the entities (nodes, then edges).
-    pub fn entity_adjacency(&self) -> Vec<Vec<u32>> {
-        let mut adj: Vec<Vec<u32>> = self.nbr.clone();
-        for (j, l) in self.nbr.iter().enumerate() {
-            for &i in l {
-                adj[i as usize].push(j as u32);
-            }
-        }
-        adj
-    }
 }
 
 /// Sizes of parallel work chunks.
@@ -346,64 +184,12 @@ impl ShellModel {
         c
     }
 
-    /// Fill-reducing DOF ordering by geometric nested dissection of the entity graph
-    /// (George 1973, *Nested dissection of a regular finite element mesh*): recursively
-    /// split the entities at the median of the longest coordinate extent; the entities of
-    /// the lower half adjacent to the upper half form the separator, numbered last.
+    /// Fill-reducing DOF ordering ([`crate::pattern::nested_dissection`] of the entities).
     /// Returns `fwd` with `fwd[new] = old` DOF index.
     pub fn nested_dissection_order(&self) -> Vec<usize> {
         let coords = self.entity_coords();
         let adj = self.pattern.entity_adjacency();
-        let ne = coords.len();
-        let mut side = vec![0u32; ne];
-        let mut stamp = 0u32;
-        let mut order: Vec<u32> = Vec::with_capacity(ne);
-        let mut stack: Vec<(Vec<u32>, bool)> = vec![((0..ne as u32).collect(), false)];
-        // iterative post-order: (set, expanded?) — a separator is pushed as already expanded
-        while let Some((set, done)) = stack.pop() {
-            if done || set.len() <= 128 {
-                order.extend_from_slice(&set);
-                continue;
-            }
-            let mut lo = [f64::INFINITY; 3];
-            let mut hi = [f64::NEG_INFINITY; 3];
-            for &e in &set {
-                for k in 0..3 {
-                    lo[k] = lo[k].min(coords[e as usize][k]);
-                    hi[k] = hi[k].max(coords[e as usize][k]);
-                }
-            }
-            let axis = (0..3).fold(0, |b, k| if hi[k] - lo[k] > hi[b] - lo[b] { k } else { b });
-            let mut set = set;
-            let mid = set.len() / 2;
-            set.select_nth_unstable_by(mid, |a, b| {
-                coords[*a as usize][axis].total_cmp(&coords[*b as usize][axis])
-            });
-            let right: Vec<u32> = set[mid..].to_vec();
-            stamp += 1;
-            for &e in &right {
-                side[e as usize] = stamp;
-            }
-            let (mut left, mut sep) = (Vec::new(), Vec::new());
-            for &e in &set[..mid] {
-                if adj[e as usize].iter().any(|&n| side[n as usize] == stamp) {
-                    sep.push(e);
-                } else {
-                    left.push(e);
-                }
-            }
-            // post-order: left, right, then separator
-            stack.push((sep, true));
-            stack.push((right, false));
-            stack.push((left, false));
-        }
-        let nn = self.n_nodes();
-        let mut fwd = Vec::with_capacity(self.ndof());
-        for e in order {
-            let (d0, k) = entity_dofs(e as usize, nn);
-            fwd.extend(d0..d0 + k);
-        }
-        fwd
+        crate::pattern::nested_dissection(&coords, &adj, self.n_nodes())
     }
 
     /// Per face: (membrane energy, bending energy, swept volume).
@@ -591,37 +377,6 @@ pub fn stencil_positions(nodes: &[[f64; 3]], st: &[usize; 6]) -> ([[f64; 3]; 6],
 mod tests {
     use super::*;
     use crate::mesh::Sizing;
-
-    /// Tip penalty gradient and Hessian against central differences (error ∝ ε²).
-    #[test]
-    fn tip_penalty_derivatives_match_finite_differences() {
-        let tip = Tip {
-            centre: [0.1, -0.2, 0.3],
-            radius: 1.0,
-            stiffness: 7.0,
-        };
-        let x = [0.4, 0.1, -0.2];
-        let (_, g, h) = tip.node_terms(x).expect("contact");
-        let e = |y: [f64; 3]| tip.node_terms(y).map(|t| t.0).unwrap_or(0.0);
-        let gr = |y: [f64; 3]| tip.node_terms(y).map(|t| t.1).unwrap_or([0.0; 3]);
-        let mut errs = vec![];
-        for eps in [1e-3, 5e-4] {
-            let mut err: f64 = 0.0;
-            for k in 0..3 {
-                let (mut p, mut m) = (x, x);
-                p[k] += eps;
-                m[k] -= eps;
-                err = err.max(((e(p) - e(m)) / (2.0 * eps) - g[k]).abs());
-                let (gp, gm) = (gr(p), gr(m));
-                for l in 0..3 {
-                    err = err.max(((gp[l] - gm[l]) / (2.0 * eps) - h[l][k]).abs());
-                }
-            }
-            errs.push(err);
-        }
-        assert!(errs[0] < 1e-4 && errs[0] / errs[1] > 3.0, "{errs:?}");
-        assert!(tip.node_terms([5.0, 0.0, 0.0]).is_none());
-    }
 
     fn model() -> ShellModel {
         let mesh = Mesh::cap(1.0, 0.8, &Sizing::uniform(0.25), 0);

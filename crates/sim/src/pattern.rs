@@ -1,0 +1,187 @@
+//! The fixed sparse pattern of the Hessian and the fill-reducing ordering of its Cholesky
+//! factorization.
+//!
+//! # Sparse pattern
+//! Upper triangle, compressed sparse columns, built once from the element stencils over
+//! *entities* (nodes, then edges: entity order equals DOF order). Column `d` of entity `J`
+//! holds the DOFs of the entities `I < J` that share an element with `J`, in increasing
+//! order, followed by the DOFs of `J` itself up to `d`. An element's entry is located by a
+//! binary search of `I` in `J`'s neighbour list, so no per-element index map is stored.
+//!
+//! # Ordering
+//! [`nested_dissection`]: geometric nested dissection of the entity graph.
+
+use crate::shell::NONE;
+
+/// Sparse symmetric matrix pattern (upper triangle, CSC) over all DOFs.
+#[derive(Clone, Debug)]
+pub struct Pattern {
+    /// number of DOFs
+    pub n: usize,
+    /// column pointers
+    pub col_ptr: Vec<usize>,
+    /// row indices
+    pub row_idx: Vec<usize>,
+    /// per entity: sorted lower neighbour entities
+    nbr: Vec<Vec<u32>>,
+    /// per entity: DOF offset of each lower neighbour inside the column
+    nbr_off: Vec<Vec<u32>>,
+}
+
+/// First DOF and number of DOFs of entity `e` (nodes have 3, edges 1).
+pub(crate) fn entity_dofs(e: usize, n_nodes: usize) -> (usize, usize) {
+    if e < n_nodes {
+        (3 * e, 3)
+    } else {
+        (3 * n_nodes + (e - n_nodes), 1)
+    }
+}
+
+impl Pattern {
+    pub(crate) fn new(n_nodes: usize, n_edges: usize, elements: &[[usize; 9]]) -> Self {
+        let ne = n_nodes + n_edges;
+        let mut nbr: Vec<Vec<u32>> = vec![Vec::new(); ne];
+        for el in elements {
+            for &a in el {
+                if a == NONE {
+                    continue;
+                }
+                for &b in el {
+                    if b != NONE && b < a {
+                        nbr[a].push(b as u32);
+                    }
+                }
+            }
+        }
+        let mut nbr_off = Vec::with_capacity(ne);
+        for l in nbr.iter_mut() {
+            l.sort_unstable();
+            l.dedup();
+            let mut off = Vec::with_capacity(l.len());
+            let mut acc = 0u32;
+            for &i in l.iter() {
+                off.push(acc);
+                acc += entity_dofs(i as usize, n_nodes).1 as u32;
+            }
+            nbr_off.push(off);
+        }
+        let n = 3 * n_nodes + n_edges;
+        let mut col_ptr = vec![0usize; n + 1];
+        let mut row_idx = Vec::new();
+        for j in 0..ne {
+            let (d0, k) = entity_dofs(j, n_nodes);
+            for c in 0..k {
+                for &i in &nbr[j] {
+                    let (r0, ki) = entity_dofs(i as usize, n_nodes);
+                    row_idx.extend(r0..r0 + ki);
+                }
+                row_idx.extend(d0..=d0 + c);
+                col_ptr[d0 + c + 1] = row_idx.len();
+            }
+        }
+        Pattern {
+            n,
+            col_ptr,
+            row_idx,
+            nbr,
+            nbr_off,
+        }
+    }
+
+    /// Position in the value array of entry (row dof `r` of entity `i` comp `ri`, column of
+    /// entity `j` comp `cj`), requiring `i <= j` (and `ri <= cj` when `i == j`).
+    #[inline]
+    pub(crate) fn pos(&self, n_nodes: usize, i: usize, ri: usize, j: usize, cj: usize) -> usize {
+        let (d0, _) = entity_dofs(j, n_nodes);
+        let base = self.col_ptr[d0 + cj];
+        if i == j {
+            let own = self.col_ptr[d0 + cj + 1] - base - (cj + 1);
+            base + own + ri
+        } else {
+            let l = &self.nbr[j];
+            let k = l.binary_search(&(i as u32)).unwrap_or(0);
+            base + self.nbr_off[j][k] as usize + ri
+        }
+    }
+
+    /// Position of the diagonal entry of DOF `d`.
+    #[inline]
+    pub fn diag(&self, d: usize) -> usize {
+        self.col_ptr[d + 1] - 1
+    }
+
+    /// Number of stored entries.
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// Symmetric adjacency of the entities (nodes, then edges).
+    pub fn entity_adjacency(&self) -> Vec<Vec<u32>> {
+        let mut adj: Vec<Vec<u32>> = self.nbr.clone();
+        for (j, l) in self.nbr.iter().enumerate() {
+            for &i in l {
+                adj[i as usize].push(j as u32);
+            }
+        }
+        adj
+    }
+}
+
+/// Fill-reducing DOF ordering by geometric nested dissection of the entity graph
+/// (George 1973, *Nested dissection of a regular finite element mesh*): recursively
+/// split the entities at the median of the longest coordinate extent; the entities of
+/// the lower half adjacent to the upper half form the separator, numbered last.
+/// `coords` are the
+/// entities' positions, `adj` their symmetric adjacency. Returns `fwd` with `fwd[new] = old` DOF index.
+pub fn nested_dissection(coords: &[[f64; 3]], adj: &[Vec<u32>], n_nodes: usize) -> Vec<usize> {
+    let ne = coords.len();
+    let mut side = vec![0u32; ne];
+    let mut stamp = 0u32;
+    let mut order: Vec<u32> = Vec::with_capacity(ne);
+    let mut stack: Vec<(Vec<u32>, bool)> = vec![((0..ne as u32).collect(), false)];
+    // iterative post-order: (set, expanded?) — a separator is pushed as already expanded
+    while let Some((set, done)) = stack.pop() {
+        if done || set.len() <= 128 {
+            order.extend_from_slice(&set);
+            continue;
+        }
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for &e in &set {
+            for k in 0..3 {
+                lo[k] = lo[k].min(coords[e as usize][k]);
+                hi[k] = hi[k].max(coords[e as usize][k]);
+            }
+        }
+        let axis = (0..3).fold(0, |b, k| if hi[k] - lo[k] > hi[b] - lo[b] { k } else { b });
+        let mut set = set;
+        let mid = set.len() / 2;
+        set.select_nth_unstable_by(mid, |a, b| {
+            coords[*a as usize][axis].total_cmp(&coords[*b as usize][axis])
+        });
+        let right: Vec<u32> = set[mid..].to_vec();
+        stamp += 1;
+        for &e in &right {
+            side[e as usize] = stamp;
+        }
+        let (mut left, mut sep) = (Vec::new(), Vec::new());
+        for &e in &set[..mid] {
+            if adj[e as usize].iter().any(|&n| side[n as usize] == stamp) {
+                sep.push(e);
+            } else {
+                left.push(e);
+            }
+        }
+        // post-order: left, right, then separator
+        stack.push((sep, true));
+        stack.push((right, false));
+        stack.push((left, false));
+    }
+    let nn = n_nodes;
+    let mut fwd = Vec::new();
+    for e in order {
+        let (d0, k) = entity_dofs(e as usize, nn);
+        fwd.extend(d0..d0 + k);
+    }
+    fwd
+}
