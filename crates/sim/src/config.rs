@@ -164,6 +164,64 @@ impl Default for SolverConfig {
     }
 }
 
+/// Stability tracking along the loading path (see [`crate::stability`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StabilityConfig {
+    /// compute the lowest eigenpairs of the Hessian at every converged step
+    pub track: bool,
+    /// how many eigenpairs
+    pub eigenpairs: usize,
+    /// at an unstable equilibrium, perturb along the lowest mode and solve again (branch
+    /// switching); otherwise the step fails
+    pub switch_branch: bool,
+    /// largest normal displacement of the perturbation along the critical mode, in units of
+    /// the thickness t
+    pub switch_amplitude: f64,
+    /// narrow the onset bracket by halving the load increment until it is this fraction of
+    /// the depth
+    pub onset_resolution: f64,
+}
+
+impl Default for StabilityConfig {
+    fn default() -> Self {
+        StabilityConfig {
+            track: true,
+            eigenpairs: 4,
+            switch_branch: true,
+            switch_amplitude: 0.3,
+            onset_resolution: 0.01,
+        }
+    }
+}
+
+/// An optional geometric imperfection of the stress-free shape: the reference sphere is
+/// displaced along its normal by `amplitude · cos(m φ) · exp(−((s − centre)/width)²)`,
+/// `s` the geodesic distance from the pole and φ the azimuth.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImperfectionConfig {
+    /// amplitude \[m\]; 0 = a perfect sphere
+    pub amplitude: f64,
+    /// azimuthal number m
+    pub m: usize,
+    /// geodesic distance from the pole of the radial Gaussian's centre \[m\]
+    pub centre: f64,
+    /// width of the radial Gaussian \[m\]
+    pub width: f64,
+}
+
+impl Default for ImperfectionConfig {
+    fn default() -> Self {
+        ImperfectionConfig {
+            amplitude: 0.0,
+            m: 10,
+            centre: 0.06,
+            width: 0.03,
+        }
+    }
+}
+
 /// A whole simulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -176,6 +234,10 @@ pub struct SimConfig {
     pub indent: IndentConfig,
     /// solver
     pub solver: SolverConfig,
+    /// stability tracking and branch switching
+    pub stability: StabilityConfig,
+    /// geometric imperfection (none by default)
+    pub imperfection: ImperfectionConfig,
 }
 
 fn bad(key: &str, value: impl std::fmt::Display, expected: &str) -> ConfigError {
@@ -313,6 +375,63 @@ impl SimConfig {
         if self.solver.max_iter == 0 {
             return Err(bad("solver.max_iter", 0, "an integer >= 1"));
         }
+        let st = &self.stability;
+        if st.track && !(1..=50).contains(&st.eigenpairs) {
+            return Err(bad(
+                "stability.eigenpairs",
+                st.eigenpairs,
+                "an integer in [1, 50]",
+            ));
+        }
+        if !(st.switch_amplitude.is_finite()
+            && st.switch_amplitude > 0.0
+            && st.switch_amplitude <= 100.0)
+        {
+            return Err(bad(
+                "stability.switch_amplitude",
+                st.switch_amplitude,
+                "a number in (0, 100] (units of the thickness)",
+            ));
+        }
+        if !(st.onset_resolution.is_finite()
+            && st.onset_resolution > 0.0
+            && st.onset_resolution < 1.0)
+        {
+            return Err(bad(
+                "stability.onset_resolution",
+                st.onset_resolution,
+                "a number in (0, 1)",
+            ));
+        }
+        let im = &self.imperfection;
+        if !(im.amplitude.is_finite() && im.amplitude >= 0.0 && im.amplitude <= 10.0 * s.thickness)
+        {
+            return Err(bad(
+                "imperfection.amplitude",
+                im.amplitude,
+                &format!(
+                    "a length in [0, 10 * shell.thickness = {}] m",
+                    10.0 * s.thickness
+                ),
+            ));
+        }
+        if im.m > 500 {
+            return Err(bad("imperfection.m", im.m, "an integer in [0, 500]"));
+        }
+        if !(im.centre.is_finite() && im.centre >= 0.0 && im.centre <= extent) {
+            return Err(bad(
+                "imperfection.centre",
+                im.centre,
+                &format!("a geodesic distance in [0, {extent}] m"),
+            ));
+        }
+        if !(im.width.is_finite() && im.width > 0.0 && im.width <= extent) {
+            return Err(bad(
+                "imperfection.width",
+                im.width,
+                &format!("a length in (0, {extent}] m"),
+            ));
+        }
         Ok(())
     }
 }
@@ -352,6 +471,30 @@ mod tests {
         );
         let e = SimConfig::from_toml_str("[shell]\nyoung = -1.0\n").expect_err("invalid");
         assert!(e.to_string().contains("shell.young"), "{e}");
+        for (toml, key) in [
+            (
+                "[imperfection]\namplitude = -1e-4\n",
+                "imperfection.amplitude",
+            ),
+            (
+                "[imperfection]\namplitude = 1.0\n",
+                "imperfection.amplitude",
+            ),
+            ("[imperfection]\nm = 1000\n", "imperfection.m"),
+            ("[imperfection]\nwidth = 0.0\n", "imperfection.width"),
+            ("[imperfection]\ncentre = 2.0\n", "imperfection.centre"),
+            ("[stability]\neigenpairs = 0\n", "stability.eigenpairs"),
+            (
+                "[stability]\nswitch_amplitude = nan\n",
+                "stability.switch_amplitude",
+            ),
+        ] {
+            let e = SimConfig::from_toml_str(toml).expect_err(toml);
+            assert!(
+                matches!(&e, ConfigError::Invalid { key: k, .. } if k == key),
+                "{toml}: {e}"
+            );
+        }
         let e = SimConfig::from_toml_str("[shell]\nyoungs = 1.0\n").expect_err("invalid");
         assert!(matches!(e, ConfigError::Parse(_)), "{e}");
     }

@@ -22,3 +22,4 @@ pub mod run;
 pub mod shell;
 pub mod solver;
 pub mod spectrum;
+pub mod stability;

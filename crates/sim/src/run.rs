@@ -7,11 +7,14 @@
 //! Progress goes to an observer callback; the state after each converged step can be saved
 //! as a small [`Checkpoint`] (JSON) and a run resumed from it.
 
-use crate::config::{ConfigError, EdgeCondition, Geometry, SimConfig};
+use crate::config::{ConfigError, EdgeCondition, Geometry, ImperfectionConfig, SimConfig};
 use crate::mesh::{Mesh, Sizing};
 use crate::model::ShellModel;
+use crate::modes::lumped_metric;
 use crate::shell::Material;
-use crate::solver::{Newton, NewtonOptions, NewtonStats};
+use crate::solver::{Newton, NewtonOptions, NewtonStats, NewtonStatus};
+use crate::spectrum::{dominant_m, ring_spectra};
+use crate::stability::{analyse, crossing, normal_displacement, scaled_mode, Onset, Stability};
 use serde::{Deserialize, Serialize};
 
 /// One converged (or failed) load step.
@@ -33,6 +36,33 @@ pub struct StepResult {
     pub stats: NewtonStats,
     /// number of Newton solves (1 + number of increment halvings)
     pub solves: usize,
+    /// lowest eigenpairs of the Hessian (with `stability.track`)
+    #[serde(default)]
+    pub stability: Option<Stability>,
+    /// dominant azimuthal number of the normal displacement (None: axisymmetric)
+    #[serde(default)]
+    pub wrinkle_m: Option<usize>,
+    /// largest azimuthal envelope of the normal displacement over the rings \[m\]
+    #[serde(default)]
+    pub wrinkle_amplitude: f64,
+    /// this state was reached by a perturbation along the lowest mode of an unstable
+    /// equilibrium (branch switching)
+    #[serde(default)]
+    pub switched: bool,
+}
+
+impl StepResult {
+    /// Whether this state left the axisymmetric branch, judged against the previous state
+    /// of the branch: reached by branch switching, or an azimuthal envelope above 10⁻³ of
+    /// the thickness that grew more than 5 times faster than the depth (the asymmetry that
+    /// the ring mesh imprints on an axisymmetric state grows in proportion to the depth).
+    pub fn left_branch(&self, prev: &StepResult, thickness: f64) -> bool {
+        let noise = prev.wrinkle_amplitude * self.depth / prev.depth.max(f64::MIN_POSITIVE);
+        self.switched
+            || (self.wrinkle_m.is_some()
+                && self.wrinkle_amplitude > 1e-3 * thickness
+                && self.wrinkle_amplitude > 5.0 * noise)
+    }
 }
 
 /// Progress events.
@@ -64,7 +94,7 @@ pub enum RunError {
     #[error(transparent)]
     Config(#[from] ConfigError),
     /// the solver failed at a step even after halving the increment
-    #[error("solver failed at step {step} (depth {depth} m): {stats:?}")]
+    #[error("solver failed at step {step} (depth {depth} m): {stats:?}{}", lowest_eigenvalue.map(|l| format!(", lowest Hessian eigenvalue {l:e} Pa/m")).unwrap_or_default())]
     Solver {
         /// step
         step: usize,
@@ -72,6 +102,8 @@ pub enum RunError {
         depth: f64,
         /// last statistics
         stats: NewtonStats,
+        /// lowest eigenvalue at the last state tried, if computed
+        lowest_eigenvalue: Option<f64>,
     },
     /// factorization set-up failed
     #[error("linear algebra: {0}")]
@@ -94,6 +126,9 @@ pub struct Checkpoint {
     pub x: Vec<f64>,
     /// previous state (for the predictor), if any
     pub x_prev: Option<Vec<f64>>,
+    /// the onset of wrinkling, once found
+    #[serde(default)]
+    pub onset: Option<Onset>,
 }
 
 impl Checkpoint {
@@ -120,6 +155,8 @@ pub struct RunResult {
     pub x: Vec<f64>,
     /// checkpoint after the last converged step
     pub checkpoint: Checkpoint,
+    /// the onset of wrinkling, if the path crossed it
+    pub onset: Option<Onset>,
 }
 
 /// The uniform-inflation radius change of membrane theory, ΔR = pR²(1−ν)/(2Et)
@@ -158,6 +195,7 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
         mesh.rotate_z(-az);
     }
     let pole = mesh.rings[0][0];
+    apply_imperfection(&mut mesh, &cfg.imperfection);
     let mut model = ShellModel::new(mesh, mat, s.pressure);
     let mut x = model.x_ref.clone();
     // initial guess: the uniformly inflated sphere (membrane theory)
@@ -230,6 +268,13 @@ fn step_result(
         wm += a;
         wb += b;
     }
+    let spectra = ring_spectra(
+        &model.mesh,
+        &normal_displacement(model, x),
+        crate::stability::M_MAX,
+    );
+    let wrinkle_m = dominant_m(&spectra).map(|(m, _)| m);
+    let wrinkle_amplitude = spectra.iter().fold(0.0f64, |a, r| a.max(r.envelope));
     StepResult {
         step,
         depth,
@@ -242,6 +287,29 @@ fn step_result(
         volume: model.volume(x),
         stats,
         solves,
+        stability: None,
+        wrinkle_m,
+        wrinkle_amplitude,
+        switched: false,
+    }
+}
+
+/// Applies the configured imperfection to the reference sphere (see [`ImperfectionConfig`]).
+fn apply_imperfection(mesh: &mut Mesh, im: &ImperfectionConfig) {
+    if im.amplitude == 0.0 {
+        return;
+    }
+    let r = mesh.radius;
+    for p in &mut mesh.nodes {
+        let s = r * (p[2] / r).clamp(-1.0, 1.0).acos();
+        let phi = p[1].atan2(p[0]);
+        let w = im.amplitude
+            * (im.m as f64 * phi).cos()
+            * (-((s - im.centre) / im.width).powi(2)).exp();
+        let k = 1.0 + w / r;
+        for c in p.iter_mut() {
+            *c *= k;
+        }
     }
 }
 
@@ -305,6 +373,7 @@ pub fn run(
         stagnation_tol: cfg.solver.stagnation_rtol,
     };
     let mut steps: Vec<StepResult>;
+    let mut onset_found: Option<Onset> = None;
     let z0;
     let mut x_prev: Option<Vec<f64>> = None;
     let pole_z = 3 * pole + 2;
@@ -325,6 +394,7 @@ pub fn run(
         x = ck.x;
         x_prev = ck.x_prev;
         steps = ck.steps;
+        onset_found = ck.onset;
         z0 = ck.z_inflated;
         model.fixed[pole_z] = point;
     } else {
@@ -355,6 +425,7 @@ pub fn run(
                         step: 0,
                         depth: 0.0,
                         stats: st,
+                        lowest_eigenvalue: None,
                     });
                 }
             }
@@ -368,6 +439,7 @@ pub fn run(
             z_inflated: x[pole_z],
             x: x.clone(),
             x_prev: None,
+            onset: None,
         };
         observer(Progress::Step {
             result: &steps[steps.len() - 1],
@@ -386,6 +458,26 @@ pub fn run(
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
     let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
+    let sc = &cfg.stability;
+    let metric = lumped_metric(&model);
+    let thickness = cfg.shell.thickness;
+    let switch_amplitude = sc.switch_amplitude * thickness;
+    // stability of the last state (for a fresh run: the inflated state)
+    if sc.track {
+        if let Some(last) = steps.last_mut() {
+            if last.stability.is_none() {
+                let mut g = vec![0.0; x.len()];
+                let mut h = vec![0.0; model.pattern.nnz()];
+                model.assemble(&x, &mut g, &mut h);
+                if let Ok((stab, _)) = analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs)
+                {
+                    last.stability = Some(stab);
+                }
+            }
+        }
+    }
+    // an unstable state of the axisymmetric branch seen beyond the last stable one: (δ, λ₁)
+    let mut beyond: Option<(f64, f64)> = None;
     for k in first..=n_steps {
         let d_goal = target(k);
         let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
@@ -427,19 +519,85 @@ pub fn run(
                     stiffness: tip_stiffness,
                 });
             }
-            let st = newton.solve(&model, &mut xt, &opts);
+            let mut st = newton.solve(&model, &mut xt, &opts);
             solves += 1;
-            if st.status.is_success() {
+            let mut switched = false;
+            let mut stability: Option<Stability> = None;
+            let mut accepted = st.status.is_success() && st.stable;
+            let near_equilibrium = matches!(
+                st.status,
+                NewtonStatus::Converged | NewtonStatus::Stagnated | NewtonStatus::MaxIterations
+            );
+            if !accepted && sc.track && near_equilibrium {
+                // is this (beside) an unstable equilibrium? its lowest mode says where to go
+                let mut g = vec![0.0; xt.len()];
+                let mut h = vec![0.0; model.pattern.nnz()];
+                model.assemble(&xt, &mut g, &mut h);
+                if let Ok((stab, ep)) =
+                    analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs)
+                {
+                    let lowest = stab.lowest();
+                    let on_branch = onset_found.is_none();
+                    if lowest < 0.0 && on_branch && st.status.is_success() {
+                        beyond = Some((d_try, lowest));
+                    }
+                    let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
+                    if lowest < 0.0 && on_branch && !narrow && halvings < cfg.solver.max_halvings {
+                        // narrow the bracket of the onset before switching
+                        halvings += 1;
+                        inc *= 0.5;
+                        continue;
+                    }
+                    if lowest < 0.0 && sc.switch_branch {
+                        let v = scaled_mode(&model, &ep.vectors[0], switch_amplitude);
+                        let mut xs = xt.clone();
+                        for d in 0..xs.len() {
+                            if !model.fixed[d] {
+                                xs[d] += v[d];
+                            }
+                        }
+                        let st2 = newton.solve(&model, &mut xs, &opts);
+                        solves += 1;
+                        if st2.status.is_success() && st2.stable {
+                            xt = xs;
+                            st = st2;
+                            accepted = true;
+                            switched = true;
+                        }
+                    }
+                    if !accepted {
+                        stability = Some(stab);
+                    }
+                }
+            }
+            if accepted {
+                if sc.track {
+                    let h = newton.hessian().to_vec();
+                    if let Ok((stab, _)) =
+                        analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs)
+                    {
+                        stability = Some(stab);
+                    }
+                }
                 x_prev = Some(std::mem::replace(&mut x, xt));
                 d_done = d_try;
+                let mut r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
+                r.stability = stability;
+                r.switched = switched;
+                let left = steps.last().is_some_and(|p| r.left_branch(p, thickness));
+                let onset = if onset_found.is_none() && left {
+                    Some(locate_onset(&steps, beyond, &r))
+                } else {
+                    None
+                };
+                steps.push(r);
+                if let Some(o) = onset {
+                    onset_found = Some(o);
+                }
                 if d_done < d_goal - 1e-15 * d_goal.abs().max(1e-300) {
                     // intermediate sub-step: record it so the predictor stays consistent
-                    let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
-                    steps.push(r);
                     continue;
                 }
-                let r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
-                steps.push(r);
                 recorded = true;
                 let ck = Checkpoint {
                     config: cfg.clone(),
@@ -447,6 +605,7 @@ pub fn run(
                     z_inflated: z0,
                     x: x.clone(),
                     x_prev: x_prev.clone(),
+                    onset: onset_found.clone(),
                 };
                 observer(Progress::Step {
                     result: &steps[steps.len() - 1],
@@ -461,6 +620,7 @@ pub fn run(
                         step: k,
                         depth: d_done,
                         stats: st,
+                        lowest_eigenvalue: stability.map(|s| s.lowest()),
                     });
                 }
             }
@@ -472,11 +632,42 @@ pub fn run(
         z_inflated: z0,
         x: x.clone(),
         x_prev,
+        onset: onset_found.clone(),
     };
     Ok(RunResult {
         steps,
         model,
         x,
         checkpoint,
+        onset: onset_found,
     })
+}
+
+/// The onset from the stable steps before the first wrinkled state `r` (see
+/// [`crate::stability`]): interpolated if an unstable state of the branch was solved beyond
+/// the last stable one, extrapolated from the last two stable states otherwise.
+fn locate_onset(steps: &[StepResult], beyond: Option<(f64, f64)>, r: &StepResult) -> Onset {
+    let stable: Vec<(f64, f64)> = steps
+        .iter()
+        .filter(|s| s.step > 0)
+        .filter_map(|s| s.stability.as_ref().map(|st| (s.depth, st.lowest())))
+        .filter(|(_, l)| *l > 0.0)
+        .collect();
+    let last = stable.last().copied().unwrap_or((0.0, 0.0));
+    let m = r.wrinkle_m;
+    let (depth, method) = match (beyond, stable.len()) {
+        (Some(b), _) if b.0 > last.0 => (crossing(last, b), "interpolated"),
+        (_, n) if n >= 2 => (crossing(stable[n - 2], last), "extrapolated"),
+        _ => (0.5 * (last.0 + r.depth), "midpoint"),
+    };
+    Onset {
+        depth,
+        stable_depth: last.0,
+        stable_eigenvalue: (last.0 > 0.0).then_some(last.1),
+        beyond_depth: beyond.map(|b| b.0).unwrap_or(r.depth),
+        beyond_eigenvalue: beyond.map(|b| b.1),
+        m,
+        method: method.into(),
+        switched: r.switched,
+    }
 }

@@ -38,9 +38,12 @@ pub enum NewtonStatus {
 }
 
 impl NewtonStatus {
-    /// Converged, or stagnated at the round-off floor below the loose tolerance.
+    /// Converged to the tolerance. A [`NewtonStatus::Stagnated`] solve is *not* a success:
+    /// a residual that stopped falling may sit beside an unstable equilibrium (issue 10: at
+    /// the onset of wrinkling Newton stagnated at 7e-7 on an unstable state), and the run
+    /// protocol reduces the load step instead of accepting it.
     pub fn is_success(&self) -> bool {
-        matches!(self, NewtonStatus::Converged | NewtonStatus::Stagnated)
+        matches!(self, NewtonStatus::Converged)
     }
 }
 
@@ -225,6 +228,11 @@ impl Newton {
     /// Gradient of the last assembly (all DOFs; entries at fixed DOFs are reactions).
     pub fn gradient(&self) -> &[f64] {
         &self.grad
+    }
+
+    /// Hessian values (model pattern) of the last assembly: at the final state of a solve.
+    pub fn hessian(&self) -> &[f64] {
+        &self.hval
     }
 
     fn residual(&self, model: &ShellModel, opt: &NewtonOptions) -> f64 {

@@ -38,6 +38,9 @@ fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
     let delta_max = 2.2;
     cfg.indent.depth = scales.depth_to_si(delta_max);
     cfg.indent.steps = 4;
+    // stability is asserted by Newton's positive-definiteness check; the eigenpairs are
+    // tested in tests/onset.rs
+    cfg.stability.track = false;
     let res = common::quiet(&cfg);
     let theory = BendingShell::new(tau, s.poisson).expect("valid");
     let mut prev = None;
@@ -57,5 +60,7 @@ fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
         worst = worst.max(rel.abs());
         prev = Some(th);
     }
+    // measured: +0.34, +0.43, +0.46, +0.47 % at Δ = 0.55, 1.1, 1.65, 2.2 (5598 nodes): 1 % is
+    // 2.1 times the worst
     assert!(worst < 0.01, "largest relative difference {worst}");
 }

@@ -14,6 +14,7 @@ fn small_paper_shell() -> SimConfig {
     cfg.mesh.h_max = 1.5e-2;
     cfg.indent.depth = 2e-3;
     cfg.indent.steps = 4;
+    cfg.stability.track = false;
     cfg
 }
 
@@ -59,7 +60,7 @@ fn checkpoint_resume_reproduces_run() {
     ck.config = cfg.clone();
     ck.save(&path).expect("save");
     let ck = shellindent_sim::run::Checkpoint::load(&path).expect("load");
-    let resumed = run(&cfg, Some(ck), &mut |_| {}).expect("resume");
+    let resumed = run(&cfg, Some(ck), &mut |_| {}).unwrap_or_else(|e| panic!("resume: {e}"));
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(resumed.steps.len(), 5);
     for (a, b) in resumed.steps.iter().zip(&full.steps) {
@@ -91,6 +92,7 @@ fn sphere_and_edge_conditions_run() {
     base.mesh.growth = 0.3;
     base.indent.depth = 2e-3;
     base.indent.steps = 2;
+    base.stability.track = false;
     let mut cases = vec![];
     let mut c = base.clone();
     c.mesh.geometry = Geometry::Sphere;

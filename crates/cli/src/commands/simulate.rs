@@ -191,8 +191,16 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 serde_json::to_string_pretty(&summary)?.as_bytes(),
             )?;
             match e {
-                RunError::Solver { step, depth, stats } => bail!(
-                    "the simulation did not converge at load step {step} (δ = {depth} m): {stats:?}; the converged steps are kept in {} and a rerun resumes from the last one",
+                RunError::Solver {
+                    step,
+                    depth,
+                    stats,
+                    lowest_eigenvalue,
+                } => bail!(
+                    "the simulation did not converge at load step {step} (δ = {depth} m): {stats:?}{}; the converged steps are kept in {} and a rerun resumes from the last one",
+                    lowest_eigenvalue
+                        .map(|l| format!(", lowest Hessian eigenvalue {l:e} Pa/m"))
+                        .unwrap_or_default(),
                     a.out.display()
                 ),
                 other => Err(other.into()),

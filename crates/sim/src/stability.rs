@@ -1,0 +1,160 @@
+//! Stability along the loading path: the lowest eigenpairs of the Hessian at each converged
+//! state ([`crate::modes`]), the azimuthal number of a mode or of a state
+//! ([`crate::spectrum`] of the normal component), the onset where the lowest eigenvalue
+//! crosses zero, and the perturbation along the critical mode that switches onto the
+//! wrinkled branch.
+//!
+//! # Onset
+//! Along the axisymmetric branch the lowest eigenvalue λ₁(δ) of `H v = λ M v` is positive and
+//! decreases; the branch loses stability where λ₁ = 0 (a simple bifurcation; the critical
+//! mode has an azimuthal number m_c ≥ 1 and, on a perfect axisymmetric shell, comes as a
+//! degenerate cos/sin pair). Bracketed between the last stable state `(δ_a, λ_a > 0)` and a
+//! state of the same branch with `λ_b < 0`, the crossing is located by linear interpolation
+//! `δ_c = δ_a + λ_a (δ_b − δ_a)/(λ_a − λ_b)` after the bracket has been narrowed by halving
+//! the load increment (error O((δ_b − δ_a)²) for a smooth λ₁). Without an unstable state of
+//! the branch (the solver left it) δ_c is extrapolated linearly from the last two stable
+//! states.
+
+use crate::model::ShellModel;
+use crate::modes::{lowest_eigenpairs, EigenError, EigenOptions, Eigenpairs};
+use crate::solver::Factorizer;
+use crate::spectrum::{dominant_m, ring_spectra};
+use serde::{Deserialize, Serialize};
+
+/// Modes up to this azimuthal number are analysed.
+pub const M_MAX: usize = 200;
+
+/// Stability of one converged state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stability {
+    /// lowest eigenvalues of `H v = λ M v`, ascending \[Pa/m\]
+    pub eigenvalues: Vec<f64>,
+    /// dominant azimuthal number of the lowest mode's normal component
+    pub mode_m: Option<usize>,
+    /// fraction of the lowest mode's non-axisymmetric power in `mode_m`
+    pub mode_m_fraction: f64,
+    /// Lanczos steps spent
+    pub lanczos_steps: usize,
+}
+
+impl Stability {
+    /// The lowest eigenvalue.
+    pub fn lowest(&self) -> f64 {
+        self.eigenvalues.first().copied().unwrap_or(f64::NAN)
+    }
+}
+
+/// The onset of wrinkling found on the loading path.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Onset {
+    /// δ_c \[m\]
+    pub depth: f64,
+    /// the last stable depth of the axisymmetric branch and its lowest eigenvalue
+    pub stable_depth: f64,
+    /// λ₁ at `stable_depth` \[Pa/m\] (None: no stable indented state was tracked)
+    pub stable_eigenvalue: Option<f64>,
+    /// the first depth beyond (unstable state of the branch, or where the solver left it)
+    pub beyond_depth: f64,
+    /// λ₁ there, if an unstable state of the branch was solved \[Pa/m\]
+    pub beyond_eigenvalue: Option<f64>,
+    /// azimuthal number of the critical mode
+    pub m: Option<usize>,
+    /// how δ_c was found: `"interpolated"` (sign change bracketed) or `"extrapolated"`
+    pub method: String,
+    /// whether the run switched branch along the critical mode (false: the Newton solver
+    /// left the axisymmetric branch by itself)
+    pub switched: bool,
+}
+
+/// Normal component `v_i · N_i` of the node part of a DOF vector, `N_i` the outward unit
+/// normal of the reference sphere at node `i`.
+pub fn normal_component(model: &ShellModel, v: &[f64]) -> Vec<f64> {
+    model
+        .mesh
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            (v[3 * i] * p[0] + v[3 * i + 1] * p[1] + v[3 * i + 2] * p[2]) / r
+        })
+        .collect()
+}
+
+/// Normal displacement `(x_i − X_i)·N_i` of a state.
+pub fn normal_displacement(model: &ShellModel, x: &[f64]) -> Vec<f64> {
+    let u: Vec<f64> = (0..3 * model.n_nodes())
+        .map(|d| x[d] - model.x_ref[d])
+        .collect();
+    normal_component(model, &u)
+}
+
+/// Dominant azimuthal number of the normal component of `v`.
+pub fn azimuthal_number(model: &ShellModel, v: &[f64]) -> Option<(usize, f64)> {
+    dominant_m(&ring_spectra(
+        &model.mesh,
+        &normal_component(model, v),
+        M_MAX,
+    ))
+}
+
+/// Lowest eigenpairs at a state with assembled Hessian `hval`, and their summary.
+pub fn analyse(
+    model: &ShellModel,
+    fact: &mut Factorizer,
+    hval: &[f64],
+    metric: &[f64],
+    count: usize,
+) -> Result<(Stability, Eigenpairs), EigenError> {
+    let opts = EigenOptions {
+        count,
+        max_steps: 300,
+        tol: 1e-7,
+    };
+    let ep = lowest_eigenpairs(model, fact, hval, metric, &opts)?;
+    let (m, frac) = ep
+        .vectors
+        .first()
+        .and_then(|v| azimuthal_number(model, v))
+        .map(|(m, f)| (Some(m), f))
+        .unwrap_or((None, 0.0));
+    Ok((
+        Stability {
+            eigenvalues: ep.values.clone(),
+            mode_m: m,
+            mode_m_fraction: frac,
+            lanczos_steps: ep.steps,
+        },
+        ep,
+    ))
+}
+
+/// The mode scaled so that its largest normal component is `amplitude` \[m\].
+pub fn scaled_mode(model: &ShellModel, v: &[f64], amplitude: f64) -> Vec<f64> {
+    let w = normal_component(model, v);
+    let top = w.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let s = if top > 0.0 { amplitude / top } else { 0.0 };
+    v.iter().map(|x| x * s).collect()
+}
+
+/// δ_c from a bracket (interpolation) or from two stable states (extrapolation).
+pub fn crossing(a: (f64, f64), b: (f64, f64)) -> f64 {
+    let ((da, la), (db, lb)) = (a, b);
+    if la == lb {
+        return 0.5 * (da + db);
+    }
+    da + la * (db - da) / (la - lb)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_of_a_line_is_exact() {
+        // λ = 3 (2 − δ): zero at δ = 2, from either side or from one side
+        let l = |d: f64| 3.0 * (2.0 - d);
+        assert!((crossing((1.0, l(1.0)), (2.5, l(2.5))) - 2.0).abs() < 1e-15);
+        assert!((crossing((1.0, l(1.0)), (1.5, l(1.5))) - 2.0).abs() < 1e-15);
+    }
+}
