@@ -23,3 +23,4 @@ pub mod shell;
 pub mod solver;
 pub mod spectrum;
 pub mod stability;
+pub mod wrinkles;

@@ -13,8 +13,8 @@ use crate::model::ShellModel;
 use crate::modes::lumped_metric;
 use crate::shell::Material;
 use crate::solver::{Newton, NewtonOptions, NewtonStats, NewtonStatus};
-use crate::spectrum::{dominant_m, ring_spectra};
-use crate::stability::{analyse, crossing, normal_displacement, scaled_mode, Onset, Stability};
+use crate::wrinkles::{measure, Measures};
+use crate::stability::{analyse, crossing, scaled_mode, Onset, Stability};
 use serde::{Deserialize, Serialize};
 
 /// One converged (or failed) load step.
@@ -49,6 +49,9 @@ pub struct StepResult {
     /// equilibrium (branch switching)
     #[serde(default)]
     pub switched: bool,
+    /// the paper's measurements ([`crate::wrinkles`])
+    #[serde(default)]
+    pub measures: Option<Measures>,
 }
 
 impl StepResult {
@@ -251,6 +254,37 @@ fn force_scale(cfg: &SimConfig) -> f64 {
     }
 }
 
+/// The uniformly inflated sphere that deflections are measured from.
+#[derive(Clone, Copy, Debug)]
+pub struct InflatedReference {
+    /// membrane inflation strain ε = pR(1−ν)/(2Et)
+    pub strain: f64,
+    /// rigid lift of a whole sphere resting on its south pole \[m\]
+    pub lift: f64,
+    /// volume after inflation \[m³\] (NaN before it is known)
+    pub volume: f64,
+}
+
+impl InflatedReference {
+    /// The reference of a configuration, with the volume after inflation.
+    pub fn new(cfg: &SimConfig, volume: f64) -> Self {
+        let s = &cfg.shell;
+        let mat = Material {
+            young: s.young,
+            poisson: s.poisson,
+            thickness: s.thickness,
+        };
+        let strain = inflation_radius_change(&mat, s.radius, s.pressure) / s.radius;
+        let sphere = cfg.mesh.geometry == Geometry::Sphere
+            || cfg.mesh.cap_angle >= std::f64::consts::PI - 1e-9;
+        InflatedReference {
+            strain,
+            lift: if sphere { strain * s.radius } else { 0.0 },
+            volume,
+        }
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn step_result(
     model: &ShellModel,
@@ -261,6 +295,7 @@ fn step_result(
     depth: f64,
     stats: NewtonStats,
     solves: usize,
+    reference: &InflatedReference,
 ) -> StepResult {
     let (mut wm, mut wb) = (0.0, 0.0);
     for f in 0..model.topo.stencils.len() {
@@ -268,13 +303,14 @@ fn step_result(
         wm += a;
         wb += b;
     }
-    let spectra = ring_spectra(
-        &model.mesh,
-        &normal_displacement(model, x),
-        crate::stability::M_MAX,
-    );
-    let wrinkle_m = dominant_m(&spectra).map(|(m, _)| m);
-    let wrinkle_amplitude = spectra.iter().fold(0.0f64, |a, r| a.max(r.envelope));
+    let volume = if reference.volume.is_finite() {
+        reference.volume
+    } else {
+        model.volume(x)
+    };
+    let (measures, _) = measure(model, x, reference.strain, reference.lift, volume);
+    let wrinkle_m = measures.m;
+    let wrinkle_amplitude = measures.amplitude;
     StepResult {
         step,
         depth,
@@ -291,6 +327,7 @@ fn step_result(
         wrinkle_m,
         wrinkle_amplitude,
         switched: false,
+        measures: Some(measures),
     }
 }
 
@@ -371,6 +408,7 @@ pub fn run(
         moment_arm,
         max_iter: cfg.solver.max_iter,
         stagnation_tol: cfg.solver.stagnation_rtol,
+        follow_saddle: false,
     };
     let mut steps: Vec<StepResult>;
     let mut onset_found: Option<Onset> = None;
@@ -431,7 +469,8 @@ pub fn run(
             }
         }
         let st = last.ok_or(RunError::Linear("no inflation solve".into()))?;
-        let r = step_result(&model, &x, newton.gradient(), pole, 0, 0.0, st, solves);
+        let reference = InflatedReference::new(cfg, f64::NAN);
+        let r = step_result(&model, &x, newton.gradient(), pole, 0, 0.0, st, solves, &reference);
         steps.push(r);
         let ck = Checkpoint {
             config: cfg.clone(),
@@ -458,6 +497,8 @@ pub fn run(
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
     let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
+    let reference =
+        InflatedReference::new(cfg, steps.first().map(|s| s.volume).unwrap_or(f64::NAN));
     let sc = &cfg.stability;
     let metric = lumped_metric(&model);
     let thickness = cfg.shell.thickness;
@@ -519,7 +560,13 @@ pub fn run(
                     stiffness: tip_stiffness,
                 });
             }
-            let mut st = newton.solve(&model, &mut xt, &opts);
+            // before the onset follow the axisymmetric branch even where it is unstable, so
+            // that the loss of stability is seen (and not stumbled over)
+            let follow = NewtonOptions {
+                follow_saddle: sc.track && onset_found.is_none(),
+                ..opts
+            };
+            let mut st = newton.solve(&model, &mut xt, &follow);
             solves += 1;
             let mut switched = false;
             let mut stability: Option<Stability> = None;
@@ -581,7 +628,17 @@ pub fn run(
                 }
                 x_prev = Some(std::mem::replace(&mut x, xt));
                 d_done = d_try;
-                let mut r = step_result(&model, &x, newton.gradient(), pole, k, d_done, st, solves);
+                let mut r = step_result(
+                    &model,
+                    &x,
+                    newton.gradient(),
+                    pole,
+                    k,
+                    d_done,
+                    st,
+                    solves,
+                    &reference,
+                );
                 r.stability = stability;
                 r.switched = switched;
                 let left = steps.last().is_some_and(|p| r.left_branch(p, thickness));

@@ -11,9 +11,10 @@
 
 use crate::model::ShellModel;
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky,
     SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
@@ -78,6 +79,10 @@ pub struct NewtonOptions {
     /// a residual that has not halved in 3 iterations and is below this (relative) value
     /// ends the solve with [`NewtonStatus::Stagnated`]
     pub stagnation_tol: f64,
+    /// where the Hessian is indefinite take the pure Newton step (LDLᵀ, full step) instead
+    /// of a shifted descent step: converges to the nearby equilibrium whatever its
+    /// stability (used to follow the axisymmetric branch beyond its loss of stability)
+    pub follow_saddle: bool,
 }
 
 impl NewtonOptions {
@@ -89,6 +94,7 @@ impl NewtonOptions {
             moment_arm,
             max_iter: 50,
             stagnation_tol: 1e-5,
+            follow_saddle: false,
         }
     }
 }
@@ -109,6 +115,8 @@ pub struct Factorizer {
     l_values: Vec<f64>,
     mem: MemBuffer,
     par: Par,
+    /// the current factor is LDLᵀ (indefinite) rather than LLᵀ
+    ldlt: bool,
 }
 
 impl Factorizer {
@@ -151,6 +159,7 @@ impl Factorizer {
         };
         let req = symbolic
             .factorize_numeric_llt_scratch::<f64>(par, Default::default())
+            .or(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()))
             .or(symbolic.solve_in_place_scratch::<f64>(1, par));
         let l_values = vec![0.0; symbolic.len_val()];
         Ok(Factorizer {
@@ -158,6 +167,7 @@ impl Factorizer {
             l_values,
             mem: MemBuffer::new(req),
             par,
+            ldlt: false,
         })
     }
 
@@ -174,12 +184,35 @@ impl Factorizer {
         )
     }
 
+    /// Numeric LDLᵀ without pivoting of a symmetric (possibly indefinite) matrix; false on a
+    /// zero pivot. Used for the pure Newton step towards an unstable equilibrium.
+    pub fn factorize_indefinite(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
+        let p = &model.pattern;
+        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
+        let a = SparseColMatRef::new(sym, hval);
+        let stack = MemStack::new(&mut self.mem);
+        self.ldlt = true;
+        self.symbolic
+            .factorize_numeric_ldlt(
+                &mut self.l_values,
+                a,
+                Side::Upper,
+                LdltRegularization::default(),
+                self.par,
+                stack,
+                Default::default(),
+            )
+            .is_ok()
+            && self.l_values.iter().all(|v| v.is_finite())
+    }
+
     /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
     pub fn factorize(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
         let p = &model.pattern;
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
+        self.ldlt = false;
         self.symbolic
             .factorize_numeric_llt(
                 &mut self.l_values,
@@ -196,8 +229,18 @@ impl Factorizer {
     /// Solves in place with the last successful factorization.
     pub fn solve(&mut self, rhs: &mut [f64]) {
         let n = rhs.len();
-        let llt = LltRef::new(&self.symbolic, &self.l_values);
         let stack = MemStack::new(&mut self.mem);
+        if self.ldlt {
+            let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
+            ldlt.solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(rhs, n, 1),
+                self.par,
+                stack,
+            );
+            return;
+        }
+        let llt = LltRef::new(&self.symbolic, &self.l_values);
         llt.solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(rhs, n, 1),
@@ -294,6 +337,27 @@ impl Newton {
             if st.iterations >= opt.max_iter {
                 st.stable = pd;
                 return st;
+            }
+            if !pd && opt.follow_saddle {
+                st.factorizations += 1;
+                if !self.fact.factorize_indefinite(model, &self.hval) {
+                    st.status = NewtonStatus::FactorizationFailed;
+                    return st;
+                }
+                for d in 0..n {
+                    dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+                }
+                self.fact.solve(&mut dir);
+                for d in 0..n {
+                    trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+                }
+                st.iterations += 1;
+                if !trial.iter().all(|v| v.is_finite()) {
+                    st.status = NewtonStatus::NonFinite;
+                    return st;
+                }
+                x.copy_from_slice(&trial);
+                continue;
             }
             if !pd {
                 let mut mu = 1e-8 * mean_diag;

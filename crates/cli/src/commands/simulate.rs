@@ -14,10 +14,15 @@ use std::path::{Path, PathBuf};
 /// units (unknown keys are rejected; missing ones take the paper's shell: E = 70 GPa,
 /// ν = 0.3, R = 1 m, t = 0.3 mm, p = 0.1 MPa).
 ///
-/// Writes into the output folder: force.csv (F(δ) per load step, N and m), summary.json
-/// (resolved configuration, version, solver statistics), step_NNNN.vtu with a
-/// simulation.pvd index for ParaView, and checkpoint.json, from which an interrupted run
-/// resumes at its last converged load step.
+/// Writes into the output folder: force.csv (F(δ) per load step, N and m), wrinkles.csv
+/// (per load step: F and Δ, the dominant azimuthal number m, the wrinkle amplitude, the
+/// wrinkled zone L_I, L_O from the amplitude envelope and from the sign of the averaged
+/// hoop stress, the stretching/bending/gas energies, the lowest Hessian eigenvalue; SI and
+/// dimensionless), profile_NNNN.csv and spectrum_NNNN.csv (per ring: deflection, envelope,
+/// crest and trough sections ζ/δ, hoop stress; azimuthal amplitudes), summary.json
+/// (resolved configuration, version, onset of wrinkling Δ_c and m_c, solver statistics),
+/// step_NNNN.vtu with a simulation.pvd index for ParaView, and checkpoint.json, from which
+/// an interrupted run resumes at its last converged load step.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// The configuration (TOML).
@@ -138,6 +143,21 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                         ],
                         rows,
                     )?;
+                    super::simulate_tables::write_wrinkles(
+                        &out.join("wrinkles.csv"),
+                        &cfg,
+                        &checkpoint.steps,
+                        checkpoint.onset.as_ref(),
+                    )?;
+                    let inflated = checkpoint.steps.first().map(|s| s.volume);
+                    super::simulate_tables::write_profiles(
+                        &out,
+                        &cfg,
+                        model,
+                        &checkpoint.x,
+                        result,
+                        inflated.unwrap_or(f64::NAN),
+                    )?;
                     let s = serde_json::to_string(checkpoint)?;
                     write_atomic(out.join("checkpoint.json"), s.as_bytes())?;
                     Ok(())
@@ -164,10 +184,26 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let summary_path = a.out.join("summary.json");
     match result {
         Ok(res) => {
+            let sc = super::simulate_tables::scales(&cfg);
+            let onset = res.onset.as_ref().map(|o| {
+                json!({
+                    "depth_m": o.depth,
+                    "Delta_c": sc.map(|c| c.depth_to_dimensionless(o.depth)),
+                    "m_c": o.m,
+                    "method": o.method,
+                    "switched_branch": o.switched,
+                    "last_stable_depth_m": o.stable_depth,
+                    "last_stable_eigenvalue_Pa_per_m": o.stable_eigenvalue,
+                    "beyond_depth_m": o.beyond_depth,
+                    "beyond_eigenvalue_Pa_per_m": o.beyond_eigenvalue,
+                })
+            });
             let summary = json!({
                 "version": env!("CARGO_PKG_VERSION"),
                 "status": "converged",
                 "config": cfg,
+                "scales": sc.map(|c| json!({"l_p_m": c.l_p, "tau": c.tau, "stretching_N_per_m": c.stretching, "bending_N_m": c.bending})),
+                "onset": onset,
                 "steps": res.steps,
             });
             write_atomic(
