@@ -4,7 +4,7 @@
 //! `spectrum_NNNN.csv` (per ring: the azimuthal amplitudes a_m). All are rewritten from the
 //! checkpoint's steps, so a resumed run never duplicates or drops a row.
 
-use crate::figure::write_atomic;
+use shellindent_files::write_atomic;
 use anyhow::Result;
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::model::ShellModel;
@@ -134,7 +134,7 @@ pub fn write_wrinkles(
         out.push_str(&row.join(","));
         out.push('\n');
     }
-    write_atomic(path, out.as_bytes())
+    Ok(write_atomic(path, out.as_bytes())?)
 }
 
 /// `profile_NNNN.csv` and `spectrum_NNNN.csv` of one state.
@@ -179,8 +179,8 @@ pub fn write_profiles(
         dir.join(format!("profile_{:04}.csv", step.step)),
         p.as_bytes(),
     )?;
-    write_atomic(
+    Ok(write_atomic(
         dir.join(format!("spectrum_{:04}.csv", step.step)),
         sp.as_bytes(),
-    )
+    )?)
 }
