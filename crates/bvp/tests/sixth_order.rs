@@ -108,7 +108,11 @@ fn every_reference_problem_solves_at_tol_1e_6() {
             p.name(),
             s8.x.len()
         );
-        assert!(e6 < 1e-6 && e8 < 1e-8, "{}: errors {e6:.2e}, {e8:.2e}", p.name());
+        assert!(
+            e6 < 1e-6 && e8 < 1e-8,
+            "{}: errors {e6:.2e}, {e8:.2e}",
+            p.name()
+        );
         for (got, want) in s6.p.iter().zip(p.exact_parameters()) {
             assert!((got - want).abs() < 1e-8, "{}: p = {got}", p.name());
         }

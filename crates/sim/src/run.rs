@@ -13,8 +13,8 @@ use crate::model::ShellModel;
 use crate::modes::lumped_metric;
 use crate::shell::Material;
 use crate::solver::{Newton, NewtonOptions, NewtonStats, NewtonStatus};
-use crate::wrinkles::{measure, Measures};
 use crate::stability::{analyse, crossing, scaled_mode, Onset, Stability};
+use crate::wrinkles::{measure, Measures};
 use serde::{Deserialize, Serialize};
 
 /// One converged (or failed) load step.
@@ -77,6 +77,19 @@ pub enum Progress<'a> {
         nodes: usize,
         /// degrees of freedom
         dofs: usize,
+    },
+    /// a Newton solve ended (accepted or not): what was tried and how it went
+    Solve {
+        /// load step
+        step: usize,
+        /// depth tried \[m\]
+        depth: f64,
+        /// what the solve was: "step", "switch" (perturbed along the lowest mode)
+        kind: &'static str,
+        /// its statistics
+        stats: NewtonStats,
+        /// lowest eigenvalue at its final state, if computed \[Pa/m\]
+        lowest_eigenvalue: Option<f64>,
     },
     /// a step converged: its result, the model and a checkpoint holding the state (save it
     /// to resume from this step; write `checkpoint.x` with [`crate::output::write_vtu`])
@@ -470,7 +483,17 @@ pub fn run(
         }
         let st = last.ok_or(RunError::Linear("no inflation solve".into()))?;
         let reference = InflatedReference::new(cfg, f64::NAN);
-        let r = step_result(&model, &x, newton.gradient(), pole, 0, 0.0, st, solves, &reference);
+        let r = step_result(
+            &model,
+            &x,
+            newton.gradient(),
+            pole,
+            0,
+            0.0,
+            st,
+            solves,
+            &reference,
+        );
         steps.push(r);
         let ck = Checkpoint {
             config: cfg.clone(),
@@ -568,6 +591,15 @@ pub fn run(
             };
             let mut st = newton.solve(&model, &mut xt, &follow);
             solves += 1;
+            let mut report = |kind, stats, lowest| {
+                observer(Progress::Solve {
+                    step: k,
+                    depth: d_try,
+                    kind,
+                    stats,
+                    lowest_eigenvalue: lowest,
+                })
+            };
             let mut switched = false;
             let mut stability: Option<Stability> = None;
             let mut accepted = st.status.is_success() && st.stable;
@@ -575,6 +607,9 @@ pub fn run(
                 st.status,
                 NewtonStatus::Converged | NewtonStatus::Stagnated | NewtonStatus::MaxIterations
             );
+            if accepted || !sc.track || !near_equilibrium {
+                report("step", st, None);
+            }
             if !accepted && sc.track && near_equilibrium {
                 // is this (beside) an unstable equilibrium? its lowest mode says where to go
                 let mut g = vec![0.0; xt.len()];
@@ -605,6 +640,7 @@ pub fn run(
                         }
                         let st2 = newton.solve(&model, &mut xs, &opts);
                         solves += 1;
+                        report("switch", st2, None);
                         if st2.status.is_success() && st2.stable {
                             xt = xs;
                             st = st2;

@@ -172,7 +172,10 @@ pub fn measure(
         });
         let rr = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         let s = model.mesh.radius * (c[2] / rr).clamp(-1.0, 1.0).acos();
-        let k = ring_s.partition_point(|&v| v <= s).saturating_sub(1).min(nr - 1);
+        let k = ring_s
+            .partition_point(|&v| v <= s)
+            .saturating_sub(1)
+            .min(nr - 1);
         let area = model.refs[f].area;
         let (_, stt) = face_stresses(model, x, f);
         band[k].0 += area * stt;
@@ -197,7 +200,11 @@ pub fn measure(
         envelope: 0.0,
         crest: w[pole],
         trough: w[pole],
-        hoop: if band[0].1 > 0.0 { band[0].0 / band[0].1 } else { 0.0 },
+        hoop: if band[0].1 > 0.0 {
+            band[0].0 / band[0].1
+        } else {
+            0.0
+        },
         spectrum: vec![w[pole].abs()],
     });
     for sp in &spectra {

@@ -4,6 +4,7 @@ pub mod axisym;
 pub mod constants;
 pub mod curve;
 pub mod paper;
+pub mod paper_sim;
 pub mod simulate;
 pub mod simulate_tables;
 pub mod tension_field;

@@ -94,6 +94,26 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     eprintln!("mesh: {nodes} nodes, {dofs} degrees of freedom");
                 }
             }
+            Progress::Solve {
+                step,
+                depth,
+                kind,
+                stats,
+                lowest_eigenvalue,
+            } => {
+                // one line per Newton solve: what a long run is doing
+                eprintln!(
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts){}{}",
+                    stats.status,
+                    stats.iterations,
+                    stats.residual,
+                    stats.shifts,
+                    if stats.stable { ", stable" } else { ", not stable" },
+                    lowest_eigenvalue
+                        .map(|l| format!(", lowest eigenvalue {l:.3e} Pa/m"))
+                        .unwrap_or_default()
+                );
+            }
             Progress::Step {
                 result,
                 model,

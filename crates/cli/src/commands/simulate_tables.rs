@@ -4,8 +4,8 @@
 //! `spectrum_NNNN.csv` (per ring: the azimuthal amplitudes a_m). All are rewritten from the
 //! checkpoint's steps, so a resumed run never duplicates or drops a row.
 
-use shellindent_files::write_atomic;
 use anyhow::Result;
+use shellindent_files::write_atomic;
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::model::ShellModel;
 use shellindent_sim::run::{InflatedReference, StepResult};
@@ -156,7 +156,13 @@ pub fn write_profiles(
     );
     let mut sp = String::from("r (m),m,amplitude (m)\n");
     for r in &profile {
-        let over = |v: f64| if depth > 0.0 { num(v / depth) } else { String::new() };
+        let over = |v: f64| {
+            if depth > 0.0 {
+                num(v / depth)
+            } else {
+                String::new()
+            }
+        };
         let _ = writeln!(
             p,
             "{},{},{},{},{},{},{},{},{},{}",
@@ -169,7 +175,11 @@ pub fn write_profiles(
             num(r.crest),
             num(r.trough),
             num(r.hoop),
-            if pr > 0.0 { num(r.hoop / pr) } else { String::new() },
+            if pr > 0.0 {
+                num(r.hoop / pr)
+            } else {
+                String::new()
+            },
         );
         for (m, a) in r.spectrum.iter().enumerate().skip(1).take(SPECTRUM_M) {
             let _ = writeln!(sp, "{},{m},{}", num(r.r), num(*a));

@@ -31,8 +31,10 @@ pub struct PaperArgs {
     #[arg(long, default_value = "out/paper")]
     pub out: PathBuf,
     /// Simulation points to overlay: a CSV with the header `figure,label,x,y`, where figure
-    /// is fig2, fig3 or fig4 and x, y are in the figure's units.
-    #[arg(long, value_name = "FILE")]
+    /// is fig2, fig3 or fig4 and x, y are in the figure's units; or the output folder of
+    /// `shellindent simulate` (or a folder of such folders): L_I, L_O, F and the sections
+    /// of its last wrinkled step are read from wrinkles.csv and profile_NNNN.csv.
+    #[arg(long, value_name = "FILE|DIR")]
     pub sim: Option<PathBuf>,
 }
 
@@ -97,6 +99,7 @@ pub struct Theory {
 /// The simulation points to overlay: today those of the `--sim` CSV.
 fn simulation_points(a: &PaperArgs) -> Result<Vec<overlay::SimPoint>> {
     match &a.sim {
+        Some(p) if p.is_dir() => super::paper_sim::points(p),
         Some(p) => overlay::read_sim(p),
         None => Ok(vec![]),
     }
