@@ -96,6 +96,14 @@ pub struct MeshConfig {
     pub r_fine: f64,
     /// size growth dh/ds beyond r_fine
     pub growth: f64,
+    /// elements per wrinkle wavelength (0 = off). When set, the mesh is sized for the
+    /// wrinkles expected at the final depth ([`crate::wrinkle_mesh`]): h(s) = min(h_min +
+    /// 2πs/(n m*), …) with m* the tension-field wrinkle number, up to L_O, then graded by
+    /// `growth` to h_max; `r_fine` is ignored.
+    pub wavelength_elements: f64,
+    /// ring phases jittered by up to ± half this many node spacings (0 = the regular
+    /// half-spacing offset): a differently built mesh of the same shell
+    pub ring_jitter: f64,
 }
 
 impl Default for MeshConfig {
@@ -109,6 +117,8 @@ impl Default for MeshConfig {
             h_max: 1e-2,
             r_fine: 1e-2,
             growth: 0.2,
+            wavelength_elements: 0.0,
+            ring_jitter: 0.0,
         }
     }
 }
@@ -312,6 +322,17 @@ impl SimConfig {
         }
         if !(m.r_fine.is_finite() && m.r_fine >= 0.0) {
             return Err(bad("mesh.r_fine", m.r_fine, "a finite number >= 0"));
+        }
+        let n = m.wavelength_elements;
+        if !(n == 0.0 || (n.is_finite() && (4.0..=100.0).contains(&n))) {
+            return Err(bad(
+                "mesh.wavelength_elements",
+                n,
+                "0 (off) or a number in [4, 100]",
+            ));
+        }
+        if !(m.ring_jitter.is_finite() && (0.0..=1.0).contains(&m.ring_jitter)) {
+            return Err(bad("mesh.ring_jitter", m.ring_jitter, "a number in [0, 1]"));
         }
         if !(m.growth.is_finite() && m.growth > 0.0 && m.growth <= 1.0) {
             return Err(bad("mesh.growth", m.growth, "a number in (0, 1]"));

@@ -23,4 +23,5 @@ pub mod shell;
 pub mod solver;
 pub mod spectrum;
 pub mod stability;
+pub mod wrinkle_mesh;
 pub mod wrinkles;

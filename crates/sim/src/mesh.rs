@@ -53,6 +53,18 @@ impl Sizing {
     }
 }
 
+/// A mesh-size function `h(s)` of the geodesic distance from the pole.
+pub trait SizeFunction {
+    /// the element size at `s` \[m\]
+    fn h(&self, s: f64) -> f64;
+}
+
+impl SizeFunction for Sizing {
+    fn h(&self, s: f64) -> f64 {
+        Sizing::h(self, s)
+    }
+}
+
 /// A triangle mesh on a sphere of radius `radius` centred at the origin, built by rings.
 #[derive(Clone, Debug)]
 pub struct Mesh {
@@ -84,10 +96,13 @@ struct RingSpec {
     aligned: bool,
     /// size measured from the nearer pole (refined at both poles)
     mirror: bool,
+    /// ring phases: 0 = each ring offset by half a spacing from the previous one; j > 0
+    /// adds a deterministic pseudo-random offset of up to ±j/2 spacings per ring
+    jitter: f64,
 }
 
 impl RingSpec {
-    fn h(&self, sizing: &Sizing, s: f64) -> f64 {
+    fn h(&self, sizing: &dyn SizeFunction, s: f64) -> f64 {
         if self.mirror {
             sizing.h(s.min(std::f64::consts::PI * self.radius - s))
         } else {
@@ -111,8 +126,54 @@ impl Mesh {
                 multiple: 1,
                 aligned: false,
                 mirror: false,
+                jitter: 0.0,
             },
             sizing,
+        )
+    }
+
+    /// As [`Mesh::cap`] with any size function and ring phases jittered by `jitter`
+    /// spacings (0 = the regular half-spacing offset; see `RingSpec`), for a second,
+    /// differently built mesh of the same shell.
+    pub fn cap_sized(
+        radius: f64,
+        theta_max: f64,
+        size: &dyn SizeFunction,
+        ghost_rings: usize,
+        jitter: f64,
+    ) -> Self {
+        let closed = theta_max >= std::f64::consts::PI - 1e-12;
+        build(
+            &RingSpec {
+                radius,
+                s_start: 0.0,
+                s_end: radius * theta_max.min(std::f64::consts::PI),
+                south_pole: closed,
+                ghost: if closed { 0 } else { ghost_rings },
+                multiple: 1,
+                aligned: false,
+                mirror: false,
+                jitter,
+            },
+            size,
+        )
+    }
+
+    /// As [`Mesh::sphere_two_poles`] with any size function and jittered ring phases.
+    pub fn sphere_two_poles_sized(radius: f64, size: &dyn SizeFunction, jitter: f64) -> Self {
+        build(
+            &RingSpec {
+                radius,
+                s_start: 0.0,
+                s_end: radius * std::f64::consts::PI,
+                south_pole: true,
+                ghost: 0,
+                multiple: 1,
+                aligned: false,
+                mirror: true,
+                jitter,
+            },
+            size,
         )
     }
 
@@ -134,6 +195,7 @@ impl Mesh {
                 multiple: 1,
                 aligned: false,
                 mirror: true,
+                jitter: 0.0,
             },
             sizing,
         )
@@ -153,6 +215,7 @@ impl Mesh {
                 multiple: 4,
                 aligned: true,
                 mirror: false,
+                jitter: 0.0,
             },
             sizing,
         )
@@ -242,7 +305,7 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 /// Ring positions s_0 < ... < s_K from s_start to s_end, spacing ≈ √3/2 h(s).
-fn ring_positions(spec: &RingSpec, sizing: &Sizing) -> Vec<f64> {
+fn ring_positions(spec: &RingSpec, sizing: &dyn SizeFunction) -> Vec<f64> {
     let m = 20_000usize;
     let (a, b) = (spec.s_start, spec.s_end);
     let ds = (b - a) / m as f64;
@@ -273,7 +336,7 @@ fn ring_positions(spec: &RingSpec, sizing: &Sizing) -> Vec<f64> {
     out
 }
 
-fn build(spec: &RingSpec, sizing: &Sizing) -> Mesh {
+fn build(spec: &RingSpec, sizing: &dyn SizeFunction) -> Mesh {
     let r = spec.radius;
     let mut s_list = ring_positions(spec, sizing);
     // ghost rings beyond the edge, same spacing as the last interval
@@ -307,7 +370,9 @@ fn build(spec: &RingSpec, sizing: &Sizing) -> Mesh {
         let phase = if spec.aligned {
             0.0
         } else {
-            prev_phase + 0.5 * dphi
+            // golden-ratio sequence: deterministic, equidistributed in [−½, ½)
+            let u = (k as f64 * 0.618_033_988_749_895).fract() - 0.5;
+            prev_phase + (0.5 + spec.jitter * u) * dphi
         };
         prev_phase = phase;
         let mut ring = Vec::with_capacity(n);

@@ -223,17 +223,22 @@ pub fn lowest_eigenpairs(
         if check {
             let (theta, s) = tridiagonal_eigen(&alpha, &beta)?;
             // largest θ first
+            // the lowest pair to `tol`, the others to √tol (near-degenerate pairs, as the
+            // cos/sin pairs of an axisymmetric shell, converge slowly and matter less)
             worst = 0.0;
+            let mut done = true;
             for i in 0..count.min(k) {
                 let idx = k - 1 - i;
                 let r = (b * s[(k - 1, idx)]).abs() / theta[idx].abs();
                 worst = f64::max(worst, r);
+                done &= r <= if i == 0 { opts.tol } else { opts.tol.sqrt() };
             }
-            if worst <= opts.tol || k >= max_steps || b <= 1e-14 * a.abs() {
-                if worst > opts.tol.sqrt() {
+            if done || k >= max_steps || b <= 1e-14 * a.abs() {
+                let lowest = (b * s[(k - 1, k - 1)]).abs() / theta[k - 1].abs();
+                if lowest > opts.tol.sqrt() {
                     return Err(EigenError::NotConverged {
                         steps,
-                        residual: worst,
+                        residual: lowest,
                     });
                 }
                 let mut values = Vec::new();

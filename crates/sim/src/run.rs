@@ -198,10 +198,15 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
         growth: m.growth,
     };
     let sphere = m.geometry == Geometry::Sphere || m.cap_angle >= std::f64::consts::PI - 1e-9;
+    let wrinkle = crate::wrinkle_mesh::wrinkle_sizing(cfg);
+    let size: &dyn crate::mesh::SizeFunction = match &wrinkle {
+        Some((w, _)) => w,
+        None => &sizing,
+    };
     let mut mesh = if sphere {
-        Mesh::sphere_two_poles(s.radius, &sizing)
+        Mesh::sphere_two_poles_sized(s.radius, size, m.ring_jitter)
     } else {
-        Mesh::cap(s.radius, m.cap_angle, &sizing, 0)
+        Mesh::cap_sized(s.radius, m.cap_angle, size, 0, m.ring_jitter)
     };
     if sphere {
         // put a node of the ring next to the south pole at azimuth 0
@@ -615,10 +620,13 @@ pub fn run(
                 let mut g = vec![0.0; xt.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&xt, &mut g, &mut h);
-                if let Ok((stab, ep)) =
-                    analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs)
-                {
+                let analysis = analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs);
+                if analysis.is_err() {
+                    report("step (eigen-solve failed)", st, None);
+                }
+                if let Ok((stab, ep)) = analysis {
                     let lowest = stab.lowest();
+                    report("step", st, Some(lowest));
                     let on_branch = onset_found.is_none();
                     if lowest < 0.0 && on_branch && st.status.is_success() {
                         beyond = Some((d_try, lowest));

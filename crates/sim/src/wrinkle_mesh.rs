@@ -1,0 +1,103 @@
+//! A mesh sized for the wrinkles expected at the final depth (issue 10, item 2): at least
+//! `n` elements per wavelength `2πr/m*` across the wrinkled zone, graded outside it.
+//!
+//! The expected zone and wrinkle number come from the theory (the simulation uses the
+//! theory here only to size its mesh): the tension-field solution at the final Δ gives
+//! `L_I, L_O` (`shellindent ft`), its energies give `m*` (`shellindent wrinkles`). The size
+//! function of the geodesic distance s is
+//! `h(s) = min(h_min + 2πs/(n m*), h_O) ` for `s ≤ L_O` with `h_O = 2π L_O/(n m*)`, then
+//! `h_O + growth (s − L_O)` up to `h_max`. Below the onset (no wrinkles expected) the
+//! configured sizing is used unchanged.
+
+use crate::config::SimConfig;
+use crate::mesh::SizeFunction;
+use shellindent_theory::energies::energies;
+use shellindent_theory::tension_field::{onset_depth, TensionField};
+use shellindent_theory::{Scales, Shell};
+
+/// What the theory expects at the final depth, SI.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Expected {
+    /// final Δ
+    pub delta: f64,
+    /// L_I, L_O \[m\]
+    pub l_inner: f64,
+    /// outer edge \[m\]
+    pub l_outer: f64,
+    /// tension-field wrinkle number m*
+    pub m: f64,
+}
+
+/// The theory's expectation at the configured final depth; None below the onset or
+/// without pressure.
+pub fn expected(cfg: &SimConfig) -> Option<Expected> {
+    let s = &cfg.shell;
+    let sc = Scales::new(Shell {
+        young: s.young,
+        thickness: s.thickness,
+        radius: s.radius,
+        poisson: s.poisson,
+        pressure: s.pressure,
+    })
+    .ok()?;
+    let delta = sc.depth_to_dimensionless(cfg.indent.depth);
+    if delta <= onset_depth().ok()? * 1.02 {
+        return None;
+    }
+    let sol = TensionField::default().solve_depth(delta, None).ok()?;
+    let e = energies(&sol, sc.tau, s.poisson).ok()?;
+    Some(Expected {
+        delta,
+        l_inner: sc.radius_to_si(sol.l_inner),
+        l_outer: sc.radius_to_si(sol.l_outer),
+        m: e.wrinkle_number,
+    })
+}
+
+/// The wrinkle sizing of the module doc.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WrinkleSizing {
+    /// size at the pole \[m\]
+    pub h_min: f64,
+    /// dh/ds inside the zone, 2π/(n m*)
+    pub slope: f64,
+    /// outer edge of the zone L_O \[m\]
+    pub s_outer: f64,
+    /// growth beyond L_O
+    pub growth: f64,
+    /// largest size \[m\]
+    pub h_max: f64,
+}
+
+impl SizeFunction for WrinkleSizing {
+    fn h(&self, s: f64) -> f64 {
+        let h_o = self.slope * self.s_outer;
+        let h = if s <= self.s_outer {
+            (self.h_min + self.slope * s).min(h_o.max(self.h_min))
+        } else {
+            h_o.max(self.h_min) + self.growth * (s - self.s_outer)
+        };
+        h.min(self.h_max).max(self.h_min.min(self.h_max))
+    }
+}
+
+/// The wrinkle sizing of a configuration with `mesh.wavelength_elements > 0`, if wrinkles
+/// are expected.
+pub fn wrinkle_sizing(cfg: &SimConfig) -> Option<(WrinkleSizing, Expected)> {
+    let n = cfg.mesh.wavelength_elements;
+    if n <= 0.0 {
+        return None;
+    }
+    let e = expected(cfg)?;
+    Some((
+        WrinkleSizing {
+            h_min: cfg.mesh.h_min,
+            slope: 2.0 * std::f64::consts::PI / (n * e.m),
+            // the zone widens with depth: the final L_O bounds it on the whole path
+            s_outer: e.l_outer,
+            growth: cfg.mesh.growth,
+            h_max: cfg.mesh.h_max,
+        },
+        e,
+    ))
+}
