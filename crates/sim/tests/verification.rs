@@ -54,8 +54,9 @@ fn inflation_of_whole_sphere() {
         dr / exact - 1.0,
         dr_poles / exact - 1.0
     );
-    assert!((dr / exact - 1.0).abs() < 5e-3);
-    assert!((dr_poles / exact - 1.0).abs() < 2e-2);
+    // measured: mean −0.126 %, pole-to-pole −1.03 % (2250 nodes): tolerances 2.8× and 2.4×
+    assert!((dr / exact - 1.0).abs() < 3.5e-3);
+    assert!((dr_poles / exact - 1.0).abs() < 2.5e-2);
     assert!(res.steps[0].stats.stable);
 }
 
@@ -67,7 +68,8 @@ fn inflation_of_whole_sphere() {
 fn reissner_stiffness_unpressurized() {
     let (ratio, nodes) = reissner_k(20.0, 12.0, 0.5);
     println!("reissner: nodes {nodes} k/k_R = {ratio:.5}");
-    assert!((ratio - 1.0).abs() < 0.02);
+    // measured: k/k_R = 0.99665 (−0.34 %, 6805 nodes): tolerance 2.9×
+    assert!((ratio - 1.0).abs() < 0.01);
 }
 
 /// Cap of radius 12 ℓ_slow (ℓ_slow = ℓ_p/√2 asymptotically, the slow decay length), h_min =
@@ -77,7 +79,8 @@ fn reissner_stiffness_unpressurized() {
 fn pressurized_stiffness_tau_52_5() {
     let (ratio, nodes, infl) = pressurized_k(52.5, 8.0, 12.0, 0.5);
     println!("tau 52.5: nodes {nodes} k/k_th = {ratio:.5}, pole inflation rel err {infl:.2e}");
-    assert!((ratio - 1.0).abs() < 0.02);
+    // measured: 1.00214 (+0.21 %, 5598 nodes): tolerance 2.9×
+    assert!((ratio - 1.0).abs() < 6e-3);
     // pole of the cap after inflation (edge held at the inflated radius): within 2 %
     assert!(infl.abs() < 2e-2);
 }
@@ -86,7 +89,8 @@ fn pressurized_stiffness_tau_52_5() {
 fn pressurized_stiffness_tau_10() {
     let (ratio, nodes, infl) = pressurized_k(10.0, 8.0, 12.0, 0.5);
     println!("tau 10: nodes {nodes} k/k_th = {ratio:.5}, pole inflation rel err {infl:.2e}");
-    assert!((ratio - 1.0).abs() < 0.02);
+    // measured: 1.00101 (+0.10 %, 5337 nodes): tolerance 3×
+    assert!((ratio - 1.0).abs() < 3e-3);
     // pole of the cap after inflation (edge held at the inflated radius): within 2 %
     assert!(infl.abs() < 2e-2);
 }
@@ -99,5 +103,6 @@ fn pinched_hemisphere_macneal_harder() {
         100.0 * (u / 0.094 - 1.0),
         100.0 * (u / 0.0924 - 1.0)
     );
-    assert!((u / 0.094 - 1.0).abs() < 0.02);
+    // measured: u = 0.09347 (−0.56 % of 0.094, 11280 nodes): tolerance 2.7×
+    assert!((u / 0.094 - 1.0).abs() < 0.015);
 }

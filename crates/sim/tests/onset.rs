@@ -1,0 +1,93 @@
+//! The onset of wrinkling found on purpose (issue 10, item 1): along the axisymmetric branch
+//! of the paper's shell (τ = 52.5) the lowest Hessian eigenvalue crosses zero; the run
+//! brackets the crossing, switches branch along the critical mode and lands on a stable
+//! wrinkled state.
+//!
+//! Independent references: the hoop stress of the axisymmetric model with bending
+//! (`shellindent axisym --onset --tau 52.5`, Δ = 2.481) must turn compressive *before* the
+//! 3D shell buckles (a compressive zone has to be wide and deep enough to hold a wrinkle
+//! against bending and curvature), and the critical azimuthal number is compared with the
+//! tension field's m* at the same depth (`shellindent wrinkles`), a far-from-threshold
+//! prediction that can only be expected to hold to tens of percent at the onset.
+
+#![allow(clippy::field_reassign_with_default)]
+
+use shellindent_sim::config::SimConfig;
+use shellindent_sim::run::run;
+use shellindent_theory::bending::BendingShell;
+use shellindent_theory::energies::energies;
+use shellindent_theory::tension_field::TensionField;
+use shellindent_theory::{Scales, Shell};
+
+fn scales(cfg: &SimConfig) -> Scales {
+    let s = &cfg.shell;
+    Scales::new(Shell {
+        young: s.young,
+        thickness: s.thickness,
+        radius: s.radius,
+        poisson: s.poisson,
+        pressure: s.pressure,
+    })
+    .expect("physical")
+}
+
+/// A coarse cap of the paper's shell (r ≤ 0.16 m, h = 8 mm in r < 10 cm: about 6 elements
+/// per wavelength of the m ≈ 10 wrinkles at r ≈ 5 cm), two load steps to Δ = 4.4.
+#[test]
+fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
+    let mut cfg = SimConfig::default();
+    cfg.mesh.cap_angle = 0.16;
+    cfg.mesh.h_min = 8e-3;
+    cfg.mesh.r_fine = 0.1;
+    cfg.mesh.h_max = 1.5e-2;
+    let sc = scales(&cfg);
+    cfg.indent.depth = sc.depth_to_si(4.4);
+    cfg.indent.steps = 2;
+    cfg.stability.onset_resolution = 0.05;
+    let res = run(&cfg, None, &mut |_| {}).unwrap_or_else(|e| panic!("run: {e}"));
+    let onset = res.onset.clone().expect("the path crosses the onset");
+    let dc = sc.depth_to_dimensionless(onset.depth);
+    let hoop = BendingShell::new(sc.tau, 0.3)
+        .expect("model")
+        .compression_onset(1e-8)
+        .expect("hoop onset")
+        .delta;
+    let m_c = onset.m.expect("critical mode has an azimuthal number");
+    let tf = TensionField::default()
+        .solve_depth(dc, None)
+        .expect("tension field");
+    let m_star = energies(&tf, sc.tau, 0.3).expect("energies").wrinkle_number;
+    println!(
+        "onset: Δ_c = {dc:.4} ({}, bracket δ {:.4e}..{:.4e} m, λ {:?} / {:?}), m_c = {m_c}; hoop-stress onset Δ = {hoop:.4}; m* = {m_star:.2}; nodes {}",
+        onset.method,
+        onset.stable_depth,
+        onset.beyond_depth,
+        onset.stable_eigenvalue,
+        onset.beyond_eigenvalue,
+        res.model.n_nodes()
+    );
+    assert_eq!(onset.method, "interpolated", "{onset:?}");
+    assert!(onset.switched, "the branch was switched on purpose");
+    assert!(
+        onset.stable_eigenvalue.is_some_and(|l| l > 0.0)
+            && onset.beyond_eigenvalue.is_some_and(|l| l < 0.0),
+        "{onset:?}"
+    );
+    // the 3D shell buckles after its hoop stress turned compressive, and not far after
+    assert!(dc > hoop && dc < 4.4, "Δ_c = {dc}, hoop onset {hoop}");
+    assert!(
+        (m_c as f64) > 0.6 * m_star && (m_c as f64) < 1.6 * m_star,
+        "m_c = {m_c}, m* = {m_star}"
+    );
+    // every accepted state is a converged, stable equilibrium; the last ones are wrinkled
+    // with the critical mode's number
+    for s in &res.steps {
+        assert!(s.stats.status.is_success() && s.stats.stable, "{s:?}");
+    }
+    let last = res.steps.last().expect("steps");
+    assert!(
+        last.wrinkle_amplitude > 0.1 * cfg.shell.thickness,
+        "{last:?}"
+    );
+    assert!(last.stability.as_ref().is_some_and(|s| s.lowest() > 0.0));
+}
