@@ -553,9 +553,16 @@ pub fn run(
         let mut inc = d_goal - d_done;
         let mut solves = 0;
         let mut halvings = 0;
+        let mut bisections = 0;
         let mut recorded = false;
         while !recorded {
-            let d_try = (d_done + inc).min(d_goal);
+            // bisection of the onset bracket [last stable, first unstable state of the branch]
+            let bracket = beyond.filter(|b| sc.track && onset_found.is_none() && b.0 > d_done);
+            let d_try = match bracket {
+                Some((db, _)) if db - d_done <= sc.onset_resolution * db => db,
+                Some((db, _)) => 0.5 * (d_done + db),
+                None => (d_done + inc).min(d_goal),
+            };
             let mut xt = x.clone();
             if let (None, Some(tg)) = (&x_prev, &tangent) {
                 for d in 0..xt.len() {
@@ -632,10 +639,9 @@ pub fn run(
                         beyond = Some((d_try, lowest));
                     }
                     let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
-                    if lowest < 0.0 && on_branch && !narrow && halvings < cfg.solver.max_halvings {
+                    if lowest < 0.0 && on_branch && !narrow && bisections < 40 {
                         // narrow the bracket of the onset before switching
-                        halvings += 1;
-                        inc *= 0.5;
+                        bisections += 1;
                         continue;
                     }
                     if lowest < 0.0 && sc.switch_branch {
