@@ -13,7 +13,7 @@ use crate::config::SimConfig;
 use crate::mesh::SizeFunction;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::{onset_depth, TensionField};
-use shellindent_theory::{Scales, Shell};
+use shellindent_theory::{Model, Scales, Shell};
 
 /// What the theory expects at the final depth, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -17,6 +17,7 @@ use shellindent_sim::run::run;
 use shellindent_theory::bending::BendingShell;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::TensionField;
+use shellindent_theory::Model;
 use shellindent_theory::{Scales, Shell};
 
 fn scales(cfg: &SimConfig) -> Scales {
@@ -49,9 +50,9 @@ fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
     let dc = sc.depth_to_dimensionless(onset.depth);
     let hoop = BendingShell::new(sc.tau, 0.3)
         .expect("model")
-        .compression_onset(1e-8)
+        .onset(1e-8)
         .expect("hoop onset")
-        .delta;
+        .delta_c;
     let m_c = onset.m.expect("critical mode has an azimuthal number");
     let tf = TensionField::default()
         .solve_depth(dc, None)
