@@ -465,3 +465,40 @@ impl<'a, P: BvpProblem + ?Sized> Boundary<'a, P> {
         }
     }
 }
+
+/// Inverse of a small dense matrix by Gauss–Jordan with partial pivoting.
+pub(crate) fn invert(a: &[f64], n: usize) -> Option<Vec<f64>> {
+    let mut m = a.to_vec();
+    let mut inv = vec![0.0; n * n];
+    for i in 0..n {
+        inv[i * n + i] = 1.0;
+    }
+    for col in 0..n {
+        let piv =
+            (col..n).max_by(|&r, &q| m[r * n + col].abs().total_cmp(&m[q * n + col].abs()))?;
+        if m[piv * n + col].abs() < 1e-14 {
+            return None;
+        }
+        for c in 0..n {
+            m.swap(col * n + c, piv * n + c);
+            inv.swap(col * n + c, piv * n + c);
+        }
+        let d = m[col * n + col];
+        for c in 0..n {
+            m[col * n + c] /= d;
+            inv[col * n + c] /= d;
+        }
+        for r in 0..n {
+            if r != col {
+                let f = m[r * n + col];
+                if f != 0.0 {
+                    for c in 0..n {
+                        m[r * n + c] -= f * m[col * n + c];
+                        inv[r * n + c] -= f * inv[col * n + c];
+                    }
+                }
+            }
+        }
+    }
+    Some(inv)
+}

@@ -53,6 +53,7 @@ pub mod collocation;
 mod interpolant;
 pub mod mirk6;
 pub mod multipoint;
+mod newton;
 mod problem;
 pub mod reference_problems;
 mod scratch;
