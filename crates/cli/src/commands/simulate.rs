@@ -4,7 +4,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
 use shellindent_files::{write_atomic, write_csv};
-use shellindent_sim::config::SimConfig;
+use shellindent_sim::config::{ConfigError, SimConfig};
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError};
 use std::path::PathBuf;
@@ -14,10 +14,15 @@ use std::path::PathBuf;
 /// units (unknown keys are rejected; missing ones take the paper's shell: E = 70 GPa,
 /// ν = 0.3, R = 1 m, t = 0.3 mm, p = 0.1 MPa).
 ///
-/// Writes into the output folder: force.csv (F(δ) per load step, N and m), summary.json
-/// (resolved configuration, version, solver statistics), step_NNNN.vtu with a
-/// simulation.pvd index for ParaView, and checkpoint.json, from which an interrupted run
-/// resumes at its last converged load step.
+/// Writes into the output folder: force.csv (F(δ) per load step, N and m), wrinkles.csv
+/// (per load step: F and Δ, the dominant azimuthal number m, the wrinkle amplitude, the
+/// wrinkled zone L_I, L_O from the amplitude envelope and from the sign of the averaged
+/// hoop stress, the stretching/bending/gas energies, the lowest Hessian eigenvalue; SI and
+/// dimensionless), profile_NNNN.csv and spectrum_NNNN.csv (per ring: deflection, envelope,
+/// crest and trough sections ζ/δ, hoop stress; azimuthal amplitudes), summary.json
+/// (resolved configuration, version, onset of wrinkling Δ_c and m_c, solver statistics),
+/// step_NNNN.vtu with a simulation.pvd index for ParaView, and checkpoint.json, from which
+/// an interrupted run resumes at its last converged load step.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// The configuration (TOML).
@@ -30,29 +35,31 @@ pub struct SimulateArgs {
     pub fresh: bool,
 }
 
+/// A configuration error as one line. TOML errors draw the offending line over several
+/// lines: keep the location and the message.
+pub fn config_error_line(e: &ConfigError) -> String {
+    let full = e.to_string();
+    let lines: Vec<&str> = full
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    if lines.len() > 1 {
+        format!(
+            "{} — {}",
+            lines[0],
+            lines[lines.len() - 1].trim_start_matches('^').trim()
+        )
+    } else {
+        full
+    }
+}
+
 pub fn run(a: SimulateArgs) -> Result<()> {
     let text = std::fs::read_to_string(&a.config)
         .with_context(|| format!("cannot read the configuration {}", a.config.display()))?;
-    let cfg = SimConfig::from_toml_str(&text).map_err(|e| {
-        // TOML errors draw the offending line over several lines: keep the location and
-        // the message.
-        let full = e.to_string();
-        let lines: Vec<&str> = full
-            .lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty())
-            .collect();
-        let msg = if lines.len() > 1 {
-            format!(
-                "{} — {}",
-                lines[0],
-                lines[lines.len() - 1].trim_start_matches('^').trim()
-            )
-        } else {
-            full.clone()
-        };
-        anyhow::anyhow!("{}: {msg}", a.config.display())
-    })?;
+    let cfg = SimConfig::from_toml_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {}", a.config.display(), config_error_line(&e)))?;
     crate::output::prepare_folder(&a.out)?;
     let ck_path = a.out.join("checkpoint.json");
     let resume = if !a.fresh && ck_path.exists() {
@@ -88,6 +95,26 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 if tty {
                     eprintln!("mesh: {nodes} nodes, {dofs} degrees of freedom");
                 }
+            }
+            Progress::Solve {
+                step,
+                depth,
+                kind,
+                stats,
+                lowest_eigenvalue,
+            } => {
+                // one line per Newton solve: what a long run is doing
+                eprintln!(
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts){}{}",
+                    stats.status,
+                    stats.iterations,
+                    stats.residual,
+                    stats.shifts,
+                    if stats.stable { ", stable" } else { ", not stable" },
+                    lowest_eigenvalue
+                        .map(|l| format!(", lowest eigenvalue {l:.3e} Pa/m"))
+                        .unwrap_or_default()
+                );
             }
             Progress::Step {
                 result,
@@ -125,6 +152,21 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                         ],
                         rows,
                     )?;
+                    super::simulate_tables::write_wrinkles(
+                        &out.join("wrinkles.csv"),
+                        &cfg,
+                        &checkpoint.steps,
+                        checkpoint.onset.as_ref(),
+                    )?;
+                    let inflated = checkpoint.steps.first().map(|s| s.volume);
+                    super::simulate_tables::write_profiles(
+                        &out,
+                        &cfg,
+                        model,
+                        &checkpoint.x,
+                        result,
+                        inflated.unwrap_or(f64::NAN),
+                    )?;
                     checkpoint.save(&out.join("checkpoint.json"))?;
                     Ok(())
                 })();
@@ -150,10 +192,26 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let summary_path = a.out.join("summary.json");
     match result {
         Ok(res) => {
+            let sc = super::simulate_tables::scales(&cfg);
+            let onset = res.onset.as_ref().map(|o| {
+                json!({
+                    "depth_m": o.depth,
+                    "Delta_c": sc.map(|c| c.depth_to_dimensionless(o.depth)),
+                    "m_c": o.m,
+                    "method": o.method,
+                    "switched_branch": o.switched,
+                    "last_stable_depth_m": o.stable_depth,
+                    "last_stable_eigenvalue_Pa_per_m": o.stable_eigenvalue,
+                    "beyond_depth_m": o.beyond_depth,
+                    "beyond_eigenvalue_Pa_per_m": o.beyond_eigenvalue,
+                })
+            });
             let summary = json!({
                 "version": env!("CARGO_PKG_VERSION"),
                 "status": "converged",
                 "config": cfg,
+                "scales": sc.map(|c| json!({"l_p_m": c.l_p, "tau": c.tau, "stretching_N_per_m": c.stretching, "bending_N_m": c.bending})),
+                "onset": onset,
                 "steps": res.steps,
             });
             write_atomic(
@@ -177,8 +235,16 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 serde_json::to_string_pretty(&summary)?.as_bytes(),
             )?;
             match e {
-                RunError::Solver { step, depth, stats } => bail!(
-                    "the simulation did not converge at load step {step} (δ = {depth} m): {stats:?}; the converged steps are kept in {} and a rerun resumes from the last one",
+                RunError::Solver {
+                    step,
+                    depth,
+                    stats,
+                    lowest_eigenvalue,
+                } => bail!(
+                    "the simulation did not converge at load step {step} (δ = {depth} m): {stats:?}{}; the converged steps are kept in {} and a rerun resumes from the last one",
+                    lowest_eigenvalue
+                        .map(|l| format!(", lowest Hessian eigenvalue {l:e} Pa/m"))
+                        .unwrap_or_default(),
                     a.out.display()
                 ),
                 other => Err(other.into()),
