@@ -13,6 +13,7 @@ use crate::config::SimConfig;
 use crate::mesh::SizeFunction;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::{onset_depth, TensionField};
+use shellindent_theory::Model;
 use shellindent_theory::{Scales, Shell};
 
 /// What the theory expects at the final depth, SI.
