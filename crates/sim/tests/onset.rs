@@ -17,7 +17,7 @@ use shellindent_sim::run::run;
 use shellindent_theory::bending::BendingShell;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::TensionField;
-use shellindent_theory::{Scales, Shell};
+use shellindent_theory::{Model, Scales, Shell};
 
 fn scales(cfg: &SimConfig) -> Scales {
     let s = &cfg.shell;
@@ -48,10 +48,11 @@ fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
     let onset = res.onset.clone().expect("the path crosses the onset");
     let dc = sc.depth_to_dimensionless(onset.depth);
     let hoop = BendingShell::new(sc.tau, 0.3)
+        .and_then(|m| m.with_tol(1e-8))
         .expect("model")
-        .compression_onset(1e-8)
+        .onset(1e-10)
         .expect("hoop onset")
-        .delta;
+        .delta_c;
     let m_c = onset.m.expect("critical mode has an azimuthal number");
     let tf = TensionField::default()
         .solve_depth(dc, None)
