@@ -365,8 +365,11 @@ mod tests {
             m.assemble(&state, &mut g, &mut h);
             let dense = dense_eigenvalues(&m, &h, &metric);
             let mut fact = Factorizer::new(&m).expect("symbolic");
+            // the pairs above the lowest converge to √tol in the residual, so to ~tol·θ²/gap
+            // in the eigenvalue: tol = 1e-12 makes every pair comparable at round-off
             let opts = EigenOptions {
                 count: 5,
+                tol: 1e-12,
                 ..Default::default()
             };
             let ep = lowest_eigenpairs(&m, &mut fact, &h, &metric, &opts).expect("lanczos");
