@@ -66,6 +66,9 @@ enum Command {
     /// simulation.pvd index for ParaView, and checkpoint.json, from which an interrupted run
     /// resumes at its last converged load step.
     Simulate(commands::simulate::SimulateArgs),
+    /// Linear stability of the indented shell with bending: the neutral curve Δ_n(m; τ),
+    /// the onset of wrinkling Δ_c(τ) and the wrinkle number m_c(τ) (ours, beyond the paper).
+    Stability(commands::stability::StabilityArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -77,6 +80,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Paper(a) => commands::paper::run(a),
         Command::Curve(a) => commands::curve::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
+        Command::Stability(a) => commands::stability::run(a),
     }
 }
 

@@ -21,6 +21,7 @@ pub mod onset;
 pub mod point_load_core;
 pub mod quadrature;
 pub mod scales;
+pub mod stability;
 pub mod tension_field;
 
 pub use scales::{Scales, Shell};

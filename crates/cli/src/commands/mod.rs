@@ -5,6 +5,7 @@ pub mod constants;
 pub mod curve;
 pub mod paper;
 pub mod simulate;
+pub mod stability;
 pub mod tension_field;
 pub mod wrinkles;
 
