@@ -15,9 +15,35 @@
 //!    boundary residuals are below `bc_tol`.
 
 use crate::almost_block_diagonal::{BlockJacobian, Factorization};
-use crate::collocation::{jacobian_blocks, residuals, residuals_into, Boundary, Collocation, Rhs};
+use crate::collocation::{jacobian_blocks, residuals_into, Boundary, Collocation, Rhs};
 use crate::problem::BvpProblem;
 use crate::{BvpError, Interpolant};
+
+/// The discretization.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Three-stage Lobatto IIIA collocation with the C¹ cubic (fourth order; `bvp4c`,
+    /// scipy's `solve_bvp`): [`crate::collocation`].
+    #[default]
+    Lobatto4,
+    /// The sixth-order MIRK method of Cash & Singhal with a sixth-order C¹ interpolant
+    /// (BVP_SOLVER): [`crate::mirk6`].
+    Mirk6,
+}
+
+impl Method {
+    /// Order of the error in `y`, at the nodes and between them.
+    pub fn order(self) -> u32 {
+        match self {
+            Method::Lobatto4 => 4,
+            Method::Mirk6 => 6,
+        }
+    }
+    /// Order in `h` of the controlled residual (the defect of the interpolant).
+    pub fn residual_order(self) -> u32 {
+        self.order() - 1
+    }
+}
 
 /// Options of [`solve`]; [`Options::default`] matches scipy's defaults except `max_nodes`.
 #[derive(Debug, Clone)]
@@ -35,6 +61,8 @@ pub struct Options {
     /// `Converged` when Newton's method converged and the boundary residuals are below
     /// `bc_tol`, whatever the RMS residual.
     pub fixed_mesh: bool,
+    /// The discretization (default [`Method::Lobatto4`]).
+    pub method: Method,
 }
 
 impl Default for Options {
@@ -45,6 +73,7 @@ impl Default for Options {
             max_nodes: 100_000,
             max_rounds: 100,
             fixed_mesh: false,
+            method: Method::Lobatto4,
         }
     }
 }
@@ -110,8 +139,10 @@ pub struct Solution {
     pub p: Vec<f64>,
     /// RMS relative residual on each interval.
     pub rms_residuals: Vec<f64>,
-    /// The C¹ cubic solution, to evaluate anywhere on `[a, b]`.
+    /// The C¹ piecewise-polynomial solution, to evaluate anywhere on `[a, b]`.
     pub interpolant: Interpolant,
+    /// The discretization used.
+    pub method: Method,
 }
 
 impl Solution {
@@ -129,9 +160,11 @@ impl Solution {
     }
     /// A coarser mesh for the next solve of a continuation, so that meshes do not only grow:
     /// pairs of neighbouring intervals are merged while the estimate of the merged residual
-    /// stays below a twentieth of `tol`. The residual of the cubic scales like `h³`, so a merge
-    /// is estimated at 8 times the larger of the two; merging repeats on the merged mesh.
+    /// stays below a twentieth of `tol`. The residual scales like `h^q` (`q = 3` for the cubic,
+    /// 5 for the sixth-order method), so a merge is estimated at `2^q` times the larger of the
+    /// two; merging repeats on the merged mesh.
     pub fn coarsened_mesh(&self, tol: f64) -> Vec<f64> {
+        let growth = 2f64.powi(self.method.residual_order() as i32);
         let mut x = self.x.clone();
         let mut r = self.rms_residuals.clone();
         loop {
@@ -141,8 +174,8 @@ impl Solution {
             let mut i = 0;
             let mut merged = false;
             while i < r.len() {
-                if i + 1 < r.len() && 8.0 * r[i].max(r[i + 1]) < tol / 20.0 {
-                    nr.push(8.0 * r[i].max(r[i + 1]));
+                if i + 1 < r.len() && growth * r[i].max(r[i + 1]) < tol / 20.0 {
+                    nr.push(growth * r[i].max(r[i + 1]));
                     nx.push(x[i + 2]);
                     i += 2;
                     merged = true;
@@ -339,16 +372,40 @@ pub fn solve<P: BvpProblem + ?Sized>(
     let mut p = guess.p;
     let mut stats = Stats::default();
     let (status, message);
+    let method = opt.method;
+    let mut ws = Workspace::default();
+    let mut col = Collocation::default();
+    let mut bc_res = Vec::new();
     let mut rms;
-    let mut last_f;
+    let mut spline;
     loop {
         stats.rounds += 1;
-        let (outcome, col, bc_res) = newton(&rhs, &bc, &x, &mut y, &mut p, tol, bc_tol, &mut stats);
+        let outcome = newton(
+            &rhs,
+            &bc,
+            method,
+            &x,
+            &mut y,
+            &mut p,
+            tol,
+            bc_tol,
+            &mut stats,
+            &mut ws,
+            &mut col,
+            &mut bc_res,
+        );
         let singular = outcome == Newton::Singular;
         stats.max_bc_residual = bc_res.iter().fold(0.0, |m, v| m.max(v.abs()));
-        let spline = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
-        rms = rms_residuals(&rhs, &spline, &x, &p, &col);
-        last_f = col.f;
+        match method {
+            Method::Lobatto4 => {
+                spline = Interpolant::new(x.clone(), y.clone(), col.f.clone(), n);
+                rms = rms_residuals(&rhs, &spline, &x, &p, &col);
+            }
+            Method::Mirk6 => {
+                spline = crate::mirk6::interpolant(&rhs, &x, &y, &p, &col);
+                rms = crate::mirk6::rms_residuals(&rhs, &spline, &x, &p);
+            }
+        }
         stats.max_rms_residual = rms.iter().copied().fold(0.0, f64::max);
         if !stats.max_rms_residual.is_finite() {
             stats.max_rms_residual = f64::INFINITY;
@@ -378,16 +435,31 @@ pub fn solve<P: BvpProblem + ?Sized>(
             }
             break;
         }
-        let mut insert = vec![0u8; x.len() - 1];
+        // Nodes to insert in each interval: for the fourth-order method one, or two where the
+        // residual exceeds 100 tol (bvp4c, solve_bvp); for the sixth-order method, once
+        // Newton's method has converged on this mesh (its residuals are then those of the
+        // discretization), as many as its O(h⁵) defect needs to fall to tol/4,
+        // `⌈(r/(tol/4))^{1/5}⌉ − 1`, between 1 and 7 (the margin spares most last rounds that
+        // would refine one or two intervals); before that, as the fourth-order method.
+        let predictive = method == Method::Mirk6 && outcome == Newton::Converged;
+        let mut insert = vec![0usize; x.len() - 1];
         let mut added = 0;
         for (i, &r) in rms.iter().enumerate() {
-            if !(r < 100.0 * tol) {
-                insert[i] = 2;
-                added += 2;
-            } else if r > tol {
-                insert[i] = 1;
-                added += 1;
-            }
+            let nodes = match method {
+                _ if !predictive && !(r < 100.0 * tol) => 2,
+                _ if !predictive && r > tol => 1,
+                Method::Mirk6 if predictive && !(r <= tol) => {
+                    let pieces = (r / (0.25 * tol)).powf(0.2).ceil();
+                    if pieces.is_finite() {
+                        (pieces as usize).clamp(2, 8) - 1
+                    } else {
+                        7
+                    }
+                }
+                _ => 0,
+            };
+            insert[i] = nodes;
+            added += nodes;
         }
         if x.len() + added > opt.max_nodes {
             status = Status::TooManyNodes;
@@ -413,13 +485,9 @@ pub fn solve<P: BvpProblem + ?Sized>(
             for i in 0..x.len() - 1 {
                 nx.push(x[i]);
                 let h = x[i + 1] - x[i];
-                match insert[i] {
-                    1 => nx.push(x[i] + 0.5 * h),
-                    2 => {
-                        nx.push(x[i] + h / 3.0);
-                        nx.push(x[i] + 2.0 * h / 3.0);
-                    }
-                    _ => {}
+                let pieces = (insert[i] + 1) as f64;
+                for q in 1..=insert[i] {
+                    nx.push(x[i] + h * q as f64 / pieces);
                 }
             }
             nx.push(x[x.len() - 1]);
@@ -444,17 +512,17 @@ pub fn solve<P: BvpProblem + ?Sized>(
     stats.nodes = x.len();
     stats.function_evaluations = rhs.fevals.get();
     stats.jacobian_evaluations = rhs.jevals.get();
-    let interpolant = Interpolant::new(x.clone(), y.clone(), last_f.clone(), n);
     Ok(Solution {
         status,
         message,
         stats,
-        yp: last_f,
+        yp: spline.node_slopes().to_vec(),
         x,
         y,
         p,
         rms_residuals: rms,
-        interpolant,
+        interpolant: spline,
+        method,
     })
 }
 
@@ -466,75 +534,121 @@ enum Newton {
     Singular,
 }
 
+/// Arrays of the Newton iterations, kept across iterations and mesh-refinement rounds so
+/// that an iteration allocates nothing once the mesh is fixed.
+#[derive(Default)]
+struct Workspace {
+    factorization: Option<Factorization>,
+    lobatto: crate::collocation::JacobianWork,
+    mirk: crate::mirk6::JacobianWork,
+    trial: Collocation,
+    residual: Vec<f64>,
+    step: Vec<f64>,
+    step_new: Vec<f64>,
+    solve: Vec<f64>,
+    y_new: Vec<f64>,
+    p_new: Vec<f64>,
+    tol_r: Vec<f64>,
+}
+
+/// `out = (a, b)`.
+fn stack_into(a: &[f64], b: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.extend_from_slice(a);
+    out.extend_from_slice(b);
+}
+
 /// Damped Newton on the collocation equations (scipy's `solve_newton`). Returns how it
-/// ended, with the collocation residuals and boundary residuals of the final iterate.
+/// ended; `col` and `bres` hold the collocation and boundary residuals of the final iterate.
 #[allow(clippy::too_many_arguments)]
 fn newton<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
     bc: &Boundary<'_, P>,
+    method: Method,
     x: &[f64],
     y: &mut Vec<f64>,
     p: &mut Vec<f64>,
     tol: f64,
     bc_tol: f64,
     stats: &mut Stats,
-) -> (Newton, Collocation, Vec<f64>) {
+    ws: &mut Workspace,
+    col: &mut Collocation,
+    bres: &mut Vec<f64>,
+) -> Newton {
     let (n, k) = (rhs.n, rhs.k);
     let m = x.len();
     // The collocation residual relates to the residual at the midpoint by r_mid = 1.5 r / h;
     // Newton stops 1.5 orders of magnitude below the requested tolerance.
-    let tol_r: Vec<f64> = (0..m - 1)
-        .map(|i| 2.0 / 3.0 * (x[i + 1] - x[i]) * 5e-2 * tol)
-        .collect();
+    ws.tol_r.clear();
+    ws.tol_r
+        .extend((0..m - 1).map(|i| 2.0 / 3.0 * (x[i + 1] - x[i]) * 5e-2 * tol));
     const MAX_JACOBIANS: usize = 4;
     const MAX_ITER: usize = 8;
     const SIGMA: f64 = 0.2;
     const TAU: f64 = 0.5;
     const TRIALS: usize = 4;
 
-    let mut col = residuals(rhs, x, y, p);
-    let mut bres = bc.eval(&y[..n], &y[(m - 1) * n..], p);
+    let residuals_into = |x: &[f64], y: &[f64], p: &[f64], col: &mut Collocation| match method {
+        Method::Lobatto4 => residuals_into(rhs, x, y, p, col),
+        Method::Mirk6 => crate::mirk6::residuals_into(rhs, x, y, p, col),
+    };
+    residuals_into(x, y, p, col);
+    bres.resize(n + k, 0.0);
+    bc.eval_into(&y[..n], &y[(m - 1) * n..], p, bres);
     let mut jac = BlockJacobian::zeros(n, k, m);
-    let mut lu: Option<Factorization> = None;
-    let mut step = Vec::new();
+    let size = m * n + k;
+    ws.step.resize(size, 0.0);
+    ws.step_new.resize(size, 0.0);
     let mut cost = 0.0;
     let mut jacobians = 0;
     let mut recompute = true;
-    let mut y_new = y.clone();
-    let mut p_new = p.clone();
+    ws.y_new.clone_from(y);
+    ws.p_new.clone_from(p);
     for _ in 0..MAX_ITER {
         stats.newton_iterations += 1;
         if recompute {
-            jacobian_blocks(rhs, x, y, p, &col, &mut jac);
-            bc.jacobian(&y[..n], &y[(m - 1) * n..], p, &bres, &mut jac);
+            match method {
+                Method::Lobatto4 => jacobian_blocks(rhs, x, y, p, col, &mut jac, &mut ws.lobatto),
+                Method::Mirk6 => {
+                    crate::mirk6::jacobian_blocks(rhs, x, y, p, col, &mut jac, &mut ws.mirk)
+                }
+            }
+            bc.jacobian(&y[..n], &y[(m - 1) * n..], p, bres, &mut jac);
             jacobians += 1;
             stats.factorizations += 1;
-            match Factorization::new(&jac) {
-                Ok(f) => lu = Some(f),
-                Err(_) => return (Newton::Singular, col, bres),
+            let factored = match ws.factorization.as_mut() {
+                Some(f) => f.refactor(&jac),
+                None => Factorization::new(&jac).map(|f| {
+                    ws.factorization = Some(f);
+                }),
+            };
+            if factored.is_err() {
+                ws.factorization = None;
+                return Newton::Singular;
             }
-            let r = stack(&col.res, &bres);
-            step = lu.as_ref().map(|f| f.solve(&r)).unwrap_or_default();
-            cost = dot(&step, &step);
+            stack_into(&col.res, bres, &mut ws.residual);
+            if let Some(f) = ws.factorization.as_ref() {
+                f.solve_into(&ws.residual, &mut ws.step, &mut ws.solve);
+            }
+            cost = dot(&ws.step, &ws.step);
         }
-        let Some(fact) = lu.as_ref() else {
-            return (Newton::Singular, col, bres);
+        let Some(fact) = ws.factorization.as_ref() else {
+            return Newton::Singular;
         };
         let mut alpha = 1.0;
-        let mut step_new = Vec::new();
         let mut cost_new = f64::INFINITY;
         for trial in 0..=TRIALS {
-            for (v, (yo, s)) in y_new.iter_mut().zip(y.iter().zip(&step)) {
+            for (v, (yo, s)) in ws.y_new.iter_mut().zip(y.iter().zip(&ws.step)) {
                 *v = yo - alpha * s;
             }
-            for (j, v) in p_new.iter_mut().enumerate() {
-                *v = p[j] - alpha * step[m * n + j];
+            for (j, v) in ws.p_new.iter_mut().enumerate() {
+                *v = p[j] - alpha * ws.step[m * n + j];
             }
-            residuals_into(rhs, x, &y_new, &p_new, &mut col);
-            bres = bc.eval(&y_new[..n], &y_new[(m - 1) * n..], &p_new);
-            let r = stack(&col.res, &bres);
-            step_new = fact.solve(&r);
-            cost_new = dot(&step_new, &step_new);
+            residuals_into(x, &ws.y_new, &ws.p_new, &mut ws.trial);
+            bc.eval_into(&ws.y_new[..n], &ws.y_new[(m - 1) * n..], &ws.p_new, bres);
+            stack_into(&ws.trial.res, bres, &mut ws.residual);
+            fact.solve_into(&ws.residual, &mut ws.step_new, &mut ws.solve);
+            cost_new = dot(&ws.step_new, &ws.step_new);
             if !cost_new.is_finite() {
                 cost_new = f64::INFINITY;
             }
@@ -545,29 +659,31 @@ fn newton<P: BvpProblem + ?Sized>(
                 alpha *= TAU;
             }
         }
-        std::mem::swap(y, &mut y_new);
-        std::mem::swap(p, &mut p_new);
+        std::mem::swap(y, &mut ws.y_new);
+        std::mem::swap(p, &mut ws.p_new);
+        std::mem::swap(col, &mut ws.trial);
         // The test has a floor at the rounding error of y_{i+1} - y_i, which on very short
         // intervals is larger than tol_r.
+        let tol_r = &ws.tol_r;
         let converged = col.res.iter().enumerate().all(|(idx, r)| {
             let round = 64.0 * f64::EPSILON * (1.0 + y[idx].abs() + y[idx + n].abs());
             r.abs() < (tol_r[idx / n] * (1.0 + col.f_mid[idx].abs())).max(round)
         }) && bres.iter().all(|r| r.abs() < bc_tol);
         if converged {
-            return (Newton::Converged, col, bres);
+            return Newton::Converged;
         }
         if jacobians == MAX_JACOBIANS {
             break;
         }
         if alpha == 1.0 {
-            step = step_new;
+            std::mem::swap(&mut ws.step, &mut ws.step_new);
             cost = cost_new;
             recompute = false;
         } else {
             recompute = true;
         }
     }
-    (Newton::Stopped, col, bres)
+    Newton::Stopped
 }
 
 /// RMS relative residual of the cubic on each interval, by 5-point Lobatto quadrature.
@@ -606,13 +722,6 @@ fn rms_residuals<P: BvpProblem + ?Sized>(
         out.push((0.5 * (32.0 / 45.0 * rm + 49.0 / 90.0 * side)).sqrt());
     }
     out
-}
-
-fn stack(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut v = Vec::with_capacity(a.len() + b.len());
-    v.extend_from_slice(a);
-    v.extend_from_slice(b);
-    v
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

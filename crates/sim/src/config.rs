@@ -96,6 +96,14 @@ pub struct MeshConfig {
     pub r_fine: f64,
     /// size growth dh/ds beyond r_fine
     pub growth: f64,
+    /// elements per wrinkle wavelength (0 = off). When set, the mesh is sized for the
+    /// wrinkles expected at the final depth ([`crate::wrinkle_mesh`]): h(s) = min(h_min +
+    /// 2πs/(n m*), …) with m* the tension-field wrinkle number, up to L_O, then graded by
+    /// `growth` to h_max; `r_fine` is ignored.
+    pub wavelength_elements: f64,
+    /// ring phases jittered by up to ± half this many node spacings (0 = the regular
+    /// half-spacing offset): a differently built mesh of the same shell
+    pub ring_jitter: f64,
 }
 
 impl Default for MeshConfig {
@@ -109,6 +117,8 @@ impl Default for MeshConfig {
             h_max: 1e-2,
             r_fine: 1e-2,
             growth: 0.2,
+            wavelength_elements: 0.0,
+            ring_jitter: 0.0,
         }
     }
 }
@@ -164,6 +174,64 @@ impl Default for SolverConfig {
     }
 }
 
+/// Stability tracking along the loading path (see [`crate::stability`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StabilityConfig {
+    /// compute the lowest eigenpairs of the Hessian at every converged step
+    pub track: bool,
+    /// how many eigenpairs
+    pub eigenpairs: usize,
+    /// at an unstable equilibrium, perturb along the lowest mode and solve again (branch
+    /// switching); otherwise the step fails
+    pub switch_branch: bool,
+    /// largest normal displacement of the perturbation along the critical mode, in units of
+    /// the thickness t
+    pub switch_amplitude: f64,
+    /// narrow the onset bracket by halving the load increment until it is this fraction of
+    /// the depth
+    pub onset_resolution: f64,
+}
+
+impl Default for StabilityConfig {
+    fn default() -> Self {
+        StabilityConfig {
+            track: true,
+            eigenpairs: 4,
+            switch_branch: true,
+            switch_amplitude: 0.3,
+            onset_resolution: 0.01,
+        }
+    }
+}
+
+/// An optional geometric imperfection of the stress-free shape: the reference sphere is
+/// displaced along its normal by `amplitude · cos(m φ) · exp(−((s − centre)/width)²)`,
+/// `s` the geodesic distance from the pole and φ the azimuth.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImperfectionConfig {
+    /// amplitude \[m\]; 0 = a perfect sphere
+    pub amplitude: f64,
+    /// azimuthal number m
+    pub m: usize,
+    /// geodesic distance from the pole of the radial Gaussian's centre \[m\]
+    pub centre: f64,
+    /// width of the radial Gaussian \[m\]
+    pub width: f64,
+}
+
+impl Default for ImperfectionConfig {
+    fn default() -> Self {
+        ImperfectionConfig {
+            amplitude: 0.0,
+            m: 10,
+            centre: 0.06,
+            width: 0.03,
+        }
+    }
+}
+
 /// A whole simulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -176,6 +244,10 @@ pub struct SimConfig {
     pub indent: IndentConfig,
     /// solver
     pub solver: SolverConfig,
+    /// stability tracking and branch switching
+    pub stability: StabilityConfig,
+    /// geometric imperfection (none by default)
+    pub imperfection: ImperfectionConfig,
 }
 
 fn bad(key: &str, value: impl std::fmt::Display, expected: &str) -> ConfigError {
@@ -251,6 +323,17 @@ impl SimConfig {
         if !(m.r_fine.is_finite() && m.r_fine >= 0.0) {
             return Err(bad("mesh.r_fine", m.r_fine, "a finite number >= 0"));
         }
+        let n = m.wavelength_elements;
+        if !(n == 0.0 || (n.is_finite() && (4.0..=100.0).contains(&n))) {
+            return Err(bad(
+                "mesh.wavelength_elements",
+                n,
+                "0 (off) or a number in [4, 100]",
+            ));
+        }
+        if !(m.ring_jitter.is_finite() && (0.0..=1.0).contains(&m.ring_jitter)) {
+            return Err(bad("mesh.ring_jitter", m.ring_jitter, "a number in [0, 1]"));
+        }
         if !(m.growth.is_finite() && m.growth > 0.0 && m.growth <= 1.0) {
             return Err(bad("mesh.growth", m.growth, "a number in (0, 1]"));
         }
@@ -263,17 +346,30 @@ impl SimConfig {
             return Err(bad(
                 "mesh.h_max",
                 m.h_max,
-                &format!("<= half the meridian length {}", 0.5 * extent),
+                &format!(
+                    "<= half the meridian length (mesh.cap_angle × shell.radius, π × shell.radius for a sphere), {}",
+                    0.5 * extent
+                ),
             ));
         }
         let est =
             2.0 * std::f64::consts::PI * s.radius * s.radius * (1.0 - (extent / s.radius).cos())
                 / (0.433 * m.h_min * m.h_min);
-        if m.h_min < 1e-6 * s.radius || (m.h_min == m.h_max && est > 5e7) {
+        if m.h_min < 1e-6 * s.radius {
             return Err(bad(
                 "mesh.h_min",
                 m.h_min,
-                "a size giving fewer than ~5e7 nodes",
+                &format!(">= 1e-6 shell.radius = {}", 1e-6 * s.radius),
+            ));
+        }
+        if m.h_min == m.h_max && est > 5e7 {
+            return Err(bad(
+                "mesh.h_min",
+                m.h_min,
+                &format!(
+                    "a size giving fewer than ~5e7 nodes (a uniform mesh of it on shell.radius = {} gives ~{est:.1e})",
+                    s.radius
+                ),
             ));
         }
         if !(self.indent.depth.is_finite()
@@ -312,6 +408,63 @@ impl SimConfig {
         }
         if self.solver.max_iter == 0 {
             return Err(bad("solver.max_iter", 0, "an integer >= 1"));
+        }
+        let st = &self.stability;
+        if st.track && !(1..=50).contains(&st.eigenpairs) {
+            return Err(bad(
+                "stability.eigenpairs",
+                st.eigenpairs,
+                "an integer in [1, 50]",
+            ));
+        }
+        if !(st.switch_amplitude.is_finite()
+            && st.switch_amplitude > 0.0
+            && st.switch_amplitude <= 100.0)
+        {
+            return Err(bad(
+                "stability.switch_amplitude",
+                st.switch_amplitude,
+                "a number in (0, 100] (units of the thickness)",
+            ));
+        }
+        if !(st.onset_resolution.is_finite()
+            && st.onset_resolution > 0.0
+            && st.onset_resolution < 1.0)
+        {
+            return Err(bad(
+                "stability.onset_resolution",
+                st.onset_resolution,
+                "a number in (0, 1)",
+            ));
+        }
+        let im = &self.imperfection;
+        if !(im.amplitude.is_finite() && im.amplitude >= 0.0 && im.amplitude <= 10.0 * s.thickness)
+        {
+            return Err(bad(
+                "imperfection.amplitude",
+                im.amplitude,
+                &format!(
+                    "a length in [0, 10 * shell.thickness = {}] m",
+                    10.0 * s.thickness
+                ),
+            ));
+        }
+        if im.m > 500 {
+            return Err(bad("imperfection.m", im.m, "an integer in [0, 500]"));
+        }
+        if !(im.centre.is_finite() && im.centre >= 0.0 && im.centre <= extent) {
+            return Err(bad(
+                "imperfection.centre",
+                im.centre,
+                &format!("a geodesic distance in [0, {extent}] m"),
+            ));
+        }
+        if !(im.width.is_finite() && im.width > 0.0 && im.width <= extent) {
+            return Err(bad(
+                "imperfection.width",
+                im.width,
+                &format!("a length in (0, {extent}] m"),
+            ));
         }
         Ok(())
     }
@@ -352,6 +505,30 @@ mod tests {
         );
         let e = SimConfig::from_toml_str("[shell]\nyoung = -1.0\n").expect_err("invalid");
         assert!(e.to_string().contains("shell.young"), "{e}");
+        for (toml, key) in [
+            (
+                "[imperfection]\namplitude = -1e-4\n",
+                "imperfection.amplitude",
+            ),
+            (
+                "[imperfection]\namplitude = 1.0\n",
+                "imperfection.amplitude",
+            ),
+            ("[imperfection]\nm = 1000\n", "imperfection.m"),
+            ("[imperfection]\nwidth = 0.0\n", "imperfection.width"),
+            ("[imperfection]\ncentre = 2.0\n", "imperfection.centre"),
+            ("[stability]\neigenpairs = 0\n", "stability.eigenpairs"),
+            (
+                "[stability]\nswitch_amplitude = nan\n",
+                "stability.switch_amplitude",
+            ),
+        ] {
+            let e = SimConfig::from_toml_str(toml).expect_err(toml);
+            assert!(
+                matches!(&e, ConfigError::Invalid { key: k, .. } if k == key),
+                "{toml}: {e}"
+            );
+        }
         let e = SimConfig::from_toml_str("[shell]\nyoungs = 1.0\n").expect_err("invalid");
         assert!(matches!(e, ConfigError::Parse(_)), "{e}");
     }

@@ -7,9 +7,9 @@
 //! - **Inner tensile core** `0 < ρ < L_I`: the membrane equations with the point force, in
 //!   the regular variables `t = ρ^{2/3}`, `(Z, W, U)` of [`crate::membrane`].
 //! - **Wrinkled annulus** `L_I < ρ < L_O`: the hoop stress has collapsed, `σ_θθ = 0`, so
-//!   `Ψ = C` (SI eq. WrinkledSrr) and vertical force balance, integrated as in the tensile
+//!   `Ψ = C` (SI eq. (9) [WrinkledSrr]) and vertical force balance, integrated as in the tensile
 //!   regions (`ρΨ − ΨZ' = ρ²/2 − F/2π`), is explicit:
-//!   `Z' = ρ − ρ²/(2C) + F/(2πC)`, which is main text eq. (FTzeta) differentiated. No
+//!   `Z' = ρ − ρ²/(2C) + F/(2πC)`, which is main text eq. (5) [FTzeta] differentiated. No
 //!   equation is integrated numerically there.
 //! - **Outer tensile region** `ρ > L_O`: the membrane equations in ρ, `y = (Z, Ψ, Ψ')`,
 //!   out to the asymptotic far-field conditions of [`crate::membrane`] at `ρ_∞`.
@@ -23,8 +23,8 @@
 //! Continuity of `Z` across the annulus reads `Z(L_O) − Z(L_I) = ∫_{L_I}^{L_O} Z' dρ`.
 //!
 //! Continuity of the radial displacement gives the last condition (SI "The final
-//! condition"; derived here in the dimensionless variables of SI eq. ndim:p>0). The strains
-//! (SI eqs. epsrr, epsqq) are, with `U_r = u_r Y/(pRℓ_p)` (see [`crate::scales`]),
+//! condition"; derived here in the dimensionless variables of SI eq. (1) [ndim:p>0]). The strains
+//! (SI eqs. (56) [epsrr], (57) [epsqq]) are, with `U_r = u_r Y/(pRℓ_p)` (see [`crate::scales`]),
 //!
 //! ```text
 //!   ε_rr Y/(pR) = U_r' + Z'²/2 + Z = σ_rr − νσ_θθ,
@@ -47,19 +47,49 @@
 //!   C ln(L_O/L_I) = ∫_{L_I}^{L_O} (Z'²/2 − ρ Z') dρ,                              (closure)
 //! ```
 //!
-//! main text eq. (FTclosure) in dimensionless form (there `C/Y` and `r/R` mix the two
+//! main text eq. (8) (FTclosure) and the SI's eq. (63) [dispcondition] ("The final condition") in dimensionless form (there `C/Y` and `r/R` mix the two
 //! notations), independent of ν. With `a = F/(2πC)` and `b = 1/(2C)`, `Z' = a + ρ − bρ²` and
 //! the integrand has the primitive `a²ρ/2 − ρ³/6 − abρ³/3 + b²ρ⁵/10`.
 //!
+//! # The closure as a mean (why the zero-width annulus is not a solution)
+//!
+//! As written, (closure) is satisfied by `L_I = L_O` for any state: both sides vanish. With
+//! `L_I = L_O = L` the other conditions reduce to an axisymmetric membrane solution with
+//! `Ψ'(L) = σ_θθ(L) = 0`, which exists at every Δ > Δ_c (the ends of the axisymmetric
+//! compressive zone), so the solver could — and near the onset did — return a wrinkled
+//! annulus of zero width. The condition imposed is therefore (closure) divided by
+//! `L_O − L_I`, both sides read as means over the annulus:
+//!
+//! ```text
+//!   C ⟨1/ρ⟩ = ⟨Z'²/2 − ρZ'⟩,   ⟨g⟩ = (L_O − L_I)⁻¹ ∫_{L_I}^{L_O} g dρ,          (mean closure)
+//! ```
+//!
+//! with `⟨1/ρ⟩ = 2 artanh(x)/(x(L_O + L_I))`, `x = (L_O − L_I)/(L_O + L_I)`, and the
+//! polynomial mean from `(L_O^k − L_I^k)/(L_O − L_I) = Σ_{j<k} L_I^j L_O^{k−1−j}`: no
+//! difference of nearly equal numbers, so it stays well conditioned as `L_O − L_I → 0`.
+//! For `L_O > L_I` it has exactly the roots of (closure). At `L_O = L_I = L` it becomes
+//! `C/L = Z'²/2 − LZ'`, and with `Ψ = C`, `Ψ' = 0` this is `Ψ'' = 0` in the tensile
+//! equation `Ψ'' = −Ψ'/ρ + Ψ/ρ² + Z' − Z'²/(2ρ)`: the hoop stress would have a double zero
+//! at `L`. That is the onset condition (σ_θθ of the axisymmetric shell touching zero at
+//! ρ_c, Δ = Δ_c); above the onset the zeros of σ_θθ are simple, so the zero-width state is
+//! no longer a root, and the annulus that grows out of ρ_c has width ∝ (Δ − Δ_c)^{1/2}.
+//!
 //! Boundary conditions (10 for 6 equations and 4 parameters): `Z(0) = −Δ`, the Föppl core
 //! condition at `t = 0`, `Ψ(L_I⁻) = C`, `σ_θθ(L_I⁻) = 0`, Z-continuity, `Ψ(L_O⁺) = C`,
-//! `Ψ'(L_O⁺) = 0`, the closure, and the two far-field conditions.
+//! `Ψ'(L_O⁺) = 0`, the mean closure, and the two far-field conditions.
 
-use crate::membrane::{far_field, MembraneShell, Profiles};
+mod annulus;
+mod solution;
+
+pub use annulus::Annulus;
+pub use solution::TensionFieldSolution;
+
+use crate::membrane::{far_field, MembraneShell};
+use crate::model::{check_poisson, Control, Model};
 use crate::point_load_core as core;
 use crate::TheoryError;
 use shellindent_bvp::multipoint::{Multipoint, MultipointProblem};
-use shellindent_bvp::{solve, Guess, Options, Solution};
+use shellindent_bvp::{solve, Guess, Options};
 use std::f64::consts::PI;
 
 /// The parameters' order in the collocation problem.
@@ -67,40 +97,6 @@ const F: usize = 0;
 const C: usize = 1;
 const LI: usize = 2;
 const LO: usize = 3;
-
-/// Explicit mean shape of the wrinkled annulus for force `force` and `c`: slope and the
-/// primitives needed for continuity, closure and the radial displacement.
-#[derive(Debug, Clone, Copy)]
-pub struct Annulus {
-    pub force: f64,
-    pub c: f64,
-}
-
-impl Annulus {
-    fn ab(&self) -> (f64, f64) {
-        (self.force / (2.0 * PI * self.c), 0.5 / self.c)
-    }
-    /// `Z'(ρ) = ρ − ρ²/(2C) + F/(2πC)`.
-    pub fn slope(&self, rho: f64) -> f64 {
-        let (a, b) = self.ab();
-        a + rho - b * rho * rho
-    }
-    /// `∫ Z' dρ` (a primitive).
-    pub fn rise(&self, rho: f64) -> f64 {
-        let (a, b) = self.ab();
-        a * rho + rho * rho / 2.0 - b * rho.powi(3) / 3.0
-    }
-    /// A primitive of the closure integrand `Z'²/2 − ρZ'`.
-    pub fn closure_primitive(&self, rho: f64) -> f64 {
-        let (a, b) = self.ab();
-        a * a * rho / 2.0 - rho.powi(3) / 6.0 - a * b * rho.powi(3) / 3.0
-            + b * b * rho.powi(5) / 10.0
-    }
-    /// `C ln(L_O/L_I) − ∫ (Z'²/2 − ρZ')`: zero when the radial displacement is continuous.
-    pub fn closure(&self, l_i: f64, l_o: f64) -> f64 {
-        self.c * (l_o / l_i).ln() - (self.closure_primitive(l_o) - self.closure_primitive(l_i))
-    }
-}
 
 /// The tension-field collocation problem at depth Δ.
 pub struct TensionFieldProblem {
@@ -169,7 +165,7 @@ impl MultipointProblem for TensionFieldProblem {
         g[4] = edge_o[0] - edge_i[0] - (ann.rise(l_o) - ann.rise(l_i));
         g[5] = edge_o[1] - c;
         g[6] = edge_o[2];
-        g[7] = ann.closure(l_i, l_o);
+        g[7] = ann.mean_closure(l_i, l_o);
         let ff = far_field(self.rho_inf, far[0], far[1], far[2], force);
         g[8] = ff[0];
         g[9] = ff[1];
@@ -177,7 +173,7 @@ impl MultipointProblem for TensionFieldProblem {
 }
 
 /// Outer membrane equations in ρ: `y = (Z, Ψ, Ψ')`,
-/// `Z' = ρ + (F/π − ρ²)/(2Ψ)`, `Ψ'' = −Ψ'/ρ + Ψ/ρ² + Z' − Z'²/(2ρ)` (SI eq. fvk2:mem).
+/// `Z' = ρ + (F/π − ρ²)/(2Ψ)`, `Ψ'' = −Ψ'/ρ + Ψ/ρ² + Z' − Z'²/(2ρ)` (SI eq. (7) [fvk2:mem]).
 fn outer_rhs(rho: f64, y: &[f64], force: f64, f: &mut [f64]) {
     let (psi, dpsi) = (y[1], y[2]);
     let zp = rho + (force / PI - rho * rho) / (2.0 * psi);
@@ -203,167 +199,12 @@ fn outer_jacobian(rho: f64, y: &[f64], force: f64, dy: &mut [f64], df: &mut [f64
     df[2] = dq_dzp * dzp_df;
 }
 
-/// A solved wrinkled shell.
-#[derive(Debug, Clone)]
-pub struct TensionFieldSolution {
-    pub delta: f64,
-    pub force: f64,
-    /// `C`: Ψ in the annulus (σ_rr = C/ρ there).
-    pub c: f64,
-    pub l_inner: f64,
-    pub l_outer: f64,
-    pub rho_inf: f64,
-    /// The stacked collocation solution (inner core in t, outer region in ρ, on s ∈ [0, 1]).
-    pub bvp: Solution,
-}
-
-impl TensionFieldSolution {
-    fn problem(&self) -> TensionFieldProblem {
-        TensionFieldProblem {
-            delta: self.delta,
-            rho_inf: self.rho_inf,
-        }
-    }
-    fn annulus(&self) -> Annulus {
-        Annulus {
-            force: self.force,
-            c: self.c,
-        }
-    }
-    /// `Z(L_I)`.
-    pub fn z_inner_edge(&self) -> f64 {
-        self.bvp.y[self.bvp.y.len() - 6]
-    }
-
-    /// `(Z, Z', Ψ, σ_rr, σ_θθ)` at ρ > 0 in any region (beyond ρ_∞ the exact far field).
-    pub fn state(&self, rho: f64) -> [f64; 5] {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        if rho <= self.l_inner {
-            let t = rho.powf(2.0 / 3.0);
-            crate::membrane::core_state(t, &mp.eval(&self.bvp, 0, t), self.force)
-        } else if rho <= self.l_outer {
-            let a = self.annulus();
-            [
-                self.mean_shape(rho),
-                a.slope(rho),
-                self.c,
-                self.c / rho,
-                0.0,
-            ]
-        } else if rho <= self.rho_inf {
-            let y = mp.eval(&self.bvp, 1, rho);
-            let mut f = [0.0; 3];
-            outer_rhs(rho, &y, self.force, &mut f);
-            [y[0], f[0], y[1], y[1] / rho, y[2]]
-        } else {
-            let psi = 0.5 * rho - self.force / (2.0 * PI * rho);
-            [
-                0.0,
-                0.0,
-                psi,
-                psi / rho,
-                0.5 + self.force / (2.0 * PI * rho * rho),
-            ]
-        }
-    }
-
-    /// The mean shape Z at any ρ ≥ 0.
-    pub fn mean_shape(&self, rho: f64) -> f64 {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        if rho <= self.l_inner {
-            mp.eval(&self.bvp, 0, rho.powf(2.0 / 3.0))[0]
-        } else if rho <= self.l_outer {
-            let a = self.annulus();
-            self.z_inner_edge() + a.rise(rho) - a.rise(self.l_inner)
-        } else if rho <= self.rho_inf {
-            mp.eval(&self.bvp, 1, rho)[0]
-        } else {
-            0.0
-        }
-    }
-
-    /// Profiles across the three regions: the core and outer meshes, and `annulus_points`
-    /// geometrically spaced points in the annulus. The radial displacement in the annulus is
-    /// integrated from `U_r' = C/ρ − Z'²/2 − Z` by the closed-form primitives.
-    pub fn profiles(&self, nu: f64, annulus_points: usize) -> Profiles {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        let mut p = Profiles::default();
-        let (tx, ty) = mp.region(&self.bvp, 0);
-        for (&t, y) in tx.iter().zip(&ty).skip(1) {
-            p.push_core(t, y, self.force, nu);
-        }
-        let a = self.annulus();
-        let (li, lo) = (self.l_inner, self.l_outer);
-        let zi = self.z_inner_edge();
-        let u_i = -nu * self.c - li * zi;
-        let (aa, bb) = a.ab();
-        // Primitives: ∫Z'²/2 and ∫Z.
-        let half_sq = |r: f64| {
-            0.5 * (aa * aa * r + r.powi(3) / 3.0 + bb * bb * r.powi(5) / 5.0 + aa * r * r
-                - 2.0 * aa * bb * r.powi(3) / 3.0
-                - bb * r.powi(4) / 2.0)
-        };
-        let int_z = |r: f64| {
-            (zi - a.rise(li)) * r + aa * r * r / 2.0 + r.powi(3) / 6.0 - bb * r.powi(4) / 12.0
-        };
-        for k in 1..annulus_points.max(2) {
-            let r = li * (lo / li).powf(k as f64 / annulus_points.max(2) as f64);
-            p.rho.push(r);
-            p.z.push(zi + a.rise(r) - a.rise(li));
-            p.slope.push(a.slope(r));
-            p.psi.push(self.c);
-            p.sigma_rr.push(self.c / r);
-            p.sigma_qq.push(0.0);
-            p.u_r.push(
-                u_i + self.c * (r / li).ln() - (half_sq(r) - half_sq(li)) - (int_z(r) - int_z(li)),
-            );
-        }
-        let (rx, ry) = mp.region(&self.bvp, 1);
-        for (&r, y) in rx.iter().zip(&ry) {
-            let mut f = [0.0; 3];
-            outer_rhs(r, y, self.force, &mut f);
-            p.rho.push(r);
-            p.z.push(y[0]);
-            p.slope.push(f[0]);
-            p.psi.push(y[1]);
-            p.sigma_rr.push(y[1] / r);
-            p.sigma_qq.push(y[2]);
-            p.u_r.push(r * y[2] - nu * y[1] - r * y[0]);
-        }
-        p
-    }
-
-    /// The smallest hoop stress in the inner and the outer tensile region, sampled on the
-    /// collocation meshes and between their nodes.
-    pub fn tensile_hoop_minimum(&self) -> (f64, f64) {
-        let pb = self.problem();
-        let mp = Multipoint::new(&pb);
-        let (mut inner, mut outer) = (f64::INFINITY, f64::INFINITY);
-        let (a0, b0) = mp.intervals(&self.bvp.p)[0];
-        for (i, w) in self.bvp.x.windows(2).enumerate() {
-            for q in 0..4 {
-                let s = w[0] + (w[1] - w[0]) * q as f64 / 4.0;
-                if i == 0 && q == 0 {
-                    continue;
-                }
-                let y = self.bvp.eval(s);
-                let t = a0 + s * (b0 - a0);
-                inner = inner.min(core::hoop_times_t(t, &y, self.force) / t);
-                // The outer region's Ψ' at the same s.
-                outer = outer.min(y[5]);
-            }
-        }
-        (inner, outer)
-    }
-}
-
 /// The tension-field model.
 #[derive(Debug, Clone, Copy)]
 pub struct TensionField {
     pub tol: f64,
+    /// Poisson's ratio ν (enters the radial displacement only; default 0.3).
+    pub nu: f64,
     /// Length of the outer region beyond L_O (default 30: the deflection decays like
     /// `e^{−√2(ρ−L_O)}`).
     pub outer_length: f64,
@@ -373,6 +214,7 @@ impl Default for TensionField {
     fn default() -> Self {
         TensionField {
             tol: 1e-6,
+            nu: 0.3,
             outer_length: 30.0,
         }
     }
@@ -404,7 +246,7 @@ impl TensionField {
         }
         let p = &sol.p;
         if !(p[LI] > 0.0 && p[LO] > p[LI] && p[C] > 0.0) {
-            return Err(TheoryError::NotApplicable(format!(
+            return Err(TheoryError::NonPhysical(format!(
                 "the tension-field solver reached a non-physical state at Δ = {delta}: L_I = {}, L_O = {}, C = {}",
                 p[LI], p[LO], p[C]
             )));
@@ -416,13 +258,14 @@ impl TensionField {
             l_inner: p[LI],
             l_outer: p[LO],
             rho_inf,
+            nu: self.nu,
             bvp: sol,
         })
     }
 
     /// The first wrinkled state, just above the onset, from the axisymmetric membrane
     /// solution: L_I and L_O at the ends of its compressive annulus, C the mean of Ψ there.
-    fn from_axisymmetric(&self, delta: f64) -> Result<TensionFieldSolution, TheoryError> {
+    fn first_wrinkled_state(&self, delta: f64) -> Result<TensionFieldSolution, TheoryError> {
         let axi = MembraneShell::default().solve_depth(delta, None)?;
         let (r1, r2) = axi.compressive_zone().ok_or_else(|| {
             TheoryError::NotApplicable(format!(
@@ -491,12 +334,13 @@ impl TensionField {
     }
 
     /// Solve at depth Δ, from a previous solution (continuation) or from the onset.
-    pub fn solve_depth(
+    fn solve_at(
         &self,
         delta: f64,
         previous: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
-        crate::membrane::check_positive("depth Δ", delta)?;
+        Control::Depth(delta).check()?;
+        check_poisson(self.nu)?;
         let dc = onset_depth()?;
         if delta <= dc {
             return Err(TheoryError::NotApplicable(format!(
@@ -517,7 +361,7 @@ impl TensionField {
         }
         // From just above the onset.
         let start = if delta < dc + 0.1 { delta } else { dc + 0.1 };
-        let first = self.from_axisymmetric(start)?;
+        let first = self.first_wrinkled_state(start)?;
         crate::continuation::march(
             first,
             delta,
@@ -526,10 +370,32 @@ impl TensionField {
             |s, d| self.continue_from(s, d),
         )
     }
+}
 
-    /// Solve at several depths by continuation.
-    pub fn sweep(&self, deltas: &[f64]) -> Vec<Result<TensionFieldSolution, TheoryError>> {
-        crate::continuation::sweep(deltas, |d, prev| self.solve_depth(d, prev))
+impl Model for TensionField {
+    type Solution = TensionFieldSolution;
+
+    fn name(&self) -> String {
+        "the tension-field shell (τ = ∞)".into()
+    }
+
+    fn tol(&self) -> f64 {
+        self.tol
+    }
+
+    /// Solve at depth Δ > Δ_c (the force is not prescribable here: the model is solved at
+    /// a depth only).
+    fn solve(
+        &self,
+        control: Control,
+        previous: Option<&TensionFieldSolution>,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        match control {
+            Control::Depth(delta) => self.solve_at(delta, previous),
+            Control::Force(f) => Err(TheoryError::NotApplicable(format!(
+                "the tension-field model is solved at a prescribed depth, not at a force (F = {f})"
+            ))),
+        }
     }
 }
 
@@ -562,37 +428,5 @@ mod tests {
         for r in 0..3 {
             assert!(((fp[r] - fm[r]) / 2e-6 - df[r]).abs() < 1e-6);
         }
-    }
-
-    /// The closed-form primitives against Simpson quadrature of their integrands.
-    #[test]
-    fn annulus_primitives_match_quadrature() {
-        let a = Annulus {
-            force: 12.0,
-            c: 1.3,
-        };
-        let (l0, l1) = (0.2, 3.1);
-        let n = 2000;
-        let h = (l1 - l0) / n as f64;
-        let simpson = |f: &dyn Fn(f64) -> f64| {
-            (0..=n)
-                .map(|i| {
-                    let w = if i == 0 || i == n {
-                        1.0
-                    } else if i % 2 == 1 {
-                        4.0
-                    } else {
-                        2.0
-                    };
-                    w * f(l0 + i as f64 * h)
-                })
-                .sum::<f64>()
-                * h
-                / 3.0
-        };
-        let rise = simpson(&|r| a.slope(r));
-        assert!((rise - (a.rise(l1) - a.rise(l0))).abs() < 1e-10);
-        let clo = simpson(&|r| 0.5 * a.slope(r).powi(2) - r * a.slope(r));
-        assert!((clo - (a.closure_primitive(l1) - a.closure_primitive(l0))).abs() < 1e-9);
     }
 }
