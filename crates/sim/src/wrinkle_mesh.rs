@@ -9,6 +9,7 @@
 //! `h_O + growth (s − L_O)` up to `h_max`. Below the onset (no wrinkles expected) the
 //! configured sizing is used unchanged.
 
+use shellindent_theory::Model;
 use crate::config::SimConfig;
 use crate::mesh::SizeFunction;
 use shellindent_theory::energies::energies;

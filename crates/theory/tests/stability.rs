@@ -7,7 +7,7 @@
 
 use shellindent_theory::bending::BendingShell;
 use shellindent_theory::stability::{self, base, chebyshev};
-use shellindent_theory::TheoryError;
+use shellindent_theory::{Model, TheoryError};
 
 /// Dense and BVP neutral depths at (τ, m), the BVP seeded 2 % off in Δ and F.
 fn check_pair(tau: f64, m: f64, delta_guess: f64) {
@@ -44,7 +44,7 @@ fn dense_and_bvp_agree_tau_100_m_14() {
 fn base_state_matches_bending_model() {
     let tau = 52.5;
     let b = stability::base_state(tau, 3.0).unwrap();
-    let f = BendingShell::new(tau, 0.3).unwrap().solve_depth(3.0, None, 1e-9).unwrap().force;
+    let f = BendingShell::new(tau, 0.3).unwrap().with_tol(1e-9).unwrap().solve_depth(3.0, None).unwrap().force;
     assert!((b.force / f - 1.0).abs() < 1e-7, "{} vs {f}", b.force);
 }
 

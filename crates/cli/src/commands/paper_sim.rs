@@ -130,11 +130,11 @@ fn run_points(run: &Path) -> Result<Vec<SimPoint>> {
     let Some(i) = last_wrinkled else {
         let onset = shellindent_theory::bending::BendingShell::new(tau, 0.3)
             .ok()
-            .and_then(|m| m.compression_onset(1e-8).ok())
+            .and_then(|m| m.onset(1e-8).ok())
             .map(|s| {
                 format!(
                     "; the hoop stress of the axisymmetric model turns compressive at Δ = {:.3}",
-                    s.delta
+                    s.delta_c
                 )
             })
             .unwrap_or_default();

@@ -3,7 +3,7 @@
 
 use super::{num, record};
 use crate::output::{self, Format, Progress};
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::{Map, Value};
 use shellindent_theory::stability::{self, StabilityOnset};
@@ -44,16 +44,10 @@ const UNITS: &[(&str, &str)] = &[
 ];
 
 fn taus(a: &StabilityArgs) -> Result<Vec<f64>> {
-    let t = if a.tau.contains(':') {
-        crate::ranges::range(&a.tau, "--tau", a.log)?
-    } else {
-        let v: f64 = a
-            .tau
-            .trim()
-            .parse()
-            .with_context(|| format!("--tau {:?} is not a number", a.tau))?;
-        vec![v]
-    };
+    use std::str::FromStr;
+    let t = crate::ranges::Values::from_str(&a.tau)
+        .map_err(|e| anyhow::anyhow!("--tau {}: {e}", a.tau))?
+        .spaced(a.log, "--tau")?;
     for &v in &t {
         if !(v.is_finite() && v > 4.0 && v <= 1e6) {
             bail!("--tau = {v} is out of range: tau must lie in (4, 1e6] (at tau <= 4 the axisymmetric far field changes type)");

@@ -226,12 +226,14 @@ pub fn solve_from(prev: &BaseState, tau: f64, delta: f64, tol: f64) -> Option<Ba
 /// A base state from the bending module's solution (its nodal profiles; M from the slope by
 /// differences, θ' = (dθ/ds − ... ) only as a guess), polished by one solve of [`BaseProblem`].
 pub(crate) fn from_bending(tau: f64, delta: f64, tol: f64) -> Option<BaseState> {
-    let shell = crate::bending::BendingShell::new(tau, 0.3).ok()?;
-    let b = shell.solve_depth(delta, None, tol.max(1e-6)).ok()?;
+    use crate::model::Model;
+    let shell = crate::bending::BendingShell::new(tau, 0.3).ok()?.with_tol(tol.max(1e-6)).ok()?;
+    let b = shell.solve_depth(delta, None).ok()?;
+    let pr = &b.profile;
     // Nodes (skip ρ = 0): s, Z, θ, and M = (dθ/ds + θ)/ρ by centred differences in s.
-    let s: Vec<f64> = b.rho[1..].iter().map(|r| r.ln()).collect();
-    let th = &b.slope[1..];
-    let k = s.len();
+    let s: Vec<f64> = pr.rho[1..].iter().map(|r| r.ln()).collect();
+    let th = &pr.slope[1..];
+    let k: usize = s.len();
     let a = b.force / (2.0 * PI);
     let mut rows = Vec::with_capacity(k);
     for i in 0..k {
@@ -239,11 +241,11 @@ pub(crate) fn from_bending(tau: f64, delta: f64, tol: f64) -> Option<BaseState> 
         let dth = (th[r] - th[l]) / (s[r] - s[l]);
         let rho = s[i].exp();
         let m = (dth + th[i]) / rho;
-        let p = b.sigma_rr[i + 1];
-        let q = b.sigma_tt[i + 1];
+        let p = pr.sigma_rr[i + 1];
+        let q = pr.sigma_tt[i + 1];
         let pt = p - 0.5 + a * phi(rho);
         let dt = q - p + a * beta(rho);
-        rows.push([b.z[i + 1], th[i], m, pt, dt]);
+        rows.push([pr.z[i + 1], th[i], m, pt, dt]);
     }
     let x = s.clone();
     let interp = |t: f64| {
