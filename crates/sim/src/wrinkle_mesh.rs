@@ -9,11 +9,11 @@
 //! `h_O + growth (s − L_O)` up to `h_max`. Below the onset (no wrinkles expected) the
 //! configured sizing is used unchanged.
 
-use shellindent_theory::Model;
 use crate::config::SimConfig;
 use crate::mesh::SizeFunction;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::{onset_depth, TensionField};
+use shellindent_theory::Model;
 use shellindent_theory::{Scales, Shell};
 
 /// What the theory expects at the final depth, SI.

@@ -22,7 +22,12 @@ fn main() {
         match stability::onset_from(tau, prev.as_ref()) {
             Ok(o) => {
                 solves += o.dense_solves;
-                println!("tau {tau:.4} delta_c {:.8} m_c {} ({:.2} s)", o.delta_c, o.m_c, t.elapsed().as_secs_f64());
+                println!(
+                    "tau {tau:.4} delta_c {:.8} m_c {} ({:.2} s)",
+                    o.delta_c,
+                    o.m_c,
+                    t.elapsed().as_secs_f64()
+                );
                 prev = Some(o);
             }
             Err(e) => {

@@ -16,12 +16,22 @@ fn check_pair(tau: f64, m: f64, delta_guess: f64) {
     let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).unwrap();
     let bvp = stability::neutral_bvp(&b, m, 1.02).unwrap();
     let rel = (bvp.delta / dense - 1.0).abs();
-    assert!(rel < 1e-4, "tau {tau}, m {m}: dense {dense}, bvp {} (rel {rel:.2e})", bvp.delta);
+    assert!(
+        rel < 1e-4,
+        "tau {tau}, m {m}: dense {dense}, bvp {} (rel {rel:.2e})",
+        bvp.delta
+    );
     let res = bvp.linear_residual();
-    assert!(res < 1e-5, "tau {tau}, m {m}: residual of the mode in the rho-form equations {res:.2e}");
+    assert!(
+        res < 1e-5,
+        "tau {tau}, m {m}: residual of the mode in the rho-form equations {res:.2e}"
+    );
     // A mode needs compression: the neutral depth lies beyond the hoop-stress onset.
     let (hoop, _) = stability::hoop_onset(&b).unwrap();
-    assert!(dense > hoop, "tau {tau}, m {m}: Delta_n = {dense} not beyond the hoop onset {hoop}");
+    assert!(
+        dense > hoop,
+        "tau {tau}, m {m}: Delta_n = {dense} not beyond the hoop onset {hoop}"
+    );
 }
 
 #[test]
@@ -44,7 +54,13 @@ fn dense_and_bvp_agree_tau_100_m_14() {
 fn base_state_matches_bending_model() {
     let tau = 52.5;
     let b = stability::base_state(tau, 3.0).unwrap();
-    let f = BendingShell::new(tau, 0.3).unwrap().with_tol(1e-9).unwrap().solve_depth(3.0, None).unwrap().force;
+    let f = BendingShell::new(tau, 0.3)
+        .unwrap()
+        .with_tol(1e-9)
+        .unwrap()
+        .solve_depth(3.0, None)
+        .unwrap()
+        .force;
     assert!((b.force / f - 1.0).abs() < 1e-7, "{} vs {f}", b.force);
 }
 

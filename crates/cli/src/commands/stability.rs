@@ -96,13 +96,23 @@ pub fn run(a: StabilityArgs) -> Result<()> {
         progress.tick(1);
         let records: Vec<Map<String, Value>> = pts
             .iter()
-            .map(|&(m, d)| record(vec![("tau", num(o.tau)), ("m", Value::from(m)), ("delta_n", num(d))]))
+            .map(|&(m, d)| {
+                record(vec![
+                    ("tau", num(o.tau)),
+                    ("m", Value::from(m)),
+                    ("delta_n", num(d)),
+                ])
+            })
             .collect();
         let note = format!(
             "tau = {}: Delta_c = {:.6} at m_c = {} (hoop-stress onset {:.6})",
             o.tau, o.delta_c, o.m_c, o.hoop_onset
         );
-        let format = if matches!(format, Format::Table) { Format::Csv } else { format };
+        let format = if matches!(format, Format::Table) {
+            Format::Csv
+        } else {
+            format
+        };
         return output::print(&records, format, UNITS, Some(&note));
     }
     let progress = Progress::new("stability", ts.len());

@@ -73,7 +73,14 @@ pub(crate) fn rhs(tau: f64, a: f64, s: f64, y: &[f64], f: &mut [f64]) {
 }
 
 /// `∂f/∂y` (into rows of length `ld`, columns 0..5) and `∂f/∂a` of the base system.
-pub(crate) fn jacobian(tau: f64, a: f64, s: f64, y: &[f64], dfdy: &mut [f64], ld: usize) -> [f64; 5] {
+pub(crate) fn jacobian(
+    tau: f64,
+    a: f64,
+    s: f64,
+    y: &[f64],
+    dfdy: &mut [f64],
+    ld: usize,
+) -> [f64; 5] {
     let t2 = tau * tau;
     let r = s.exp();
     let u = r * r;
@@ -93,7 +100,16 @@ pub(crate) fn jacobian(tau: f64, a: f64, s: f64, y: &[f64], dfdy: &mut [f64], ld
 }
 
 /// The six boundary residuals of the base state (core at s₀, far field at ρ∞).
-pub(crate) fn bc(tau: f64, s0: f64, b: f64, force: f64, delta: f64, ya: &[f64], yb: &[f64], g: &mut [f64]) {
+pub(crate) fn bc(
+    tau: f64,
+    s0: f64,
+    b: f64,
+    force: f64,
+    delta: f64,
+    ya: &[f64],
+    yb: &[f64],
+    g: &mut [f64],
+) {
     let a = force / (2.0 * PI);
     let c = tau * tau * a;
     let r0 = s0.exp();
@@ -136,7 +152,14 @@ impl BvpProblem for BaseProblem {
     fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
         rhs(self.tau, p[0] / (2.0 * PI), s, y, f);
     }
-    fn rhs_jacobian(&self, s: f64, y: &[f64], p: &[f64], dfdy: &mut [f64], dfdp: &mut [f64]) -> bool {
+    fn rhs_jacobian(
+        &self,
+        s: f64,
+        y: &[f64],
+        p: &[f64],
+        dfdy: &mut [f64],
+        dfdp: &mut [f64],
+    ) -> bool {
         dfdy.iter_mut().for_each(|v| *v = 0.0);
         let da = jacobian(self.tau, p[0] / (2.0 * PI), s, y, dfdy, 5);
         for i in 0..5 {
@@ -214,20 +237,37 @@ pub fn solve_from(prev: &BaseState, tau: f64, delta: f64, tol: f64) -> Option<Ba
         let y = prev.sol.eval(s.max(pa));
         vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
     });
-    let problem = BaseProblem { tau, delta, s0, rho_inf: rinf };
-    let opt = Options { tol, max_nodes: 60_000, ..Default::default() };
+    let problem = BaseProblem {
+        tau,
+        delta,
+        s0,
+        rho_inf: rinf,
+    };
+    let opt = Options {
+        tol,
+        max_nodes: 60_000,
+        ..Default::default()
+    };
     let sol = solve(&problem, guess, &opt).ok()?;
     if !sol.converged() || !sol.p[0].is_finite() || sol.p[0] <= 0.0 {
         return None;
     }
-    Some(BaseState { tau, delta, force: sol.p[0], sol })
+    Some(BaseState {
+        tau,
+        delta,
+        force: sol.p[0],
+        sol,
+    })
 }
 
 /// A base state from the bending module's solution (its nodal profiles; M from the slope by
 /// differences, θ' = (dθ/ds − ... ) only as a guess), polished by one solve of [`BaseProblem`].
 pub(crate) fn from_bending(tau: f64, delta: f64, tol: f64) -> Option<BaseState> {
     use crate::model::Model;
-    let shell = crate::bending::BendingShell::new(tau, 0.3).ok()?.with_tol(tol.max(1e-6)).ok()?;
+    let shell = crate::bending::BendingShell::new(tau, 0.3)
+        .ok()?
+        .with_tol(tol.max(1e-6))
+        .ok()?;
     let b = shell.solve_depth(delta, None).ok()?;
     let pr = &b.profile;
     // Nodes (skip ρ = 0): s, Z, θ, and M = (dθ/ds + θ)/ρ by centred differences in s.
@@ -251,17 +291,33 @@ pub(crate) fn from_bending(tau: f64, delta: f64, tol: f64) -> Option<BaseState> 
     let interp = |t: f64| {
         let j = s.partition_point(|&v| v <= t).clamp(1, k - 1);
         let w = ((t - s[j - 1]) / (s[j] - s[j - 1])).clamp(0.0, 1.0);
-        (0..5).map(|c| rows[j - 1][c] * (1.0 - w) + rows[j][c] * w).collect::<Vec<f64>>()
+        (0..5)
+            .map(|c| rows[j - 1][c] * (1.0 - w) + rows[j][c] * w)
+            .collect::<Vec<f64>>()
     };
     let s0 = core_radius(tau).ln();
-    let problem = BaseProblem { tau, delta, s0, rho_inf: b.rho_inf };
+    let problem = BaseProblem {
+        tau,
+        delta,
+        s0,
+        rho_inf: b.rho_inf,
+    };
     let guess = Guess::from_fn(x, vec![b.force], interp);
-    let opt = Options { tol, max_nodes: 60_000, ..Default::default() };
+    let opt = Options {
+        tol,
+        max_nodes: 60_000,
+        ..Default::default()
+    };
     let sol = solve(&problem, guess, &opt).ok()?;
     if !sol.converged() {
         return None;
     }
-    Some(BaseState { tau, delta, force: sol.p[0], sol })
+    Some(BaseState {
+        tau,
+        delta,
+        force: sol.p[0],
+        sol,
+    })
 }
 
 impl BaseState {

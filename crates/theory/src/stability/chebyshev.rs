@@ -32,8 +32,11 @@ use faer::Mat;
 /// The Chebyshev points on [−1, 1] and the first-derivative matrix (row-major).
 fn cheb(n: usize) -> (Vec<f64>, Vec<f64>) {
     let np = n + 1;
-    let x: Vec<f64> = (0..np).map(|j| (std::f64::consts::PI * j as f64 / n as f64).cos()).collect();
-    let c = |j: usize| if j == 0 || j == n { 2.0 } else { 1.0 } * if j % 2 == 0 { 1.0 } else { -1.0 };
+    let x: Vec<f64> = (0..np)
+        .map(|j| (std::f64::consts::PI * j as f64 / n as f64).cos())
+        .collect();
+    let c =
+        |j: usize| if j == 0 || j == n { 2.0 } else { 1.0 } * if j % 2 == 0 { 1.0 } else { -1.0 };
     let mut d = vec![0.0; np * np];
     for i in 0..np {
         for j in 0..np {
@@ -110,7 +113,8 @@ pub fn dense_eigen(b: &BaseState, m: f64, n: usize) -> Option<DenseEigen> {
         let c = coefficients(b.force, s[i], &y);
         for j in 0..np {
             let id = if i == j { 1.0 } else { 0.0 };
-            let l4 = d4[i * np + j] - 4.0 * d3[i * np + j] + (4.0 - 2.0 * m2) * d2[i * np + j]
+            let l4 = d4[i * np + j] - 4.0 * d3[i * np + j]
+                + (4.0 - 2.0 * m2) * d2[i * np + j]
                 + 4.0 * m2 * d1[i * np + j]
                 + m2 * (m2 - 4.0) * id;
             let dd = d2[i * np + j] - d1[i * np + j];
@@ -134,14 +138,24 @@ pub fn dense_eigen(b: &BaseState, m: f64, n: usize) -> Option<DenseEigen> {
         };
         (0..np)
             .map(|j| match dk {
-                None => if j == row { 1.0 } else { 0.0 },
+                None => {
+                    if j == row {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                }
                 Some(d) => d[row * np + j] / m.powi(k as i32),
             })
             .collect()
     };
     // A linear condition given as a function of (w_k, f_k) is applied by probing it with
     // unit vectors (it is linear and homogeneous).
-    let set_row = |a: &mut Mat<f64>, bm: &mut Mat<f64>, target: usize, node: usize, cond: &dyn Fn(&[f64], &[f64]) -> f64| {
+    let set_row = |a: &mut Mat<f64>,
+                   bm: &mut Mat<f64>,
+                   target: usize,
+                   node: usize,
+                   cond: &dyn Fn(&[f64], &[f64]) -> f64| {
         let rows: Vec<Vec<f64>> = (0..4).map(|k| scaled(node, k)).collect();
         let mut wc = [0.0; 4];
         let mut fc = [0.0; 4];
@@ -201,7 +215,11 @@ pub fn dense_eigen(b: &BaseState, m: f64, n: usize) -> Option<DenseEigen> {
     let u = ev.U();
     let mode_of = |ib: usize| -> Vec<f64> {
         (0..dim)
-            .map(|j| (0..nr).map(|q| xm[(j, q)] * bm[(rows[q], rows[q])] * u[(q, ib)].re).sum())
+            .map(|j| {
+                (0..nr)
+                    .map(|q| xm[(j, q)] * bm[(rows[q], rows[q])] * u[(q, ib)].re)
+                    .sum()
+            })
             .collect()
     };
     // The lowest real eigenvalue whose mode does not peak in the outer 5 % (in s) of
@@ -237,7 +255,12 @@ pub fn dense_eigen(b: &BaseState, m: f64, n: usize) -> Option<DenseEigen> {
 /// and its zero found by the Illinois variant of regula falsi to 1e-10 relative.
 /// Returns Δ_n, the base state there and the number of dense solves, or `None` when no
 /// sign change is found below 3 Δ₀ or a base state or eigenvalue fails.
-pub fn dense_neutral(start: &BaseState, m: f64, n: usize, step: f64) -> Option<(f64, BaseState, usize)> {
+pub fn dense_neutral(
+    start: &BaseState,
+    m: f64,
+    n: usize,
+    step: f64,
+) -> Option<(f64, BaseState, usize)> {
     let tol = 1e-9;
     let tau = start.tau;
     let mut count = 1;
@@ -299,7 +322,11 @@ fn illinois(
             return Some((d, b, count));
         }
         last = d;
-        let from = if (d - lo.delta).abs() < (d - hi.delta).abs() { &lo } else { &hi };
+        let from = if (d - lo.delta).abs() < (d - hi.delta).abs() {
+            &lo
+        } else {
+            &hi
+        };
         let b = base::solve_from(from, lo.tau, d, 1e-9)?;
         let f = dense_eigen(&b, m, n)?.lambda;
         count += 1;

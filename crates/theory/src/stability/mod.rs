@@ -120,14 +120,22 @@ pub const DENSE_N: usize = 160;
 
 fn check_tau(tau: f64) -> Result<(), TheoryError> {
     if !(tau.is_finite() && tau > 4.0 && tau <= 1e6) {
-        return Err(TheoryError::OutOfRange { name: "tau", value: tau, range: "(4, 1e6]" });
+        return Err(TheoryError::OutOfRange {
+            name: "tau",
+            value: tau,
+            range: "(4, 1e6]",
+        });
     }
     Ok(())
 }
 
 fn check_m(m: f64) -> Result<(), TheoryError> {
     if !(m.is_finite() && (2.0..=1e5).contains(&m)) {
-        return Err(TheoryError::OutOfRange { name: "m", value: m, range: "[2, 1e5]" });
+        return Err(TheoryError::OutOfRange {
+            name: "m",
+            value: m,
+            range: "[2, 1e5]",
+        });
     }
     Ok(())
 }
@@ -139,7 +147,11 @@ const TAU_DIRECT: f64 = 300.0;
 /// continuation in τ (factors of 3, reusing each refined mesh) above.
 pub fn base_state(tau: f64, delta: f64) -> Result<BaseState, TheoryError> {
     check_tau(tau)?;
-    let fail = |t: f64| TheoryError::NotApplicable(format!("no axisymmetric base state at tau = {t}, Delta = {delta}"));
+    let fail = |t: f64| {
+        TheoryError::NotApplicable(format!(
+            "no axisymmetric base state at tau = {t}, Delta = {delta}"
+        ))
+    };
     let t0 = tau.min(TAU_DIRECT);
     let mut b = base::from_bending(t0, delta, 1e-9).ok_or_else(|| fail(t0))?;
     let mut t = t0;
@@ -173,7 +185,9 @@ pub fn hoop_onset(b: &BaseState) -> Result<(f64, BaseState), TheoryError> {
         d1 = d2;
         b1 = b2;
     }
-    Err(TheoryError::NotApplicable("the hoop-stress onset did not converge in 40 secant steps".into()))
+    Err(TheoryError::NotApplicable(
+        "the hoop-stress onset did not converge in 40 secant steps".into(),
+    ))
 }
 
 fn refined_min_hoop(b: &BaseState) -> f64 {
@@ -182,7 +196,9 @@ fn refined_min_hoop(b: &BaseState) -> f64 {
     let q: Vec<f64> = (0..x.len())
         .map(|i| base::stresses(b.force, x[i].exp(), &b.sol.y[i * n..(i + 1) * n]).1)
         .collect();
-    let i = (1..x.len() - 1).min_by(|&a, &c| q[a].total_cmp(&q[c])).unwrap_or(1);
+    let i = (1..x.len() - 1)
+        .min_by(|&a, &c| q[a].total_cmp(&q[c]))
+        .unwrap_or(1);
     // Sample the cubic finely between the neighbours.
     let (lo, hi) = (x[i - 1], x[i + 1]);
     (0..=200)
@@ -217,7 +233,10 @@ impl Known {
             .ok_or_else(|| TheoryError::NotApplicable("no base state to continue from".into()))?;
         let tau = near.2.tau;
         let start = base::solve_from(&near.2, tau, near.1 / 1.01, 1e-9).ok_or_else(|| {
-            TheoryError::NotApplicable(format!("no axisymmetric base state at tau = {tau}, Delta = {}", near.1 / 1.03))
+            TheoryError::NotApplicable(format!(
+                "no axisymmetric base state at tau = {tau}, Delta = {}",
+                near.1 / 1.03
+            ))
         })?;
         let (d, b, k) = chebyshev::dense_neutral(&start, m, DENSE_N, 1.01).ok_or_else(|| {
             TheoryError::NotApplicable(format!(
@@ -269,7 +288,11 @@ fn minimize(known: &mut Known, m0: f64) -> Result<(f64, f64), TheoryError> {
     for _ in 0..30 {
         let num = (b - a).powi(2) * (fb - fc) - (b - c).powi(2) * (fb - fa);
         let den = (b - a) * (fb - fc) - (b - c) * (fb - fa);
-        let mut x = if den.abs() > 0.0 { b - 0.5 * num / den } else { 0.5 * (a + c) };
+        let mut x = if den.abs() > 0.0 {
+            b - 0.5 * num / den
+        } else {
+            0.5 * (a + c)
+        };
         if !(x > a && x < c) || !x.is_finite() {
             x = 0.5 * (a + c);
         }
@@ -307,7 +330,11 @@ pub fn onset(tau: f64) -> Result<StabilityOnset, TheoryError> {
 /// As [`onset`], continuing from the onset at a neighbouring τ when given.
 pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOnset, TheoryError> {
     check_tau(tau)?;
-    let fail = |d: f64| TheoryError::NotApplicable(format!("no axisymmetric base state at tau = {tau}, Delta = {d}"));
+    let fail = |d: f64| {
+        TheoryError::NotApplicable(format!(
+            "no axisymmetric base state at tau = {tau}, Delta = {d}"
+        ))
+    };
     let (b, m0) = match prev {
         Some(p) => {
             let m = (p.m_c_continuous * (tau / p.tau).powf(2.0 / 3.0)).max(2.0);
@@ -315,7 +342,11 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
             // Continue in τ by factors of at most 3.
             let mut t = p.tau;
             while (t - tau).abs() > 1e-12 * tau {
-                t = if tau > t { (t * 3.0).min(tau) } else { (t / 3.0).max(tau) };
+                t = if tau > t {
+                    (t * 3.0).min(tau)
+                } else {
+                    (t / 3.0).max(tau)
+                };
                 b = base::solve_from(&b, t, 2.45, 1e-9).ok_or_else(|| fail(2.45))?;
             }
             (b, m)
@@ -323,7 +354,10 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
         None => (base_state(tau, 2.45)?, m_guess(tau)),
     };
     let (hoop, bh) = hoop_onset(&b)?;
-    let mut known = Known { pts: vec![], solves: 0 };
+    let mut known = Known {
+        pts: vec![],
+        solves: 0,
+    };
     // Seed: bracket upward from the hoop-stress onset.
     let (d0, b0, k) = chebyshev::dense_neutral(&bh, m0, DENSE_N, 1.03).ok_or_else(|| {
         TheoryError::NotApplicable(format!(
@@ -339,7 +373,12 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
     let dlo = known.at(lo)?;
     let dhi = known.at(hi)?;
     let (m_c, delta_c) = if dlo <= dhi { (lo, dlo) } else { (hi, dhi) };
-    let base = known.pts.iter().find(|p| p.0 == m_c).map(|p| p.2.clone()).ok_or_else(|| fail(delta_c))?;
+    let base = known
+        .pts
+        .iter()
+        .find(|p| p.0 == m_c)
+        .map(|p| p.2.clone())
+        .ok_or_else(|| fail(delta_c))?;
     let mut neutral: Vec<(f64, f64)> = known.pts.iter().map(|p| (p.0, p.1)).collect();
     neutral.sort_by(|a, b| a.0.total_cmp(&b.0));
     Ok(StabilityOnset {
@@ -358,7 +397,10 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
 /// The neutral curve Δ_n(m; τ) at the integers `ms` (each ≥ 2), by continuation from the
 /// onset. Returns (m, Δ_n) pairs.
 pub fn neutral_curve(on: &StabilityOnset, ms: &[u32]) -> Result<Vec<(u32, f64)>, TheoryError> {
-    let mut known = Known { pts: vec![(on.m_c as f64, on.delta_c, on.base.clone())], solves: 0 };
+    let mut known = Known {
+        pts: vec![(on.m_c as f64, on.delta_c, on.base.clone())],
+        solves: 0,
+    };
     let mut out = Vec::with_capacity(ms.len());
     for &m in ms {
         check_m(m as f64)?;
@@ -374,4 +416,18 @@ pub fn neutral_curve(on: &StabilityOnset, ms: &[u32]) -> Result<Vec<(u32, f64)>,
 pub fn neutral_bvp(b: &BaseState, m: f64, perturb: f64) -> Result<NeutralSolution, TheoryError> {
     check_m(m)?;
     search::neutral_seeded(b, m, perturb)
+}
+
+impl StabilityOnset {
+    /// This onset in the form the force curve takes ([`crate::curve::CurveSolver::with_onset`]):
+    /// Δ_c, the axisymmetric F there, ρ_c = the radius of minimum hoop stress at Δ_c, and the
+    /// criterion with m_c.
+    pub fn wrinkling_onset(&self) -> crate::curve::WrinklingOnset {
+        crate::curve::WrinklingOnset {
+            delta_c: self.delta_c,
+            force_c: self.base.force,
+            rho_c: self.base.min_hoop().1,
+            criterion: crate::curve::OnsetCriterion::LinearStability { m: self.m_c },
+        }
+    }
 }

@@ -7,7 +7,7 @@
 //! `5..9` `y_k = D^k w / m^k`; `9..13` `ŷ_k = D^k f̂ / m^k`, `f̂ = m² f`; `13` the
 //! normalization integral `I(s) = ∫ w² ds`. Parameters `(F, Δ)`.
 
-use super::base::{self, ITH, IM};
+use super::base::{self, IM, ITH};
 use shellindent_bvp::{BvpProblem, Solution};
 use std::f64::consts::PI;
 
@@ -83,7 +83,8 @@ pub(crate) fn far_conditions(tau: f64, m: f64, b: f64, t: f64, w: &[f64], f: &[f
     let wrr = (m * m * w[2] - m * w[1]) / b2;
     let wrrr = (m * m * m * w[3] - 3.0 * m * m * w[2] + 2.0 * m * w[1]) / (b2 * b);
     let g1 = 1.0 - sigma * m / (tau * b) + m * (m + 1.0) / (tau * b2);
-    let g2 = -m / b + sigma * m * (m + 1.0) / (tau * b2) - m * (m + 1.0) * (m + 2.0) / (tau * b2 * b);
+    let g2 =
+        -m / b + sigma * m * (m + 1.0) / (tau * b2) - m * (m + 1.0) * (m + 2.0) / (tau * b2 * b);
     let c1 = w[0] + sigma / tau * wr + wrr / tau + g1 * g;
     let c2 = (wr + sigma / tau * wrr + wrrr / tau + g2 * g) / (1.0 + m / b);
     [ca, cb, c1, c2]
@@ -112,7 +113,16 @@ impl BvpProblem for NeutralProblem {
         f[II] = y[IW] * y[IW];
     }
     fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
-        base::bc(self.tau, self.s0, self.rho_inf, p[0], p[1], &ya[..NB], &yb[..NB], &mut g[..6]);
+        base::bc(
+            self.tau,
+            self.s0,
+            self.rho_inf,
+            p[0],
+            p[1],
+            &ya[..NB],
+            &yb[..NB],
+            &mut g[..6],
+        );
         let pw = pole_conditions(self.m, &ya[IW..IF]);
         let pf = pole_conditions(self.m, &ya[IF..II]);
         g[6] = pw[0];
@@ -141,7 +151,12 @@ impl BvpProblem for NeutralProblem {
 /// above 1e-6 of its maximum count. Returns the largest of the two relative residuals.
 pub(crate) fn residual_in_rho(sol: &Solution, tau: f64, m: f64, force: f64) -> f64 {
     let n = N;
-    let wmax = sol.y.iter().skip(IW).step_by(n).fold(0.0f64, |a, &v| a.max(v.abs()));
+    let wmax = sol
+        .y
+        .iter()
+        .skip(IW)
+        .step_by(n)
+        .fold(0.0f64, |a, &v| a.max(v.abs()));
     let mut worst = 0.0f64;
     for k in 0..sol.x.len() - 1 {
         let s = 0.5 * (sol.x[k] + sol.x[k + 1]);
@@ -154,7 +169,13 @@ pub(crate) fn residual_in_rho(sol: &Solution, tau: f64, m: f64, force: f64) -> f
         let c = coefficients(force, s, &y[..NB]);
         // ρ-derivatives from the s-derivatives D^k v = m^k v_k (and D⁴ v = m³ v_3').
         let rho_derivs = |v: &[f64], d3: f64, scale: f64| {
-            let d = [v[0], m * v[1], m * m * v[2], m * m * m * v[3], m * m * m * d3];
+            let d = [
+                v[0],
+                m * v[1],
+                m * m * v[2],
+                m * m * m * v[3],
+                m * m * m * d3,
+            ];
             let d: Vec<f64> = d.iter().map(|x| x / scale).collect();
             [
                 d[0],
@@ -184,7 +205,11 @@ pub(crate) fn residual_in_rho(sol: &Solution, tau: f64, m: f64, force: f64) -> f
             .map(|v| v / (tau * tau))
             .chain([-c.p * w[2], -c.q * hoop(&w), c.kt * f[2], c.kr * hoop(&f)])
             .collect();
-        let t2: Vec<f64> = bf.iter().copied().chain([-c.kt * w[2], -c.kr * hoop(&w)]).collect();
+        let t2: Vec<f64> = bf
+            .iter()
+            .copied()
+            .chain([-c.kt * w[2], -c.kr * hoop(&w)])
+            .collect();
         for t in [t1, t2] {
             let sum: f64 = t.iter().sum();
             let big = t.iter().fold(0.0f64, |a, v| a.max(v.abs()));

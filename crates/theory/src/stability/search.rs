@@ -37,9 +37,7 @@ impl NeutralSolution {
     pub fn base(&self) -> BaseState {
         let n = N;
         let x = self.sol.x.clone();
-        let pick = |v: &[f64]| -> Vec<f64> {
-            v.chunks(n).flat_map(|c| c[..NB].to_vec()).collect()
-        };
+        let pick = |v: &[f64]| -> Vec<f64> { v.chunks(n).flat_map(|c| c[..NB].to_vec()).collect() };
         let y = pick(&self.sol.y);
         let yp = pick(&self.sol.yp);
         let interp = shellindent_bvp::Interpolant::new(x.clone(), y.clone(), yp.clone(), NB);
@@ -49,25 +47,52 @@ impl NeutralSolution {
         sol.yp = yp;
         sol.p = vec![self.force];
         sol.interpolant = interp;
-        BaseState { tau: self.tau, delta: self.delta, force: self.force, sol }
+        BaseState {
+            tau: self.tau,
+            delta: self.delta,
+            force: self.force,
+            sol,
+        }
     }
     /// ρ and w(ρ) at the mesh nodes (normalized by ∫ w² d(ln ρ) = 1).
     pub fn mode_profile(&self) -> (Vec<f64>, Vec<f64>) {
-        (self.sol.x.iter().map(|s| s.exp()).collect(), self.sol.component(IW))
+        (
+            self.sol.x.iter().map(|s| s.exp()).collect(),
+            self.sol.component(IW),
+        )
     }
 }
 
 /// One coupled solve from a guess; the error carries the solver's statistics.
 fn coupled(tau: f64, m: f64, guess: Guess) -> Result<NeutralSolution, TheoryError> {
     let rho_inf = guess.x.last().map(|s| s.exp()).unwrap_or(1.0);
-    let problem = NeutralProblem { tau, m, s0: base::core_radius(tau).ln(), rho_inf };
-    let opt = Options { tol: TOL, max_nodes: 40_000, ..Default::default() };
+    let problem = NeutralProblem {
+        tau,
+        m,
+        s0: base::core_radius(tau).ln(),
+        rho_inf,
+    };
+    let opt = Options {
+        tol: TOL,
+        max_nodes: 40_000,
+        ..Default::default()
+    };
     let sol = solve(&problem, guess, &opt)?;
-    let ok = sol.converged() && sol.p.iter().all(|v| v.is_finite()) && sol.p[0] > 0.0 && sol.p[1] > 0.0;
+    let ok =
+        sol.converged() && sol.p.iter().all(|v| v.is_finite()) && sol.p[0] > 0.0 && sol.p[1] > 0.0;
     if !ok {
-        return Err(TheoryError::not_converged(format!("the neutral mode m = {m} at tau = {tau}"), &sol));
+        return Err(TheoryError::not_converged(
+            format!("the neutral mode m = {m} at tau = {tau}"),
+            &sol,
+        ));
     }
-    Ok(NeutralSolution { tau, m, delta: sol.p[1], force: sol.p[0], sol })
+    Ok(NeutralSolution {
+        tau,
+        m,
+        delta: sol.p[1],
+        force: sol.p[0],
+        sol,
+    })
 }
 
 /// The mesh for (τ, Δ): the previous solution's mesh (coarsened), cut or extended to the
@@ -96,7 +121,11 @@ fn mesh_for(prev: &Solution, tau: f64, delta: f64) -> Vec<f64> {
 }
 
 /// The neutral mode at (τ, m) from a neighbouring one (other m or τ).
-pub fn neutral_from(prev: &NeutralSolution, tau: f64, m: f64) -> Result<NeutralSolution, TheoryError> {
+pub fn neutral_from(
+    prev: &NeutralSolution,
+    tau: f64,
+    m: f64,
+) -> Result<NeutralSolution, TheoryError> {
     let x = mesh_for(&prev.sol, tau, prev.delta);
     let (pa, pb) = prev.sol.interpolant.domain();
     let guess = Guess::from_fn(x, vec![prev.force, prev.delta], |s| {
@@ -141,7 +170,9 @@ pub fn neutral_seeded(b: &BaseState, m: f64, perturb: f64) -> Result<NeutralSolu
     let (xc, d1) = cheb_d(np - 1);
     let d1: Vec<f64> = d1.iter().map(|v| v / h).collect();
     let apply = |v: &[f64]| -> Vec<f64> {
-        (0..np).map(|i| (0..np).map(|j| d1[i * np + j] * v[j]).sum()).collect()
+        (0..np)
+            .map(|i| (0..np).map(|j| d1[i * np + j] * v[j]).sum())
+            .collect()
     };
     let w0 = e.w.clone();
     let w1 = apply(&w0);
