@@ -11,10 +11,10 @@ use shellindent_theory::{Model, TheoryError};
 
 /// Dense and BVP neutral depths at (τ, m), the BVP seeded 2 % off in Δ and F.
 fn check_pair(tau: f64, m: f64, delta_guess: f64) {
-    let b = stability::base_state(tau, 2.45).unwrap();
-    let b = base::solve_from(&b, tau, delta_guess, 1e-9).unwrap();
-    let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).unwrap();
-    let bvp = stability::neutral_bvp(&b, m, 1.02).unwrap();
+    let b = stability::base_state(tau, 2.45).expect("solves");
+    let b = base::solve_from(&b, tau, delta_guess, 1e-9).expect("solves");
+    let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).expect("solves");
+    let bvp = stability::neutral_bvp(&b, m, 1.02).expect("solves");
     let rel = (bvp.delta / dense - 1.0).abs();
     assert!(
         rel < 1e-4,
@@ -27,7 +27,7 @@ fn check_pair(tau: f64, m: f64, delta_guess: f64) {
         "tau {tau}, m {m}: residual of the mode in the rho-form equations {res:.2e}"
     );
     // A mode needs compression: the neutral depth lies beyond the hoop-stress onset.
-    let (hoop, _) = stability::hoop_onset(&b).unwrap();
+    let (hoop, _) = stability::hoop_onset(&b).expect("solves");
     assert!(
         dense > hoop,
         "tau {tau}, m {m}: Delta_n = {dense} not beyond the hoop onset {hoop}"
@@ -53,13 +53,13 @@ fn dense_and_bvp_agree_tau_100_m_14() {
 #[test]
 fn base_state_matches_bending_model() {
     let tau = 52.5;
-    let b = stability::base_state(tau, 3.0).unwrap();
+    let b = stability::base_state(tau, 3.0).expect("solves");
     let f = BendingShell::new(tau, 0.3)
-        .unwrap()
+        .expect("solves")
         .with_tol(1e-9)
-        .unwrap()
+        .expect("solves")
         .solve_depth(3.0, None)
-        .unwrap()
+        .expect("solves")
         .force;
     assert!((b.force / f - 1.0).abs() < 1e-7, "{} vs {f}", b.force);
 }
@@ -67,10 +67,10 @@ fn base_state_matches_bending_model() {
 /// The dense eigenvalue converges spectrally in N (smooth coefficients on the mapped domain).
 #[test]
 fn dense_converges_in_n() {
-    let b = stability::base_state(52.5, 3.0).unwrap();
+    let b = stability::base_state(52.5, 3.0).expect("solves");
     let l: Vec<f64> = [100, 140, 180]
         .iter()
-        .map(|&n| chebyshev::dense_eigen(&b, 5.0, n).unwrap().lambda)
+        .map(|&n| chebyshev::dense_eigen(&b, 5.0, n).expect("solves").lambda)
         .collect();
     let (e1, e2) = ((l[0] - l[2]).abs(), (l[1] - l[2]).abs());
     assert!(e2 < 1e-6 * l[2].abs().max(1.0), "{l:?}");
@@ -88,7 +88,7 @@ fn bad_input_names_the_range() {
             other => panic!("tau = {t}: {other:?}"),
         }
     }
-    let b = stability::base_state(52.5, 3.0).unwrap();
+    let b = stability::base_state(52.5, 3.0).expect("solves");
     match stability::neutral_bvp(&b, 1.5, 1.0) {
         Err(TheoryError::OutOfRange { name, .. }) => assert_eq!(name, "m"),
         other => panic!("{other:?}"),

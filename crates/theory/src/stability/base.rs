@@ -100,6 +100,7 @@ pub(crate) fn jacobian(
 }
 
 /// The six boundary residuals of the base state (core at s₀, far field at ρ∞).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn bc(
     tau: f64,
     s0: f64,

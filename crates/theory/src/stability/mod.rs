@@ -293,7 +293,7 @@ fn minimize(known: &mut Known, m0: f64) -> Result<(f64, f64), TheoryError> {
         } else {
             0.5 * (a + c)
         };
-        if !(x > a && x < c) || !x.is_finite() {
+        if !(x > a && x < c && x.is_finite()) {
             x = 0.5 * (a + c);
         }
         if (x - b).abs() < 1e-3 * b || (c - a) < 2e-3 * b {
