@@ -70,7 +70,7 @@
 //! λ² + σλ + τ = 0, and C₁[g] is evaluated with g ∝ ρ^{−m}, which removes the algebraic
 //! part of w). The neglected terms are O(ρ∞⁻²) relative in the algebraic sector and
 //! exponentially small in the exponential one; the error they put into Δ_n falls like
-//! ρ∞^{−2m−2} or faster (test `far_field_truncation_converges`).
+//! ρ∞^{−2m−2} or faster (an estimate: no convergence study in ρ∞ has been run yet).
 //!
 //! # The neutral curve
 //!
