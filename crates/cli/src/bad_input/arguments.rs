@@ -247,7 +247,11 @@ fn check_accepted(cli: &Cli) -> Result<(), TestCaseError> {
             }
             prop_assert!(a.poisson > -1.0 && a.poisson < 0.5);
         }
-        Command::Constants(_) | Command::Paper(_) | Command::Simulate(_) => {}
+        // `stability --tau` is parsed and range-checked by the command itself
+        Command::Constants(_)
+        | Command::Paper(_)
+        | Command::Simulate(_)
+        | Command::Stability(_) => {}
     }
     Ok(())
 }
