@@ -66,6 +66,8 @@ enum Command {
     /// simulation.pvd index for ParaView, and checkpoint.json, from which an interrupted run
     /// resumes at its last converged load step.
     Simulate(commands::simulate::SimulateArgs),
+    /// Fit a measured force–depth curve for the pressure p and the stretching stiffness Et.
+    Fit(commands::fit::FitArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -77,6 +79,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Paper(a) => commands::paper::run(a),
         Command::Curve(a) => commands::curve::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
+        Command::Fit(a) => commands::fit::run(a),
     }
 }
 

@@ -3,6 +3,7 @@
 pub mod axisym;
 pub mod constants;
 pub mod curve;
+pub mod fit;
 pub mod paper;
 pub mod simulate;
 pub mod tension_field;

@@ -1,0 +1,334 @@
+//! `shellindent fit`: the pressure p and stretching stiffness Et of a shell from a measured
+//! force–depth curve (the model and the estimator live in `shellindent-fit`).
+
+use super::{num, record};
+use crate::output::{self, Format};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use serde_json::{json, Map, Value};
+use shellindent_fit::estimator::{fit, Fit, Setup};
+use shellindent_fit::force_model::{ForceModel, Join};
+use shellindent_fit::measured_curve::{read, Column, DepthUnit, ForceUnit, Layout};
+use std::path::PathBuf;
+
+/// Fit a measured force–depth curve of point indentation with the theory of the pressurized
+/// shell: the linear stiffness and the axisymmetric model with bending below the onset of
+/// wrinkling (with --thickness; the membrane limit without), the tension-field model above
+/// it. Unknowns among the pressure p, the stretching stiffness Et and a contact-point
+/// offset δ₀ (depth from contact = depth − δ₀); 95 % intervals from the profile likelihood
+/// and from the covariance.
+///
+/// Input: a CSV (or whitespace/semicolon table) with an optional header; columns by name or
+/// 1-based index; depths must increase; forces ≥ 0; '#' starts a comment line. The model
+/// tables are computed once (a minute or two) and cached.
+#[derive(Args, Debug)]
+pub struct FitArgs {
+    /// The measured curve (CSV or whitespace table).
+    pub data: PathBuf,
+    /// The depth column: a header name or a 1-based index.
+    #[arg(long, default_value = "1", value_name = "NAME|INDEX")]
+    pub depth_column: String,
+    /// The force column: a header name or a 1-based index.
+    #[arg(long, default_value = "2", value_name = "NAME|INDEX")]
+    pub force_column: String,
+    /// A column of per-point force uncertainties (one standard deviation, force unit);
+    /// without it the scatter is estimated from the residuals.
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub sigma_column: Option<String>,
+    /// Unit of the depths: nm, um, mm or m (required).
+    #[arg(long, value_name = "UNIT")]
+    pub depth_unit: Option<String>,
+    /// Unit of the forces and uncertainties: pN, nN, uN, mN or N (required).
+    #[arg(long, value_name = "UNIT")]
+    pub force_unit: Option<String>,
+    /// Shell radius R (m), required.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub radius: Option<f64>,
+    /// Poisson's ratio ν, in (-1, 0.5).
+    #[arg(
+        long,
+        default_value_t = 0.3,
+        value_name = "ν",
+        allow_hyphen_values = true
+    )]
+    pub poisson: f64,
+    /// Shell thickness t (m), if known: the model with bending (τ = pR²√(12(1−ν²))/(Et·t)),
+    /// and E = Et/t reported. Without it, the membrane limit τ = ∞.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub thickness: Option<f64>,
+    /// The unknowns, comma separated, among p, Et, offset.
+    #[arg(long, default_value = "p,Et", value_name = "LIST")]
+    pub fit: String,
+    /// Pressure p (Pa): held if p is not fitted, else the start.
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
+    pub pressure: Option<f64>,
+    /// Stretching stiffness Et (N/m): held if Et is not fitted, else the start.
+    #[arg(
+        long,
+        value_name = "N/M",
+        allow_hyphen_values = true,
+        conflicts_with = "young"
+    )]
+    pub stretching: Option<f64>,
+    /// Young's modulus E (Pa), with --thickness: sets Et = E t (held or start).
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
+    pub young: Option<f64>,
+    /// Contact-point offset δ₀ (m): held if offset is not fitted, else the start.
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "M",
+        allow_hyphen_values = true
+    )]
+    pub offset: f64,
+    /// How the tension-field branch meets the axisymmetric one at the onset: continuous
+    /// (its force shifted by the bending correction there) or switch (as `shellindent curve`).
+    #[arg(long, default_value = "continuous", value_parser = ["continuous", "switch"])]
+    pub join: String,
+    /// Folder of the cached model tables (default: $SHELLINDENT_CACHE, else
+    /// $XDG_CACHE_HOME/shellindent, else ~/.cache/shellindent).
+    #[arg(long, value_name = "DIR")]
+    pub cache_dir: Option<PathBuf>,
+    /// Keep the model tables in memory only.
+    #[arg(long, conflicts_with = "cache_dir")]
+    pub no_cache: bool,
+    /// Print the data, the fit, the residuals and the regime per point as CSV.
+    #[arg(long, conflicts_with = "json")]
+    pub csv: bool,
+    /// Print everything as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn default_cache() -> Option<PathBuf> {
+    let env = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    env("SHELLINDENT_CACHE")
+        .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("shellindent")))
+        .or_else(|| env("HOME").map(|d| d.join(".cache").join("shellindent")))
+        .map(|d| d.join("fit"))
+}
+
+fn positive(name: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        bail!("{name} = {v} must be a finite number > 0")
+    }
+}
+
+pub fn run(a: FitArgs) -> Result<()> {
+    let depth_unit = match &a.depth_unit {
+        Some(u) => DepthUnit::parse(u).map_err(anyhow::Error::msg)?,
+        None => bail!(
+            "--depth-unit is required (nm, um, mm or m): the depths in the file carry no unit"
+        ),
+    };
+    let force_unit = match &a.force_unit {
+        Some(u) => ForceUnit::parse(u).map_err(anyhow::Error::msg)?,
+        None => bail!(
+            "--force-unit is required (pN, nN, uN, mN or N): the forces in the file carry no unit"
+        ),
+    };
+    let radius = positive(
+        "--radius",
+        a.radius
+            .ok_or_else(|| anyhow::anyhow!("--radius is required (the shell radius R in m)"))?,
+    )?;
+    if !(a.poisson > -1.0 && a.poisson < 0.5) {
+        bail!("--poisson = {} must lie in (-1, 0.5)", a.poisson);
+    }
+    let thickness = a
+        .thickness
+        .map(|t| positive("--thickness", t))
+        .transpose()?;
+    if let Some(t) = thickness {
+        if t >= radius {
+            bail!("--thickness = {t} m must be < the radius R = {radius} m (a thin shell)");
+        }
+    }
+    if !a.offset.is_finite() {
+        bail!("--offset = {} must be a finite number", a.offset);
+    }
+    let (mut fp, mut fy, mut fo) = (false, false, false);
+    for item in a.fit.split(',').map(str::trim) {
+        match item {
+            "p" => fp = true,
+            "Et" | "E" => fy = true,
+            "offset" => fo = true,
+            _ => bail!("--fit: `{item}` is not one of p, Et, offset"),
+        }
+    }
+    let pressure = a.pressure.map(|p| positive("--pressure", p)).transpose()?;
+    let stretching = match (a.stretching, a.young) {
+        (Some(y), _) => Some(positive("--stretching", y)?),
+        (None, Some(e)) => {
+            let e = positive("--young", e)?;
+            let t =
+                thickness.ok_or_else(|| anyhow::anyhow!("--young needs --thickness (Et = E t)"))?;
+            Some(e * t)
+        }
+        _ => None,
+    };
+    if !fp && pressure.is_none() {
+        bail!("p is not fitted: give its value with --pressure");
+    }
+    if !fy && stretching.is_none() {
+        bail!("Et is not fitted: give its value with --stretching (or --young with --thickness)");
+    }
+    let layout = Layout {
+        depth: Column::parse(&a.depth_column),
+        force: Column::parse(&a.force_column),
+        sigma: a.sigma_column.as_deref().map(Column::parse),
+        depth_unit,
+        force_unit,
+    };
+    let text = std::fs::read_to_string(&a.data)
+        .with_context(|| format!("cannot read {}", a.data.display()))?;
+    let source = a.data.display().to_string();
+    let curve = read(&text, &layout, &source).map_err(anyhow::Error::msg)?;
+    let setup = Setup {
+        radius,
+        poisson: a.poisson,
+        thickness,
+        fit_pressure: fp,
+        fit_stretching: fy,
+        fit_offset: fo,
+        pressure,
+        stretching,
+        offset: a.offset,
+    };
+    let cache = if a.no_cache {
+        None
+    } else {
+        a.cache_dir.clone().or_else(default_cache)
+    };
+    let join = if a.join == "switch" {
+        Join::Switch
+    } else {
+        Join::Continuous
+    };
+    let model = ForceModel::new(join, thickness.is_none(), cache)?;
+    let f = fit(&curve, &setup, &model)?;
+    let format = Format::from_flags(a.json, a.csv);
+    print(&f, &a, format)
+}
+
+const POINT_UNITS: &[(&str, &str)] = &[
+    ("depth", "m"),
+    ("force", "N"),
+    ("model", "N"),
+    ("residual", "N"),
+    ("normalized_residual", "σ"),
+    ("delta", "δR/ℓ_p²"),
+];
+
+fn point_records(f: &Fit) -> Vec<Map<String, Value>> {
+    f.points
+        .iter()
+        .map(|p| {
+            record(vec![
+                ("depth", num(p.depth)),
+                ("force", num(p.force)),
+                ("model", num(p.model)),
+                ("residual", num(p.residual)),
+                ("normalized_residual", num(p.normalized_residual)),
+                ("delta", num(p.delta)),
+                ("regime", json!(p.regime)),
+            ])
+        })
+        .collect()
+}
+
+fn print(f: &Fit, a: &FitArgs, format: Format) -> Result<()> {
+    match format {
+        Format::Json => {
+            let doc = json!({
+                "data": a.data.display().to_string(),
+                "radius": a.radius, "poisson": a.poisson, "thickness": a.thickness,
+                "join": a.join,
+                "fit": f,
+            });
+            output::line(serde_json::to_string_pretty(&doc)?)
+        }
+        Format::Csv => {
+            output::print(&point_records(f), Format::Csv, POINT_UNITS, None)?;
+            for w in &f.warnings {
+                eprintln!("warning: {w}");
+            }
+            Ok(())
+        }
+        Format::Table => {
+            let rows: Vec<Map<String, Value>> = f
+                .estimates
+                .iter()
+                .map(|e| {
+                    let (plo, phi) = e
+                        .profile_interval
+                        .as_ref()
+                        .map(|i| (num(i.lo), num(i.hi)))
+                        .unwrap_or((Value::Null, Value::Null));
+                    record(vec![
+                        ("unknown", json!(e.name)),
+                        ("unit", json!(e.unit)),
+                        ("value", num(e.value)),
+                        ("std_error", num(e.standard_error)),
+                        ("profile_lo", plo),
+                        ("profile_hi", phi),
+                        ("covariance_lo", num(e.covariance_interval.lo)),
+                        ("covariance_hi", num(e.covariance_interval.hi)),
+                    ])
+                })
+                .collect();
+            let mut counts: Vec<(&str, usize)> = vec![];
+            for p in &f.points {
+                match counts.iter_mut().find(|(r, _)| *r == p.regime) {
+                    Some(c) => c.1 += 1,
+                    None => counts.push((p.regime, 1)),
+                }
+            }
+            let mut note = format!(
+                "p = {} Pa, Et = {} N/m{}{}; ℓ_p = {:.6e} m{}; onset of wrinkling δ_c = {:.6e} m; \
+                 χ² = {:.6e}, {} degrees of freedom, reduced χ² = {:.4}{}; points per regime: {}; \
+                 model interpolation error ≤ {:.1e} (relative); {} iterations",
+                output::significant(f.pressure, 7),
+                output::significant(f.stretching, 7),
+                f.young
+                    .map(|e| format!(", E = {} Pa", output::significant(e, 7)))
+                    .unwrap_or_default(),
+                if a.fit.contains("offset") {
+                    format!(", δ₀ = {:.6e} m", f.offset)
+                } else {
+                    String::new()
+                },
+                f.l_p,
+                f.tau
+                    .map(|t| format!(", τ = {t:.4}"))
+                    .unwrap_or_else(|| ", τ = ∞ (membrane limit: no --thickness)".into()),
+                f.onset_depth,
+                f.chi2,
+                f.dof,
+                f.reduced_chi2,
+                if f.sigma_given {
+                    " (uncertainties given)"
+                } else {
+                    " (scatter estimated from the residuals)"
+                },
+                counts
+                    .iter()
+                    .map(|(r, c)| format!("{r} {c}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                f.interpolation_error,
+                f.iterations,
+            );
+            for w in &f.warnings {
+                note.push_str(&format!("\nwarning: {w}"));
+            }
+            output::print(&rows, Format::Table, &[], Some(&note))
+        }
+    }
+}

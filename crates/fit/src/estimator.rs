@@ -1,0 +1,614 @@
+//! The estimator: weighted least squares of the measured force against the model
+//! `f = p R (δ − δ₀) K(Δ; τ)` ([`crate::force_model`]) in the unknowns
+//! `x = (ln p, ln Y, δ₀/δ_max)` (Y = E t), any of them held.
+//!
+//! - **Start** from the regime asymptotes: the slope of the deepest third of the curve is
+//!   taken as the isometry stiffness 1.99 pR (main text eq. FTforcelaw), giving p; the
+//!   deepest point's secant stiffness f/(pRδ), read on the τ-free curve K(Δ), gives its Δ and so
+//!   Y = Δ pR²/δ (for a curve reaching the onset this is the onset relation δ_c ≈ 2.52 pR²/Y);
+//!   then a fit with the τ-free model (membrane + tension field), then the full model.
+//! - **Identifiability**: the smallest eigenvalue of the scaled information matrix
+//!   `D^{-1/2} JᵀJ D^{-1/2}` (1 for orthogonal columns, 0 for a direction the data do not see),
+//!   and the profile likelihood: a parameter whose 95 % profile interval does not close
+//!   within a factor 10³ is reported as not identified, with the combination the data do fix.
+//! - **Intervals** (95 %): the covariance `s² (JᵀJ)^{-1}` (±q σ in the log unknowns) and the
+//!   profile likelihood `χ²_prof(x_i) ≤ χ²_min + q² s²`, with `s² = 1` and q = 1.96 when the
+//!   uncertainties are given, else `s² = χ²/(n − k)` and q the Student-t quantile.
+
+use crate::force_model::{ForceModel, Regime};
+use crate::levenberg_marquardt::{cholesky_solve, minimize, Options, Residuals};
+use crate::measured_curve::Curve;
+use crate::shell_theory::{self, TheoryFailure};
+
+/// What is known and what is fitted.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub radius: f64,
+    pub poisson: f64,
+    /// Known thickness t: the model with bending at τ = pR²√(12(1−ν²))/(Y t); None: τ = ∞.
+    pub thickness: Option<f64>,
+    /// Free unknowns among p, Y, δ₀.
+    pub fit_pressure: bool,
+    pub fit_stretching: bool,
+    pub fit_offset: bool,
+    /// Held values (or starts) of p (Pa), Y (N/m), δ₀ (m).
+    pub pressure: Option<f64>,
+    pub stretching: Option<f64>,
+    pub offset: f64,
+}
+
+/// An interval (lo, hi) in SI units, or why there is none.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Interval {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// One fitted unknown.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Estimate {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub value: f64,
+    pub standard_error: f64,
+    pub covariance_interval: Interval,
+    pub profile_interval: Option<Interval>,
+}
+
+/// A fitted point.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FittedPoint {
+    pub depth: f64,
+    pub force: f64,
+    pub model: f64,
+    pub residual: f64,
+    /// Residual over the uncertainty (or over s).
+    pub normalized_residual: f64,
+    pub delta: f64,
+    pub regime: &'static str,
+}
+
+/// The result of a fit.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Fit {
+    pub pressure: f64,
+    pub stretching: f64,
+    pub young: Option<f64>,
+    pub offset: f64,
+    pub tau: Option<f64>,
+    pub l_p: f64,
+    pub estimates: Vec<Estimate>,
+    pub chi2: f64,
+    pub dof: usize,
+    pub reduced_chi2: f64,
+    pub sigma_given: bool,
+    /// Correlation matrix of the free unknowns (covariance).
+    pub correlation: Vec<Vec<f64>>,
+    pub points: Vec<FittedPoint>,
+    pub iterations: usize,
+    pub evaluations: usize,
+    pub interpolation_error: f64,
+    pub onset_depth: f64,
+    pub warnings: Vec<String>,
+}
+
+/// A fit that cannot give a number.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum FitError {
+    #[error("{0}")]
+    Input(String),
+    #[error("not identifiable: {0}")]
+    NotIdentifiable(String),
+    #[error("{0}")]
+    Theory(#[from] TheoryFailure),
+    #[error("the fit did not converge: {0}")]
+    NotConverged(String),
+}
+
+struct Problem<'a> {
+    curve: &'a Curve,
+    setup: &'a Setup,
+    model: &'a ForceModel,
+    /// Use the τ-free model even if t is known (the start).
+    tau_free: bool,
+    scale_offset: f64,
+    sigma: Vec<f64>,
+}
+
+const STEM: [&str; 3] = ["pressure p", "stretching stiffness Et", "contact offset δ₀"];
+
+impl Problem<'_> {
+    fn tau_factor(&self) -> Option<f64> {
+        if self.tau_free {
+            return None;
+        }
+        self.setup.thickness.map(|t| {
+            let nu = self.setup.poisson;
+            self.setup.radius.powi(2) * (12.0 * (1.0 - nu * nu)).sqrt() / t
+        })
+    }
+
+    /// Model force, its derivatives in x, Δ and the regime at point i.
+    fn point(&self, x: &[f64], i: usize) -> Result<(f64, [f64; 3], f64, Regime), String> {
+        let r = self.setup.radius;
+        let (a, b) = (x[0], x[1]);
+        let d0 = x[2] * self.scale_offset;
+        let s = self.curve.depth[i] - d0;
+        if s <= 0.0 {
+            return Ok((0.0, [0.0; 3], 0.0, Regime::Linear));
+        }
+        let u = s.ln() + b - a - 2.0 * r.ln();
+        let v = self.tau_factor().map(|c| a - b + c.ln());
+        let k = self.model.stiffness(u, v).map_err(|e| e.0)?;
+        let m = a.exp() * r * s * k.y.exp();
+        let d = [
+            m * (1.0 - k.y_u + k.y_v),
+            m * (k.y_u - k.y_v),
+            -m * (1.0 + k.y_u) / s * self.scale_offset,
+        ];
+        Ok((m, d, u.exp(), k.regime))
+    }
+}
+
+impl Residuals for Problem<'_> {
+    fn n(&self) -> usize {
+        self.curve.depth.len()
+    }
+    fn eval(&self, x: &[f64], r: &mut [f64], jac: &mut [f64]) -> Result<(), String> {
+        for i in 0..self.n() {
+            let (m, d, _, _) = self.point(x, i)?;
+            let w = 1.0 / self.sigma[i];
+            r[i] = (self.curve.force[i] - m) * w;
+            for c in 0..3 {
+                jac[i * 3 + c] = -d[c] * w;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The two-sided 95 % Student-t quantile for `nu` degrees of freedom (Cornish–Fisher
+/// expansion about the normal quantile, Abramowitz & Stegun 26.7.5; 1e-4 for ν ≥ 5).
+pub fn student_t_975(nu: usize) -> f64 {
+    let z: f64 = 1.959963984540054;
+    let n = nu as f64;
+    z + (z.powi(3) + z) / (4.0 * n)
+        + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * n * n)
+        + (3.0 * z.powi(7) + 19.0 * z.powi(5) + 17.0 * z.powi(3) - 15.0 * z) / (384.0 * n.powi(3))
+        + (79.0 * z.powi(9) + 776.0 * z.powi(7) + 1482.0 * z.powi(5)
+            - 1920.0 * z.powi(3)
+            - 945.0 * z)
+            / (92160.0 * n.powi(4))
+}
+
+/// Invert the τ-free K(Δ) (increasing) for Δ by bisection in ln Δ.
+fn tau_free_delta(model: &ForceModel, k: f64) -> Result<f64, TheoryFailure> {
+    let (mut lo, mut hi) = (model.membrane_delta_min().ln(), model.delta_max().ln());
+    let kl = model.stiffness(lo, None)?.y.exp();
+    let kh = model.stiffness(hi, None)?.y.exp();
+    if k <= kl {
+        return Ok(lo.exp());
+    }
+    if k >= kh {
+        return Ok(hi.exp());
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if model.stiffness(mid, None)?.y.exp() < k {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((0.5 * (lo + hi)).exp())
+}
+
+/// The start from the regime asymptotes (module doc).
+fn start(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<[f64; 2], FitError> {
+    let n = curve.depth.len();
+    let r = setup.radius;
+    let p0 = match setup.pressure {
+        Some(p) if !setup.fit_pressure || setup.stretching.is_none() => p,
+        _ => {
+            let lo = (2 * n) / 3;
+            let (xs, ys) = (&curve.depth[lo.min(n - 2)..], &curve.force[lo.min(n - 2)..]);
+            let m = xs.len() as f64;
+            let (mx, my) = (xs.iter().sum::<f64>() / m, ys.iter().sum::<f64>() / m);
+            let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+            let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+            let slope = sxy / sxx;
+            let p = slope / (shell_theory::isometry_stiffness() * r);
+            if setup.pressure.is_some() && !setup.fit_pressure {
+                setup.pressure.unwrap_or(p)
+            } else if p.is_finite() && p > 0.0 {
+                p
+            } else {
+                return Err(FitError::Input(
+                    "the deep part of the curve does not rise: no start for p".into(),
+                ));
+            }
+        }
+    };
+    let y0 = match setup.stretching {
+        Some(y) if !setup.fit_stretching => y,
+        _ => {
+            let last = n - 1;
+            let s = curve.depth[last] - setup.offset;
+            let k = curve.force[last] / (p0 * r * s);
+            let delta = tau_free_delta(model, k)?;
+            setup.stretching.unwrap_or(delta * p0 * r * r / s)
+        }
+    };
+    Ok([p0.ln(), y0.ln()])
+}
+
+/// Fit `curve` with `model` under `setup`.
+pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitError> {
+    let n = curve.depth.len();
+    let free = [setup.fit_pressure, setup.fit_stretching, setup.fit_offset];
+    let kf = free.iter().filter(|&&f| f).count();
+    if kf == 0 {
+        return Err(FitError::Input(
+            "nothing to fit: --fit names no unknown".into(),
+        ));
+    }
+    if n <= kf {
+        return Err(FitError::Input(format!(
+            "{n} points cannot determine {kf} unknowns: at least {} points are needed",
+            kf + 1
+        )));
+    }
+    let fmax = curve.force.iter().fold(0.0f64, |m, v| m.max(*v));
+    if fmax <= 0.0 {
+        return Err(FitError::Input(
+            "every force is zero: nothing to fit".into(),
+        ));
+    }
+    let sigma = curve.sigma.clone().unwrap_or_else(|| vec![fmax; n]);
+    let scale_offset = curve.depth[n - 1].abs().max(1e-300);
+    let x0s = start(curve, setup, model)?;
+    let mut x = vec![x0s[0], x0s[1], setup.offset / scale_offset];
+    let mut pb = Problem {
+        curve,
+        setup,
+        model,
+        tau_free: true,
+        scale_offset,
+        sigma,
+    };
+    let opts = Options::default();
+    let coarse = minimize(&pb, &x, &free, opts).map_err(FitError::NotConverged)?;
+    if coarse.x.iter().all(|v| v.is_finite()) {
+        x = coarse.x;
+    }
+    pb.tau_free = false;
+    if let Some(c) = pb.tau_factor() {
+        let tau = (x[0] - x[1]).exp() * c;
+        if tau.is_finite() {
+            let t = tau.clamp(
+                crate::force_model::TAU_MIN * 1.3,
+                crate::force_model::TAU_MAX / 1.3,
+            );
+            model.prepare(t / 1.3, t * 1.3)?;
+        }
+    }
+    let rep = minimize(&pb, &x, &free, opts).map_err(FitError::NotConverged)?;
+    if !rep.converged {
+        return Err(FitError::NotConverged(format!(
+            "{} (χ² = {:.4e}, {} evaluations)",
+            rep.message, rep.chi2, rep.evaluations
+        )));
+    }
+    let x = rep.x.clone();
+    let chi2 = rep.chi2;
+    let dof = n - kf;
+    let sigma_given = curve.sigma.is_some();
+    let s2 = if sigma_given { 1.0 } else { chi2 / dof as f64 };
+    let q = if sigma_given {
+        1.959963984540054
+    } else {
+        student_t_975(dof)
+    };
+    // Information matrix over the free unknowns.
+    let idx: Vec<usize> = (0..3).filter(|&i| free[i]).collect();
+    let (mut r, mut jac) = (vec![0.0; n], vec![0.0; 3 * n]);
+    pb.eval(&x, &mut r, &mut jac)
+        .map_err(FitError::NotConverged)?;
+    let mut a = vec![0.0; kf * kf];
+    for row in 0..n {
+        for (p, &ip) in idx.iter().enumerate() {
+            for (qq, &iq) in idx.iter().enumerate() {
+                a[p * kf + qq] += jac[row * 3 + ip] * jac[row * 3 + iq];
+            }
+        }
+    }
+    let diag: Vec<f64> = (0..kf).map(|p| a[p * kf + p]).collect();
+    let scaled: Vec<f64> = (0..kf * kf)
+        .map(|e| a[e] / (diag[e / kf] * diag[e % kf]).sqrt())
+        .collect();
+    let lam_min = smallest_eigenvalue(&scaled, kf);
+    let regimes: Vec<Regime> = (0..n)
+        .map(|i| pb.point(&x, i).map(|p| p.3))
+        .collect::<Result<_, _>>()
+        .map_err(|e| FitError::Theory(TheoryFailure(e)))?;
+    let all_linear = regimes.iter().all(|r| *r == Regime::Linear);
+    if (setup.fit_pressure && setup.fit_stretching && all_linear && setup.thickness.is_some())
+        || !(lam_min > 1e-9)
+    {
+        let k_si = (0..n).map(|i| curve.force[i] * curve.depth[i]).sum::<f64>()
+            / curve.depth.iter().map(|d| d * d).sum::<f64>();
+        return Err(FitError::NotIdentifiable(if all_linear {
+            format!(
+                "all {n} points lie in the linear regime, where f = k(τ) pR δ: the data fix only the stiffness f/δ = {k_si:.6e} N/m, not p and Et separately (hold one with --pressure or --stretching, or indent deeper)"
+            )
+        } else {
+            format!(
+                "the data do not separate the unknowns (smallest eigenvalue of the scaled information matrix {lam_min:.2e}); hold one of them"
+            )
+        }));
+    }
+    // Covariance.
+    let mut cov = vec![0.0; kf * kf];
+    for c in 0..kf {
+        let mut e = vec![0.0; kf];
+        e[c] = 1.0;
+        let col = cholesky_solve(&a, &e, kf).ok_or_else(|| {
+            FitError::NotIdentifiable("the information matrix is singular".into())
+        })?;
+        for rr in 0..kf {
+            cov[rr * kf + c] = col[rr] * s2;
+        }
+    }
+    let mut estimates = vec![];
+    let mut warnings = vec![];
+    for (p, &ip) in idx.iter().enumerate() {
+        let se = cov[p * kf + p].sqrt();
+        let to_si = |v: f64| if ip < 2 { v.exp() } else { v * scale_offset };
+        let prof = profile(&pb, &x, &free, ip, chi2 + q * q * s2, se)?;
+        let profile_interval = match prof {
+            Some((lo, hi)) => Some(Interval {
+                lo: to_si(lo),
+                hi: to_si(hi),
+            }),
+            None => {
+                if ip < 2 && kf > 1 {
+                    return Err(FitError::NotIdentifiable(format!(
+                        "the profile likelihood of the {} stays within the 95 % level over a factor 1000: the data do not determine it (hold another unknown, or add deeper points)",
+                        STEM[ip]
+                    )));
+                }
+                warnings.push(format!(
+                    "the profile interval of the {} does not close",
+                    STEM[ip]
+                ));
+                None
+            }
+        };
+        estimates.push(Estimate {
+            name: ["pressure", "stretching", "offset"][ip],
+            unit: ["Pa", "N/m", "m"][ip],
+            value: to_si(x[ip]),
+            standard_error: if ip < 2 {
+                se * x[ip].exp()
+            } else {
+                se * scale_offset
+            },
+            covariance_interval: Interval {
+                lo: to_si(x[ip] - q * se),
+                hi: to_si(x[ip] + q * se),
+            },
+            profile_interval,
+        });
+    }
+    let correlation = (0..kf)
+        .map(|i| {
+            (0..kf)
+                .map(|j| cov[i * kf + j] / (cov[i * kf + i] * cov[j * kf + j]).sqrt())
+                .collect()
+        })
+        .collect();
+    let s = s2.sqrt();
+    let points: Vec<FittedPoint> = (0..n)
+        .map(|i| {
+            let (m, _, delta, regime) = pb.point(&x, i).map_err(TheoryFailure)?;
+            let res = curve.force[i] - m;
+            Ok(FittedPoint {
+                depth: curve.depth[i],
+                force: curve.force[i],
+                model: m,
+                residual: res,
+                normalized_residual: res / (pb.sigma[i] * s),
+                delta,
+                regime: regime.name(),
+            })
+        })
+        .collect::<Result<_, TheoryFailure>>()?;
+    let (p, y) = (x[0].exp(), x[1].exp());
+    let r_ = setup.radius;
+    let l_p = (p * r_.powi(3) / y).sqrt();
+    let tau = pb.tau_factor().map(|c| c * p / y);
+    let dmax = points.iter().fold(0.0f64, |m, q| m.max(q.delta));
+    let dmin = points
+        .iter()
+        .filter(|q| q.delta > 0.0)
+        .fold(f64::INFINITY, |m, q| m.min(q.delta));
+    if dmin > model.delta_max() {
+        return Err(FitError::Input(format!(
+            "every point lies deeper than Δ = {:.0} (the shallowest at Δ = {dmin:.4e}): beyond the tabulated shallow-shell theory",
+            model.delta_max()
+        )));
+    }
+    if dmax > model.delta_max() {
+        warnings.push(format!(
+            "points beyond Δ = {:.0} use the extrapolated isometry branch",
+            model.delta_max()
+        ));
+    }
+    if tau.is_none() && dmin < model.membrane_delta_min() {
+        warnings.push(format!(
+            "points at Δ < {} are below the tabulated membrane model (give --thickness for the model with bending)",
+            model.membrane_delta_min()
+        ));
+    }
+    let deepest = curve.depth[n - 1] - x[2] * scale_offset;
+    if deepest > 0.1 * r_ {
+        warnings.push(format!(
+            "depths up to {deepest:.4e} m are not ≪ R = {r_} m: the shallow-shell equations assume δ ≪ R"
+        ));
+    }
+    Ok(Fit {
+        pressure: p,
+        stretching: y,
+        young: setup.thickness.map(|t| y / t),
+        offset: x[2] * scale_offset,
+        tau,
+        l_p,
+        estimates,
+        chi2,
+        dof,
+        reduced_chi2: chi2 / dof as f64,
+        sigma_given,
+        correlation,
+        points,
+        iterations: rep.iterations,
+        evaluations: rep.evaluations,
+        interpolation_error: model.interpolation_error(),
+        onset_depth: model.delta_j() * l_p * l_p / r_,
+        warnings,
+    })
+}
+
+/// The profile χ² with unknown `i` held at `xi`.
+fn profile_chi2(
+    pb: &Problem,
+    x: &[f64],
+    free: &[bool; 3],
+    i: usize,
+    xi: f64,
+) -> Result<(f64, Vec<f64>), FitError> {
+    let mut f = *free;
+    f[i] = false;
+    let mut xs = x.to_vec();
+    xs[i] = xi;
+    let rep = minimize(pb, &xs, &f, Options::default()).map_err(FitError::NotConverged)?;
+    Ok((rep.chi2, rep.x))
+}
+
+/// The 95 % profile interval of unknown `i` (in x units): where the profile χ² reaches
+/// `target`, bracketed outward in steps of the standard error `se`, then bisected.
+/// None when a side does not close within ln(1000) (log unknowns).
+fn profile(
+    pb: &Problem,
+    x: &[f64],
+    free: &[bool; 3],
+    i: usize,
+    target: f64,
+    se: f64,
+) -> Result<Option<(f64, f64)>, FitError> {
+    let limit = if i < 2 {
+        1000f64.ln()
+    } else {
+        1e3 * se.max(1e-12)
+    };
+    let mut ends = [0.0; 2];
+    for (side, sign) in [-1.0f64, 1.0].iter().enumerate() {
+        let mut inner = (x[i], x.to_vec());
+        let mut step = 1.5 * se.max(1e-6);
+        let mut outer = None;
+        while step <= limit {
+            let xi = x[i] + sign * step;
+            match profile_chi2(pb, &inner.1, free, i, xi) {
+                Ok((c, _)) if c >= target => {
+                    outer = Some(xi);
+                    break;
+                }
+                Ok((_, xs)) => inner = (xi, xs),
+                Err(_) => {
+                    outer = None;
+                    break;
+                }
+            }
+            step *= 2.0;
+        }
+        let Some(mut hi) = outer else { return Ok(None) };
+        let mut lo = inner.0;
+        let mut xs = inner.1;
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            let (c, xm) = profile_chi2(pb, &xs, free, i, mid)?;
+            if c < target {
+                lo = mid;
+                xs = xm;
+            } else {
+                hi = mid;
+            }
+            if (hi - lo).abs() < 1e-6 * se.max(1e-12) {
+                break;
+            }
+        }
+        ends[side] = 0.5 * (lo + hi);
+    }
+    Ok(Some((ends[0], ends[1])))
+}
+
+/// The smallest eigenvalue of a symmetric k×k matrix (k ≤ 3), by cyclic Jacobi rotations.
+fn smallest_eigenvalue(a: &[f64], k: usize) -> f64 {
+    let mut m = a.to_vec();
+    for _ in 0..50 {
+        for p in 0..k {
+            for q in p + 1..k {
+                let apq = m[p * k + q];
+                if apq.abs() < 1e-300 {
+                    continue;
+                }
+                let theta = (m[q * k + q] - m[p * k + p]) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for r in 0..k {
+                    let (arp, arq) = (m[r * k + p], m[r * k + q]);
+                    m[r * k + p] = c * arp - s * arq;
+                    m[r * k + q] = s * arp + c * arq;
+                }
+                for r in 0..k {
+                    let (apr, aqr) = (m[p * k + r], m[q * k + r]);
+                    m[p * k + r] = c * apr - s * aqr;
+                    m[q * k + r] = s * apr + c * aqr;
+                }
+            }
+        }
+    }
+    (0..k).map(|i| m[i * k + i]).fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn student_t_quantiles_match_the_tables() {
+        // t_{0.975} for ν = 5, 10, 30, 120 (standard tables).
+        for (nu, t) in [
+            (5, 2.570582),
+            (10, 2.228139),
+            (30, 2.042272),
+            (120, 1.979930),
+        ] {
+            assert!(
+                (student_t_975(nu) - t).abs() < 2e-4 * t,
+                "ν = {nu}: {}",
+                student_t_975(nu)
+            );
+        }
+    }
+
+    #[test]
+    fn smallest_eigenvalue_of_a_known_matrix() {
+        // [[2, 1], [1, 2]] has eigenvalues 1 and 3.
+        assert!((smallest_eigenvalue(&[2.0, 1.0, 1.0, 2.0], 2) - 1.0).abs() < 1e-12);
+        let e = smallest_eigenvalue(&[4.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 2.0], 3);
+        // Characteristic polynomial roots: 3 − √3, 3, 3 + √3.
+        assert!((e - (3.0 - 3f64.sqrt())).abs() < 1e-12, "{e}");
+    }
+}
