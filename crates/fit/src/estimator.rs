@@ -80,7 +80,10 @@ pub struct Fit {
     pub estimates: Vec<Estimate>,
     pub chi2: f64,
     pub dof: usize,
+    /// χ²/dof (meaningful when the uncertainties are given).
     pub reduced_chi2: f64,
+    /// √(Σ residual²/dof) in N.
+    pub residual_scatter: f64,
     pub sigma_given: bool,
     /// Correlation matrix of the free unknowns (covariance).
     pub correlation: Vec<Vec<f64>>,
@@ -99,7 +102,7 @@ pub enum FitError {
     Input(String),
     #[error("not identifiable: {0}")]
     NotIdentifiable(String),
-    #[error("{0}")]
+    #[error(transparent)]
     Theory(#[from] TheoryFailure),
     #[error("the fit did not converge: {0}")]
     NotConverged(String),
@@ -138,6 +141,9 @@ impl Problem<'_> {
             return Ok((0.0, [0.0; 3], 0.0, Regime::Linear));
         }
         let u = s.ln() + b - a - 2.0 * r.ln();
+        if u > (10.0 * self.model.delta_max()).ln() {
+            return Err(format!("Δ = {:.3e} beyond the tabulated model", u.exp()));
+        }
         let v = self.tau_factor().map(|c| a - b + c.ln());
         let k = self.model.stiffness(u, v).map_err(|e| e.0)?;
         let m = a.exp() * r * s * k.y.exp();
@@ -242,8 +248,48 @@ fn start(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<[f64; 2], F
     Ok([p0.ln(), y0.ln()])
 }
 
+/// The checks that need no model: enough points, some force, depths the shallow-shell
+/// equations hold at (δ − δ₀ < 0.2 R for at least one point: they assume δ ≪ R).
+pub fn check_input(curve: &Curve, setup: &Setup) -> Result<(), FitError> {
+    let n = curve.depth.len();
+    let kf = [setup.fit_pressure, setup.fit_stretching, setup.fit_offset]
+        .iter()
+        .filter(|&&f| f)
+        .count();
+    if kf == 0 {
+        return Err(FitError::Input(
+            "nothing to fit: --fit names no unknown".into(),
+        ));
+    }
+    if n <= kf {
+        return Err(FitError::Input(format!(
+            "{n} points cannot determine {kf} unknowns: at least {} points are needed",
+            kf + 1
+        )));
+    }
+    if curve.force.iter().all(|&f| f <= 0.0) {
+        return Err(FitError::Input(
+            "every force is zero: nothing to fit".into(),
+        ));
+    }
+    let r = setup.radius;
+    let shallowest = curve
+        .depth
+        .iter()
+        .map(|d| d - setup.offset)
+        .filter(|&s| s > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    if !(shallowest < 0.2 * r) {
+        return Err(FitError::Input(format!(
+            "every depth lies outside the shallow-shell theory (the shallowest, {shallowest:.4e} m, is not ≪ R = {r} m; it needs δ < 0.2 R)"
+        )));
+    }
+    Ok(())
+}
+
 /// Fit `curve` with `model` under `setup`.
 pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitError> {
+    check_input(curve, setup)?;
     let n = curve.depth.len();
     let free = [setup.fit_pressure, setup.fit_stretching, setup.fit_offset];
     let kf = free.iter().filter(|&&f| f).count();
@@ -278,19 +324,32 @@ pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitE
     };
     let opts = Options::default();
     let coarse = minimize(&pb, &x, &free, opts).map_err(FitError::NotConverged)?;
+    let (coarse_iterations, coarse_evaluations) = (coarse.iterations, coarse.evaluations);
     if coarse.x.iter().all(|v| v.is_finite()) {
         x = coarse.x;
     }
     pb.tau_free = false;
     if let Some(c) = pb.tau_factor() {
+        // Start the model with bending inside its τ range: move the free one of ln p, ln Y
+        // (the τ-free start knows nothing of τ).
+        let (lo, hi) = (
+            crate::force_model::TAU_MIN * 1.3,
+            crate::force_model::TAU_MAX / 1.3,
+        );
         let tau = (x[0] - x[1]).exp() * c;
-        if tau.is_finite() {
-            let t = tau.clamp(
-                crate::force_model::TAU_MIN * 1.3,
-                crate::force_model::TAU_MAX / 1.3,
-            );
-            model.prepare(t / 1.3, t * 1.3)?;
+        let t = if tau.is_finite() {
+            tau.clamp(lo, hi)
+        } else {
+            lo
+        };
+        if t != tau {
+            if free[1] || !free[0] {
+                x[1] = x[0] + (c / t).ln();
+            } else {
+                x[0] = x[1] + (t / c).ln();
+            }
         }
+        model.prepare(t / 1.3, t * 1.3)?;
     }
     let rep = minimize(&pb, &x, &free, opts).map_err(FitError::NotConverged)?;
     if !rep.converged {
@@ -467,11 +526,14 @@ pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitE
         chi2,
         dof,
         reduced_chi2: chi2 / dof as f64,
+        residual_scatter: (points.iter().map(|q| q.residual * q.residual).sum::<f64>()
+            / dof as f64)
+            .sqrt(),
         sigma_given,
         correlation,
         points,
-        iterations: rep.iterations,
-        evaluations: rep.evaluations,
+        iterations: coarse_iterations + rep.iterations,
+        evaluations: coarse_evaluations + rep.evaluations,
         interpolation_error: model.interpolation_error(),
         onset_depth: model.delta_j() * l_p * l_p / r_,
         warnings,
@@ -490,8 +552,11 @@ fn profile_chi2(
     f[i] = false;
     let mut xs = x.to_vec();
     xs[i] = xi;
-    let rep = minimize(pb, &xs, &f, Options::default()).map_err(FitError::NotConverged)?;
-    Ok((rep.chi2, rep.x))
+    // A held value where the model is not defined (outside its tables) counts as excluded.
+    match minimize(pb, &xs, &f, Options::default()) {
+        Ok(rep) => Ok((rep.chi2, rep.x)),
+        Err(_) => Ok((f64::INFINITY, xs)),
+    }
 }
 
 /// The 95 % profile interval of unknown `i` (in x units): where the profile χ² reaches
@@ -542,7 +607,7 @@ fn profile(
             } else {
                 hi = mid;
             }
-            if (hi - lo).abs() < 1e-6 * se.max(1e-12) {
+            if (hi - lo).abs() < 1e-3 * se.max(1e-12) {
                 break;
             }
         }

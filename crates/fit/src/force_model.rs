@@ -81,7 +81,7 @@ impl Regime {
 /// Bending tables: Δ from 1e-3 to 4, 0.2 in ln Δ.
 const BEND_U0: f64 = -6.907755278982137; // ln 1e-3
 const BEND_H: f64 = 0.2;
-const BEND_N: usize = 56; // up to ln Δ = 4.09 > ln 4
+const BEND_N: usize = 43; // up to ln Δ = 1.49, Δ = 4.4 > 4
 /// Spacing of the bending tables in ln τ.
 const TAU_H: f64 = 0.25;
 /// The τ range of the bending model tables.
@@ -127,13 +127,9 @@ fn ln_stiffness(deltas: &[f64], forces: &[f64]) -> Vec<f64> {
 }
 
 impl ForceModel {
-    /// Build (or read from `cache_dir`) the τ-free tables. `membrane`: also the membrane
-    /// table (needed when the thickness is not known).
-    pub fn new(
-        join: Join,
-        membrane: bool,
-        cache_dir: Option<PathBuf>,
-    ) -> Result<Self, TheoryFailure> {
+    /// Build (or read from `cache_dir`) the τ-free tables (the membrane one is also the
+    /// start of every fit).
+    pub fn new(join: Join, cache_dir: Option<PathBuf>) -> Result<Self, TheoryFailure> {
         let dc = shell_theory::membrane_onset()?;
         let cache = |name: &str, build: &dyn Fn() -> Result<Table, TheoryFailure>| {
             cached(cache_dir.as_ref(), name, build)
@@ -145,7 +141,7 @@ impl ForceModel {
             let f = shell_theory::tension_field_forces(&d)?;
             Ok(Table::new(d0.ln(), TF_H, ln_stiffness(&d, &f)))
         })?;
-        let mem = if membrane {
+        let mem = {
             Some(cache("membrane", &|| {
                 let n = ((dc / MEMB_DMIN).ln() / MEMB_H).ceil() as usize + 1;
                 let h = (dc / MEMB_DMIN).ln() / (n - 1) as f64;
@@ -153,8 +149,6 @@ impl ForceModel {
                 let f = shell_theory::membrane_forces(&d)?;
                 Ok(Table::new(MEMB_DMIN.ln(), h, ln_stiffness(&d, &f)))
             })?)
-        } else {
-            None
         };
         Ok(ForceModel {
             join,
@@ -204,8 +198,10 @@ impl ForceModel {
 
     /// Make sure the bending tables for τ in [lo, hi] exist (computing them if needed).
     pub fn prepare(&self, lo: f64, hi: f64) -> Result<(), TheoryFailure> {
-        check_tau(lo)?;
-        check_tau(hi)?;
+        let (lo, hi) = (lo.max(TAU_MIN), hi.min(TAU_MAX));
+        if !(lo <= hi) {
+            return Ok(());
+        }
         let (a, b) = (stencil_start(lo.ln()), stencil_start(hi.ln()) + 3);
         for j in a..=b {
             self.column(j)?;
@@ -367,4 +363,4 @@ fn cached(
 }
 
 /// Bumped whenever a table's grid, solver tolerance or model changes.
-const CACHE_VERSION: u32 = 1;
+const CACHE_VERSION: u32 = 2;

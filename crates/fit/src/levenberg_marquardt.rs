@@ -239,7 +239,7 @@ mod tests {
         // min over a of Σ(a + 2t − y)²: a = mean(y − 2t) = (1 + 1.5 + 0)/3.
         assert!((rep.x[0] - 2.5 / 3.0).abs() < 1e-10 && rep.x[1] == 2.0);
         let full = minimize(&Line, &[0.0, 0.0], &[true, true], Options::default()).expect("solves");
-        // Ordinary least squares: slope 1.5, intercept 1.25.
-        assert!((full.x[1] - 1.5).abs() < 1e-10 && (full.x[0] - 1.25).abs() < 1e-10);
+        // Ordinary least squares: slope Sxy/Sxx = 3/2, intercept ȳ − 1.5 t̄ = 17/6 − 3/2 = 4/3.
+        assert!((full.x[1] - 1.5).abs() < 1e-10 && (full.x[0] - 4.0 / 3.0).abs() < 1e-10);
     }
 }

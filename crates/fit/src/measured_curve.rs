@@ -271,7 +271,7 @@ mod tests {
     #[test]
     fn reads_csv_with_units_and_whitespace_by_index() {
         let c = read("depth (nm),force (nN)\n1,2\n3,4.5\n", &layout(), "x").expect("reads");
-        assert_eq!(c.depth, vec![1e-9, 3e-9]);
+        assert!((c.depth[0] - 1e-9).abs() < 1e-24 && (c.depth[1] - 3e-9).abs() < 1e-24);
         assert!((c.force[1] - 4.5e-9).abs() < 1e-24);
         let mut l = layout();
         l.depth = Column::parse("2");

@@ -222,8 +222,8 @@ mod tests {
                 .fold(0.0, f64::max);
             (worst, t.error_estimate)
         };
-        let (e1, est1) = err(21);
-        let (e2, _) = err(41);
+        let (e1, est1) = err(41);
+        let (e2, _) = err(81);
         let order = (e1 / e2).log2();
         assert!(order > 3.6 && order < 4.6, "observed order {order}");
         assert!(est1 >= e1, "estimate {est1} below the true error {e1}");

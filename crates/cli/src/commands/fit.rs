@@ -6,7 +6,7 @@ use crate::output::{self, Format};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::{json, Map, Value};
-use shellindent_fit::estimator::{fit, Fit, Setup};
+use shellindent_fit::estimator::{check_input, fit, Fit, Setup};
 use shellindent_fit::force_model::{ForceModel, Join};
 use shellindent_fit::measured_curve::{read, Column, DepthUnit, ForceUnit, Layout};
 use std::path::PathBuf;
@@ -201,6 +201,7 @@ pub fn run(a: FitArgs) -> Result<()> {
         stretching,
         offset: a.offset,
     };
+    check_input(&curve, &setup)?;
     let cache = if a.no_cache {
         None
     } else {
@@ -211,7 +212,16 @@ pub fn run(a: FitArgs) -> Result<()> {
     } else {
         Join::Continuous
     };
-    let model = ForceModel::new(join, thickness.is_none(), cache)?;
+    if let Some(dir) = &cache {
+        let fresh = !dir.is_dir();
+        if fresh {
+            eprintln!(
+                "fit: tabulating the model force curve once (a minute or two); cached in {}",
+                dir.display()
+            );
+        }
+    }
+    let model = ForceModel::new(join, cache)?;
     let f = fit(&curve, &setup, &model)?;
     let format = Format::from_flags(a.json, a.csv);
     print(&f, &a, format)
@@ -292,8 +302,8 @@ fn print(f: &Fit, a: &FitArgs, format: Format) -> Result<()> {
             }
             let mut note = format!(
                 "p = {} Pa, Et = {} N/m{}{}; ℓ_p = {:.6e} m{}; onset of wrinkling δ_c = {:.6e} m; \
-                 χ² = {:.6e}, {} degrees of freedom, reduced χ² = {:.4}{}; points per regime: {}; \
-                 model interpolation error ≤ {:.1e} (relative); {} iterations",
+                 χ² = {:.6e}, {} degrees of freedom, {}; points per regime: {}; \
+                 model interpolation error ≤ {:.1e} (relative); {} iterations\n",
                 output::significant(f.pressure, 7),
                 output::significant(f.stretching, 7),
                 f.young
@@ -311,11 +321,13 @@ fn print(f: &Fit, a: &FitArgs, format: Format) -> Result<()> {
                 f.onset_depth,
                 f.chi2,
                 f.dof,
-                f.reduced_chi2,
                 if f.sigma_given {
-                    " (uncertainties given)"
+                    format!("reduced χ² = {:.4} (uncertainties given)", f.reduced_chi2)
                 } else {
-                    " (scatter estimated from the residuals)"
+                    format!(
+                        "no uncertainties given: residual scatter s = {:.4e} N",
+                        f.residual_scatter
+                    )
                 },
                 counts
                     .iter()
@@ -326,7 +338,7 @@ fn print(f: &Fit, a: &FitArgs, format: Format) -> Result<()> {
                 f.iterations,
             );
             for w in &f.warnings {
-                note.push_str(&format!("\nwarning: {w}"));
+                note.push_str(&format!("warning: {w}\n"));
             }
             output::print(&rows, Format::Table, &[], Some(&note))
         }
