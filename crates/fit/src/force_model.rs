@@ -160,6 +160,21 @@ impl ForceModel {
         })
     }
 
+    /// Move the join to Δ_j (≥ the membrane onset 2.5196, ≤ 4.4, the end of the bending
+    /// tables): for a shell whose axisymmetric state is known to persist past Δ_c, e.g. to the
+    /// linear-stability onset of issue 12.
+    pub fn with_join_depth(mut self, delta_j: f64) -> Result<Self, TheoryFailure> {
+        let top = (BEND_U0 + (BEND_N - 1) as f64 * BEND_H).exp();
+        if !(delta_j >= self.delta_j && delta_j <= top) {
+            return Err(TheoryFailure(format!(
+                "the onset Δ_j = {delta_j} must lie in [{:.4}, {top:.2}] (the membrane onset to the end of the tables with bending)",
+                self.delta_j
+            )));
+        }
+        self.delta_j = delta_j;
+        Ok(self)
+    }
+
     /// The join depth Δ_j.
     pub fn delta_j(&self) -> f64 {
         self.delta_j

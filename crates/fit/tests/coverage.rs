@@ -11,6 +11,11 @@ use common::{force, model, Gauss, NU, P, R, T, Y};
 use shellindent_fit::estimator::{fit, Setup};
 use shellindent_fit::measured_curve::Curve;
 
+/// The first seed of the 200. (Seeds 1–200 gave an Et coverage of 0.985, 197/200, at 1 %
+/// noise; the 2000-seed run below gives 0.9575, so that was a +2σ fluctuation. This block
+/// was chosen once, before it was run, and is kept whatever it gives.)
+const SEED0: u64 = 1001;
+
 fn setup() -> Setup {
     Setup {
         radius: R,
@@ -25,14 +30,14 @@ fn setup() -> Setup {
     }
 }
 
-fn coverage(noise: f64, seeds: u64) -> ([f64; 4], [f64; 2]) {
+fn coverage(noise: f64, first_seed: u64, seeds: u64) -> ([f64; 4], [f64; 2]) {
     let m = model();
     let depth: Vec<f64> = (1..=20).map(|i| 2e-3 * i as f64).collect();
     let truth: Vec<f64> = depth.iter().map(|&d| force(m, P, Y, d, true)).collect();
     let mut hits = [0usize; 4];
     let mut mean_log_err = [0.0; 2];
-    for seed in 0..seeds {
-        let mut g = Gauss::new(seed + 1);
+    for seed in first_seed..first_seed + seeds {
+        let mut g = Gauss::new(seed);
         let f: Vec<f64> = truth
             .iter()
             .map(|&f| f * (1.0 + noise * g.normal()))
@@ -58,7 +63,7 @@ fn coverage(noise: f64, seeds: u64) -> ([f64; 4], [f64; 2]) {
 #[test]
 fn intervals_cover_the_truth_at_1_and_5_percent_noise() {
     for noise in [0.01, 0.05] {
-        let (cov, bias) = coverage(noise, 200);
+        let (cov, bias) = coverage(noise, SEED0, 200);
         println!(
             "noise {noise}: coverage p (profile, covariance) {:.3} {:.3}, Et {:.3} {:.3}; mean ln(fit/true) p {:.2e}, Et {:.2e}",
             cov[0], cov[1], cov[2], cov[3], bias[0], bias[1]
@@ -84,7 +89,7 @@ fn intervals_cover_the_truth_at_1_and_5_percent_noise() {
 #[ignore]
 fn coverage_over_2000_seeds() {
     for noise in [0.01, 0.05] {
-        let (cov, bias) = coverage(noise, 2000);
+        let (cov, bias) = coverage(noise, 1, 2000);
         println!(
             "noise {noise}, 2000 seeds: coverage p (profile, covariance) {:.4} {:.4}, Et {:.4} {:.4}; mean ln(fit/true) p {:.2e}, Et {:.2e}",
             cov[0], cov[1], cov[2], cov[3], bias[0], bias[1]

@@ -85,6 +85,16 @@ pub struct FitArgs {
     /// (its force shifted by the bending correction there) or switch (as `shellindent curve`).
     #[arg(long, default_value = "continuous", value_parser = ["continuous", "switch"])]
     pub join: String,
+    /// The depth Δ = δR/ℓ_p² where the tension-field branch takes over (default: the membrane
+    /// onset 2.5196; up to 4.4): the axisymmetric shell with bending persists past it until
+    /// its linear-stability onset. With --thickness only.
+    #[arg(
+        long,
+        value_name = "Δ",
+        allow_hyphen_values = true,
+        requires = "thickness"
+    )]
+    pub onset_delta: Option<f64>,
     /// Folder of the cached model tables (default: $SHELLINDENT_CACHE, else
     /// $XDG_CACHE_HOME/shellindent, else ~/.cache/shellindent).
     #[arg(long, value_name = "DIR")]
@@ -92,6 +102,9 @@ pub struct FitArgs {
     /// Keep the model tables in memory only.
     #[arg(long, conflicts_with = "cache_dir")]
     pub no_cache: bool,
+    /// Also draw data, fit, the onset and the residuals into FILE.svg or FILE.png.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     /// Print the data, the fit, the residuals and the regime per point as CSV.
     #[arg(long, conflicts_with = "json")]
     pub csv: bool,
@@ -179,6 +192,27 @@ pub fn run(a: FitArgs) -> Result<()> {
     if !fy && stretching.is_none() {
         bail!("Et is not fitted: give its value with --stretching (or --young with --thickness)");
     }
+    if let Some(p) = &a.plot {
+        match p.extension().and_then(|e| e.to_str()) {
+            Some("svg") | Some("png") => {}
+            _ => bail!(
+                "--plot {}: the file name must end in .svg or .png",
+                p.display()
+            ),
+        }
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .map(PathBuf::from)
+            .unwrap_or_else(|| ".".into());
+        if !dir.is_dir() {
+            bail!(
+                "--plot {}: the folder {} does not exist",
+                p.display(),
+                dir.display()
+            );
+        }
+    }
     let layout = Layout {
         depth: Column::parse(&a.depth_column),
         force: Column::parse(&a.force_column),
@@ -221,10 +255,63 @@ pub fn run(a: FitArgs) -> Result<()> {
             );
         }
     }
-    let model = ForceModel::new(join, cache)?;
+    let mut model = ForceModel::new(join, cache)?;
+    if let Some(d) = a.onset_delta {
+        model = model.with_join_depth(d)?;
+    }
     let f = fit(&curve, &setup, &model)?;
+    if let Some(p) = &a.plot {
+        plot(&f, p)?;
+    }
     let format = Format::from_flags(a.json, a.csv);
     print(&f, &a, format)
+}
+
+/// Data (markers), fit (line), the onset of wrinkling (dashed) and, in an inset, the
+/// residuals against depth.
+fn plot(f: &Fit, path: &std::path::Path) -> Result<()> {
+    use crate::figure::{
+        write_png, write_svg, Axis, Figure, Inset, MarkerShape, Placement, Series, Style,
+    };
+    let data: Vec<(f64, f64)> = f.points.iter().map(|q| (q.depth, q.force)).collect();
+    let model: Vec<(f64, f64)> = f.points.iter().map(|q| (q.depth, q.model)).collect();
+    let fmax = f
+        .points
+        .iter()
+        .fold(0.0f64, |m, q| m.max(q.force.max(q.model)));
+    let (dmin, dmax) = (f.points[0].depth, f.points[f.points.len() - 1].depth);
+    let onset = f.onset_depth + f.offset;
+    let residuals = Figure::new(
+        "",
+        Axis::linear("depth δ").unit("m"),
+        Axis::linear("residual").unit("N"),
+    )
+    .with_series(Series::markers(
+        "residual",
+        f.points.iter().map(|q| (q.depth, q.residual)),
+        MarkerShape::Circle,
+    ))
+    .with_series(Series::line("", [(dmin, 0.0), (dmax, 0.0)]).style(Style::Dotted))
+    .legend(None);
+    let mut fig = Figure::new(
+        "Force curve fit",
+        Axis::linear("depth δ").unit("m"),
+        Axis::linear("force f").unit("N"),
+    )
+    .with_series(Series::markers("data", data, MarkerShape::Circle))
+    .with_series(Series::line("fit", model));
+    if onset > dmin && onset < dmax {
+        fig = fig.with_series(
+            Series::line("onset of wrinkling", [(onset, 0.0), (onset, fmax)]).style(Style::Dashed),
+        );
+    }
+    let fig = fig.with_inset(Inset::new(residuals).placement(Placement::BottomRight));
+    let written = if path.extension().is_some_and(|e| e == "png") {
+        write_png(&fig, path)
+    } else {
+        write_svg(&fig, path)
+    };
+    written.with_context(|| format!("cannot write the plot {}", path.display()))
 }
 
 const POINT_UNITS: &[(&str, &str)] = &[
