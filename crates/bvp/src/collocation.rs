@@ -148,6 +148,7 @@ fn left_multiply(a: &[f64], b: &mut [f64], n: usize, cols: usize) {
 }
 
 /// Residuals and intermediate values of the collocation system at one iterate.
+#[derive(Debug, Clone, Default)]
 pub struct Collocation {
     /// `F` at the nodes, `m × n`.
     pub f: Vec<f64>,
@@ -156,6 +157,9 @@ pub struct Collocation {
     pub f_mid: Vec<f64>,
     /// Collocation residuals `r_i`, `(m-1) × n`.
     pub res: Vec<f64>,
+    /// Sixth-order method only: the stages at `h/4` and `3h/4`, `(m-1) × 2 × n`.
+    pub y_q: Vec<f64>,
+    pub f_q: Vec<f64>,
 }
 
 /// Evaluate the collocation residuals.
@@ -170,6 +174,8 @@ pub fn residuals<P: BvpProblem + ?Sized>(
         y_mid: vec![],
         f_mid: vec![],
         res: vec![],
+        y_q: vec![],
+        f_q: vec![],
     };
     residuals_into(rhs, x, y, p, &mut col);
     col
@@ -194,6 +200,7 @@ pub fn residuals_into<P: BvpProblem + ?Sized>(
         y_mid,
         f_mid,
         res,
+        ..
     } = col;
     for i in 0..m {
         rhs.eval(x[i], &y[i * n..(i + 1) * n], p, &mut f[i * n..(i + 1) * n]);
@@ -219,6 +226,18 @@ pub fn residuals_into<P: BvpProblem + ?Sized>(
     }
 }
 
+/// Work arrays of [`jacobian_blocks`], kept between calls.
+#[derive(Debug, Default)]
+pub struct JacobianWork {
+    jy: Vec<f64>,
+    jp: Vec<f64>,
+    jym: Vec<f64>,
+    jpm: Vec<f64>,
+    prod: Vec<f64>,
+    diff: Vec<f64>,
+    md: Vec<f64>,
+}
+
 /// Fill the collocation blocks `A_i`, `C_i`, `P_i` of `jac` (see the module documentation).
 pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
@@ -227,11 +246,26 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
     p: &[f64],
     col: &Collocation,
     jac: &mut crate::almost_block_diagonal::BlockJacobian,
+    work: &mut JacobianWork,
 ) {
     let (n, k) = (rhs.n, rhs.k);
     let m = x.len();
-    let mut jy = vec![0.0; m * n * n];
-    let mut jp = vec![0.0; m * n * k];
+    let JacobianWork {
+        jy,
+        jp,
+        jym,
+        jpm,
+        prod,
+        diff,
+        md,
+    } = work;
+    jy.resize(m * n * n, 0.0);
+    jp.resize(m * n * k, 0.0);
+    jym.resize(n * n, 0.0);
+    jpm.resize(n * k, 0.0);
+    prod.resize(n * n, 0.0);
+    diff.resize(n * k, 0.0);
+    md.resize(n * k, 0.0);
     for i in 0..m {
         rhs.jacobian(
             x[i],
@@ -242,9 +276,6 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
             &mut jp[i * n * k..(i + 1) * n * k],
         );
     }
-    let mut jym = vec![0.0; n * n];
-    let mut jpm = vec![0.0; n * k];
-    let mut prod = vec![0.0; n * n];
     for i in 0..m - 1 {
         let h = x[i + 1] - x[i];
         let xm = x[i] + 0.5 * h;
@@ -253,14 +284,14 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
             &col.y_mid[i * n..(i + 1) * n],
             p,
             &col.f_mid[i * n..(i + 1) * n],
-            &mut jym,
-            &mut jpm,
+            jym,
+            jpm,
         );
         let ji = &jy[i * n * n..(i + 1) * n * n];
         let jn = &jy[(i + 1) * n * n..(i + 2) * n * n];
         let a = &mut jac.a[i * n * n..(i + 1) * n * n];
         // A_i = -I - h/6 (J_i + 2 J_mid + h/2 J_mid J_i)
-        matmul(&jym, ji, &mut prod, n, n, n);
+        matmul(jym, ji, prod, n, n, n);
         for r in 0..n {
             for c in 0..n {
                 let idx = r * n + c;
@@ -269,7 +300,7 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
             a[r * n + r] -= 1.0;
         }
         let cblk = &mut jac.c[i * n * n..(i + 1) * n * n];
-        matmul(&jym, jn, &mut prod, n, n, n);
+        matmul(jym, jn, prod, n, n, n);
         for r in 0..n {
             for c in 0..n {
                 let idx = r * n + c;
@@ -280,9 +311,10 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
         if k > 0 {
             let jpi = &jp[i * n * k..(i + 1) * n * k];
             let jpn = &jp[(i + 1) * n * k..(i + 2) * n * k];
-            let diff: Vec<f64> = jpn.iter().zip(jpi).map(|(a, b)| a - b).collect();
-            let mut md = vec![0.0; n * k];
-            matmul(&jym, &diff, &mut md, n, n, k);
+            for (d, (a, b)) in diff.iter_mut().zip(jpn.iter().zip(jpi.iter())) {
+                *d = a - b;
+            }
+            matmul(jym, diff, md, n, n, k);
             let pblk = &mut jac.p[i * n * k..(i + 1) * n * k];
             for idx in 0..n * k {
                 pblk[idx] = -h / 6.0 * (jpi[idx] + jpn[idx] + 4.0 * jpm[idx] - 0.5 * h * md[idx]);
@@ -291,9 +323,33 @@ pub fn jacobian_blocks<P: BvpProblem + ?Sized>(
     }
 }
 
-/// `C = A B`, with `A` `r × q` and `B` `q × c`, row-major; zeros of `A` are skipped (the
-/// Jacobians of large systems are often sparse).
-fn matmul(a: &[f64], b: &[f64], out: &mut [f64], r: usize, q: usize, c: usize) {
+/// `C = A B` for square `N × N` blocks, with the sizes known at compile time (unrolled).
+fn matmul_square<const N: usize>(a: &[f64], b: &[f64], out: &mut [f64]) {
+    let (a, b, out) = (&a[..N * N], &b[..N * N], &mut out[..N * N]);
+    for i in 0..N {
+        for j in 0..N {
+            let mut s = 0.0;
+            for l in 0..N {
+                s += a[i * N + l] * b[l * N + j];
+            }
+            out[i * N + j] = s;
+        }
+    }
+}
+
+/// `C = A B`, with `A` `r × q` and `B` `q × c`, row-major; small square blocks by unrolled
+/// kernels, others with the zeros of `A` skipped (the Jacobians of large systems are often
+/// sparse).
+pub(crate) fn matmul(a: &[f64], b: &[f64], out: &mut [f64], r: usize, q: usize, c: usize) {
+    if r == q && q == c {
+        match r {
+            1 => return out[0] = a[0] * b[0],
+            2 => return matmul_square::<2>(a, b, out),
+            3 => return matmul_square::<3>(a, b, out),
+            4 => return matmul_square::<4>(a, b, out),
+            _ => {}
+        }
+    }
     out[..r * c].iter_mut().for_each(|v| *v = 0.0);
     for i in 0..r {
         let row = &mut out[i * c..(i + 1) * c];
@@ -338,6 +394,11 @@ impl<'a, P: BvpProblem + ?Sized> Boundary<'a, P> {
         let mut g = vec![0.0; self.n + self.k];
         self.problem.bc(ya, yb, p, &mut g);
         g
+    }
+
+    /// The boundary residuals into `g` (length `n + k`).
+    pub fn eval_into(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
+        self.problem.bc(ya, yb, p, g);
     }
 
     pub fn jacobian(

@@ -215,20 +215,20 @@ pub fn prepare_folder(dir: &std::path::Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
     let probe = dir.join(".shellindent-write-test");
-    crate::figure::write_atomic(&probe, b"")
+    shellindent_files::write_atomic(&probe, b"")
         .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
 }
 
-/// The `--json` / `--csv` flags shared by the commands.
+/// The `--json` / `--csv` flags shared by the commands (an argument group: at most one).
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct FormatArgs {
     /// Print JSON.
-    #[arg(long, conflicts_with = "csv")]
+    #[arg(long, group = "format")]
     pub json: bool,
     /// Print CSV.
-    #[arg(long)]
+    #[arg(long, group = "format")]
     pub csv: bool,
 }
 
@@ -241,7 +241,7 @@ impl FormatArgs {
 /// Write profiles (ρ, Z, Z', Ψ, σ_rr, σ_θθ, u_r) as CSV with units in the header.
 pub fn write_profiles(
     path: &std::path::Path,
-    p: &shellindent_theory::membrane::Profiles,
+    p: &shellindent_theory::Profiles,
 ) -> anyhow::Result<()> {
     let rows: Vec<[f64; 7]> = (0..p.rho.len())
         .filter(|&i| {
@@ -251,7 +251,7 @@ pub fn write_profiles(
                 p.slope[i],
                 p.psi[i],
                 p.sigma_rr[i],
-                p.sigma_qq[i],
+                p.sigma_tt[i],
                 p.u_r[i],
             ]
             .iter()
@@ -264,12 +264,12 @@ pub fn write_profiles(
                 p.slope[i],
                 p.psi[i],
                 p.sigma_rr[i],
-                p.sigma_qq[i],
+                p.sigma_tt[i],
                 p.u_r[i],
             ]
         })
         .collect();
-    crate::figure::write_csv(
+    shellindent_files::write_csv(
         path,
         &[
             "rho (r/l_p)",
@@ -277,11 +277,12 @@ pub fn write_profiles(
             "dZ/drho",
             "Psi (psi/(p R l_p))",
             "sigma_rr (pR)",
-            "sigma_thth (pR)",
+            "sigma_tt (pR)",
             "u_r (u_r Et/(p R l_p))",
         ],
         rows,
-    )
+    )?;
+    Ok(())
 }
 
 /// Print one line on standard output, returning the error (a closed pipe included) instead

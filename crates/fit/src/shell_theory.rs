@@ -8,6 +8,7 @@
 use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::bending::{linear_stiffness as bending_linear_stiffness, BendingShell};
 use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::model::{Model, ModelSolution};
 use shellindent_theory::tension_field::{onset_depth, TensionField};
 
 /// A failure of the theory, as text (the fit reports it and stops).
@@ -41,19 +42,20 @@ pub fn membrane_onset() -> Result<f64, TheoryFailure> {
 
 /// Δ at which the hoop stress of the shell with bending first turns compressive.
 pub fn bending_hoop_onset(tau: f64) -> Result<f64, TheoryFailure> {
-    let shell = BendingShell::new(tau, 0.3).map_err(fail)?;
-    shell.compression_onset(1e-8).map(|s| s.delta).map_err(fail)
+    let shell = BendingShell::new(tau, 0.3)
+        .and_then(|s| s.with_tol(1e-8))
+        .map_err(fail)?;
+    shell.onset(1e-10).map(|o| o.delta_c).map_err(fail)
 }
 
 /// F(Δ) of the axisymmetric shell with bending at τ, for increasing `deltas`, by
 /// continuation. (ν does not enter F(Δ): bending module doc, "Core".)
 pub fn bending_forces(tau: f64, deltas: &[f64]) -> Result<Vec<f64>, TheoryFailure> {
-    let shell = BendingShell::new(tau, 0.3).map_err(fail)?;
-    let (sols, err) = shell.sweep_depth(deltas, TOL);
-    if let Some(e) = err {
-        return Err(fail(e));
-    }
-    Ok(sols.iter().map(|s| s.force).collect())
+    let shell = BendingShell::new(tau, 0.3)
+        .and_then(|s| s.with_tol(TOL))
+        .map_err(fail)?;
+    let sols = shell.sweep(deltas).into_result().map_err(fail)?;
+    Ok(sols.iter().map(|s| s.force()).collect())
 }
 
 /// F(Δ) of the axisymmetric membrane shell (τ = ∞), increasing `deltas`.
@@ -63,7 +65,7 @@ pub fn membrane_forces(deltas: &[f64]) -> Result<Vec<f64>, TheoryFailure> {
     let mut out = Vec::with_capacity(deltas.len());
     for &d in deltas {
         let s = m.solve_depth(d, prev.as_ref()).map_err(fail)?;
-        out.push(s.force);
+        out.push(s.force());
         prev = Some(s);
     }
     Ok(out)
@@ -76,7 +78,7 @@ pub fn tension_field_forces(deltas: &[f64]) -> Result<Vec<f64>, TheoryFailure> {
     let mut out = Vec::with_capacity(deltas.len());
     for &d in deltas {
         let s = m.solve_depth(d, prev.as_ref()).map_err(fail)?;
-        out.push(s.force);
+        out.push(s.force());
         prev = Some(s);
     }
     Ok(out)

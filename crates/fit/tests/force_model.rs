@@ -7,6 +7,7 @@ mod common;
 use shellindent_theory::asymptotics::Constants;
 use shellindent_theory::bending::{linear_stiffness, BendingShell};
 use shellindent_theory::membrane::MembraneShell;
+use shellindent_theory::model::{Model, ModelSolution};
 use shellindent_theory::tension_field::TensionField;
 
 #[test]
@@ -14,7 +15,9 @@ fn bending_branch_matches_direct_solves_between_the_nodes() {
     let m = common::model();
     // τ = 52.5 lies between the tables at ln τ = 3.75 and 4.0; the depths between nodes.
     let tau = 52.5;
-    let shell = BendingShell::new(tau, 0.3).expect("valid");
+    let shell = BendingShell::new(tau, 0.3)
+        .and_then(|s| s.with_tol(1e-9))
+        .expect("valid");
     let mut prev = None;
     let mut worst: f64 = 0.0;
     for delta in [0.0137, 0.31, 1.7, 2.45] {
@@ -22,7 +25,7 @@ fn bending_branch_matches_direct_solves_between_the_nodes() {
             .solve_depth(delta, prev.as_ref(), 1e-9)
             .expect("solves");
         let k = m.stiffness(delta.ln(), Some(tau.ln())).expect("in range");
-        let rel = (k.y.exp() / (s.force / delta) - 1.0).abs();
+        let rel = (k.y.exp() / (s.force() / delta) - 1.0).abs();
         worst = worst.max(rel);
         prev = Some(s);
     }
@@ -42,7 +45,7 @@ fn wrinkled_and_membrane_branches_match_direct_solves() {
     for delta in [3.1, 17.3, 240.0] {
         let s = tf.solve_depth(delta, prev.as_ref()).expect("solves");
         let k = m.stiffness(delta.ln(), None).expect("in range");
-        let rel = (k.y.exp() / (s.force / delta) - 1.0).abs();
+        let rel = (k.y.exp() / (s.force() / delta) - 1.0).abs();
         assert!(rel < 2e-5, "tension field at Δ = {delta}: {rel:.3e}");
         prev = Some(s);
     }
@@ -50,7 +53,7 @@ fn wrinkled_and_membrane_branches_match_direct_solves() {
     for delta in [0.37, 1.9] {
         let s = mb.solve_depth(delta, None).expect("solves");
         let k = m.stiffness(delta.ln(), None).expect("in range");
-        let rel = (k.y.exp() / (s.force / delta) - 1.0).abs();
+        let rel = (k.y.exp() / (s.force() / delta) - 1.0).abs();
         assert!(rel < 2e-5, "membrane at Δ = {delta}: {rel:.3e}");
     }
 }

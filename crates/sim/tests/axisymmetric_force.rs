@@ -3,11 +3,10 @@
 //! Δ < 2.4 at τ = 52.5 (the paper's shell: E = 70 GPa, ν = 0.3, R = 1 m, t = 0.3 mm,
 //! p = 0.1 MPa), computed in the same run.
 
-mod common;
-
 use shellindent_sim::config::{EdgeCondition, SimConfig};
+use shellindent_sim::run::run;
 use shellindent_theory::bending::BendingShell;
-use shellindent_theory::{Scales, Shell};
+use shellindent_theory::{Model, Scales, Shell};
 
 #[test]
 fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
@@ -38,14 +37,16 @@ fn force_follows_the_axisymmetric_model_with_bending_below_the_onset() {
     let delta_max = 2.2;
     cfg.indent.depth = scales.depth_to_si(delta_max);
     cfg.indent.steps = 4;
-    let res = common::quiet(&cfg);
-    let theory = BendingShell::new(tau, s.poisson).expect("valid");
+    let res = run(&cfg, None, &mut |_| {}).expect("run succeeds");
+    let theory = BendingShell::new(tau, s.poisson)
+        .and_then(|b| b.with_tol(1e-8))
+        .expect("valid");
     let mut prev = None;
     let mut worst: f64 = 0.0;
     for st in res.steps.iter().filter(|st| st.depth > 0.0) {
         let delta = scales.depth_to_dimensionless(st.depth);
         let th = theory
-            .solve_depth(delta, prev.as_ref(), 1e-8)
+            .solve_depth(delta, prev.as_ref())
             .expect("theory converges");
         let f_theory = scales.force_to_si(th.force);
         let rel = st.force / f_theory - 1.0;

@@ -270,7 +270,7 @@ pub fn run(a: FitArgs) -> Result<()> {
 /// Data (markers), fit (line), the onset of wrinkling (dashed) and, in an inset, the
 /// residuals against depth.
 fn plot(f: &Fit, path: &std::path::Path) -> Result<()> {
-    use crate::figure::{
+    use shellindent_figure::{
         write_png, write_svg, Axis, Figure, Inset, MarkerShape, Placement, Series, Style,
     };
     let data: Vec<(f64, f64)> = f.points.iter().map(|q| (q.depth, q.force)).collect();
