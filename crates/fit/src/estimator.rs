@@ -593,7 +593,7 @@ fn profile(
                     break;
                 }
             }
-            step *= 2.0;
+            step *= 1.6;
         }
         let Some(mut hi) = outer else { return Ok(None) };
         let mut lo = inner.0;

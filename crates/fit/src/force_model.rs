@@ -86,7 +86,7 @@ const BEND_N: usize = 43; // up to ln Δ = 1.49, Δ = 4.4 > 4
 const TAU_H: f64 = 0.25;
 /// The τ range of the bending model tables.
 pub const TAU_MIN: f64 = 4.5;
-pub const TAU_MAX: f64 = 2000.0;
+pub const TAU_MAX: f64 = 1000.0;
 /// Membrane table: Δ from 0.05 to Δ_c, 0.1 in ln Δ (the last node at Δ_c).
 const MEMB_DMIN: f64 = 0.05;
 const MEMB_H: f64 = 0.1;

@@ -34,6 +34,9 @@ pub struct Options {
     /// less than `xtol` (absolute: the unknowns are logarithms or scaled).
     pub ftol: f64,
     pub xtol: f64,
+    /// The largest change of any unknown in one step (a trust region in the log unknowns:
+    /// it keeps trial steps near the data, where the model's tables are).
+    pub max_step: f64,
 }
 
 impl Default for Options {
@@ -42,6 +45,7 @@ impl Default for Options {
             max_iterations: 200,
             ftol: 1e-14,
             xtol: 1e-11,
+            max_step: 0.5,
         }
     }
 }

@@ -21,9 +21,7 @@ fn bending_branch_matches_direct_solves_between_the_nodes() {
     let mut prev = None;
     let mut worst: f64 = 0.0;
     for delta in [0.0137, 0.31, 1.7, 2.45] {
-        let s = shell
-            .solve_depth(delta, prev.as_ref(), 1e-9)
-            .expect("solves");
+        let s = shell.solve_depth(delta, prev.as_ref()).expect("solves");
         let k = m.stiffness(delta.ln(), Some(tau.ln())).expect("in range");
         let rel = (k.y.exp() / (s.force() / delta) - 1.0).abs();
         worst = worst.max(rel);
