@@ -67,7 +67,7 @@ enum Command {
     /// resumes at its last converged load step.
     Simulate(commands::simulate::SimulateArgs),
     /// Fit a measured force–depth curve for the pressure p and the stretching stiffness Et.
-    Fit(commands::fit::FitArgs),
+    Fit(Box<commands::fit::FitArgs>),
 }
 
 /// A clap error as one line: its first paragraph (the message and, where clap lists them
@@ -95,7 +95,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Paper(a) => commands::paper::run(a),
         Command::Curve(a) => commands::curve::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
-        Command::Fit(a) => commands::fit::run(a),
+        Command::Fit(a) => commands::fit::run(*a),
     }
 }
 

@@ -279,7 +279,7 @@ pub fn check_input(curve: &Curve, setup: &Setup) -> Result<(), FitError> {
         .map(|d| d - setup.offset)
         .filter(|&s| s > 0.0)
         .fold(f64::INFINITY, f64::min);
-    if !(shallowest < 0.2 * r) {
+    if shallowest.is_nan() || shallowest >= 0.2 * r {
         return Err(FitError::Input(format!(
             "every depth lies outside the shallow-shell theory (the shallowest, {shallowest:.4e} m, is not ≪ R = {r} m; it needs δ < 0.2 R)"
         )));
@@ -392,7 +392,8 @@ pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitE
         .map_err(|e| FitError::Theory(TheoryFailure(e)))?;
     let all_linear = regimes.iter().all(|r| *r == Regime::Linear);
     if (setup.fit_pressure && setup.fit_stretching && all_linear && setup.thickness.is_some())
-        || !(lam_min > 1e-9)
+        || lam_min.is_nan()
+        || lam_min <= 1e-9
     {
         let k_si = (0..n).map(|i| curve.force[i] * curve.depth[i]).sum::<f64>()
             / curve.depth.iter().map(|d| d * d).sum::<f64>();

@@ -214,7 +214,7 @@ impl ForceModel {
     /// Make sure the bending tables for τ in [lo, hi] exist (computing them if needed).
     pub fn prepare(&self, lo: f64, hi: f64) -> Result<(), TheoryFailure> {
         let (lo, hi) = (lo.max(TAU_MIN), hi.min(TAU_MAX));
-        if !(lo <= hi) {
+        if lo.is_nan() || hi.is_nan() || lo > hi {
             return Ok(());
         }
         let (a, b) = (stencil_start(lo.ln()), stencil_start(hi.ln()) + 3);

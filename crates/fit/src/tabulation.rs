@@ -180,9 +180,9 @@ pub fn lagrange4(t: f64) -> ([f64; 4], [f64; 4]) {
             }
         }
         let mut prod = 1.0;
-        for k in 0..4 {
+        for (k, &xk) in nodes.iter().enumerate() {
             if k != i {
-                prod *= t - nodes[k];
+                prod *= t - xk;
             }
         }
         let mut dsum = 0.0;
@@ -191,9 +191,9 @@ pub fn lagrange4(t: f64) -> ([f64; 4], [f64; 4]) {
                 continue;
             }
             let mut p = 1.0;
-            for k in 0..4 {
+            for (k, &xk) in nodes.iter().enumerate() {
                 if k != i && k != m {
-                    p *= t - nodes[k];
+                    p *= t - xk;
                 }
             }
             dsum += p;

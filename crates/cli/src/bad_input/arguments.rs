@@ -247,7 +247,8 @@ fn check_accepted(cli: &Cli) -> Result<(), TestCaseError> {
             }
             prop_assert!(a.poisson > -1.0 && a.poisson < 0.5);
         }
-        Command::Constants(_) | Command::Paper(_) | Command::Simulate(_) => {}
+        // `fit` checks its values when it runs (one-line refusals: tests/fit_program.rs).
+        Command::Constants(_) | Command::Paper(_) | Command::Simulate(_) | Command::Fit(_) => {}
     }
     Ok(())
 }
