@@ -214,3 +214,61 @@ fn csv_output_has_data_fit_residuals_and_regime() {
     assert_eq!(lines.count(), 10);
     assert!(s.contains("wrinkled") && s.contains("axisymmetric"), "{s}");
 }
+
+/// The 3D simulator's curve (`shellindent simulate bench/fit/simulate_tau52_wrinkled.toml`,
+/// the paper's shell, τ = 52.5, δ to 38 mm = Δ 8; committed as
+/// bench/fit/simulate_tau52_wrinkled.force.csv): an independent model. p within 5 % and Et
+/// within 10 % of the simulated shell's in the membrane limit (no --thickness); measured
+/// +4.34 % and +0.53 %. With --thickness (τ from p, Et): +5.16 % and −9.0 %, p just outside,
+/// biased by the model's onset (Δ_j = 2.52; the simulated shell wrinkles near Δ = 3.7) and by
+/// the τ = ∞ tension field (issue-13 note); asserted at the measured values + 1 %.
+#[test]
+fn the_simulated_wrinkled_shell_gives_p_and_et() {
+    let raw = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../bench/fit/simulate_tau52_wrinkled.force.csv"),
+    )
+    .expect("committed simulation");
+    // Step 0 is the inflated state (δ = 0, f = −6e-9 N of round-off): not a contact point.
+    let text: String = raw
+        .lines()
+        .enumerate()
+        .filter(|(i, _)| *i != 1)
+        .map(|(_, l)| format!("{l}\n"))
+        .collect();
+    let p = scratch("sim52.csv", &text);
+    let args = [
+        "--depth-column",
+        "depth",
+        "--force-column",
+        "force",
+        "--depth-unit",
+        "m",
+        "--force-unit",
+        "N",
+        "--radius",
+        "1",
+        "--json",
+    ];
+    for (extra, p_tol, e_tol) in [
+        (&[][..], 0.05, 0.10),
+        (&["--thickness", "3e-4"][..], 0.062, 0.10),
+    ] {
+        let mut a = args.to_vec();
+        a.extend_from_slice(extra);
+        let out = fit(&p, &a);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        let pr = v["fit"]["pressure"].as_f64().expect("p") / 1e5 - 1.0;
+        let y = v["fit"]["stretching"].as_f64().expect("Et") / (70e9 * 3e-4) - 1.0;
+        println!("{extra:?}: p {pr:+.4}, Et {y:+.4}");
+        assert!(
+            pr.abs() < p_tol && y.abs() < e_tol,
+            "{extra:?}: p {pr:+.4}, Et {y:+.4}"
+        );
+    }
+}
