@@ -5,7 +5,9 @@ pub mod constants;
 pub mod curve;
 pub mod fit;
 pub mod paper;
+pub mod paper_sim;
 pub mod simulate;
+pub mod simulate_tables;
 pub mod tension_field;
 pub mod wrinkles;
 
