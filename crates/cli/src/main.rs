@@ -69,6 +69,8 @@ enum Command {
     /// Linear stability of the indented shell with bending: the neutral curve Δ_n(m; τ),
     /// the onset of wrinkling Δ_c(τ) and the wrinkle number m_c(τ) (ours, beyond the paper).
     Stability(commands::stability::StabilityArgs),
+    /// Fit a measured force–depth curve for the pressure p and the stretching stiffness Et.
+    Fit(Box<commands::fit::FitArgs>),
 }
 
 /// A clap error as one line: its first paragraph (the message and, where clap lists them
@@ -97,6 +99,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Curve(a) => commands::curve::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Stability(a) => commands::stability::run(a),
+        Command::Fit(a) => commands::fit::run(*a),
     }
 }
 

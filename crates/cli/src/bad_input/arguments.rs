@@ -247,11 +247,13 @@ fn check_accepted(cli: &Cli) -> Result<(), TestCaseError> {
             }
             prop_assert!(a.poisson > -1.0 && a.poisson < 0.5);
         }
-        // `stability --tau` is parsed and range-checked by the command itself
+        // `stability --tau` is parsed and range-checked by the command itself; `fit` checks
+        // its values when it runs (one-line refusals: tests/fit_program.rs)
         Command::Constants(_)
         | Command::Paper(_)
         | Command::Simulate(_)
-        | Command::Stability(_) => {}
+        | Command::Stability(_)
+        | Command::Fit(_) => {}
     }
     Ok(())
 }
