@@ -31,6 +31,7 @@ fn main() {
     );
     let res = run(&cfg, None, &mut |p| match p {
         Progress::Setup { nodes, dofs } => println!("# nodes {nodes}, dofs {dofs}"),
+        Progress::Solve { .. } => {}
         Progress::Step {
             result: r,
             model,

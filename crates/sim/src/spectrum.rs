@@ -132,7 +132,9 @@ pub fn dominant_m(spectra: &[RingSpectrum]) -> Option<(usize, f64)> {
     }
     let total: f64 = power.iter().skip(1).sum();
     // round-off of an axisymmetric field is no wrinkle
-    if !(total > 1e-20 * power[0]) || !total.is_finite() {
+    if total.partial_cmp(&(1e-20 * power[0])) != Some(std::cmp::Ordering::Greater)
+        || !total.is_finite()
+    {
         return None;
     }
     let (m, p) = power
