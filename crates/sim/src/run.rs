@@ -59,12 +59,22 @@ impl StepResult {
     /// of the branch: reached by branch switching, or an azimuthal envelope above 10⁻³ of
     /// the thickness that grew more than 5 times faster than the depth (the asymmetry that
     /// the ring mesh imprints on an axisymmetric state grows in proportion to the depth).
+    ///
+    /// Also when the dominant number of the deflection jumped to the number of the previous
+    /// state's lowest mode while the envelope grew more than twice as fast as the depth (the
+    /// mesh's imprint has its own m; measured on a 5 mm ring mesh of the paper's shell: the
+    /// imprint is m = 5 at 3e-5 m, the first wrinkled state m = 10 at 1.5e-4 m).
     pub fn left_branch(&self, prev: &StepResult, thickness: f64) -> bool {
         let noise = prev.wrinkle_amplitude * self.depth / prev.depth.max(f64::MIN_POSITIVE);
+        let critical = prev.stability.as_ref().and_then(|s| s.mode_m);
+        let jumped = self.wrinkle_m.is_some()
+            && self.wrinkle_m != prev.wrinkle_m
+            && self.wrinkle_m == critical
+            && self.wrinkle_amplitude > 2.0 * noise;
         self.switched
             || (self.wrinkle_m.is_some()
                 && self.wrinkle_amplitude > 1e-3 * thickness
-                && self.wrinkle_amplitude > 5.0 * noise)
+                && (self.wrinkle_amplitude > 5.0 * noise || jumped))
     }
 }
 
@@ -601,8 +611,15 @@ pub fn run(
                 follow_saddle: sc.track && onset_found.is_none(),
                 ..opts
             };
+            let predictor = follow.follow_saddle.then(|| xt.clone());
             let mut st = newton.solve(&model, &mut xt, &follow);
             solves += 1;
+            if let (false, Some(p)) = (st.status.is_success(), predictor) {
+                // the pure Newton steps diverged (far from any equilibrium): descend instead
+                xt = p;
+                st = newton.solve(&model, &mut xt, &opts);
+                solves += 1;
+            }
             let mut report = |kind, stats, lowest| {
                 observer(Progress::Solve {
                     step: k,
