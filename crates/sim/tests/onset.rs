@@ -31,9 +31,13 @@ fn scales(cfg: &SimConfig) -> Scales {
     .expect("physical")
 }
 
-/// A coarse cap of the paper's shell (r ≤ 0.16 m, h = 8 mm in r < 10 cm: about 6 elements
+/// A coarse cap of the paper's shell (r ≤ 0.16 m, h = 8 mm in r < 10 cm: about 4 elements
 /// per wavelength of the m ≈ 10 wrinkles at r ≈ 5 cm), two load steps to Δ = 4.4.
+/// Ignored: minutes (76 s of CPU were not enough on the loaded 2-core machine); the fast
+/// tests of its parts are `modes::tests`, `spectrum::tests`, `stability::tests`.
+/// `cargo test -p shellindent-sim --release --test onset -- --ignored --nocapture`
 #[test]
+#[ignore]
 fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
     let mut cfg = SimConfig::default();
     cfg.mesh.cap_angle = 0.16;
