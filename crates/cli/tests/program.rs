@@ -206,6 +206,17 @@ fn simulate_rejects_bad_configurations_in_one_line() {
         ),
         ("angle.toml", "[mesh]\ncap_angle = 4.0\n", "mesh.cap_angle"),
         ("young.toml", "[shell]\nyoung = -1.0\n", "shell.young"),
+        (
+            "imperfection.toml",
+            "[imperfection]\namplitude = 1.0\n",
+            "imperfection.amplitude",
+        ),
+        ("mode.toml", "[imperfection]\nm = 9999\n", "imperfection.m"),
+        (
+            "wavelength.toml",
+            "[mesh]\nwavelength_elements = 2.0\n",
+            "mesh.wavelength_elements",
+        ),
     ];
     for (name, body, needle) in cases {
         let p = dir.join(name);
@@ -269,9 +280,41 @@ fn simulate_writes_its_outputs_and_resumes() {
         "F = {} vs {f_theory}",
         last[2]
     );
+    // one wrinkles.csv row per load step, 0 to 4, and each step's profile
+    let rows = |d: &std::path::Path| -> Vec<String> {
+        std::fs::read_to_string(d.join("wrinkles.csv"))
+            .expect("wrinkles.csv")
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap_or("").to_string())
+            .collect()
+    };
+    assert_eq!(rows(&dir), ["0", "1", "2", "3", "4"]);
+    assert!(dir.join("profile_0004.csv").exists() && dir.join("spectrum_0004.csv").exists());
     let again = run(&["simulate", cfg, "--out", dir.to_str().expect("utf-8")]);
     assert!(again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("resuming after load step 4"));
+    assert_eq!(
+        rows(&dir),
+        ["0", "1", "2", "3", "4"],
+        "resumed run: no row twice"
+    );
+    // the paper's figures from this run: force points only, and a note that it never wrinkled
+    let paper = dir.join("paper");
+    let out = run(&[
+        "paper",
+        "--sim",
+        dir.to_str().expect("utf-8"),
+        "--out",
+        paper.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("never wrinkled"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -31,9 +31,9 @@ fn scales(cfg: &SimConfig) -> Scales {
     .expect("physical")
 }
 
-/// A coarse cap of the paper's shell (r ≤ 0.16 m, h = 8 mm in r < 10 cm: about 4 elements
+/// A coarse cap of the paper's shell (r ≤ 0.16 m, h = 6 mm in r < 10 cm: about 5 elements
 /// per wavelength of the m ≈ 10 wrinkles at r ≈ 5 cm), two load steps to Δ = 4.4.
-/// Ignored: minutes (76 s of CPU were not enough on the loaded 2-core machine); the fast
+/// Ignored: minutes on the loaded 2-core machine; the fast
 /// tests of its parts are `modes::tests`, `spectrum::tests`, `stability::tests`.
 /// `cargo test -p shellindent-sim --release --test onset -- --ignored --nocapture`
 #[test]
@@ -41,7 +41,7 @@ fn scales(cfg: &SimConfig) -> Scales {
 fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
     let mut cfg = SimConfig::default();
     cfg.mesh.cap_angle = 0.16;
-    cfg.mesh.h_min = 8e-3;
+    cfg.mesh.h_min = 6e-3;
     cfg.mesh.r_fine = 0.1;
     cfg.mesh.h_max = 1.5e-2;
     let sc = scales(&cfg);
@@ -49,6 +49,19 @@ fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
     cfg.indent.steps = 2;
     cfg.stability.onset_resolution = 0.05;
     let res = run(&cfg, None, &mut |_| {}).unwrap_or_else(|e| panic!("run: {e}"));
+    for s in &res.steps {
+        println!(
+            "Δ = {:.4}: {:?}, stable {}, λ₁ = {:?}, lowest mode m = {:?}, state m = {:?}, envelope {:.3e} m, switched {}",
+            sc.depth_to_dimensionless(s.depth),
+            s.stats.status,
+            s.stats.stable,
+            s.stability.as_ref().map(|st| st.lowest()),
+            s.stability.as_ref().and_then(|st| st.mode_m),
+            s.wrinkle_m,
+            s.wrinkle_amplitude,
+            s.switched
+        );
+    }
     let onset = res.onset.clone().expect("the path crosses the onset");
     let dc = sc.depth_to_dimensionless(onset.depth);
     let hoop = BendingShell::new(sc.tau, 0.3)
