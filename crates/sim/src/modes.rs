@@ -365,8 +365,10 @@ mod tests {
             m.assemble(&state, &mut g, &mut h);
             let dense = dense_eigenvalues(&m, &h, &metric);
             let mut fact = Factorizer::new(&m).expect("symbolic");
+            // the lowest pair to 1e-14, the others to 1e-7 (residual; eigenvalues to ~1e-14)
             let opts = EigenOptions {
                 count: 5,
+                tol: 1e-14,
                 ..Default::default()
             };
             let ep = lowest_eigenpairs(&m, &mut fact, &h, &metric, &opts).expect("lanczos");
