@@ -2,7 +2,8 @@
 """scipy.integrate.solve_bvp peers of the two model sweeps of
 `crates/theory/examples/sweeps.rs`, on the SAME formulation as shellindent-theory.
 
-    python3 bench/sweeps_scipy.py [--repeat R] [--out FILE] [--only axisym|tension_field]
+    python3 bench/sweeps_scipy.py [--tol TOL] [--repeat R] [--out FILE] [--only axisym|tension_field]
+    python3 bench/sweeps_scipy.py [--tol TOL] --reference
 
 Prints one JSON line per model, `{"model", "points", "median_s", "repeats", "failed"}`,
 and with `--out` writes the forces of the last run,
@@ -142,8 +143,9 @@ def solve(fun, bc, x, y, p, S):
     return sol
 
 
-def coarsened_mesh(sol, tol=TOL):
+def coarsened_mesh(sol, tol=None):
     """shellindent-bvp's `Solution::coarsened_mesh` on solve_bvp's rms_residuals."""
+    tol = TOL if tol is None else tol
     x = list(sol.x)
     r = list(sol.rms_residuals)
     while True:
@@ -497,14 +499,18 @@ def tf_sweep(deltas):
 
 # ---------------------------------------------------------------- benchmark
 def main():
+    global TOL
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--out")
     ap.add_argument("--only", choices=["axisym", "tension_field"])
+    ap.add_argument("--tol", type=float, default=1e-6,
+                    help="solve_bvp's tol and bc_tol (default %(default)s)")
     ap.add_argument("--reference", action="store_true",
                     help="solve at the depths of bench/REFERENCE.md (by continuation) and "
                          "print the relative differences to its values, instead of timing")
     args = ap.parse_args()
+    TOL = args.tol
     if args.reference:
         return reference()
     rows = {}

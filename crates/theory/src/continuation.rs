@@ -10,7 +10,8 @@
 //!   ([`TheoryError::OutOfRange`]) is returned at once: no smaller step can cure it. The
 //!   models call it inside `solve` when a direct solve from the guess fails.
 //! - [`sweep`] solves at a list of depths in the given order, each solution the guess of the
-//!   next (so each depth may itself be reached by a [`march`]). **Failure policy:** the first
+//!   next (so each depth may itself be reached by a [`march`]), the last two handed to
+//!   [`Model::solve_depth_after`] for a secant predictor. **Failure policy:** the first
 //!   depth that still fails ends the sweep; the solutions so far and that depth's error are
 //!   returned ([`Sweep`]).
 
@@ -110,8 +111,14 @@ pub fn sweep_from<M: Model>(
 ) -> Sweep<M::Solution> {
     let mut solutions: Vec<M::Solution> = Vec::with_capacity(deltas.len());
     for (i, &d) in deltas.iter().enumerate() {
-        let guess = solutions.last().or(start);
-        match model.solve_depth(d, guess) {
+        let n = solutions.len();
+        let solved = match (n, start) {
+            (0, None) => model.solve_depth(d, None),
+            (0, Some(s)) => model.solve_depth_after(d, s, None),
+            (1, _) => model.solve_depth_after(d, &solutions[0], start),
+            _ => model.solve_depth_after(d, &solutions[n - 1], Some(&solutions[n - 2])),
+        };
+        match solved {
             Ok(s) => {
                 observe(i, &s);
                 solutions.push(s);

@@ -176,6 +176,14 @@ impl CurveSolver {
         })
     }
 
+    /// The same models solved to the relative tolerance `tol` ∈ [1e-12, 1e-2] (the onset
+    /// keeps its own, 1e-8).
+    pub fn with_tol(mut self, tol: f64) -> Result<Self, TheoryError> {
+        self.bending = self.bending.with_tol(tol)?;
+        self.tension_field.tol = tol;
+        Ok(self)
+    }
+
     /// Use another onset of wrinkling for the regimes (the hook for the linear-stability
     /// onset of issue 12, which lies above the hoop-stress one).
     pub fn with_onset(mut self, onset: WrinklingOnset) -> Self {
@@ -325,7 +333,17 @@ pub fn force_curve(
     depths: &[f64],
     observe: impl FnMut(usize),
 ) -> Result<ForceCurve, TheoryError> {
-    let solver = CurveSolver::new(scales.tau, scales.shell.poisson)?;
+    force_curve_to(scales, depths, 1e-6, observe)
+}
+
+/// [`force_curve`] with the models solved to the relative tolerance `tol` ∈ [1e-12, 1e-2].
+pub fn force_curve_to(
+    scales: &Scales,
+    depths: &[f64],
+    tol: f64,
+    observe: impl FnMut(usize),
+) -> Result<ForceCurve, TheoryError> {
+    let solver = CurveSolver::new(scales.tau, scales.shell.poisson)?.with_tol(tol)?;
     let deltas: Vec<f64> = depths
         .iter()
         .map(|&d| scales.depth_to_dimensionless(d))

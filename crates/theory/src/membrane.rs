@@ -357,6 +357,42 @@ impl MembraneShell {
         })
     }
 
+    /// The secant predictor at depth Δ from the last two solutions of a sweep: the state
+    /// and F extrapolated linearly in Δ through `prev` and `older`, on the mesh of `prev`
+    /// (coarsened where its residual allows, extended to the new truncation radius).
+    /// `None` when the step is more than twice the last one (the extrapolation would not
+    /// be better than [`Self::warm_guess`]).
+    fn secant_guess(
+        &self,
+        prev: &MembraneSolution,
+        older: &MembraneSolution,
+        delta: f64,
+        rho_inf: f64,
+    ) -> Option<Guess> {
+        let r = (delta - prev.delta) / (prev.delta - older.delta);
+        if !(r.is_finite() && r.abs() <= 2.0) {
+            return None;
+        }
+        let t_inf = rho_inf.powf(2.0 / 3.0);
+        let (end_p, end_o) = (
+            prev.bvp.x[prev.bvp.x.len() - 1],
+            older.bvp.x[older.bvp.x.len() - 1],
+        );
+        let x_prev = prev.bvp.coarsened_mesh(self.tol);
+        Some(
+            Guess {
+                x: extend_mesh(&x_prev, t_inf),
+                y: vec![],
+                p: vec![prev.force + r * (prev.force - older.force)],
+            }
+            .filled(|t| {
+                let a = prev.bvp.eval(t.min(end_p));
+                let b = older.bvp.eval(t.min(end_o));
+                a.iter().zip(&b).map(|(a, b)| a + r * (a - b)).collect()
+            }),
+        )
+    }
+
     /// Δ_c, ρ_c and F_c, with Δ found to `xtol` (default use: 1e-9) by Brent's method on
     /// `[2.2, 2.9]` (the paper's 2.52 lies inside).
     pub fn onset(&self, xtol: f64) -> Result<Onset<MembraneSolution>, TheoryError> {
@@ -444,6 +480,28 @@ impl Model for MembraneShell {
                 .unwrap_or(force / 2.0),
         };
         self.solve_control(control, delta_est, previous)
+    }
+
+    /// The secant predictor ([`MembraneShell::secant_guess`]) first; if Newton fails from
+    /// it, [`Model::solve`] from `prev`.
+    fn solve_depth_after(
+        &self,
+        delta: f64,
+        prev: &MembraneSolution,
+        older: Option<&MembraneSolution>,
+    ) -> Result<MembraneSolution, TheoryError> {
+        let control = Control::Depth(delta);
+        control.check()?;
+        check_poisson(self.nu)?;
+        if let Some(o) = older {
+            let rho_inf = self.truncation(delta);
+            if let Some(g) = self.secant_guess(prev, o, delta, rho_inf) {
+                if let Ok(s) = self.solve_with(control, rho_inf, g) {
+                    return Ok(s);
+                }
+            }
+        }
+        self.solve(control, Some(prev))
     }
 }
 

@@ -137,6 +137,21 @@ pub trait Model {
         self.solve(Control::Force(force), guess)
     }
 
+    /// Solve at depth Δ by continuation from the last two solutions of a sweep, `prev` (the
+    /// nearer) and `older` (the one before it, when there is one). A model with a secant
+    /// predictor extrapolates the state linearly in Δ through both (second-order accurate
+    /// in the step, where the guess from `prev` alone is first-order), which saves Newton
+    /// iterations; the default uses `prev` alone.
+    fn solve_depth_after(
+        &self,
+        delta: f64,
+        prev: &Self::Solution,
+        older: Option<&Self::Solution>,
+    ) -> Result<Self::Solution, TheoryError> {
+        let _ = older;
+        self.solve_depth(delta, Some(prev))
+    }
+
     /// Solve at each depth in turn by continuation, with the one failure policy of
     /// [`crate::continuation::sweep`].
     fn sweep(&self, deltas: &[f64]) -> crate::continuation::Sweep<Self::Solution>

@@ -40,6 +40,8 @@ pub struct AxisymArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub profile: Option<std::path::PathBuf>,
     #[command(flatten)]
+    pub accuracy: super::ToleranceArgs,
+    #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
 
@@ -85,6 +87,7 @@ fn solve_and_print<M: Model>(
 
 pub fn run(a: AxisymArgs) -> Result<()> {
     let format = a.output.format();
+    let tol = a.accuracy.tol()?;
     if !(a.nu > -1.0 && a.nu < 0.5) {
         bail!(
             "--nu = {} is out of range: Poisson's ratio must lie in (-1, 0.5)",
@@ -105,10 +108,19 @@ pub fn run(a: AxisymArgs) -> Result<()> {
         bail!("--profile goes with --delta or --sweep, not --onset");
     }
     if let Some(tau) = a.tau {
-        return bending(tau, a.nu, &deltas, a.onset, format, a.profile.as_deref());
+        return bending(
+            tau,
+            a.nu,
+            tol,
+            &deltas,
+            a.onset,
+            format,
+            a.profile.as_deref(),
+        );
     }
     let model = MembraneShell {
         nu: a.nu,
+        tol,
         ..MembraneShell::default()
     };
     if a.onset {
@@ -140,18 +152,20 @@ pub fn run(a: AxisymArgs) -> Result<()> {
 pub fn bending(
     tau: f64,
     nu: f64,
+    tol: f64,
     deltas: &[f64],
     onset: bool,
     format: Format,
     profile: Option<&std::path::Path>,
 ) -> Result<()> {
-    let model = BendingShell::new(tau, nu)?;
+    let model = BendingShell::new(tau, nu)?.with_tol(tol)?;
     let note = format!(
         "with bending, τ = {tau}; linear stiffness F/Δ = {:.6} (small Δ)",
         linear_stiffness(tau)
     );
     if onset {
-        let o = model.with_tol(1e-8)?.onset(1e-10)?;
+        // The onset is searched on solutions at least as accurate as 1e-8 (Δ_c to 1e-10).
+        let o = model.with_tol(tol.min(1e-8))?.onset(1e-10)?;
         let rec = record(vec![
             ("delta_c", num(o.delta_c)),
             ("rho_c", num(o.rho_c)),

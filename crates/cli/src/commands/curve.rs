@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::{json, Map, Value};
 use shellindent_figure::{write_png, write_svg, Axis, Figure, Marker, Series, Style};
-use shellindent_theory::curve::force_curve;
+use shellindent_theory::curve::force_curve_to;
 use shellindent_theory::{Scales, Shell};
 use std::path::PathBuf;
 
@@ -78,6 +78,8 @@ pub struct CurveArgs {
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     #[command(flatten)]
+    pub accuracy: super::ToleranceArgs,
+    #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
 
@@ -92,6 +94,7 @@ const UNITS: &[(&str, &str)] = &[
 
 pub fn run(a: CurveArgs) -> Result<()> {
     let format = a.output.format();
+    let tol = a.accuracy.tol()?;
     let scales = Scales::new(Shell {
         young: a.young,
         thickness: a.thickness,
@@ -130,7 +133,7 @@ pub fn run(a: CurveArgs) -> Result<()> {
     }
     let tau = scales.tau;
     let progress = Progress::new("curve", depths.len());
-    let curve = force_curve(&scales, &depths, |done| progress.tick(done))?;
+    let curve = force_curve_to(&scales, &depths, tol, |done| progress.tick(done))?;
     let (k_lin, delta_c) = (curve.linear_stiffness, curve.onset.delta_c);
     let warnings = curve.warnings.clone();
     let records: Vec<Map<String, Value>> = curve

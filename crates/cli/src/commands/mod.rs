@@ -50,3 +50,36 @@ pub fn solver_stats(stats: &shellindent_bvp::Stats) -> Value {
         "max_bc_residual": num(stats.max_bc_residual),
     })
 }
+
+/// The one accuracy knob of every command that solves a model (`--tol`).
+///
+/// Its meaning: the relative tolerance of the collocation solver, the RMS residual of the
+/// differential equations relative to the solution, and the boundary residual. What a user
+/// asks for is the accuracy of F, L_I and L_O: measured against the independent references
+/// of bench/REFERENCE.md (`crates/cli/tests/range.rs`), these are right to about `tol/100`
+/// or better relative, so the default 1e-6 gives F to 1e-8 relative.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct ToleranceArgs {
+    /// Relative tolerance of the solver, in [1e-12, 1e-2]: the collocation residual relative
+    /// to the solution. F, L_I and L_O come out right to about tol/100 relative (the default
+    /// 1e-6 gives F to 1e-8 or better).
+    #[arg(long, default_value_t = DEFAULT_TOL, value_name = "TOL")]
+    pub tol: f64,
+}
+
+/// The default `--tol`.
+pub const DEFAULT_TOL: f64 = 1e-6;
+
+impl ToleranceArgs {
+    /// The tolerance, checked to lie in [1e-12, 1e-2].
+    pub fn tol(&self) -> anyhow::Result<f64> {
+        let t = self.tol;
+        if t.is_finite() && (1e-12..=1e-2).contains(&t) {
+            Ok(t)
+        } else {
+            anyhow::bail!(
+                "--tol = {t} is out of range: the solver tolerance must lie in [1e-12, 1e-2]"
+            )
+        }
+    }
+}

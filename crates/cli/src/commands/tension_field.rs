@@ -23,6 +23,8 @@ pub struct FtArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub profile: Option<std::path::PathBuf>,
     #[command(flatten)]
+    pub accuracy: super::ToleranceArgs,
+    #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
 
@@ -39,6 +41,7 @@ pub fn ft_record(s: &TensionFieldSolution) -> Map<String, Value> {
 
 pub fn run(a: FtArgs) -> Result<()> {
     let format = a.output.format();
+    let tol = a.accuracy.tol()?;
     let Some(deltas) = a.depths.depths()? else {
         bail!("give exactly one of --delta or --sweep (see `shellindent ft --help`)");
     };
@@ -48,7 +51,10 @@ pub fn run(a: FtArgs) -> Result<()> {
             "the shell is not wrinkled at Δ = {d}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {d}` there"
         );
     }
-    let model = TensionField::default();
+    let model = TensionField {
+        tol,
+        ..TensionField::default()
+    };
     let progress = Progress::new("ft", deltas.len());
     let sols = sweep_from(&model, &deltas, None, |i, _| progress.tick(i + 1)).into_result()?;
     let records: Vec<_> = sols.iter().map(ft_record).collect();

@@ -43,11 +43,14 @@ pub struct WrinklesArgs {
     )]
     pub nu: f64,
     #[command(flatten)]
+    pub accuracy: super::ToleranceArgs,
+    #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
 
 pub fn run(a: WrinklesArgs) -> Result<()> {
     let deltas = a.delta.spaced(a.log, "--delta")?;
+    let tol = a.accuracy.tol()?;
     ranges::positive(a.tau, "--tau")?;
     if !(a.nu > -1.0 && a.nu < 0.5) {
         bail!(
@@ -61,7 +64,10 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
             "the shell is not wrinkled at Δ = {d}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {d}` there"
         );
     }
-    let model = TensionField::default();
+    let model = TensionField {
+        tol,
+        ..TensionField::default()
+    };
     let mut records = vec![];
     let mut last: Option<TensionFieldSolution> = None;
     for &delta in &deltas {

@@ -333,6 +333,43 @@ impl TensionField {
         self.finish(delta, rho_inf, g)
     }
 
+    /// The secant predictor at depth Δ from the last two solutions of a sweep: the state
+    /// (in the stacked variable s of both regions, so that the free ends L_I and L_O move
+    /// with it) and p = (F, C, L_I, L_O) extrapolated linearly in Δ through `prev` and
+    /// `older`, on the mesh of `prev` coarsened where its residual allows. `None` when the
+    /// step is more than twice the last one.
+    fn secant_guess(
+        &self,
+        prev: &TensionFieldSolution,
+        older: &TensionFieldSolution,
+        delta: f64,
+    ) -> Option<(f64, Guess)> {
+        let r = (delta - prev.delta) / (prev.delta - older.delta);
+        if !(r.is_finite() && r.abs() <= 2.0) {
+            return None;
+        }
+        let p: Vec<f64> = prev
+            .bvp
+            .p
+            .iter()
+            .zip(&older.bvp.p)
+            .map(|(a, b)| a + r * (a - b))
+            .collect();
+        if !(p[LI] > 0.0 && p[LO] > p[LI] && p[C] > 0.0) {
+            return None;
+        }
+        let rho_inf = p[LO] + self.outer_length;
+        let mut g = Guess::from(&prev.bvp);
+        g.x = prev.bvp.coarsened_mesh(self.tol);
+        g = g.filled(|s| {
+            let a = prev.bvp.eval(s);
+            let b = older.bvp.eval(s);
+            a.iter().zip(&b).map(|(a, b)| a + r * (a - b)).collect()
+        });
+        g.p = p;
+        Some((rho_inf, g))
+    }
+
     /// Solve at depth Δ, from a previous solution (continuation) or from the onset.
     fn solve_at(
         &self,
@@ -396,6 +433,27 @@ impl Model for TensionField {
                 "the tension-field model is solved at a prescribed depth, not at a force (F = {f})"
             ))),
         }
+    }
+
+    /// The secant predictor ([`TensionField::secant_guess`]) first; if Newton fails from
+    /// it (or it is not physical), [`Model::solve`] from `prev`.
+    fn solve_depth_after(
+        &self,
+        delta: f64,
+        prev: &TensionFieldSolution,
+        older: Option<&TensionFieldSolution>,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        Control::Depth(delta).check()?;
+        if let Some(o) = older {
+            if delta > onset_depth()? {
+                if let Some((rho_inf, g)) = self.secant_guess(prev, o, delta) {
+                    if let Ok(s) = self.finish(delta, rho_inf, g) {
+                        return Ok(s);
+                    }
+                }
+            }
+        }
+        self.solve_at(delta, Some(prev))
     }
 }
 

@@ -35,6 +35,8 @@ pub struct PaperArgs {
     /// is fig2, fig3 or fig4 and x, y are in the figure's units.
     #[arg(long, value_name = "FILE")]
     pub sim: Option<PathBuf>,
+    #[command(flatten)]
+    pub accuracy: crate::commands::ToleranceArgs,
 }
 
 fn slug(s: &str) -> String {
@@ -106,11 +108,15 @@ fn simulation_points(a: &PaperArgs) -> Result<Vec<overlay::SimPoint>> {
 pub fn run(a: PaperArgs) -> Result<()> {
     // Check everything we can before any work.
     let sim = simulation_points(&a)?;
+    let tol = a.accuracy.tol()?;
     crate::output::prepare_folder(&a.out)?;
 
     let progress = Progress::new("paper", 6);
     let consts = Constants::compute();
-    let membrane = MembraneShell::default();
+    let membrane = MembraneShell {
+        tol,
+        ..MembraneShell::default()
+    };
     let onset = membrane.onset(1e-10)?;
     progress.tick(1);
     // The axisymmetric membrane shell: F and the compressive annulus.
@@ -127,7 +133,10 @@ pub fn run(a: PaperArgs) -> Result<()> {
     let ft_deltas: Vec<f64> = (0..90)
         .map(|i| dc + 2e-3 * ((1000.0 - dc) / 2e-3f64).powf(i as f64 / 89.0))
         .collect();
-    let ft_model = TensionField::default();
+    let ft_model = TensionField {
+        tol,
+        ..TensionField::default()
+    };
     let ft: Vec<TensionFieldSolution> = ft_model
         .sweep(&ft_deltas)
         .into_iter()
