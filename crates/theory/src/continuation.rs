@@ -59,6 +59,28 @@ pub fn march<S>(
     }
 }
 
+/// [`march`] with a secant predictor: `step(current, older, next_value)` is also handed the
+/// solution reached before `current` (`older` at the start, where one is known), so that it
+/// can extrapolate through both. The step control and failure policy are those of
+/// [`march`].
+pub fn march_secant<S: Clone>(
+    start: S,
+    older: Option<S>,
+    target: f64,
+    max_factor: f64,
+    value: impl Fn(&S) -> f64,
+    mut step: impl FnMut(&S, Option<&S>, f64) -> Result<S, TheoryError>,
+) -> Result<S, TheoryError> {
+    let mut older = older;
+    march(start, target, max_factor, value, |cur, next| {
+        let r = step(cur, older.as_ref(), next);
+        if r.is_ok() {
+            older = Some(cur.clone());
+        }
+        r
+    })
+}
+
 /// The result of a [`sweep`]: the solutions at the depths reached, in order, and the error
 /// at the first depth that failed (the sweep stops there).
 #[derive(Debug, Clone)]

@@ -60,7 +60,7 @@
 //! which hold up to terms of relative size ρ⁻² times a quantity that has decayed like
 //! `e^{−√2 ρ}`: the result does not depend on ρ_∞ (a test doubles it).
 
-use crate::model::{check_poisson, Model, ModelSolution};
+use crate::model::{check_depth, check_poisson, Model, ModelSolution};
 pub use crate::model::{Control, Profiles};
 use crate::onset::{hoop_stress_onset, Bracket, Onset};
 use crate::point_load_core as core;
@@ -407,6 +407,34 @@ impl MembraneShell {
         )
     }
 
+    /// Continuation in depth from `prev` to Δ in steps of at most a factor 1.5, each from
+    /// the secant predictor through the last two states where there are two, else (or if
+    /// Newton fails from it) from [`Self::warm_guess`].
+    fn march_depth(
+        &self,
+        prev: &MembraneSolution,
+        older: Option<&MembraneSolution>,
+        delta: f64,
+    ) -> Result<MembraneSolution, TheoryError> {
+        crate::continuation::march_secant(
+            prev.clone(),
+            older.cloned(),
+            delta,
+            1.5,
+            |s| s.delta,
+            |s, o, d| {
+                let c = Control::Depth(d);
+                let r = self.truncation(d);
+                if let Some(g) = o.and_then(|o| self.secant_guess(s, o, d, r)) {
+                    if let Ok(sol) = self.solve_with(c, r, g) {
+                        return Ok(sol);
+                    }
+                }
+                self.solve_with(c, r, self.warm_guess(s, c, r))
+            },
+        )
+    }
+
     fn solve_control(
         &self,
         control: Control,
@@ -415,9 +443,15 @@ impl MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let rho_inf = self.truncation(delta_est);
         if let Some(prev) = previous {
-            let g = self.warm_guess(prev, control, rho_inf);
-            if let Ok(s) = self.solve_with(control, rho_inf, g) {
-                return Ok(s);
+            let warm = match control {
+                Control::Depth(d) => self.march_depth(prev, None, d),
+                Control::Force(_) => {
+                    let g = self.warm_guess(prev, control, rho_inf);
+                    self.solve_with(control, rho_inf, g)
+                }
+            };
+            if warm.is_ok() {
+                return warm;
             }
         }
         // Continuation in depth from Δ = 0.5.
@@ -431,17 +465,7 @@ impl MembraneShell {
             Control::Depth(d) => d,
             Control::Force(_) => delta_est,
         };
-        let near = crate::continuation::march(
-            first,
-            reach,
-            1.5,
-            |s| s.delta,
-            |s, d| {
-                let c = Control::Depth(d);
-                let r = self.truncation(d);
-                self.solve_with(c, r, self.warm_guess(s, c, r))
-            },
-        )?;
+        let near = self.march_depth(&first, None, reach)?;
         match control {
             Control::Depth(_) => Ok(near),
             Control::Force(_) => {
@@ -473,6 +497,9 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         control.check()?;
         check_poisson(self.nu)?;
+        if let Control::Depth(d) = control {
+            check_depth(d)?;
+        }
         let delta_est = match control {
             Control::Depth(d) => d,
             Control::Force(force) => previous
@@ -482,8 +509,8 @@ impl Model for MembraneShell {
         self.solve_control(control, delta_est, previous)
     }
 
-    /// The secant predictor ([`MembraneShell::secant_guess`]) first; if Newton fails from
-    /// it, [`Model::solve`] from `prev`.
+    /// Continuation from `prev` with the secant predictor through `prev` and `older`
+    /// ([`MembraneShell::secant_guess`]); if that fails, [`Model::solve`] from `prev`.
     fn solve_depth_after(
         &self,
         delta: f64,
@@ -492,16 +519,10 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let control = Control::Depth(delta);
         control.check()?;
+        check_depth(delta)?;
         check_poisson(self.nu)?;
-        if let Some(o) = older {
-            let rho_inf = self.truncation(delta);
-            if let Some(g) = self.secant_guess(prev, o, delta, rho_inf) {
-                if let Ok(s) = self.solve_with(control, rho_inf, g) {
-                    return Ok(s);
-                }
-            }
-        }
-        self.solve(control, Some(prev))
+        self.march_depth(prev, older, delta)
+            .or_else(|_| self.solve(control, Some(prev)))
     }
 }
 

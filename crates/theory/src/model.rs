@@ -73,6 +73,25 @@ pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<(), TheoryErr
     }
 }
 
+/// The deepest indentation the membrane and tension-field models accept, Δ ≤ 10⁴: the
+/// depth to which their solvers are tested (`crates/cli/tests/range.rs`: the membrane sweep
+/// to Δ = 10⁴; the tension field's asymptotes at 10⁴ in `tests/tension_field.rs`). Beyond,
+/// a depth is rejected at once instead of failing after a long continuation.
+pub const MAX_DEPTH: f64 = 1e4;
+
+/// Check that a depth lies in (0, [`MAX_DEPTH`]].
+pub(crate) fn check_depth(delta: f64) -> Result<(), TheoryError> {
+    if delta.is_finite() && delta > 0.0 && delta <= MAX_DEPTH {
+        Ok(())
+    } else {
+        Err(TheoryError::OutOfRange {
+            name: "the indentation depth Δ",
+            value: delta,
+            range: "(0, 1e4]",
+        })
+    }
+}
+
 /// Check Poisson's ratio ν ∈ (−1, 1/2).
 pub(crate) fn check_poisson(nu: f64) -> Result<(), TheoryError> {
     if nu > -1.0 && nu < 0.5 {

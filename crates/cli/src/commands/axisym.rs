@@ -1,6 +1,6 @@
 //! `shellindent axisym`: the axisymmetric shell, membrane (no `--tau`) or with bending.
 
-use super::{num, record, UNITS};
+use super::{check_max_depth, num, record, UNITS};
 use crate::output::{self, Format, Progress};
 use crate::ranges;
 use anyhow::{bail, Result};
@@ -107,7 +107,7 @@ pub fn run(a: AxisymArgs) -> Result<()> {
     if a.profile.is_some() && a.onset {
         bail!("--profile goes with --delta or --sweep, not --onset");
     }
-    if let Some(tau) = a.tau {
+    if let Some(tau) = a.tau.filter(|&t| t <= BENDING_REACH) {
         return bending(
             tau,
             a.nu,
@@ -118,11 +118,30 @@ pub fn run(a: AxisymArgs) -> Result<()> {
             a.profile.as_deref(),
         );
     }
+    check_max_depth(&deltas, "the membrane model")?;
     let model = MembraneShell {
         nu: a.nu,
         tol,
         ..MembraneShell::default()
     };
+    if let Some(tau) = a.tau {
+        // τ beyond the reach of the bending solver: bending is neglected, and the note
+        // says by how much that changes F.
+        let note = bending_neglected(tau, &deltas);
+        eprintln!("axisym: {note}");
+        if a.onset {
+            bail!("--onset with --tau {tau}: {note}; use `axisym --onset` (the membrane onset) instead");
+        }
+        return solve_and_print(
+            &model,
+            &deltas,
+            Some(tau),
+            a.nu,
+            format,
+            a.profile.as_deref(),
+            &note,
+        );
+    }
     if a.onset {
         let o = model.onset(1e-10)?;
         let rec = record(vec![
@@ -145,6 +164,30 @@ pub fn run(a: AxisymArgs) -> Result<()> {
         format,
         a.profile.as_deref(),
         "membrane shell (τ = ∞)",
+    )
+}
+
+/// The largest τ the model with bending is solved at. Its continuation in τ (from the
+/// membrane-like state) fails beyond about τ = 2.4·10⁴ at Δ = 4 (measured: τ = 10⁴
+/// converges, 10⁶ fails at τ = 24 300 with a singular Jacobian); above this reach the
+/// membrane model is used instead, see [`bending_neglected`].
+pub const BENDING_REACH: f64 = 1e4;
+
+/// The relative change of F by bending, `≈ 2.6/(τΔ)` for τΔ ≫ 1: measured as
+/// (F_bending − F_membrane)/F_membrane = 5.0e-3 at τ = 10⁴, Δ = 0.05 (τΔ·ε = 2.5) and
+/// 6.6e-5 at τ = 10⁴, Δ = 4 (2.6), and 4.4e-2 … 1.4e-3 for τ = 100 … 3000 at Δ = 4
+/// (τε ≈ 0.67, i.e. τΔε ≈ 2.7). Below τΔ ~ 1 bending sets the linear stiffness
+/// F/Δ = π s/artanh s and the membrane is wrong.
+pub fn bending_correction(tau: f64, delta: f64) -> f64 {
+    2.6 / (tau * delta)
+}
+
+/// The note of a membrane solve standing in for the model with bending at τ.
+fn bending_neglected(tau: f64, deltas: &[f64]) -> String {
+    let dmin = deltas.iter().copied().fold(f64::INFINITY, f64::min);
+    format!(
+        "τ = {tau:e} is beyond the reach of the bending solver (τ ≤ {BENDING_REACH:e}): solved with the membrane model (τ = ∞); bending would change F by about 2.6/(τΔ) relative, ≤ {:.1e} at these depths",
+        bending_correction(tau, dmin)
     )
 }
 

@@ -56,13 +56,13 @@ pub fn solver_stats(stats: &shellindent_bvp::Stats) -> Value {
 /// Its meaning: the relative tolerance of the collocation solver, the RMS residual of the
 /// differential equations relative to the solution, and the boundary residual. What a user
 /// asks for is the accuracy of F, L_I and L_O: measured against the independent references
-/// of bench/REFERENCE.md (`crates/cli/tests/range.rs`), these are right to about `tol/100`
-/// or better relative, so the default 1e-6 gives F to 1e-8 relative.
+/// of bench/REFERENCE.md (`crates/cli/tests/range.rs`), F is right to about `tol/100` relative
+/// (the default 1e-6 gives F to 1e-8 or better), L_O to about tol/10 and L_I to about tol.
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct ToleranceArgs {
     /// Relative tolerance of the solver, in [1e-12, 1e-2]: the collocation residual relative
-    /// to the solution. F, L_I and L_O come out right to about tol/100 relative (the default
-    /// 1e-6 gives F to 1e-8 or better).
+    /// to the solution. F comes out right to about tol/100 relative (the default 1e-6 gives
+    /// F to 1e-8 or better), L_O to about tol/10, L_I to about tol.
     #[arg(long, default_value_t = DEFAULT_TOL, value_name = "TOL")]
     pub tol: f64,
 }
@@ -82,4 +82,14 @@ impl ToleranceArgs {
             )
         }
     }
+}
+
+/// Reject at once a depth beyond what a model accepts (Δ ≤ 10⁴,
+/// [`shellindent_theory::model::MAX_DEPTH`]), before any work.
+pub fn check_max_depth(deltas: &[f64], model: &str) -> anyhow::Result<()> {
+    let max = shellindent_theory::model::MAX_DEPTH;
+    if let Some(d) = deltas.iter().find(|&&d| !(d <= max)) {
+        anyhow::bail!("Δ = {d:e} is out of range: {model} accepts depths up to Δ = {max:e}");
+    }
+    Ok(())
 }

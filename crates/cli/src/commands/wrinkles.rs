@@ -58,6 +58,7 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
             a.nu
         );
     }
+    super::check_max_depth(&deltas, "the tension-field model")?;
     let dc = shellindent_theory::tension_field::onset_depth()?;
     if let Some(d) = deltas.iter().find(|&&d| d <= dc) {
         bail!(

@@ -375,8 +375,10 @@ impl TensionField {
         &self,
         delta: f64,
         previous: Option<&TensionFieldSolution>,
+        older: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
         Control::Depth(delta).check()?;
+        crate::model::check_depth(delta)?;
         check_poisson(self.nu)?;
         let dc = onset_depth()?;
         if delta <= dc {
@@ -385,13 +387,7 @@ impl TensionField {
             )));
         }
         if let Some(prev) = previous {
-            let warm = crate::continuation::march(
-                prev.clone(),
-                delta,
-                1.3,
-                |s| s.delta,
-                |s, d| self.continue_from(s, d),
-            );
+            let warm = self.march_from(prev, older, delta);
             if warm.is_ok() {
                 return warm;
             }
@@ -399,12 +395,32 @@ impl TensionField {
         // From just above the onset.
         let start = if delta < dc + 0.1 { delta } else { dc + 0.1 };
         let first = self.first_wrinkled_state(start)?;
-        crate::continuation::march(
-            first,
+        self.march_from(&first, None, delta)
+    }
+
+    /// Continuation from `prev` to Δ in steps of at most a factor 1.3, each from the secant
+    /// predictor through the last two states where there are two, else (or if Newton fails
+    /// from it) from the scalings of [`Self::continue_from`].
+    fn march_from(
+        &self,
+        prev: &TensionFieldSolution,
+        older: Option<&TensionFieldSolution>,
+        delta: f64,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        crate::continuation::march_secant(
+            prev.clone(),
+            older.cloned(),
             delta,
             1.3,
             |s| s.delta,
-            |s, d| self.continue_from(s, d),
+            |s, o, d| {
+                if let Some((rho_inf, g)) = o.and_then(|o| self.secant_guess(s, o, d)) {
+                    if let Ok(sol) = self.finish(d, rho_inf, g) {
+                        return Ok(sol);
+                    }
+                }
+                self.continue_from(s, d)
+            },
         )
     }
 }
@@ -428,32 +444,22 @@ impl Model for TensionField {
         previous: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
         match control {
-            Control::Depth(delta) => self.solve_at(delta, previous),
+            Control::Depth(delta) => self.solve_at(delta, previous, None),
             Control::Force(f) => Err(TheoryError::NotApplicable(format!(
                 "the tension-field model is solved at a prescribed depth, not at a force (F = {f})"
             ))),
         }
     }
 
-    /// The secant predictor ([`TensionField::secant_guess`]) first; if Newton fails from
-    /// it (or it is not physical), [`Model::solve`] from `prev`.
+    /// Continuation from `prev` with the secant predictor through `prev` and `older`
+    /// ([`TensionField::secant_guess`]).
     fn solve_depth_after(
         &self,
         delta: f64,
         prev: &TensionFieldSolution,
         older: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
-        Control::Depth(delta).check()?;
-        if let Some(o) = older {
-            if delta > onset_depth()? {
-                if let Some((rho_inf, g)) = self.secant_guess(prev, o, delta) {
-                    if let Ok(s) = self.finish(delta, rho_inf, g) {
-                        return Ok(s);
-                    }
-                }
-            }
-        }
-        self.solve_at(delta, Some(prev))
+        self.solve_at(delta, Some(prev), older)
     }
 }
 
