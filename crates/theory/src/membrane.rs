@@ -443,15 +443,9 @@ impl MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let rho_inf = self.truncation(delta_est);
         if let Some(prev) = previous {
-            let warm = match control {
-                Control::Depth(d) => self.march_depth(prev, None, d),
-                Control::Force(_) => {
-                    let g = self.warm_guess(prev, control, rho_inf);
-                    self.solve_with(control, rho_inf, g)
-                }
-            };
-            if warm.is_ok() {
-                return warm;
+            let g = self.warm_guess(prev, control, rho_inf);
+            if let Ok(s) = self.solve_with(control, rho_inf, g) {
+                return Ok(s);
             }
         }
         // Continuation in depth from Δ = 0.5.
@@ -465,7 +459,17 @@ impl MembraneShell {
             Control::Depth(d) => d,
             Control::Force(_) => delta_est,
         };
-        let near = self.march_depth(&first, None, reach)?;
+        let near = crate::continuation::march(
+            first,
+            reach,
+            1.5,
+            |s| s.delta,
+            |s, d| {
+                let c = Control::Depth(d);
+                let r = self.truncation(d);
+                self.solve_with(c, r, self.warm_guess(s, c, r))
+            },
+        )?;
         match control {
             Control::Depth(_) => Ok(near),
             Control::Force(_) => {

@@ -395,7 +395,13 @@ impl TensionField {
         // From just above the onset.
         let start = if delta < dc + 0.1 { delta } else { dc + 0.1 };
         let first = self.first_wrinkled_state(start)?;
-        self.march_from(&first, None, delta)
+        crate::continuation::march(
+            first,
+            delta,
+            1.3,
+            |s| s.delta,
+            |s, d| self.continue_from(s, d),
+        )
     }
 
     /// Continuation from `prev` to Δ in steps of at most a factor 1.3, each from the secant
