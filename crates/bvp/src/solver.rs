@@ -14,8 +14,8 @@
 //!    with the interpolated solution as the guess; stop when every interval passes and the
 //!    boundary residuals are below `bc_tol`.
 
-use crate::almost_block_diagonal::{BlockJacobian, Factorization};
-use crate::collocation::{jacobian_blocks, residuals_into, Boundary, Collocation, Rhs};
+use crate::collocation::{invert, Boundary, Collocation, Rhs};
+use crate::newton::{newton, Newton, Workspace};
 use crate::problem::BvpProblem;
 use crate::{BvpError, Interpolant};
 
@@ -436,17 +436,20 @@ pub fn solve<P: BvpProblem + ?Sized>(
             break;
         }
         // Nodes to insert in each interval: for the fourth-order method one, or two where the
-        // residual exceeds 100 tol (bvp4c, solve_bvp); for the sixth-order method as many as
-        // its O(h⁵) defect needs to fall to tol/4, `⌈(r/(tol/4))^{1/5}⌉ − 1`, between 1 and 7
-        // (the margin spares most last rounds that would refine one or two intervals).
+        // residual exceeds 100 tol (bvp4c, solve_bvp); for the sixth-order method, once
+        // Newton's method has converged on this mesh (its residuals are then those of the
+        // discretization), as many as its O(h⁵) defect needs to fall to tol/4,
+        // `⌈(r/(tol/4))^{1/5}⌉ − 1`, between 1 and 7 (the margin spares most last rounds that
+        // would refine one or two intervals); before that, as the fourth-order method.
+        let predictive = method == Method::Mirk6 && outcome == Newton::Converged;
         let mut insert = vec![0usize; x.len() - 1];
         let mut added = 0;
         for (i, &r) in rms.iter().enumerate() {
             let nodes = match method {
-                Method::Lobatto4 if !(r < 100.0 * tol) => 2,
-                Method::Lobatto4 if r > tol => 1,
-                Method::Mirk6 if !(r <= tol) => {
-                    let pieces = (r / (0.1 * tol)).powf(0.2).ceil();
+                _ if !predictive && !(r < 100.0 * tol) => 2,
+                _ if !predictive && r > tol => 1,
+                Method::Mirk6 if predictive && !(r <= tol) => {
+                    let pieces = (r / (0.25 * tol)).powf(0.2).ceil();
                     if pieces.is_finite() {
                         (pieces as usize).clamp(2, 8) - 1
                     } else {
@@ -523,166 +526,6 @@ pub fn solve<P: BvpProblem + ?Sized>(
     })
 }
 
-/// How a Newton solve ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Newton {
-    Converged,
-    Stopped,
-    Singular,
-}
-
-/// Arrays of the Newton iterations, kept across iterations and mesh-refinement rounds so
-/// that an iteration allocates nothing once the mesh is fixed.
-#[derive(Default)]
-struct Workspace {
-    factorization: Option<Factorization>,
-    lobatto: crate::collocation::JacobianWork,
-    mirk: crate::mirk6::JacobianWork,
-    trial: Collocation,
-    residual: Vec<f64>,
-    step: Vec<f64>,
-    step_new: Vec<f64>,
-    solve: Vec<f64>,
-    y_new: Vec<f64>,
-    p_new: Vec<f64>,
-    tol_r: Vec<f64>,
-}
-
-/// `out = (a, b)`.
-fn stack_into(a: &[f64], b: &[f64], out: &mut Vec<f64>) {
-    out.clear();
-    out.extend_from_slice(a);
-    out.extend_from_slice(b);
-}
-
-/// Damped Newton on the collocation equations (scipy's `solve_newton`). Returns how it
-/// ended; `col` and `bres` hold the collocation and boundary residuals of the final iterate.
-#[allow(clippy::too_many_arguments)]
-fn newton<P: BvpProblem + ?Sized>(
-    rhs: &Rhs<'_, P>,
-    bc: &Boundary<'_, P>,
-    method: Method,
-    x: &[f64],
-    y: &mut Vec<f64>,
-    p: &mut Vec<f64>,
-    tol: f64,
-    bc_tol: f64,
-    stats: &mut Stats,
-    ws: &mut Workspace,
-    col: &mut Collocation,
-    bres: &mut Vec<f64>,
-) -> Newton {
-    let (n, k) = (rhs.n, rhs.k);
-    let m = x.len();
-    // The collocation residual relates to the residual at the midpoint by r_mid = 1.5 r / h;
-    // Newton stops 1.5 orders of magnitude below the requested tolerance.
-    ws.tol_r.clear();
-    ws.tol_r
-        .extend((0..m - 1).map(|i| 2.0 / 3.0 * (x[i + 1] - x[i]) * 5e-2 * tol));
-    const MAX_JACOBIANS: usize = 4;
-    const MAX_ITER: usize = 8;
-    const SIGMA: f64 = 0.2;
-    const TAU: f64 = 0.5;
-    const TRIALS: usize = 4;
-
-    let residuals_into = |x: &[f64], y: &[f64], p: &[f64], col: &mut Collocation| match method {
-        Method::Lobatto4 => residuals_into(rhs, x, y, p, col),
-        Method::Mirk6 => crate::mirk6::residuals_into(rhs, x, y, p, col),
-    };
-    residuals_into(x, y, p, col);
-    bres.resize(n + k, 0.0);
-    bc.eval_into(&y[..n], &y[(m - 1) * n..], p, bres);
-    let mut jac = BlockJacobian::zeros(n, k, m);
-    let size = m * n + k;
-    ws.step.resize(size, 0.0);
-    ws.step_new.resize(size, 0.0);
-    let mut cost = 0.0;
-    let mut jacobians = 0;
-    let mut recompute = true;
-    ws.y_new.clone_from(y);
-    ws.p_new.clone_from(p);
-    for _ in 0..MAX_ITER {
-        stats.newton_iterations += 1;
-        if recompute {
-            match method {
-                Method::Lobatto4 => jacobian_blocks(rhs, x, y, p, col, &mut jac, &mut ws.lobatto),
-                Method::Mirk6 => {
-                    crate::mirk6::jacobian_blocks(rhs, x, y, p, col, &mut jac, &mut ws.mirk)
-                }
-            }
-            bc.jacobian(&y[..n], &y[(m - 1) * n..], p, bres, &mut jac);
-            jacobians += 1;
-            stats.factorizations += 1;
-            let factored = match ws.factorization.as_mut() {
-                Some(f) => f.refactor(&jac),
-                None => Factorization::new(&jac).map(|f| {
-                    ws.factorization = Some(f);
-                }),
-            };
-            if factored.is_err() {
-                ws.factorization = None;
-                return Newton::Singular;
-            }
-            stack_into(&col.res, bres, &mut ws.residual);
-            if let Some(f) = ws.factorization.as_ref() {
-                f.solve_into(&ws.residual, &mut ws.step, &mut ws.solve);
-            }
-            cost = dot(&ws.step, &ws.step);
-        }
-        let Some(fact) = ws.factorization.as_ref() else {
-            return Newton::Singular;
-        };
-        let mut alpha = 1.0;
-        let mut cost_new = f64::INFINITY;
-        for trial in 0..=TRIALS {
-            for (v, (yo, s)) in ws.y_new.iter_mut().zip(y.iter().zip(&ws.step)) {
-                *v = yo - alpha * s;
-            }
-            for (j, v) in ws.p_new.iter_mut().enumerate() {
-                *v = p[j] - alpha * ws.step[m * n + j];
-            }
-            residuals_into(x, &ws.y_new, &ws.p_new, &mut ws.trial);
-            bc.eval_into(&ws.y_new[..n], &ws.y_new[(m - 1) * n..], &ws.p_new, bres);
-            stack_into(&ws.trial.res, bres, &mut ws.residual);
-            fact.solve_into(&ws.residual, &mut ws.step_new, &mut ws.solve);
-            cost_new = dot(&ws.step_new, &ws.step_new);
-            if !cost_new.is_finite() {
-                cost_new = f64::INFINITY;
-            }
-            if cost_new < (1.0 - 2.0 * alpha * SIGMA) * cost {
-                break;
-            }
-            if trial < TRIALS {
-                alpha *= TAU;
-            }
-        }
-        std::mem::swap(y, &mut ws.y_new);
-        std::mem::swap(p, &mut ws.p_new);
-        std::mem::swap(col, &mut ws.trial);
-        // The test has a floor at the rounding error of y_{i+1} - y_i, which on very short
-        // intervals is larger than tol_r.
-        let tol_r = &ws.tol_r;
-        let converged = col.res.iter().enumerate().all(|(idx, r)| {
-            let round = 64.0 * f64::EPSILON * (1.0 + y[idx].abs() + y[idx + n].abs());
-            r.abs() < (tol_r[idx / n] * (1.0 + col.f_mid[idx].abs())).max(round)
-        }) && bres.iter().all(|r| r.abs() < bc_tol);
-        if converged {
-            return Newton::Converged;
-        }
-        if jacobians == MAX_JACOBIANS {
-            break;
-        }
-        if alpha == 1.0 {
-            std::mem::swap(&mut ws.step, &mut ws.step_new);
-            cost = cost_new;
-            recompute = false;
-        } else {
-            recompute = true;
-        }
-    }
-    Newton::Stopped
-}
-
 /// RMS relative residual of the cubic on each interval, by 5-point Lobatto quadrature.
 fn rms_residuals<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
@@ -719,45 +562,4 @@ fn rms_residuals<P: BvpProblem + ?Sized>(
         out.push((0.5 * (32.0 / 45.0 * rm + 49.0 / 90.0 * side)).sqrt());
     }
     out
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// Inverse of a small dense matrix by Gauss–Jordan with partial pivoting.
-fn invert(a: &[f64], n: usize) -> Option<Vec<f64>> {
-    let mut m = a.to_vec();
-    let mut inv = vec![0.0; n * n];
-    for i in 0..n {
-        inv[i * n + i] = 1.0;
-    }
-    for col in 0..n {
-        let piv =
-            (col..n).max_by(|&r, &q| m[r * n + col].abs().total_cmp(&m[q * n + col].abs()))?;
-        if m[piv * n + col].abs() < 1e-14 {
-            return None;
-        }
-        for c in 0..n {
-            m.swap(col * n + c, piv * n + c);
-            inv.swap(col * n + c, piv * n + c);
-        }
-        let d = m[col * n + col];
-        for c in 0..n {
-            m[col * n + c] /= d;
-            inv[col * n + c] /= d;
-        }
-        for r in 0..n {
-            if r != col {
-                let f = m[r * n + col];
-                if f != 0.0 {
-                    for c in 0..n {
-                        m[r * n + c] -= f * m[col * n + c];
-                        inv[r * n + c] -= f * inv[col * n + c];
-                    }
-                }
-            }
-        }
-    }
-    Some(inv)
 }

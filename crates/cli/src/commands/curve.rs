@@ -25,6 +25,7 @@ pub struct CurveArgs {
     /// Young's modulus E (Pa).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 70e9,
         value_name = "PA",
         allow_hyphen_values = true
@@ -33,6 +34,7 @@ pub struct CurveArgs {
     /// Shell thickness t (m).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 0.3e-3,
         value_name = "M",
         allow_hyphen_values = true
@@ -41,6 +43,7 @@ pub struct CurveArgs {
     /// Shell radius R (m).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 1.0,
         value_name = "M",
         allow_hyphen_values = true
@@ -49,6 +52,7 @@ pub struct CurveArgs {
     /// Poisson's ratio ν, in (-1, 0.5).
     #[arg(
         long,
+        value_parser = ranges::poisson_ratio,
         default_value_t = 0.3,
         value_name = "ν",
         allow_hyphen_values = true
@@ -57,6 +61,7 @@ pub struct CurveArgs {
     /// Internal pressure p (Pa).
     #[arg(
         long,
+        value_parser = ranges::positive_number,
         default_value_t = 0.1e6,
         value_name = "PA",
         allow_hyphen_values = true
@@ -259,6 +264,7 @@ pub fn run(a: CurveArgs) -> Result<()> {
                 "linear_stiffness": scales.stiffness_to_si(k_lin),
                 "onset_depth": onset_si,
                 "onset_delta": delta_c,
+                "onset_criterion": curve.onset.criterion,
                 "warnings": warnings,
                 "points": records,
             });
