@@ -502,7 +502,7 @@ impl Model for MembraneShell {
         control.check()?;
         check_poisson(self.nu)?;
         if let Control::Depth(d) = control {
-            check_depth(d)?;
+            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
         }
         let delta_est = match control {
             Control::Depth(d) => d,
@@ -523,7 +523,7 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let control = Control::Depth(delta);
         control.check()?;
-        check_depth(delta)?;
+        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
         check_poisson(self.nu)?;
         self.march_depth(prev, older, delta)
             .or_else(|_| self.solve(control, Some(prev)))

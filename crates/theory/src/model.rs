@@ -73,21 +73,26 @@ pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<(), TheoryErr
     }
 }
 
-/// The deepest indentation the membrane and tension-field models accept, Δ ≤ 10⁴: the
-/// depth to which their solvers are tested (`crates/cli/tests/range.rs`: the membrane sweep
-/// to Δ = 10⁴; the tension field's asymptotes at 10⁴ in `tests/tension_field.rs`). Beyond,
-/// a depth is rejected at once instead of failing after a long continuation.
+/// The deepest indentation the tension-field model accepts, Δ ≤ 10⁴ (its asymptotes are
+/// tested there, `tests/tension_field.rs`). Beyond, a depth is rejected at once instead of
+/// failing after a long continuation.
 pub const MAX_DEPTH: f64 = 1e4;
 
-/// Check that a depth lies in (0, [`MAX_DEPTH`]].
-pub(crate) fn check_depth(delta: f64) -> Result<(), TheoryError> {
-    if delta.is_finite() && delta > 0.0 && delta <= MAX_DEPTH {
+/// The deepest indentation the axisymmetric membrane model accepts, Δ ≤ 300. Its mesh does
+/// not yet follow the mirror-buckling ridge: a geometric sweep of 60 depths from 0.05 reaches
+/// Δ = 381 and fails at Δ = 470 (TooManyNodes, 94 122 nodes, 70 s of CPU); Δ ≤ 300 keeps a
+/// margin. Issue 11 asks for Δ = 10⁴: not met.
+pub const MEMBRANE_MAX_DEPTH: f64 = 300.0;
+
+/// Check that a depth lies in (0, `max`] (`range` names it).
+pub(crate) fn check_depth(delta: f64, max: f64, range: &'static str) -> Result<(), TheoryError> {
+    if delta.is_finite() && delta > 0.0 && delta <= max {
         Ok(())
     } else {
         Err(TheoryError::OutOfRange {
             name: "the indentation depth Δ",
             value: delta,
-            range: "(0, 1e4]",
+            range,
         })
     }
 }

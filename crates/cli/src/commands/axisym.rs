@@ -119,7 +119,11 @@ pub fn run(a: AxisymArgs) -> Result<()> {
             a.profile.as_deref(),
         );
     }
-    check_max_depth(&deltas, "the membrane model")?;
+    check_max_depth(
+        &deltas,
+        shellindent_theory::model::MEMBRANE_MAX_DEPTH,
+        "the membrane model",
+    )?;
     let model = MembraneShell {
         nu: a.nu,
         tol,

@@ -86,10 +86,10 @@ impl ToleranceArgs {
     }
 }
 
-/// Reject at once a depth beyond what a model accepts (Δ ≤ 10⁴,
-/// [`shellindent_theory::model::MAX_DEPTH`]), before any work.
-pub fn check_max_depth(deltas: &[f64], model: &str) -> anyhow::Result<()> {
-    let max = shellindent_theory::model::MAX_DEPTH;
+/// Reject at once a depth beyond what a model accepts (`max`:
+/// [`shellindent_theory::model::MAX_DEPTH`] for the tension field,
+/// [`shellindent_theory::model::MEMBRANE_MAX_DEPTH`] for the membrane), before any work.
+pub fn check_max_depth(deltas: &[f64], max: f64, model: &str) -> anyhow::Result<()> {
     if let Some(d) = deltas.iter().find(|&&d| !(d <= max)) {
         anyhow::bail!("Δ = {d:e} is out of range: {model} accepts depths up to Δ = {max:e}");
     }

@@ -45,7 +45,11 @@ pub fn run(a: FtArgs) -> Result<()> {
     let Some(deltas) = a.depths.depths()? else {
         bail!("give exactly one of --delta or --sweep (see `shellindent ft --help`)");
     };
-    super::check_max_depth(&deltas, "the tension-field model")?;
+    super::check_max_depth(
+        &deltas,
+        shellindent_theory::model::MAX_DEPTH,
+        "the tension-field model",
+    )?;
     let dc = shellindent_theory::tension_field::onset_depth()?;
     if let Some(d) = deltas.iter().find(|&&d| d <= dc) {
         bail!(

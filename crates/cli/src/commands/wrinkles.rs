@@ -60,7 +60,11 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
             a.nu
         );
     }
-    super::check_max_depth(&deltas, "the tension-field model")?;
+    super::check_max_depth(
+        &deltas,
+        shellindent_theory::model::MAX_DEPTH,
+        "the tension-field model",
+    )?;
     let dc = shellindent_theory::tension_field::onset_depth()?;
     if let Some(d) = deltas.iter().find(|&&d| d <= dc) {
         bail!(

@@ -378,7 +378,7 @@ impl TensionField {
         older: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
         Control::Depth(delta).check()?;
-        crate::model::check_depth(delta)?;
+        crate::model::check_depth(delta, crate::model::MAX_DEPTH, "(Δ_c, 1e4]")?;
         check_poisson(self.nu)?;
         let dc = onset_depth()?;
         if delta <= dc {
