@@ -108,7 +108,10 @@ fn bending_at_tau_ten_to_the_eighth() {
 #[test]
 fn out_of_range_is_rejected_at_once() {
     rejected(&["ft", "--delta", "1e308"], &["1e308", "1e4"]);
-    rejected(&["ft", "--sweep", "3:1e6:5", "--log"], &["1e6", "1e4"]);
+    rejected(
+        &["ft", "--sweep", "3:1e6:5", "--log"],
+        &["out of range", "1e4"],
+    );
     rejected(&["axisym", "--delta", "2e4"], &["2e4", "3e2"]);
     rejected(&["wrinkles", "--delta", "1e5"], &["1e5", "1e4"]);
     for tol in ["0", "1", "-1e-6", "nan", "1e-13"] {
