@@ -90,7 +90,7 @@ impl ToleranceArgs {
 /// [`shellindent_theory::model::MAX_DEPTH`] for the tension field,
 /// [`shellindent_theory::model::MEMBRANE_MAX_DEPTH`] for the membrane), before any work.
 pub fn check_max_depth(deltas: &[f64], max: f64, model: &str) -> anyhow::Result<()> {
-    if let Some(d) = deltas.iter().find(|&&d| !(d <= max)) {
+    if let Some(d) = deltas.iter().find(|&&d| d.is_nan() || d > max) {
         anyhow::bail!("Δ = {d:e} is out of range: {model} accepts depths up to Δ = {max:e}");
     }
     Ok(())
