@@ -32,6 +32,7 @@ pub mod point_load_core;
 pub mod quadrature;
 pub mod roots;
 pub mod scales;
+pub mod stability;
 pub mod tension_field;
 
 pub use model::{Control, Model, ModelSolution, Profiles};
