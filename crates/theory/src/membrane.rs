@@ -60,7 +60,7 @@
 //! which hold up to terms of relative size ρ⁻² times a quantity that has decayed like
 //! `e^{−√2 ρ}`: the result does not depend on ρ_∞ (a test doubles it).
 
-use crate::model::{check_poisson, Model, ModelSolution};
+use crate::model::{check_depth, check_poisson, Model, ModelSolution};
 pub use crate::model::{Control, Profiles};
 use crate::onset::{hoop_stress_onset, Bracket, Onset};
 use crate::point_load_core as core;
@@ -357,6 +357,42 @@ impl MembraneShell {
         })
     }
 
+    /// The secant predictor at depth Δ from the last two solutions of a sweep: the state
+    /// and F extrapolated linearly in Δ through `prev` and `older`, on the mesh of `prev`
+    /// (coarsened where its residual allows, extended to the new truncation radius).
+    /// `None` when the step is more than twice the last one (the extrapolation would not
+    /// be better than [`Self::warm_guess`]).
+    fn secant_guess(
+        &self,
+        prev: &MembraneSolution,
+        older: &MembraneSolution,
+        delta: f64,
+        rho_inf: f64,
+    ) -> Option<Guess> {
+        let r = (delta - prev.delta) / (prev.delta - older.delta);
+        if !(r.is_finite() && r.abs() <= 2.0) {
+            return None;
+        }
+        let t_inf = rho_inf.powf(2.0 / 3.0);
+        let (end_p, end_o) = (
+            prev.bvp.x[prev.bvp.x.len() - 1],
+            older.bvp.x[older.bvp.x.len() - 1],
+        );
+        let x_prev = prev.bvp.coarsened_mesh(self.tol);
+        Some(
+            Guess {
+                x: extend_mesh(&x_prev, t_inf),
+                y: vec![],
+                p: vec![prev.force + r * (prev.force - older.force)],
+            }
+            .filled(|t| {
+                let a = prev.bvp.eval(t.min(end_p));
+                let b = older.bvp.eval(t.min(end_o));
+                a.iter().zip(&b).map(|(a, b)| a + r * (a - b)).collect()
+            }),
+        )
+    }
+
     /// Δ_c, ρ_c and F_c, with Δ found to `xtol` (default use: 1e-9) by Brent's method on
     /// `[2.2, 2.9]` (the paper's 2.52 lies inside).
     pub fn onset(&self, xtol: f64) -> Result<Onset<MembraneSolution>, TheoryError> {
@@ -368,6 +404,34 @@ impl MembraneShell {
                 b: 2.9,
             },
             xtol,
+        )
+    }
+
+    /// Continuation in depth from `prev` to Δ in steps of at most a factor 1.5, each from
+    /// the secant predictor through the last two states where there are two, else (or if
+    /// Newton fails from it) from [`Self::warm_guess`].
+    fn march_depth(
+        &self,
+        prev: &MembraneSolution,
+        older: Option<&MembraneSolution>,
+        delta: f64,
+    ) -> Result<MembraneSolution, TheoryError> {
+        crate::continuation::march_secant(
+            prev.clone(),
+            older.cloned(),
+            delta,
+            1.5,
+            |s| s.delta,
+            |s, o, d| {
+                let c = Control::Depth(d);
+                let r = self.truncation(d);
+                if let Some(g) = o.and_then(|o| self.secant_guess(s, o, d, r)) {
+                    if let Ok(sol) = self.solve_with(c, r, g) {
+                        return Ok(sol);
+                    }
+                }
+                self.solve_with(c, r, self.warm_guess(s, c, r))
+            },
         )
     }
 
@@ -437,6 +501,9 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         control.check()?;
         check_poisson(self.nu)?;
+        if let Control::Depth(d) = control {
+            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
+        }
         let delta_est = match control {
             Control::Depth(d) => d,
             Control::Force(force) => previous
@@ -444,6 +511,22 @@ impl Model for MembraneShell {
                 .unwrap_or(force / 2.0),
         };
         self.solve_control(control, delta_est, previous)
+    }
+
+    /// Continuation from `prev` with the secant predictor through `prev` and `older`
+    /// ([`MembraneShell::secant_guess`]); if that fails, [`Model::solve`] from `prev`.
+    fn solve_depth_after(
+        &self,
+        delta: f64,
+        prev: &MembraneSolution,
+        older: Option<&MembraneSolution>,
+    ) -> Result<MembraneSolution, TheoryError> {
+        let control = Control::Depth(delta);
+        control.check()?;
+        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
+        check_poisson(self.nu)?;
+        self.march_depth(prev, older, delta)
+            .or_else(|_| self.solve(control, Some(prev)))
     }
 }
 

@@ -73,6 +73,30 @@ pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<(), TheoryErr
     }
 }
 
+/// The deepest indentation the tension-field model accepts, Δ ≤ 10⁴ (its asymptotes are
+/// tested there, `tests/tension_field.rs`). Beyond, a depth is rejected at once instead of
+/// failing after a long continuation.
+pub const MAX_DEPTH: f64 = 1e4;
+
+/// The deepest indentation the axisymmetric membrane model accepts, Δ ≤ 300. Its mesh does
+/// not yet follow the mirror-buckling ridge: a geometric sweep of 60 depths from 0.05 reaches
+/// Δ = 381 and fails at Δ = 470 (TooManyNodes, 94 122 nodes, 70 s of CPU); Δ ≤ 300 keeps a
+/// margin. Issue 11 asks for Δ = 10⁴: not met.
+pub const MEMBRANE_MAX_DEPTH: f64 = 300.0;
+
+/// Check that a depth lies in (0, `max`] (`range` names it).
+pub(crate) fn check_depth(delta: f64, max: f64, range: &'static str) -> Result<(), TheoryError> {
+    if delta.is_finite() && delta > 0.0 && delta <= max {
+        Ok(())
+    } else {
+        Err(TheoryError::OutOfRange {
+            name: "the indentation depth Δ",
+            value: delta,
+            range,
+        })
+    }
+}
+
 /// Check Poisson's ratio ν ∈ (−1, 1/2).
 pub(crate) fn check_poisson(nu: f64) -> Result<(), TheoryError> {
     if nu > -1.0 && nu < 0.5 {
@@ -135,6 +159,21 @@ pub trait Model {
         guess: Option<&Self::Solution>,
     ) -> Result<Self::Solution, TheoryError> {
         self.solve(Control::Force(force), guess)
+    }
+
+    /// Solve at depth Δ by continuation from the last two solutions of a sweep, `prev` (the
+    /// nearer) and `older` (the one before it, when there is one). A model with a secant
+    /// predictor extrapolates the state linearly in Δ through both (second-order accurate
+    /// in the step, where the guess from `prev` alone is first-order), which saves Newton
+    /// iterations; the default uses `prev` alone.
+    fn solve_depth_after(
+        &self,
+        delta: f64,
+        prev: &Self::Solution,
+        older: Option<&Self::Solution>,
+    ) -> Result<Self::Solution, TheoryError> {
+        let _ = older;
+        self.solve_depth(delta, Some(prev))
     }
 
     /// Solve at each depth in turn by continuation, with the one failure policy of

@@ -54,3 +54,46 @@ pub fn solver_stats(stats: &shellindent_bvp::Stats) -> Value {
         "max_bc_residual": num(stats.max_bc_residual),
     })
 }
+
+/// The one accuracy knob of every command that solves a model (`--tol`).
+///
+/// Its meaning: the relative tolerance of the collocation solver, the RMS residual of the
+/// differential equations relative to the solution, and the boundary residual. What a user
+/// asks for is the accuracy of F, L_I and L_O: measured against the independent references
+/// of bench/REFERENCE.md (`crates/cli/tests/range.rs`), F is right to about `tol/100` relative
+/// (the default 1e-6 gives F to 1e-8 or better), L_O to about tol/10 and L_I to about tol.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct ToleranceArgs {
+    /// Relative tolerance of the solver, in [1e-12, 1e-2]: the collocation residual relative
+    /// to the solution. F comes out right to about tol/100 relative (the default 1e-6 gives
+    /// F to 1e-8 or better), L_O to about tol/10, L_I to about tol.
+    #[arg(long, default_value_t = DEFAULT_TOL, value_name = "TOL")]
+    pub tol: f64,
+}
+
+/// The default `--tol`.
+pub const DEFAULT_TOL: f64 = 1e-6;
+
+impl ToleranceArgs {
+    /// The tolerance, checked to lie in [1e-12, 1e-2].
+    pub fn tol(&self) -> anyhow::Result<f64> {
+        let t = self.tol;
+        if t.is_finite() && (1e-12..=1e-2).contains(&t) {
+            Ok(t)
+        } else {
+            anyhow::bail!(
+                "--tol = {t} is out of range: the solver tolerance must lie in [1e-12, 1e-2]"
+            )
+        }
+    }
+}
+
+/// Reject at once a depth beyond what a model accepts (`max`:
+/// [`shellindent_theory::model::MAX_DEPTH`] for the tension field,
+/// [`shellindent_theory::model::MEMBRANE_MAX_DEPTH`] for the membrane), before any work.
+pub fn check_max_depth(deltas: &[f64], max: f64, model: &str) -> anyhow::Result<()> {
+    if let Some(d) = deltas.iter().find(|&&d| d.is_nan() || d > max) {
+        anyhow::bail!("Δ = {d:e} is out of range: {model} accepts depths up to Δ = {max:e}");
+    }
+    Ok(())
+}

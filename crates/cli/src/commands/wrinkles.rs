@@ -45,11 +45,14 @@ pub struct WrinklesArgs {
     )]
     pub nu: f64,
     #[command(flatten)]
+    pub accuracy: super::ToleranceArgs,
+    #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
 
 pub fn run(a: WrinklesArgs) -> Result<()> {
     let deltas = a.delta.spaced(a.log, "--delta")?;
+    let tol = a.accuracy.tol()?;
     ranges::positive(a.tau, "--tau")?;
     if !(a.nu > -1.0 && a.nu < 0.5) {
         bail!(
@@ -57,13 +60,22 @@ pub fn run(a: WrinklesArgs) -> Result<()> {
             a.nu
         );
     }
+    super::check_max_depth(
+        &deltas,
+        shellindent_theory::model::MAX_DEPTH,
+        "the tension-field model",
+    )?;
     let dc = shellindent_theory::tension_field::onset_depth()?;
     if let Some(d) = deltas.iter().find(|&&d| d <= dc) {
         bail!(
             "the shell is not wrinkled at Δ = {d}: the hoop stress stays tensile up to Δ_c = {dc:.6}; use `shellindent axisym --delta {d}` there"
         );
     }
-    let sols = sweep(&TensionField::default(), &deltas).into_result()?;
+    let model = TensionField {
+        tol,
+        ..TensionField::default()
+    };
+    let sols = sweep(&model, &deltas).into_result()?;
     let records = sols
         .iter()
         .zip(&deltas)

@@ -333,13 +333,52 @@ impl TensionField {
         self.finish(delta, rho_inf, g)
     }
 
+    /// The secant predictor at depth Δ from the last two solutions of a sweep: the state
+    /// (in the stacked variable s of both regions, so that the free ends L_I and L_O move
+    /// with it) and p = (F, C, L_I, L_O) extrapolated linearly in Δ through `prev` and
+    /// `older`, on the mesh of `prev` coarsened where its residual allows. `None` when the
+    /// step is more than twice the last one.
+    fn secant_guess(
+        &self,
+        prev: &TensionFieldSolution,
+        older: &TensionFieldSolution,
+        delta: f64,
+    ) -> Option<(f64, Guess)> {
+        let r = (delta - prev.delta) / (prev.delta - older.delta);
+        if !(r.is_finite() && r.abs() <= 2.0) {
+            return None;
+        }
+        let p: Vec<f64> = prev
+            .bvp
+            .p
+            .iter()
+            .zip(&older.bvp.p)
+            .map(|(a, b)| a + r * (a - b))
+            .collect();
+        if !(p[LI] > 0.0 && p[LO] > p[LI] && p[C] > 0.0) {
+            return None;
+        }
+        let rho_inf = p[LO] + self.outer_length;
+        let mut g = Guess::from(&prev.bvp);
+        g.x = prev.bvp.coarsened_mesh(self.tol);
+        g = g.filled(|s| {
+            let a = prev.bvp.eval(s);
+            let b = older.bvp.eval(s);
+            a.iter().zip(&b).map(|(a, b)| a + r * (a - b)).collect()
+        });
+        g.p = p;
+        Some((rho_inf, g))
+    }
+
     /// Solve at depth Δ, from a previous solution (continuation) or from the onset.
     fn solve_at(
         &self,
         delta: f64,
         previous: Option<&TensionFieldSolution>,
+        older: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
         Control::Depth(delta).check()?;
+        crate::model::check_depth(delta, crate::model::MAX_DEPTH, "(Δ_c, 1e4]")?;
         check_poisson(self.nu)?;
         let dc = onset_depth()?;
         if delta <= dc {
@@ -348,13 +387,7 @@ impl TensionField {
             )));
         }
         if let Some(prev) = previous {
-            let warm = crate::continuation::march(
-                prev.clone(),
-                delta,
-                1.3,
-                |s| s.delta,
-                |s, d| self.continue_from(s, d),
-            );
+            let warm = self.march_from(prev, older, delta);
             if warm.is_ok() {
                 return warm;
             }
@@ -368,6 +401,32 @@ impl TensionField {
             1.3,
             |s| s.delta,
             |s, d| self.continue_from(s, d),
+        )
+    }
+
+    /// Continuation from `prev` to Δ in steps of at most a factor 1.3, each from the secant
+    /// predictor through the last two states where there are two, else (or if Newton fails
+    /// from it) from the scalings of [`Self::continue_from`].
+    fn march_from(
+        &self,
+        prev: &TensionFieldSolution,
+        older: Option<&TensionFieldSolution>,
+        delta: f64,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        crate::continuation::march_secant(
+            prev.clone(),
+            older.cloned(),
+            delta,
+            1.3,
+            |s| s.delta,
+            |s, o, d| {
+                if let Some((rho_inf, g)) = o.and_then(|o| self.secant_guess(s, o, d)) {
+                    if let Ok(sol) = self.finish(d, rho_inf, g) {
+                        return Ok(sol);
+                    }
+                }
+                self.continue_from(s, d)
+            },
         )
     }
 }
@@ -391,11 +450,22 @@ impl Model for TensionField {
         previous: Option<&TensionFieldSolution>,
     ) -> Result<TensionFieldSolution, TheoryError> {
         match control {
-            Control::Depth(delta) => self.solve_at(delta, previous),
+            Control::Depth(delta) => self.solve_at(delta, previous, None),
             Control::Force(f) => Err(TheoryError::NotApplicable(format!(
                 "the tension-field model is solved at a prescribed depth, not at a force (F = {f})"
             ))),
         }
+    }
+
+    /// Continuation from `prev` with the secant predictor through `prev` and `older`
+    /// ([`TensionField::secant_guess`]).
+    fn solve_depth_after(
+        &self,
+        delta: f64,
+        prev: &TensionFieldSolution,
+        older: Option<&TensionFieldSolution>,
+    ) -> Result<TensionFieldSolution, TheoryError> {
+        self.solve_at(delta, Some(prev), older)
     }
 }
 
