@@ -87,7 +87,10 @@ impl PyScales {
         self.0.tau
     }
     /// Δ = δR/ℓ_p² from a depth δ (m).
-    fn depth_to_dimensionless<'py>(&self, delta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn depth_to_dimensionless<'py>(
+        &self,
+        delta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         map(delta, |v| self.0.depth_to_dimensionless(v))
     }
     /// δ (m) from Δ.
