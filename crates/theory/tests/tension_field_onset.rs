@@ -10,6 +10,7 @@
 //! width grows out of the onset like (Δ − Δ_c)^{1/2}.
 
 use shellindent_theory::tension_field::{onset_depth, TensionField, TensionFieldSolution};
+use shellindent_theory::Model;
 
 /// One line of the reference file.
 struct Reference {
