@@ -31,8 +31,12 @@ solver does not converge, with its statistics in ``.stats`` and the failing dept
 
 from __future__ import annotations
 
+import json as _json
+import os as _os
+import sys as _sys
+import warnings as _warnings
 from dataclasses import dataclass
-from typing import Optional, Tuple, Union
+from typing import Any, Callable, Dict, Optional, Tuple, Union
 
 import numpy as np
 
@@ -45,15 +49,20 @@ __all__ = [
     "Axisym",
     "Constants",
     "ConvergenceError",
+    "Curve",
     "Onset",
     "Profiles",
     "Scales",
+    "Simulation",
     "SolverStats",
     "TensionField",
+    "ValidityWarning",
     "Wrinkles",
     "axisym",
     "constants",
+    "curve",
     "onset",
+    "simulate",
     "tension_field",
     "wrinkles",
 ]
@@ -219,6 +228,114 @@ class Constants:
     """Mirror buckling's U_gas/(pRδ²), π/2."""
 
 
+class ValidityWarning(UserWarning):
+    """The theory is used outside the range where it holds (τ not ≫ 1, Δ not ≪ exp(τ²),
+    δ not ≪ R): the numbers are computed, but only indicative."""
+
+
+@dataclass(frozen=True)
+class Curve:
+    """The force curve of a physical shell, in SI units, regime by regime.
+
+    Per-depth fields are numbers for a scalar depth and arrays for an array of depths;
+    fields defined only where the shell is wrinkled (``l_inner``, ``l_outer``,
+    ``wrinkle_number``) are ``None`` (scalar) or NaN (array) elsewhere.
+    """
+
+    depth: FloatOrArray
+    """Depth δ (m)."""
+    delta: FloatOrArray
+    """Δ = δR/ℓ_p²."""
+    force: FloatOrArray
+    """Force f (N)."""
+    stiffness: FloatOrArray
+    """f/δ (N/m)."""
+    regime: Union[str, np.ndarray]
+    """``linear`` (F within 1 % of the linear stiffness), ``axisymmetric`` (below the onset
+    of wrinkling, the model with bending), ``wrinkled`` (tension-field theory), ``wrinkled
+    (onset)`` (past the onset of the shell with bending, below the membrane's: solved with
+    bending), ``isometry`` (wrinkled, F within 1 % of 1.99 pRδ)."""
+    l_inner: Union[Optional[float], np.ndarray]
+    """Inner radius of the wrinkled annulus (m)."""
+    l_outer: Union[Optional[float], np.ndarray]
+    """Outer radius of the wrinkled annulus (m)."""
+    wrinkle_number: Union[Optional[float], np.ndarray]
+    """The wrinkle number m* (main text eq. 18), not rounded."""
+    scales: Scales
+    """The shell and its scales (ℓ_p, τ)."""
+    linear_stiffness: float
+    """k(τ) pR, the stiffness as δ → 0 (N/m)."""
+    wrinkled_stiffness: float
+    """1.990001 pR, the stiffness of the wrinkly isometry as δ → ∞ (N/m)."""
+    onset_depth: float
+    """The depth δ_c of the onset of wrinkling used for the regimes (m)."""
+    onset_delta: float
+    """Its Δ_c."""
+    onset_force: float
+    """f(δ_c) (N)."""
+    onset_criterion: str
+    """How the onset was decided (``HoopStress``: where the hoop stress of the axisymmetric
+    shell with bending first vanishes)."""
+    warnings: Tuple[str, ...]
+    """Where the theory is used outside its range (each also issued as a
+    :class:`ValidityWarning`)."""
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """A thin-shell simulation (inflation, then the indentation steps), in SI units; one
+    entry per converged load step, step 0 being the inflation."""
+
+    step: np.ndarray
+    """Load step index."""
+    depth: np.ndarray
+    """Indentation depth δ (m)."""
+    force: np.ndarray
+    """Indentation force f (N)."""
+    membrane_energy: np.ndarray
+    """Membrane (stretching) energy (J)."""
+    bending_energy: np.ndarray
+    """Bending energy (J)."""
+    volume: np.ndarray
+    """Enclosed volume (m³)."""
+    wrinkle_number: np.ndarray
+    """Dominant azimuthal number m of the normal deflection (NaN: axisymmetric)."""
+    wrinkle_number_fraction: np.ndarray
+    """Fraction of the non-axisymmetric power in that m."""
+    amplitude: np.ndarray
+    """Largest azimuthal envelope A of the deflection (m)."""
+    amplitude_radius: np.ndarray
+    """Its radius (m)."""
+    l_inner_envelope: np.ndarray
+    """Wrinkled zone L_I from the envelope (m; NaN where none)."""
+    l_outer_envelope: np.ndarray
+    """L_O from the envelope (m)."""
+    l_inner_hoop: np.ndarray
+    """Compressive zone of the averaged hoop stress, L_I (m; NaN where none)."""
+    l_outer_hoop: np.ndarray
+    """L_O from the hoop stress (m)."""
+    gas_work: np.ndarray
+    """Gas work p(V_infl − V) (J)."""
+    lowest_eigenvalue: np.ndarray
+    """Lowest eigenvalue of the Hessian (Pa/m; NaN without stability tracking)."""
+    switched: np.ndarray
+    """Whether the step was reached by branch switching along the lowest mode."""
+    onset: Optional[Dict[str, Any]]
+    """The onset of wrinkling along the path (depth δ_c in m, m, method, switched,
+    stable_depth, beyond_depth), or None where the path did not cross it."""
+    newton: Tuple[Dict[str, Any], ...]
+    """Statistics of each step's last Newton solve (status, iterations, residual relative
+    to the force scale, shifts, factorizations, stable)."""
+    nodes: int
+    """Nodes of the mesh."""
+    dofs: int
+    """Degrees of freedom."""
+    config: Dict[str, Any]
+    """The resolved configuration (every default filled in)."""
+    written: Tuple[str, ...]
+    """The files written into ``out`` (none without it)."""
+
+
 def _depths(delta, name: str = "delta") -> Tuple[np.ndarray, bool]:
     """A number or a 1-D array-like as a contiguous float64 array, and whether it was a number."""
     try:
@@ -320,6 +437,150 @@ def wrinkles(delta, tau: float, nu: float = 0.3) -> Wrinkles:
     t = _number(tau, "tau")
     raw = _native.wrinkles(d, t, _number(nu, "nu"))
     return Wrinkles(tau=t, nu=float(nu), **{k: _one(v, scalar) for k, v in raw.items()})
+
+
+def curve(
+    depth,
+    *,
+    young: float = 70e9,
+    thickness: float = 0.3e-3,
+    radius: float = 1.0,
+    poisson: float = 0.3,
+    pressure: float = 0.1e6,
+) -> Curve:
+    """The force on a point indenter against the depth δ (m; a number or a 1-D array) for a
+    physical shell: Young's modulus E (Pa), thickness t (m), radius R (m), Poisson's ratio
+    ν and pressure p (Pa); defaults: the paper's aluminium sphere (τ ≈ 52.5).
+
+    Each depth is solved by the model of its regime (the shell with bending below the onset
+    of wrinkling, tension-field theory above), both by continuation. Warnings on the
+    theory's validity are issued as :class:`ValidityWarning` and kept in ``.warnings``.
+    """
+    d, scalar = _depths(depth, "depth")
+    raw = _native.curve(
+        d,
+        _number(young, "young"),
+        _number(thickness, "thickness"),
+        _number(radius, "radius"),
+        _number(poisson, "poisson"),
+        _number(pressure, "pressure"),
+    )
+    for w in raw["warnings"]:
+        _warnings.warn(w, ValidityWarning, stacklevel=2)
+
+    def wrinkled_only(column):
+        if not scalar:
+            return column
+        return None if np.isnan(column[0]) else float(column[0])
+
+    regime = np.array(raw["regime"], dtype=str)
+    return Curve(
+        depth=_one(raw["depth"], scalar),
+        delta=_one(raw["delta"], scalar),
+        force=_one(raw["force"], scalar),
+        stiffness=_one(raw["force"] / raw["depth"], scalar),
+        regime=str(regime[0]) if scalar else regime,
+        l_inner=wrinkled_only(raw["l_inner"]),
+        l_outer=wrinkled_only(raw["l_outer"]),
+        wrinkle_number=wrinkled_only(raw["wrinkle_number"]),
+        scales=Scales(young=young, thickness=thickness, radius=radius, poisson=poisson, pressure=pressure),
+        linear_stiffness=raw["linear_stiffness"],
+        wrinkled_stiffness=raw["wrinkled_stiffness"],
+        onset_depth=raw["onset_depth"],
+        onset_delta=raw["onset_delta"],
+        onset_force=raw["onset_force"],
+        onset_criterion=raw["onset_criterion"],
+        warnings=tuple(raw["warnings"]),
+    )
+
+
+def _check_finite(value, key: str) -> None:
+    """A NaN, an infinity or a None in a configuration dict is a ValueError naming its key
+    (JSON and TOML, the way to the simulator, have no NaN; TOML has no null)."""
+    if value is None:
+        raise ValueError(f"`{key}` = None: give a value, or leave the key out for its default")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_finite(v, f"{key}.{k}" if key else str(k))
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            _check_finite(v, f"{key}[{i}]")
+    elif isinstance(value, float) and not np.isfinite(value):
+        raise ValueError(f"invalid value {value} for `{key}`: a finite number")
+
+
+def _print_progress(step: int, steps: int, depth: float, force: float) -> None:
+    tty = _sys.stderr.isatty()
+    start, end = ("\r", "\n" if step == steps else "") if tty else ("", "\n")
+    line = f"simulate: load step {step}/{steps}, δ = {depth:.4e} m, f = {force:.4e} N"
+    print(start + line, end=end, file=_sys.stderr, flush=True)
+
+
+def simulate(
+    config: Union[Dict[str, Any], str, "_os.PathLike[str]"],
+    out: Union[None, str, "_os.PathLike[str]"] = None,
+    progress: Union[bool, Callable[[int, int, float, float], Any]] = True,
+) -> Simulation:
+    """Simulate the inflation and point indentation of a thin elastic shell (geometrically
+    nonlinear Kirchhoff–Love shell on a triangle mesh), as ``shellindent simulate`` does.
+
+    ``config``: a dict with the sections of the program's TOML configuration (``shell``,
+    ``mesh``, ``indent``, ``solver``, ``stability``; SI units; unknown keys are a ValueError, missing ones
+    take the paper's shell), or the path of such a TOML file. ``out``: a folder for the
+    program's main files (force.csv, step_NNNN.vtu and simulation.pvd for ParaView,
+    summary.json; the per-ring tables wrinkles.csv, profile_NNNN.csv, spectrum_NNNN.csv are
+    the program's), or None to write nothing. ``progress``: True prints one line per load step to stderr,
+    False nothing, a callable is called as ``progress(step, steps, depth_m, force_n)``.
+    A step the Newton solver cannot converge raises :class:`ConvergenceError` with its
+    statistics (``.stats``: status, iterations, residual, step, depth in m).
+    (Unlike the program, a run here does not resume from a checkpoint.)
+    """
+    if isinstance(config, dict):
+        _check_finite(config, "")
+        try:
+            text = _json.dumps(config, allow_nan=False)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"the configuration cannot be read: {e}") from None
+        source = None
+    else:
+        path = _os.fspath(config)
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        source = path
+    if progress is True:
+        callback = _print_progress
+    elif progress is False or progress is None:
+        callback = None
+    elif callable(progress):
+        callback = progress
+    else:
+        raise ValueError(f"progress = {progress!r} must be True, False or a callable")
+    raw = _native.simulate(text, source, None if out is None else _os.fspath(out), callback)
+    return Simulation(
+        step=np.asarray(raw["step"], dtype=np.int64),
+        depth=raw["depth"],
+        force=raw["force"],
+        membrane_energy=raw["membrane_energy"],
+        bending_energy=raw["bending_energy"],
+        volume=raw["volume"],
+        wrinkle_number=raw["wrinkle_number"],
+        wrinkle_number_fraction=raw["wrinkle_number_fraction"],
+        amplitude=raw["amplitude"],
+        amplitude_radius=raw["amplitude_radius"],
+        l_inner_envelope=raw["l_inner_envelope"],
+        l_outer_envelope=raw["l_outer_envelope"],
+        l_inner_hoop=raw["l_inner_hoop"],
+        l_outer_hoop=raw["l_outer_hoop"],
+        gas_work=raw["gas_work"],
+        lowest_eigenvalue=raw["lowest_eigenvalue"],
+        switched=np.asarray(raw["switched"], dtype=bool),
+        onset=raw["onset"],
+        newton=tuple(raw["newton"]),
+        nodes=raw["nodes"],
+        dofs=raw["dofs"],
+        config=_json.loads(raw["config"]),
+        written=tuple(raw["written"]),
+    )
 
 
 def constants() -> Constants:

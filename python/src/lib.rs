@@ -10,7 +10,9 @@ mod adapter;
 mod errors;
 mod scales;
 
-use adapter::{Axisym, Profiles, Stats};
+use adapter::simulation::{Config, NewtonStats, Step};
+use adapter::theory::{self, Axisym, Profiles};
+use adapter::Stats;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -40,6 +42,19 @@ pub(crate) fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py,
     d.set_item("factorizations", s.factorizations)?;
     d.set_item("max_rms_residual", s.max_rms_residual)?;
     d.set_item("max_bc_residual", s.max_bc_residual)?;
+    Ok(d)
+}
+
+pub(crate) fn newton_dict<'py>(py: Python<'py>, s: &NewtonStats) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("status", &s.status)?;
+    d.set_item("iterations", s.iterations)?;
+    d.set_item("residual", s.residual)?;
+    d.set_item("shifts", s.shifts)?;
+    d.set_item("factorizations", s.factorizations)?;
+    d.set_item("stable", s.stable)?;
+    d.set_item("step", s.step)?;
+    d.set_item("depth", s.depth)?;
     Ok(d)
 }
 
@@ -83,7 +98,7 @@ fn axisym<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let deltas = depths(&delta)?;
     let pts: Vec<Axisym> = py
-        .detach(|| adapter::axisym(&deltas, tau, nu))
+        .detach(|| theory::axisym(&deltas, tau, nu))
         .map_err(|e| errors::to_py(py, e))?;
     let d = PyDict::new(py);
     d.set_item("delta", column(py, &pts, |p| p.delta))?;
@@ -110,7 +125,7 @@ fn axisym<'py>(
 #[pyo3(signature = (tau, nu))]
 fn onset<'py>(py: Python<'py>, tau: Option<f64>, nu: f64) -> PyResult<Bound<'py, PyDict>> {
     let o = py
-        .detach(|| adapter::onset(tau, nu))
+        .detach(|| theory::onset(tau, nu))
         .map_err(|e| errors::to_py(py, e))?;
     let d = PyDict::new(py);
     d.set_item("delta_c", o.delta_c)?;
@@ -129,7 +144,7 @@ fn tension_field<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let deltas = depths(&delta)?;
     let pts = py
-        .detach(|| adapter::tension_field(&deltas, nu))
+        .detach(|| theory::tension_field(&deltas, nu))
         .map_err(|e| errors::to_py(py, e))?;
     let d = PyDict::new(py);
     d.set_item("delta", column(py, &pts, |p| p.delta))?;
@@ -156,7 +171,7 @@ fn wrinkles<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let deltas = depths(&delta)?;
     let pts = py
-        .detach(|| adapter::wrinkles(&deltas, tau, nu))
+        .detach(|| theory::wrinkles(&deltas, tau, nu))
         .map_err(|e| errors::to_py(py, e))?;
     let d = PyDict::new(py);
     d.set_item("delta", column(py, &pts, |p| p.delta))?;
@@ -180,10 +195,165 @@ fn wrinkles<'py>(
     Ok(d)
 }
 
+/// The force curve of a physical shell at depths δ (m), in SI units.
+#[pyfunction]
+#[pyo3(signature = (depth, young, thickness, radius, poisson, pressure))]
+fn curve<'py>(
+    py: Python<'py>,
+    depth: PyReadonlyArray1<'py, f64>,
+    young: f64,
+    thickness: f64,
+    radius: f64,
+    poisson: f64,
+    pressure: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let depths = depths(&depth)?;
+    let shell = shellindent_theory::Shell {
+        young,
+        thickness,
+        radius,
+        poisson,
+        pressure,
+    };
+    let c = py
+        .detach(|| theory::curve(&depths, shell))
+        .map_err(|e| errors::to_py(py, e))?;
+    let pts = &c.points;
+    let or_nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let d = PyDict::new(py);
+    d.set_item("depth", column(py, pts, |p| p.depth))?;
+    d.set_item("delta", column(py, pts, |p| p.delta))?;
+    d.set_item("force", column(py, pts, |p| p.force))?;
+    d.set_item("regime", pts.iter().map(|p| p.regime).collect::<Vec<_>>())?;
+    d.set_item("l_inner", column(py, pts, |p| or_nan(p.l_inner)))?;
+    d.set_item("l_outer", column(py, pts, |p| or_nan(p.l_outer)))?;
+    d.set_item(
+        "wrinkle_number",
+        column(py, pts, |p| or_nan(p.wrinkle_number)),
+    )?;
+    d.set_item("l_p", c.scales.l_p)?;
+    d.set_item("tau", c.scales.tau)?;
+    d.set_item("linear_stiffness", c.linear_stiffness)?;
+    d.set_item("wrinkled_stiffness", c.wrinkled_stiffness)?;
+    d.set_item("onset_depth", c.onset_depth)?;
+    d.set_item("onset_delta", c.onset_delta)?;
+    d.set_item("onset_force", c.onset_force)?;
+    d.set_item("onset_criterion", &c.onset_criterion)?;
+    d.set_item("warnings", &c.warnings)?;
+    Ok(d)
+}
+
+/// The thin-shell simulation of a configuration: TOML text (`source` names it in messages)
+/// or, with `source` None, JSON. `out`: a folder for the program's files, or None.
+/// `progress`: None, or a callable `progress(step, steps, depth_m, force_n)` called (with the
+/// GIL) after each converged load step.
+#[pyfunction]
+#[pyo3(signature = (config, source, out, progress))]
+fn simulate<'py>(
+    py: Python<'py>,
+    config: String,
+    source: Option<String>,
+    out: Option<std::path::PathBuf>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let config = match source {
+        Some(source) => Config::Toml {
+            text: config,
+            source,
+        },
+        None => Config::Json(config),
+    };
+    let mut callback_error: Option<PyErr> = None;
+    let result = py.detach(|| {
+        let mut report = |step: usize, total: usize, depth: f64, force: f64| {
+            let Some(cb) = &progress else { return };
+            if callback_error.is_some() {
+                return;
+            }
+            Python::attach(|py| {
+                if let Err(e) = cb.call1(py, (step, total, depth, force)) {
+                    callback_error = Some(e);
+                }
+            });
+        };
+        adapter::simulation::simulate(config, out.as_deref(), &mut report)
+    });
+    if let Some(e) = callback_error {
+        return Err(e);
+    }
+    let sim = result.map_err(|e| errors::to_py(py, e))?;
+    let steps: &[Step] = &sim.steps;
+    let d = PyDict::new(py);
+    d.set_item("step", steps.iter().map(|s| s.step).collect::<Vec<_>>())?;
+    d.set_item("depth", column(py, steps, |s| s.depth))?;
+    d.set_item("force", column(py, steps, |s| s.force))?;
+    d.set_item("membrane_energy", column(py, steps, |s| s.membrane_energy))?;
+    d.set_item("bending_energy", column(py, steps, |s| s.bending_energy))?;
+    d.set_item("volume", column(py, steps, |s| s.volume))?;
+    d.set_item("solves", steps.iter().map(|s| s.solves).collect::<Vec<_>>())?;
+    // The wrinkle measurements: NaN where there is none (no measurement, an axisymmetric
+    // state, no zone).
+    let nan = f64::NAN;
+    let w = |s: &Step, f: &dyn Fn(&adapter::simulation::Wrinkles) -> Option<f64>| {
+        s.wrinkles.as_ref().and_then(f).unwrap_or(nan)
+    };
+    let cols: [(&str, &dyn Fn(&adapter::simulation::Wrinkles) -> Option<f64>); 9] = [
+        ("wrinkle_number", &|m| m.m.map(|v| v as f64)),
+        ("wrinkle_number_fraction", &|m| Some(m.m_fraction)),
+        ("amplitude", &|m| Some(m.amplitude)),
+        ("amplitude_radius", &|m| Some(m.amplitude_radius)),
+        ("l_inner_envelope", &|m| m.zone_envelope.map(|z| z.0)),
+        ("l_outer_envelope", &|m| m.zone_envelope.map(|z| z.1)),
+        ("l_inner_hoop", &|m| m.zone_hoop.map(|z| z.0)),
+        ("l_outer_hoop", &|m| m.zone_hoop.map(|z| z.1)),
+        ("gas_work", &|m| Some(m.gas)),
+    ];
+    for (name, f) in cols {
+        d.set_item(name, column(py, steps, |s| w(s, f)))?;
+    }
+    d.set_item(
+        "lowest_eigenvalue",
+        column(py, steps, |s| s.lowest_eigenvalue.unwrap_or(nan)),
+    )?;
+    d.set_item(
+        "switched",
+        steps.iter().map(|s| s.switched).collect::<Vec<_>>(),
+    )?;
+    match &sim.onset {
+        Some(o) => {
+            let od = PyDict::new(py);
+            od.set_item("depth", o.depth)?;
+            od.set_item("m", o.m)?;
+            od.set_item("method", &o.method)?;
+            od.set_item("switched", o.switched)?;
+            od.set_item("stable_depth", o.stable_depth)?;
+            od.set_item("beyond_depth", o.beyond_depth)?;
+            d.set_item("onset", od)?;
+        }
+        None => d.set_item("onset", py.None())?,
+    }
+    let newton = PyList::empty(py);
+    for s in steps {
+        newton.append(newton_dict(py, &s.newton)?)?;
+    }
+    d.set_item("newton", newton)?;
+    d.set_item("nodes", sim.nodes)?;
+    d.set_item("dofs", sim.dofs)?;
+    d.set_item("config", &sim.config)?;
+    d.set_item(
+        "written",
+        sim.written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>(),
+    )?;
+    Ok(d)
+}
+
 /// The constants of the large-indentation limit.
 #[pyfunction]
 fn constants(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let c = py.detach(adapter::constants);
+    let c = py.detach(theory::constants);
     let d = PyDict::new(py);
     d.set_item("lambda_outer", c.lambda_outer)?;
     d.set_item("mu", c.mu)?;
@@ -207,7 +377,7 @@ fn _time_tension_field(py: Python<'_>, delta: f64, repeats: usize) -> PyResult<f
     py.detach(|| {
         let t0 = std::time::Instant::now();
         for _ in 0..repeats {
-            std::hint::black_box(adapter::tension_field_force(std::hint::black_box(delta))?);
+            std::hint::black_box(theory::tension_field_force(std::hint::black_box(delta))?);
         }
         Ok(t0.elapsed().as_secs_f64() / repeats as f64)
     })
@@ -234,6 +404,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(onset, m)?)?;
     m.add_function(wrap_pyfunction!(tension_field, m)?)?;
     m.add_function(wrap_pyfunction!(wrinkles, m)?)?;
+    m.add_function(wrap_pyfunction!(curve, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(constants, m)?)?;
     m.add_function(wrap_pyfunction!(_time_tension_field, m)?)?;
     m.add_function(wrap_pyfunction!(_spin_holding_gil, m)?)?;
