@@ -294,10 +294,9 @@ fn simulate<'py>(
     // The wrinkle measurements: NaN where there is none (no measurement, an axisymmetric
     // state, no zone).
     let nan = f64::NAN;
-    let w = |s: &Step, f: &dyn Fn(&adapter::simulation::Wrinkles) -> Option<f64>| {
-        s.wrinkles.as_ref().and_then(f).unwrap_or(nan)
-    };
-    let cols: [(&str, &dyn Fn(&adapter::simulation::Wrinkles) -> Option<f64>); 9] = [
+    type Measure = dyn Fn(&adapter::simulation::Wrinkles) -> Option<f64>;
+    let w = |s: &Step, f: &Measure| s.wrinkles.as_ref().and_then(f).unwrap_or(nan);
+    let cols: [(&str, &Measure); 9] = [
         ("wrinkle_number", &|m| m.m.map(|v| v as f64)),
         ("wrinkle_number_fraction", &|m| Some(m.m_fraction)),
         ("amplitude", &|m| Some(m.amplitude)),
