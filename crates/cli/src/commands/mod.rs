@@ -7,6 +7,7 @@ pub mod paper;
 pub mod paper_sim;
 pub mod simulate;
 pub mod simulate_tables;
+pub mod stability;
 pub mod tension_field;
 pub mod wrinkles;
 
