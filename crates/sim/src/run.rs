@@ -477,7 +477,7 @@ pub fn run(
             let mut xt = x.clone();
             let st = newton.solve(&model, &mut xt, &opts);
             solves += 1;
-            if st.status.is_success() {
+            if st.status.is_success() || st.at_stable_equilibrium() {
                 x = xt;
                 p_done = trial_p;
                 last = Some(st);
@@ -631,7 +631,7 @@ pub fn run(
             };
             let mut switched = false;
             let mut stability: Option<Stability> = None;
-            let mut accepted = st.status.is_success() && st.stable;
+            let mut accepted = st.at_stable_equilibrium();
             let near_equilibrium = matches!(
                 st.status,
                 NewtonStatus::Converged | NewtonStatus::Stagnated | NewtonStatus::MaxIterations
@@ -672,7 +672,7 @@ pub fn run(
                         let st2 = newton.solve(&model, &mut xs, &opts);
                         solves += 1;
                         report("switch", st2, None);
-                        if st2.status.is_success() && st2.stable {
+                        if st2.at_stable_equilibrium() {
                             xt = xs;
                             st = st2;
                             accepted = true;

@@ -65,6 +65,20 @@ pub struct NewtonStats {
     pub stable: bool,
 }
 
+impl NewtonStats {
+    /// A state the run may accept: converged, or stagnated at the round-off floor (residual
+    /// below `stagnation_tol`, not halving in 3 iterations) *at a stable state* (unshifted
+    /// Hessian positive definite: a minimum). A stagnation beside an unstable equilibrium
+    /// (issue 10: 7e-7 at the onset of wrinkling) is never accepted.
+    pub fn at_stable_equilibrium(&self) -> bool {
+        self.stable
+            && matches!(
+                self.status,
+                NewtonStatus::Converged | NewtonStatus::Stagnated
+            )
+    }
+}
+
 /// Options of the Newton solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonOptions {
