@@ -16,8 +16,8 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// F, C, L_I, L_O at Δ = 3, 5, 10, 100, 1000 against `bench/ref_ft_default.jsonl`
-/// (`bench/ref_ft.py`, tol 1e-8; REFERENCE.md section D). Measured at the default tol
-/// 1e-6: worst relative error 1.5e-10 (L_I at Δ = 3).
+/// (`bench/ref_ft.py`, tol 1e-8; REFERENCE.md section D), each quantity at 3× its measured
+/// worst error (below).
 #[test]
 fn matches_the_independent_computation() {
     let ft = TensionField::default();
@@ -28,26 +28,32 @@ fn matches_the_independent_computation() {
     for r in &refs {
         let d = reference::num(r, "Delta");
         let s = ft.solve_depth(d, prev.as_ref()).expect("converges");
-        for (got, key) in [
-            (s.force, "F"),
-            (s.c, "C"),
-            (s.l_inner, "L_I"),
-            (s.l_outer, "L_O"),
+        for (got, key, measured) in [
+            (s.force, "F", MEASURED_F),
+            (s.c, "C", MEASURED_C),
+            (s.l_inner, "L_I", MEASURED_L_I),
+            (s.l_outer, "L_O", MEASURED_L_O),
         ] {
             let want = reference::num(r, key);
             let e = rel(got, want);
             eprintln!("Δ = {d}: {key} = {got} vs {want}, rel {e:.2e}");
             worst = worst.max(e);
-            assert!(e < TOL_FT, "Δ = {d}: {key} = {got} vs {want}");
+            assert!(e < 3.0 * measured, "Δ = {d}: {key} = {got} vs {want}");
         }
         prev = Some(s);
     }
     eprintln!("tension field: worst relative error {worst:.2e}");
 }
 
-/// 3× the worst measured relative error at tol 1e-6.
-const TOL_FT: f64 = 3.0 * TOL_FT_MEASURED;
-const TOL_FT_MEASURED: f64 = 1.5e-10;
+/// The worst measured relative errors at the default tol 1e-6 over the reference depths, with
+/// the secant predictor of the sweeps (issue 11: a sweep steps from its last two solutions on a
+/// coarsened mesh; the worst is Δ = 5, reached from Δ = 3). They follow the stated meaning of
+/// `--tol` (F ≈ tol/100, L_O ≈ tol/10, L_I ≈ tol); each is asserted at 3×. (Before the
+/// predictor, cold starts on the initial mesh gave 1.5e-10 for all four.)
+const MEASURED_F: f64 = 4.8e-9;
+const MEASURED_C: f64 = 5.4e-8;
+const MEASURED_L_O: f64 = 2.4e-8;
+const MEASURED_L_I: f64 = 6.3e-7;
 
 /// Radial displacement: the tensile regions give u_r = ρΨ' − νΨ − ρZ; across the annulus
 /// it is integrated here by Simpson's rule from u_r' = C/ρ − Z'²/2 − Z (SI eq. Uwrink),
