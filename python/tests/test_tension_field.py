@@ -16,13 +16,15 @@ def wrinkled():
 
 
 def test_against_scipy(wrinkled):
-    # Measured: ≤ 1.8e-10 relative in F, C, L_I, L_O at Δ = 3 and 5.
+    # Measured with the sweeps' secant predictor (issue 11), worst at Δ = 5 reached from 3:
+    # F 4.8e-9, C 5.4e-8, L_O 2.4e-8, L_I 6.3e-7 (the stated meaning of tol = 1e-6:
+    # F ≈ tol/100, L_O ≈ tol/10, L_I ≈ tol); asserted at 3x (as the Rust reference test).
     for i, d in enumerate(wrinkled.delta):
         r = REF[int(d)]
-        assert wrinkled.force[i] == pytest.approx(r["F"], rel=5e-10)
-        assert wrinkled.c[i] == pytest.approx(r["C"], rel=5e-10)
-        assert wrinkled.l_inner[i] == pytest.approx(r["L_I"], rel=5e-10)
-        assert wrinkled.l_outer[i] == pytest.approx(r["L_O"], rel=5e-10)
+        assert wrinkled.force[i] == pytest.approx(r["F"], rel=1.5e-8)
+        assert wrinkled.c[i] == pytest.approx(r["C"], rel=1.6e-7)
+        assert wrinkled.l_inner[i] == pytest.approx(r["L_I"], rel=1.9e-6)
+        assert wrinkled.l_outer[i] == pytest.approx(r["L_O"], rel=7.2e-8)
 
 
 def test_profiles_show_the_wrinkled_annulus(wrinkled):
