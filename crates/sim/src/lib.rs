@@ -7,7 +7,9 @@
 //! * [`contact`]: the rigid indenter tip (penalty);
 //! * [`solver`]: Newton with line search, sparse Cholesky, Hessian shifts;
 //! * [`config`], [`run`]: the simulation protocol (inflation, indentation), checkpoints;
-//! * [`output`]: VTU/PVD files for ParaView.
+//! * [`output`]: VTU/PVD files for ParaView;
+//! * [`wrinkles`], [`tables`]: the paper's measurements on a state and the tables of a run
+//!   (`wrinkles.csv`, per-ring profiles and spectra).
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 pub mod config;
@@ -23,5 +25,6 @@ pub mod shell;
 pub mod solver;
 pub mod spectrum;
 pub mod stability;
+pub mod tables;
 pub mod wrinkle_mesh;
 pub mod wrinkles;

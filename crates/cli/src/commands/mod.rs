@@ -7,7 +7,6 @@ pub mod fit;
 pub mod paper;
 pub mod paper_sim;
 pub mod simulate;
-pub mod simulate_tables;
 pub mod stability;
 pub mod tension_field;
 pub mod wrinkles;

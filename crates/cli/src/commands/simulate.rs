@@ -152,14 +152,14 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                         ],
                         rows,
                     )?;
-                    super::simulate_tables::write_wrinkles(
+                    shellindent_sim::tables::write_wrinkles(
                         &out.join("wrinkles.csv"),
                         &cfg,
                         &checkpoint.steps,
                         checkpoint.onset.as_ref(),
                     )?;
                     let inflated = checkpoint.steps.first().map(|s| s.volume);
-                    super::simulate_tables::write_profiles(
+                    shellindent_sim::tables::write_profiles(
                         &out,
                         &cfg,
                         model,
@@ -192,7 +192,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let summary_path = a.out.join("summary.json");
     match result {
         Ok(res) => {
-            let sc = super::simulate_tables::scales(&cfg);
+            let sc = shellindent_sim::tables::scales(&cfg);
             let onset = res.onset.as_ref().map(|o| {
                 json!({
                     "depth_m": o.depth,
