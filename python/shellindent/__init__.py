@@ -50,19 +50,24 @@ __all__ = [
     "Constants",
     "ConvergenceError",
     "Curve",
+    "Estimate",
+    "Fit",
     "Onset",
     "Profiles",
     "Scales",
     "Simulation",
     "SolverStats",
+    "Stability",
     "TensionField",
     "ValidityWarning",
     "Wrinkles",
     "axisym",
     "constants",
     "curve",
+    "fit",
     "onset",
     "simulate",
+    "stability",
     "tension_field",
     "wrinkles",
 ]
@@ -151,6 +156,35 @@ class Onset:
     """F(Δ_c) = f/(pℓ_p²)."""
     tau: Optional[float]
     """τ; ``None`` for the membrane model."""
+
+
+@dataclass(frozen=True)
+class Stability:
+    """The onset of wrinkling by linear stability of the axisymmetric shell with bending
+    (ours, beyond the paper, which quotes only m ~ τ^{1/2}): the depth at which a mode
+    cos mθ first becomes neutral.
+
+    Scalar fields are numbers for a scalar τ and arrays for an array of τ; ``neutral`` is
+    then a tuple with one entry per τ.
+    """
+
+    tau: FloatOrArray
+    """τ = pR²/(Et·B)^{1/2} (> 4)."""
+    delta_c: FloatOrArray
+    """Δ_c = min over integer m ≥ 2 of the neutral depth Δ_n(m; τ), Δ = δR/ℓ_p²."""
+    m_c: Union[int, np.ndarray]
+    """The wrinkle number at threshold: the integer minimizer m_c."""
+    m_c_continuous: FloatOrArray
+    """The minimizer over real m ≥ 2."""
+    delta_c_continuous: FloatOrArray
+    """Δ_n at ``m_c_continuous`` (≤ Δ_c)."""
+    hoop_onset: FloatOrArray
+    """Where the hoop stress of the same axisymmetric state first vanishes (Δ; the onset of
+    :func:`onset`, below Δ_c: a wrinkle needs compression to pay for its bending)."""
+    neutral: Union[Tuple[np.ndarray, np.ndarray], Tuple[Tuple[np.ndarray, np.ndarray], ...]]
+    """The neutral points computed on the way, ``(m, delta_n)`` arrays sorted by m."""
+    dense_solves: Union[int, np.ndarray]
+    """Dense (Chebyshev) eigenvalue solves used."""
 
 
 @dataclass(frozen=True)
@@ -282,6 +316,82 @@ class Curve:
 
 
 @dataclass(frozen=True)
+class Estimate:
+    """One fitted unknown, SI units, with its 95 % intervals."""
+
+    name: str
+    """``pressure``, ``stretching`` or ``offset``."""
+    unit: str
+    """``Pa``, ``N/m`` or ``m``."""
+    value: float
+    standard_error: float
+    """From the covariance s²(JᵀJ)⁻¹ (s² = 1 with given uncertainties, else χ²/dof)."""
+    covariance_interval: Tuple[float, float]
+    """value ± q·(standard error) in the fitted variable (ln p, ln Et, δ₀): q = 1.96 with
+    given uncertainties, else the Student-t quantile of the degrees of freedom."""
+    profile_interval: Optional[Tuple[float, float]]
+    """Where the profile χ² reaches χ²_min + q²s² (None: it does not close within a factor
+    1000; a warning says so)."""
+
+
+@dataclass(frozen=True)
+class Fit:
+    """The fit of a measured force–depth curve by the theory of the pressurized shell:
+    f = pR(δ − δ₀)K(Δ; τ), Δ = (δ − δ₀)Et/(pR²), the tabulated model of ``shellindent fit``
+    (linear and axisymmetric with bending below the onset of wrinkling, the membrane limit
+    without a thickness, tension field above). SI units; per-point fields are arrays in the
+    order of the data."""
+
+    pressure: float
+    """p (Pa): fitted, or the held value."""
+    stretching: float
+    """Et (N/m)."""
+    young: Optional[float]
+    """E = Et/t (Pa) with a known thickness, else None."""
+    offset: float
+    """Contact-point offset δ₀ (m)."""
+    tau: Optional[float]
+    """τ = pR²√(12(1−ν²))/(Et·t) with a thickness; None: the membrane limit."""
+    l_p: float
+    """ℓ_p = (pR³/Et)^{1/2} (m)."""
+    estimates: Dict[str, Estimate]
+    """The fitted unknowns by name (``pressure``, ``stretching``, ``offset``)."""
+    chi2: float
+    """Σ (residual/σ)² (σ: the uncertainties, or the largest force without them)."""
+    dof: int
+    """Points − unknowns."""
+    reduced_chi2: float
+    residual_scatter: float
+    """s = [Σ residual²/dof]^{1/2} (N)."""
+    sigma_given: bool
+    correlation: np.ndarray
+    """Correlation matrix of the fitted unknowns, in the order of ``estimates``."""
+    depth: np.ndarray
+    """Measured depth δ (m)."""
+    force: np.ndarray
+    """Measured force (N)."""
+    model: np.ndarray
+    """Model force at the estimates (N)."""
+    residual: np.ndarray
+    """force − model (N)."""
+    normalized_residual: np.ndarray
+    """Residual over its uncertainty (or over s)."""
+    delta: np.ndarray
+    """Δ of each point."""
+    regime: np.ndarray
+    """``linear``, ``axisymmetric``, ``wrinkled`` or ``isometry`` per point."""
+    iterations: int
+    """Levenberg–Marquardt iterations (the τ-free start, then the full model)."""
+    evaluations: int
+    interpolation_error: float
+    """The model tables' interpolation error estimate (relative in f)."""
+    onset_depth: float
+    """The depth where the tension-field branch takes over (m, from the contact point)."""
+    warnings: Tuple[str, ...]
+    """Where the data leave the tabulated theory (each also a :class:`ValidityWarning`)."""
+
+
+@dataclass(frozen=True)
 class Simulation:
     """A thin-shell simulation (inflation, then the indentation steps), in SI units; one
     entry per converged load step, step 0 being the inflation."""
@@ -298,16 +408,24 @@ class Simulation:
     """Bending energy (J)."""
     volume: np.ndarray
     """Enclosed volume (m³)."""
+    delta: np.ndarray
+    """Δ = δR/ℓ_p² (NaN without pressure)."""
+    force_dimensionless: np.ndarray
+    """F = f/(pℓ_p²)."""
     wrinkle_number: np.ndarray
     """Dominant azimuthal number m of the normal deflection (NaN: axisymmetric)."""
     wrinkle_number_fraction: np.ndarray
     """Fraction of the non-axisymmetric power in that m."""
     amplitude: np.ndarray
     """Largest azimuthal envelope A of the deflection (m)."""
+    amplitude_over_thickness: np.ndarray
+    """A/t."""
     amplitude_radius: np.ndarray
     """Its radius (m)."""
     l_inner_envelope: np.ndarray
-    """Wrinkled zone L_I from the envelope (m; NaN where none)."""
+    """Wrinkled zone L_I where the envelope exceeds 0.1 of its maximum (m; NaN where none,
+    and before the onset of the run, where the envelope is the ring mesh's imprint on an
+    axisymmetric state)."""
     l_outer_envelope: np.ndarray
     """L_O from the envelope (m)."""
     l_inner_hoop: np.ndarray
@@ -318,6 +436,10 @@ class Simulation:
     """Gas work p(V_infl − V) (J)."""
     lowest_eigenvalue: np.ndarray
     """Lowest eigenvalue of the Hessian (Pa/m; NaN without stability tracking)."""
+    lowest_mode_m: np.ndarray
+    """Azimuthal number of its mode (NaN without stability tracking)."""
+    stable: np.ndarray
+    """Whether the unshifted Hessian is positive definite at the state."""
     switched: np.ndarray
     """Whether the step was reached by branch switching along the lowest mode."""
     onset: Optional[Dict[str, Any]]
@@ -334,6 +456,16 @@ class Simulation:
     """The resolved configuration (every default filled in)."""
     written: Tuple[str, ...]
     """The files written into ``out`` (none without it)."""
+
+    def wrinkles_table(self) -> Dict[str, np.ndarray]:
+        """The per-step measurements as the columns of the program's ``wrinkles.csv`` in SI
+        units (a dict of arrays: ``pandas.DataFrame(sim.wrinkles_table())``)."""
+        names = ("step", "depth", "delta", "force", "force_dimensionless", "wrinkle_number",
+                 "wrinkle_number_fraction", "amplitude", "amplitude_over_thickness",
+                 "amplitude_radius", "l_inner_envelope", "l_outer_envelope", "l_inner_hoop",
+                 "l_outer_hoop", "membrane_energy", "bending_energy", "gas_work",
+                 "lowest_eigenvalue", "lowest_mode_m", "stable", "switched")
+        return {n: getattr(self, n) for n in names}
 
 
 def _depths(delta, name: str = "delta") -> Tuple[np.ndarray, bool]:
@@ -494,6 +626,127 @@ def curve(
     )
 
 
+def stability(tau) -> Stability:
+    """The onset of wrinkling by the linear stability of the axisymmetric shell with
+    bending, as ``shellindent stability``: Δ_c(τ) = min over integer m ≥ 2 of the neutral
+    depth Δ_n(m; τ), the wrinkle number m_c, the continuous minimum (m real) and the
+    hoop-stress onset of the same state.
+
+    ``tau``: τ = pR²/(Et·B)^{1/2} in (4, 1e6] (the paper's shell: 52.5), a number or a 1-D
+    array (solved in increasing τ, each from the previous one). Takes seconds to tens of
+    seconds per τ.
+    """
+    t, scalar = _depths(tau, "tau")
+    raw = _native.stability(t)
+    neutral = tuple(zip(raw["neutral_m"], raw["neutral_delta"]))
+    m_c = np.asarray(raw["m_c"], dtype=np.int64)
+    solves = np.asarray(raw["dense_solves"], dtype=np.int64)
+    return Stability(
+        tau=_one(raw["tau"], scalar),
+        delta_c=_one(raw["delta_c"], scalar),
+        m_c=int(m_c[0]) if scalar else m_c,
+        m_c_continuous=_one(raw["m_c_continuous"], scalar),
+        delta_c_continuous=_one(raw["delta_c_continuous"], scalar),
+        hoop_onset=_one(raw["hoop_onset"], scalar),
+        neutral=neutral[0] if scalar else neutral,
+        dense_solves=int(solves[0]) if scalar else solves,
+    )
+
+
+def fit(
+    depth,
+    force,
+    *,
+    radius: float,
+    sigma=None,
+    poisson: float = 0.3,
+    thickness: Optional[float] = None,
+    unknowns: Union[str, Tuple[str, ...], list] = ("p", "Et"),
+    pressure: Optional[float] = None,
+    stretching: Optional[float] = None,
+    young: Optional[float] = None,
+    offset: float = 0.0,
+    join: str = "continuous",
+    onset_delta: Optional[float] = None,
+    cache: Union[bool, str, "_os.PathLike[str]"] = True,
+) -> Fit:
+    """Fit a measured force–depth curve of point indentation with the theory of the
+    pressurized shell, as ``shellindent fit`` does: estimates of the pressure p, the
+    stretching stiffness Et and a contact-point offset δ₀, with 95 % intervals (profile
+    likelihood and covariance) and the residuals.
+
+    ``depth`` (m, increasing) and ``force`` (N, ≥ 0): 1-D arrays of equal length;
+    ``sigma``: per-point force uncertainties (N, one standard deviation), or None to
+    estimate the scatter from the residuals. ``radius`` R (m, required); ``poisson`` ν in
+    (−1, 0.5); ``thickness`` t (m) if known: the model with bending at
+    τ = pR²√(12(1−ν²))/(Et·t), and E = Et/t reported; without it the membrane limit τ = ∞.
+    ``unknowns``: among ``p``, ``Et``, ``offset`` (a sequence or ``"p,Et"``).
+    ``pressure`` (Pa), ``stretching`` (Et, N/m) or ``young`` (E, Pa, with ``thickness``),
+    ``offset`` (m): held if not fitted, else the start. ``join``: ``continuous`` (the
+    tension-field force shifted to meet the axisymmetric one at the onset) or ``switch``;
+    ``onset_delta``: the depth Δ (2.5196 to 4.4) where the tension-field branch takes over,
+    with ``thickness`` only. ``cache``: True caches the model tables where the program does
+    ($SHELLINDENT_CACHE, else $XDG_CACHE_HOME/shellindent, else ~/.cache/shellindent), a
+    folder caches them there, False keeps them in memory; either way they are built once
+    per process.
+
+    Bad input, and a curve that cannot fix the unknowns, raise ``ValueError`` with the
+    program's message (a bad point is named by its 1-based number: ``data:3: …``); a fit
+    that does not converge raises :class:`ConvergenceError`. Warnings on the theory's
+    validity are issued as :class:`ValidityWarning` and kept in ``.warnings``.
+    """
+    d, _ = _depths(depth, "depth")
+    f, _ = _depths(force, "force")
+    sg = None if sigma is None else _depths(sigma, "sigma")[0]
+    if isinstance(unknowns, str):
+        names = [u for u in unknowns.split(",")]
+    else:
+        names = [str(u) for u in unknowns]
+    opt = lambda v, name: None if v is None else _number(v, name)  # noqa: E731
+    if cache is True or cache is False:
+        cache_dir, use_cache = None, bool(cache)
+    else:
+        cache_dir, use_cache = _os.fspath(cache), True
+    raw = _native.fit(
+        d, f, sg, _number(radius, "radius"), _number(poisson, "poisson"),
+        opt(thickness, "thickness"), names, opt(pressure, "pressure"),
+        opt(stretching, "stretching"), opt(young, "young"), _number(offset, "offset"),
+        str(join), opt(onset_delta, "onset_delta"), cache_dir, use_cache,
+    )
+    for w in raw["warnings"]:
+        _warnings.warn(w, ValidityWarning, stacklevel=2)
+    estimates = {}
+    for e in raw["estimates"]:
+        estimates[e["name"]] = Estimate(**e)
+    return Fit(
+        pressure=raw["pressure"],
+        stretching=raw["stretching"],
+        young=raw["young"],
+        offset=raw["offset"],
+        tau=raw["tau"],
+        l_p=raw["l_p"],
+        estimates=estimates,
+        chi2=raw["chi2"],
+        dof=raw["dof"],
+        reduced_chi2=raw["reduced_chi2"],
+        residual_scatter=raw["residual_scatter"],
+        sigma_given=raw["sigma_given"],
+        correlation=np.asarray(raw["correlation"], dtype=np.float64),
+        depth=raw["depth"],
+        force=raw["force"],
+        model=raw["model"],
+        residual=raw["residual"],
+        normalized_residual=raw["normalized_residual"],
+        delta=raw["delta"],
+        regime=np.array(raw["regime"], dtype=str),
+        iterations=raw["iterations"],
+        evaluations=raw["evaluations"],
+        interpolation_error=raw["interpolation_error"],
+        onset_depth=raw["onset_depth"],
+        warnings=tuple(raw["warnings"]),
+    )
+
+
 def _check_finite(value, key: str) -> None:
     """A NaN, an infinity or a None in a configuration dict is a ValueError naming its key
     (JSON and TOML, the way to the simulator, have no NaN; TOML has no null)."""
@@ -527,9 +780,10 @@ def simulate(
     ``config``: a dict with the sections of the program's TOML configuration (``shell``,
     ``mesh``, ``indent``, ``solver``, ``stability``; SI units; unknown keys are a ValueError, missing ones
     take the paper's shell), or the path of such a TOML file. ``out``: a folder for the
-    program's main files (force.csv, step_NNNN.vtu and simulation.pvd for ParaView,
-    summary.json; the per-ring tables wrinkles.csv, profile_NNNN.csv, spectrum_NNNN.csv are
-    the program's), or None to write nothing. ``progress``: True prints one line per load step to stderr,
+    program's files, written by the program's writers (force.csv; wrinkles.csv, the
+    measurements per load step, also returned as arrays; per step profile_NNNN.csv and
+    spectrum_NNNN.csv, per ring; step_NNNN.vtu and simulation.pvd for ParaView;
+    summary.json), or None to write nothing. ``progress``: True prints one line per load step to stderr,
     False nothing, a callable is called as ``progress(step, steps, depth_m, force_n)``.
     A step the Newton solver cannot converge raises :class:`ConvergenceError` with its
     statistics (``.stats``: status, iterations, residual, step, depth in m).
@@ -563,9 +817,12 @@ def simulate(
         membrane_energy=raw["membrane_energy"],
         bending_energy=raw["bending_energy"],
         volume=raw["volume"],
+        delta=raw["delta"],
+        force_dimensionless=raw["force_dimensionless"],
         wrinkle_number=raw["wrinkle_number"],
         wrinkle_number_fraction=raw["wrinkle_number_fraction"],
         amplitude=raw["amplitude"],
+        amplitude_over_thickness=raw["amplitude_over_thickness"],
         amplitude_radius=raw["amplitude_radius"],
         l_inner_envelope=raw["l_inner_envelope"],
         l_outer_envelope=raw["l_outer_envelope"],
@@ -573,6 +830,8 @@ def simulate(
         l_outer_hoop=raw["l_outer_hoop"],
         gas_work=raw["gas_work"],
         lowest_eigenvalue=raw["lowest_eigenvalue"],
+        lowest_mode_m=raw["lowest_mode_m"],
+        stable=np.asarray(raw["stable"], dtype=bool),
         switched=np.asarray(raw["switched"], dtype=bool),
         onset=raw["onset"],
         newton=tuple(raw["newton"]),

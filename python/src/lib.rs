@@ -10,7 +10,10 @@ mod adapter;
 mod errors;
 mod scales;
 
+use adapter::fit::{Cache, Request as FitRequest};
 use adapter::simulation::{Config, NewtonStats, Step};
+use shellindent_fit::estimator::Interval;
+use shellindent_sim::tables::WrinkleRow;
 use adapter::theory::{self, Axisym, Profiles};
 use adapter::Stats;
 use numpy::{PyArray1, PyReadonlyArray1};
@@ -22,6 +25,11 @@ pub use errors::ConvergenceError;
 /// The depths of a call as a vector (the GIL is released only after this copy).
 fn depths(delta: &PyReadonlyArray1<'_, f64>) -> PyResult<Vec<f64>> {
     Ok(delta.as_slice()?.to_vec())
+}
+
+/// An optional count as a number (None: NaN later).
+fn as_f64(m: Option<usize>) -> Option<f64> {
+    m.map(|v| v as f64)
 }
 
 fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
@@ -291,33 +299,41 @@ fn simulate<'py>(
     d.set_item("bending_energy", column(py, steps, |s| s.bending_energy))?;
     d.set_item("volume", column(py, steps, |s| s.volume))?;
     d.set_item("solves", steps.iter().map(|s| s.solves).collect::<Vec<_>>())?;
-    // The wrinkle measurements: NaN where there is none (no measurement, an axisymmetric
-    // state, no zone).
+    // The wrinkle measurements, the rows of wrinkles.csv: NaN where there is none (a step
+    // without measurements, no pressure for the dimensionless ones, no zone, the envelope's
+    // zone before the onset).
     let nan = f64::NAN;
-    type Measure = dyn Fn(&adapter::simulation::Wrinkles) -> Option<f64>;
-    let w = |s: &Step, f: &Measure| s.wrinkles.as_ref().and_then(f).unwrap_or(nan);
-    let cols: [(&str, &Measure); 9] = [
-        ("wrinkle_number", &|m| m.m.map(|v| v as f64)),
-        ("wrinkle_number_fraction", &|m| Some(m.m_fraction)),
-        ("amplitude", &|m| Some(m.amplitude)),
-        ("amplitude_radius", &|m| Some(m.amplitude_radius)),
-        ("l_inner_envelope", &|m| m.zone_envelope.map(|z| z.0)),
-        ("l_outer_envelope", &|m| m.zone_envelope.map(|z| z.1)),
-        ("l_inner_hoop", &|m| m.zone_hoop.map(|z| z.0)),
-        ("l_outer_hoop", &|m| m.zone_hoop.map(|z| z.1)),
-        ("gas_work", &|m| Some(m.gas)),
+    let rows: Vec<Option<&WrinkleRow>> = steps
+        .iter()
+        .map(|s| sim.wrinkles.iter().find(|r| r.step == s.step))
+        .collect();
+    type Measure = dyn Fn(&WrinkleRow) -> Option<f64>;
+    let cols: [(&str, &Measure); 14] = [
+        ("delta", &|r| r.delta),
+        ("force_dimensionless", &|r| r.force_dimensionless),
+        ("wrinkle_number", &|r| as_f64(r.m)),
+        ("wrinkle_number_fraction", &|r| Some(r.m_fraction)),
+        ("amplitude", &|r| Some(r.amplitude)),
+        ("amplitude_over_thickness", &|r| Some(r.amplitude_over_thickness)),
+        ("amplitude_radius", &|r| Some(r.amplitude_radius)),
+        ("l_inner_envelope", &|r| r.zone_envelope.map(|z| z.0)),
+        ("l_outer_envelope", &|r| r.zone_envelope.map(|z| z.1)),
+        ("l_inner_hoop", &|r| r.zone_hoop.map(|z| z.0)),
+        ("l_outer_hoop", &|r| r.zone_hoop.map(|z| z.1)),
+        ("gas_work", &|r| Some(r.gas)),
+        ("lowest_eigenvalue", &|r| r.lowest_eigenvalue),
+        ("lowest_mode_m", &|r| as_f64(r.lowest_mode_m)),
     ];
     for (name, f) in cols {
-        d.set_item(name, column(py, steps, |s| w(s, f)))?;
+        let v: Vec<f64> = rows
+            .iter()
+            .map(|r| r.and_then(|r| f(r)).unwrap_or(nan))
+            .collect();
+        d.set_item(name, array(py, v))?;
     }
-    d.set_item(
-        "lowest_eigenvalue",
-        column(py, steps, |s| s.lowest_eigenvalue.unwrap_or(nan)),
-    )?;
-    d.set_item(
-        "switched",
-        steps.iter().map(|s| s.switched).collect::<Vec<_>>(),
-    )?;
+    let flag = |f: fn(&WrinkleRow) -> bool| rows.iter().map(|r| r.is_some_and(f)).collect::<Vec<_>>();
+    d.set_item("stable", flag(|r| r.stable))?;
+    d.set_item("switched", flag(|r| r.switched))?;
     match &sim.onset {
         Some(o) => {
             let od = PyDict::new(py);
@@ -346,6 +362,141 @@ fn simulate<'py>(
             .map(|p| p.display().to_string())
             .collect::<Vec<_>>(),
     )?;
+    Ok(d)
+}
+
+/// The linear-stability onset of wrinkling at each τ (a dict of columns; `neutral_m`,
+/// `neutral_delta`: one array per τ).
+#[pyfunction]
+#[pyo3(signature = (tau))]
+fn stability<'py>(
+    py: Python<'py>,
+    tau: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let taus = depths(&tau)?;
+    let pts = py
+        .detach(|| adapter::stability::stability(&taus))
+        .map_err(|e| errors::to_py(py, e))?;
+    let d = PyDict::new(py);
+    d.set_item("tau", column(py, &pts, |p| p.tau))?;
+    d.set_item("delta_c", column(py, &pts, |p| p.delta_c))?;
+    d.set_item("m_c", pts.iter().map(|p| p.m_c).collect::<Vec<_>>())?;
+    d.set_item("m_c_continuous", column(py, &pts, |p| p.m_c_continuous))?;
+    d.set_item(
+        "delta_c_continuous",
+        column(py, &pts, |p| p.delta_c_continuous),
+    )?;
+    d.set_item("hoop_onset", column(py, &pts, |p| p.hoop_onset))?;
+    d.set_item(
+        "dense_solves",
+        pts.iter().map(|p| p.dense_solves).collect::<Vec<_>>(),
+    )?;
+    let ms = PyList::empty(py);
+    let ds = PyList::empty(py);
+    for p in &pts {
+        ms.append(column(py, &p.neutral, |n| n.0))?;
+        ds.append(column(py, &p.neutral, |n| n.1))?;
+    }
+    d.set_item("neutral_m", ms)?;
+    d.set_item("neutral_delta", ds)?;
+    Ok(d)
+}
+
+fn interval<'py>(py: Python<'py>, i: &Interval) -> PyResult<Bound<'py, PyAny>> {
+    Ok((i.lo, i.hi).into_pyobject(py)?.into_any())
+}
+
+/// Fit a measured curve (SI units); the result as a dict (estimates, intervals, per-point
+/// columns).
+#[pyfunction]
+#[pyo3(signature = (depth, force, sigma, radius, poisson, thickness, unknowns, pressure,
+                    stretching, young, offset, join, onset_delta, cache_dir, cache))]
+#[allow(clippy::too_many_arguments)]
+fn fit<'py>(
+    py: Python<'py>,
+    depth: PyReadonlyArray1<'py, f64>,
+    force: PyReadonlyArray1<'py, f64>,
+    sigma: Option<PyReadonlyArray1<'py, f64>>,
+    radius: f64,
+    poisson: f64,
+    thickness: Option<f64>,
+    unknowns: Vec<String>,
+    pressure: Option<f64>,
+    stretching: Option<f64>,
+    young: Option<f64>,
+    offset: f64,
+    join: String,
+    onset_delta: Option<f64>,
+    cache_dir: Option<std::path::PathBuf>,
+    cache: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let request = FitRequest {
+        depth: depths(&depth)?,
+        force: depths(&force)?,
+        sigma: sigma.as_ref().map(depths).transpose()?,
+        radius,
+        poisson,
+        thickness,
+        unknowns,
+        pressure,
+        stretching,
+        young,
+        offset,
+        join,
+        onset_delta,
+        cache: match (cache, cache_dir) {
+            (false, _) => Cache::Memory,
+            (true, Some(d)) => Cache::Dir(d),
+            (true, None) => Cache::Default,
+        },
+    };
+    let f = py
+        .detach(|| adapter::fit::fit(&request))
+        .map_err(|e| errors::to_py(py, e))?;
+    let d = PyDict::new(py);
+    d.set_item("pressure", f.pressure)?;
+    d.set_item("stretching", f.stretching)?;
+    d.set_item("young", f.young)?;
+    d.set_item("offset", f.offset)?;
+    d.set_item("tau", f.tau)?;
+    d.set_item("l_p", f.l_p)?;
+    let estimates = PyList::empty(py);
+    for e in &f.estimates {
+        let ed = PyDict::new(py);
+        ed.set_item("name", e.name)?;
+        ed.set_item("unit", e.unit)?;
+        ed.set_item("value", e.value)?;
+        ed.set_item("standard_error", e.standard_error)?;
+        ed.set_item("covariance_interval", interval(py, &e.covariance_interval)?)?;
+        match &e.profile_interval {
+            Some(i) => ed.set_item("profile_interval", interval(py, i)?)?,
+            None => ed.set_item("profile_interval", py.None())?,
+        }
+        estimates.append(ed)?;
+    }
+    d.set_item("estimates", estimates)?;
+    d.set_item("chi2", f.chi2)?;
+    d.set_item("dof", f.dof)?;
+    d.set_item("reduced_chi2", f.reduced_chi2)?;
+    d.set_item("residual_scatter", f.residual_scatter)?;
+    d.set_item("sigma_given", f.sigma_given)?;
+    d.set_item("correlation", f.correlation.clone())?;
+    let pts = &f.points;
+    d.set_item("depth", column(py, pts, |p| p.depth))?;
+    d.set_item("force", column(py, pts, |p| p.force))?;
+    d.set_item("model", column(py, pts, |p| p.model))?;
+    d.set_item("residual", column(py, pts, |p| p.residual))?;
+    d.set_item(
+        "normalized_residual",
+        column(py, pts, |p| p.normalized_residual),
+    )?;
+    d.set_item("delta", column(py, pts, |p| p.delta))?;
+    d.set_item("regime", pts.iter().map(|p| p.regime).collect::<Vec<_>>())?;
+    d.set_item("iterations", f.iterations)?;
+    d.set_item("evaluations", f.evaluations)?;
+    d.set_item("interpolation_error", f.interpolation_error)?;
+    d.set_item("onset_depth", f.onset_depth)?;
+    d.set_item("warnings", &f.warnings)?;
     Ok(d)
 }
 
@@ -405,6 +556,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(wrinkles, m)?)?;
     m.add_function(wrap_pyfunction!(curve, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(stability, m)?)?;
+    m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add_function(wrap_pyfunction!(constants, m)?)?;
     m.add_function(wrap_pyfunction!(_time_tension_field, m)?)?;
     m.add_function(wrap_pyfunction!(_spin_holding_gil, m)?)?;

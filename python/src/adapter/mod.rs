@@ -1,12 +1,16 @@
 //! The one place where the package meets the library crates: [`theory`] (the models of
-//! `shellindent-theory`) and [`simulation`] (the shell simulator of `shellindent-sim`).
+//! `shellindent-theory`), [`stability`] (its linear-stability onset), [`fit`] (the fit of a
+//! measured curve, `shellindent-fit`) and [`simulation`] (the shell simulator of
+//! `shellindent-sim`).
 //!
 //! Every call into a library crate goes through these modules and comes back as plain
 //! structs (vectors and numbers, no Python types), so that a change of a library's
 //! interface is absorbed here and nowhere else, and so that the work can run with the GIL
 //! released (everything here is `Send`).
 
+pub mod fit;
 pub mod simulation;
+pub mod stability;
 pub mod theory;
 
 use shellindent_theory::TheoryError;

@@ -2,17 +2,19 @@
 //! Python dict turned into TOML, both into the simulator's `SimConfig` with its defaults and
 //! checks) run
 //! through inflation and the indentation steps; F(δ) and the energies per load step in SI
-//! units, with the wrinkle measurements and the onset of wrinkling. With an output folder,
-//! the main files of `shellindent simulate` are written as the run goes (force.csv,
-//! step_NNNN.vtu with simulation.pvd for ParaView, summary.json at the end), each atomically;
-//! the program's per-ring tables (wrinkles.csv, profile_NNNN.csv, spectrum_NNNN.csv) are
-//! written by the program's own table writers, which live in the program, not here.
+//! units, with the wrinkle measurements (the rows of `wrinkles.csv`,
+//! `shellindent_sim::tables`) and the onset of wrinkling. With an output folder, the files
+//! of `shellindent simulate` are written as the run goes, each atomically and by the same
+//! writers as the program's: force.csv, wrinkles.csv, profile_NNNN.csv and
+//! spectrum_NNNN.csv, step_NNNN.vtu with simulation.pvd for ParaView, and summary.json at
+//! the end (no checkpoint: a run here does not resume).
 
 use super::Failure;
 use shellindent_files::{write_atomic, write_csv};
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::{run, Progress, RunError, StepResult};
+use shellindent_sim::tables::{wrinkle_rows, write_profiles, write_wrinkles, WrinkleRow};
 use std::path::{Path, PathBuf};
 
 /// The statistics of the simulator's last Newton solve of a load step.
@@ -50,24 +52,6 @@ pub enum Config {
     Json(String),
 }
 
-/// The paper's measurements on a state (`shellindent_sim::wrinkles`), SI units.
-#[derive(Debug, Clone, Default)]
-pub struct Wrinkles {
-    /// Dominant azimuthal number of the normal deflection (None: axisymmetric).
-    pub m: Option<usize>,
-    /// Fraction of the non-axisymmetric power in `m`.
-    pub m_fraction: f64,
-    /// Largest azimuthal envelope A (m) and its radius (m).
-    pub amplitude: f64,
-    pub amplitude_radius: f64,
-    /// Wrinkled zone (L_I, L_O) from the envelope and from the sign of the averaged hoop
-    /// stress (m).
-    pub zone_envelope: Option<(f64, f64)>,
-    pub zone_hoop: Option<(f64, f64)>,
-    /// Gas work p(V_infl − V) (J).
-    pub gas: f64,
-}
-
 /// The onset of wrinkling found along the path (`shellindent_sim::stability`).
 #[derive(Debug, Clone)]
 pub struct Onset {
@@ -100,12 +84,6 @@ pub struct Step {
     pub newton: NewtonStats,
     /// Newton solves of the step (1 + increment halvings).
     pub solves: usize,
-    /// The measurements (None where the simulator took none).
-    pub wrinkles: Option<Wrinkles>,
-    /// The lowest eigenvalue of the Hessian (Pa/m), with stability tracking.
-    pub lowest_eigenvalue: Option<f64>,
-    /// Reached by branch switching along the lowest mode of an unstable equilibrium.
-    pub switched: bool,
 }
 
 impl Step {
@@ -119,20 +97,6 @@ impl Step {
             volume: s.volume,
             newton: newton(&s.stats, s.step, s.depth),
             solves: s.solves,
-            wrinkles: s.measures.as_ref().map(|m| Wrinkles {
-                m: m.m,
-                m_fraction: m.m_fraction,
-                amplitude: m.amplitude,
-                amplitude_radius: m.amplitude_radius,
-                zone_envelope: m.zone_envelope,
-                zone_hoop: m.zone_hoop,
-                gas: m.gas,
-            }),
-            lowest_eigenvalue: s
-                .stability
-                .as_ref()
-                .and_then(|st| st.eigenvalues.first().copied()),
-            switched: s.switched,
         }
     }
 }
@@ -141,6 +105,8 @@ impl Step {
 #[derive(Debug, Clone)]
 pub struct Simulation {
     pub steps: Vec<Step>,
+    /// The rows of `wrinkles.csv` (one per step with measurements: every step of a run).
+    pub wrinkles: Vec<WrinkleRow>,
     pub onset: Option<Onset>,
     pub nodes: usize,
     pub dofs: usize,
@@ -225,6 +191,7 @@ fn io(path: &Path, e: std::io::Error) -> Failure {
 /// Writes the per-step outputs of `shellindent simulate` into `out`.
 struct Writer {
     out: PathBuf,
+    cfg: SimConfig,
     pvd: Vec<(f64, String)>,
     written: Vec<PathBuf>,
 }
@@ -269,7 +236,30 @@ impl Writer {
             rows,
         )
         .map_err(|e| io(&csv, e))?;
-        for p in [vtu, pvd, csv] {
+        let table = self.out.join("wrinkles.csv");
+        write_wrinkles(
+            &table,
+            &self.cfg,
+            &checkpoint.steps,
+            checkpoint.onset.as_ref(),
+        )
+        .map_err(|e| Failure::BadInput(e.to_string()))?; // the message names the file
+        let inflated = checkpoint.steps.first().map(|s| s.volume);
+        write_profiles(
+            &self.out,
+            &self.cfg,
+            model,
+            &checkpoint.x,
+            result,
+            inflated.unwrap_or(f64::NAN),
+        )
+        .map_err(|e| Failure::BadInput(e.to_string()))?;
+        let rings = [
+            format!("profile_{:04}.csv", result.step),
+            format!("spectrum_{:04}.csv", result.step),
+        ]
+        .map(|n| self.out.join(n));
+        for p in [vtu, pvd, csv, table].into_iter().chain(rings) {
             if !self.written.contains(&p) {
                 self.written.push(p);
             }
@@ -295,6 +285,7 @@ pub fn simulate(
             })?;
             Some(Writer {
                 out: dir.to_path_buf(),
+                cfg: cfg.clone(),
                 pvd: vec![],
                 written: vec![],
             })
@@ -352,6 +343,7 @@ pub fn simulate(
     match result {
         Ok(res) => Ok(Simulation {
             steps: res.steps.iter().map(Step::of).collect(),
+            wrinkles: wrinkle_rows(&cfg, &res.steps, res.onset.as_ref()),
             onset: res.onset.as_ref().map(|o| Onset {
                 depth: o.depth,
                 m: o.m,
