@@ -2,7 +2,7 @@
 ``shellindent`` itself: they take numbers or array-likes and return dataclasses; these take
 1-D float64 arrays and return dicts of columns."""
 
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Callable, Dict, List, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -103,6 +103,41 @@ def curve(
     poisson: float,
     pressure: float,
 ) -> Columns: ...
+def stability(tau: npt.NDArray[np.float64]) -> Columns:
+    """The linear-stability onset at each τ in (4, 1e6]: tau, delta_c, m_c, m_c_continuous,
+    delta_c_continuous, hoop_onset, dense_solves, neutral_m and neutral_delta (one array per
+    τ)."""
+def fit(
+    depth: npt.NDArray[np.float64],
+    force: npt.NDArray[np.float64],
+    sigma: Optional[npt.NDArray[np.float64]],
+    radius: float,
+    poisson: float,
+    thickness: Optional[float],
+    unknowns: List[str],
+    pressure: Optional[float],
+    stretching: Optional[float],
+    young: Optional[float],
+    offset: float,
+    join: str,
+    onset_delta: Optional[float],
+    cache_dir: Optional[str],
+    cache: bool,
+) -> Columns:
+    """The fit of a measured curve (m, N): pressure, stretching, young, offset, tau, l_p,
+    estimates (dicts with name, unit, value, standard_error, covariance_interval,
+    profile_interval), chi2, dof, reduced_chi2, residual_scatter, sigma_given, correlation,
+    the per-point columns depth, force, model, residual, normalized_residual, delta, regime,
+    and iterations, evaluations, interpolation_error, onset_depth, warnings."""
+def simulate(
+    config: str,
+    source: Optional[str],
+    out: Optional[str],
+    progress: Optional[Callable[[int, int, float, float], Any]],
+) -> Columns:
+    """The thin-shell simulation of a TOML (``source`` names it) or JSON (``source`` None)
+    configuration; per-step columns (F(δ), energies, the rows of wrinkles.csv), onset,
+    newton, nodes, dofs, config (JSON text), written."""
 def constants() -> Dict[str, Union[float, List[float]]]: ...
 def _time_tension_field(delta: float, repeats: int) -> float:
     """Seconds per cold tension-field solve at Δ, timed in Rust (benchmark peer)."""

@@ -12,13 +12,13 @@ mod scales;
 
 use adapter::fit::{Cache, Request as FitRequest};
 use adapter::simulation::{Config, NewtonStats, Step};
-use shellindent_fit::estimator::Interval;
-use shellindent_sim::tables::WrinkleRow;
 use adapter::theory::{self, Axisym, Profiles};
 use adapter::Stats;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use shellindent_fit::estimator::Interval;
+use shellindent_sim::tables::WrinkleRow;
 
 pub use errors::ConvergenceError;
 
@@ -314,7 +314,9 @@ fn simulate<'py>(
         ("wrinkle_number", &|r| as_f64(r.m)),
         ("wrinkle_number_fraction", &|r| Some(r.m_fraction)),
         ("amplitude", &|r| Some(r.amplitude)),
-        ("amplitude_over_thickness", &|r| Some(r.amplitude_over_thickness)),
+        ("amplitude_over_thickness", &|r| {
+            Some(r.amplitude_over_thickness)
+        }),
         ("amplitude_radius", &|r| Some(r.amplitude_radius)),
         ("l_inner_envelope", &|r| r.zone_envelope.map(|z| z.0)),
         ("l_outer_envelope", &|r| r.zone_envelope.map(|z| z.1)),
@@ -331,7 +333,8 @@ fn simulate<'py>(
             .collect();
         d.set_item(name, array(py, v))?;
     }
-    let flag = |f: fn(&WrinkleRow) -> bool| rows.iter().map(|r| r.is_some_and(f)).collect::<Vec<_>>();
+    let flag =
+        |f: fn(&WrinkleRow) -> bool| rows.iter().map(|r| r.is_some_and(f)).collect::<Vec<_>>();
     d.set_item("stable", flag(|r| r.stable))?;
     d.set_item("switched", flag(|r| r.switched))?;
     match &sim.onset {

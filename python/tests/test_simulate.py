@@ -47,26 +47,82 @@ def test_force_against_the_theory(small):
     assert run.force[0] == pytest.approx(0.0, abs=1e-6)
 
 
-def test_the_same_as_the_program(small, tmp_path):
-    """The TOML example through the program: force.csv equal to the last bit."""
+@pytest.fixture(scope="module")
+def program_run(tmp_path_factory):
+    """The TOML example through the program."""
     import os
     import subprocess
 
-    run, out, _ = small
     exe = os.environ.get("SHELLINDENT_BIN") or str(REPO / "target" / "release" / "shellindent")
     if not Path(exe).is_file():
         pytest.skip("the shellindent program is not built")
-    subprocess.run([exe, "simulate", str(EXAMPLE), "--out", str(tmp_path)], check=True,
+    out = tmp_path_factory.mktemp("program")
+    subprocess.run([exe, "simulate", str(EXAMPLE), "--out", str(out)], check=True,
                    capture_output=True)
-    assert (out / "force.csv").read_text() == (tmp_path / "force.csv").read_text()
-    prog = np.loadtxt(tmp_path / "force.csv", delimiter=",", skiprows=1)
+    return out
+
+
+def test_the_same_as_the_program(small, program_run):
+    """force.csv, wrinkles.csv and the per-ring tables equal to the last byte."""
+    run, out, _ = small
+    names = ["force.csv", "wrinkles.csv"] + [
+        f"{kind}_{k:04d}.csv" for kind in ("profile", "spectrum") for k in range(5)
+    ]
+    for name in names:
+        assert (out / name).read_bytes() == (program_run / name).read_bytes(), name
+    prog = np.loadtxt(program_run / "force.csv", delimiter=",", skiprows=1)
     assert list(prog[:, 2]) == list(run.force)
+
+
+def test_the_measurements_are_the_programs_wrinkles_csv(small, program_run):
+    """The arrays of the run are the columns of the program's wrinkles.csv (printed with 10
+    significant digits: equal to 5e-10 relative); empty cells are NaN. The dimensionless
+    columns are the SI ones through the package's Scales."""
+    run, _, _ = small
+    import csv
+
+    with open(program_run / "wrinkles.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == len(run.step)
+
+    def col(name, kind=float):
+        if kind is bool:
+            return np.array([r[name] == "true" for r in rows])
+        return np.array([float(r[name]) if r[name] else np.nan for r in rows])
+
+    close = dict(rtol=5e-10, atol=0, equal_nan=True)
+    table = run.wrinkles_table()
+    for name, mine in [
+        ("step", "step"), ("depth (m)", "depth"), ("Delta", "delta"), ("force (N)", "force"),
+        ("F", "force_dimensionless"), ("m", "wrinkle_number"),
+        ("m power fraction", "wrinkle_number_fraction"), ("amplitude (m)", "amplitude"),
+        ("amplitude/t", "amplitude_over_thickness"),
+        ("r of largest amplitude (m)", "amplitude_radius"),
+        ("L_I envelope (m)", "l_inner_envelope"), ("L_O envelope (m)", "l_outer_envelope"),
+        ("L_I hoop (m)", "l_inner_hoop"), ("L_O hoop (m)", "l_outer_hoop"),
+        ("stretching energy (J)", "membrane_energy"), ("bending energy (J)", "bending_energy"),
+        ("gas work (J)", "gas_work"), ("lowest eigenvalue (Pa/m)", "lowest_eigenvalue"),
+        ("lowest mode m", "lowest_mode_m"),
+    ]:
+        assert np.allclose(table[mine].astype(float), col(name), **close), name
+    assert (run.stable == col("stable", bool)).all() and (run.switched == col("switched branch", bool)).all()
+    sc = si.Scales()  # the example's shell is the paper's (the defaults)
+    assert np.allclose(run.delta, sc.depth_to_dimensionless(run.depth), rtol=1e-15, atol=0)
+    assert np.allclose(run.force_dimensionless, sc.force_to_dimensionless(run.force), rtol=1e-15)
+    unit = sc.energy_to_si(1.0)
+    assert np.allclose(col("gas work/(p l_p^4/R)"), run.gas_work / unit, **close)
+    assert np.allclose(col("stretching energy/(p l_p^4/R)"), run.membrane_energy / unit, **close)
+    # Before any onset the envelope's zone is the ring mesh's imprint, left out.
+    assert run.onset is None and np.isnan(run.l_inner_envelope).all()
+    assert (run.amplitude_over_thickness == run.amplitude / 0.3e-3).all()
 
 
 def test_files_written(small):
     run, out, _ = small
     names = {Path(p).name for p in run.written}
-    assert {"force.csv", "simulation.pvd", "summary.json", "step_0004.vtu"} <= names
+    assert {"force.csv", "wrinkles.csv", "profile_0004.csv", "spectrum_0004.csv",
+            "simulation.pvd", "summary.json", "step_0004.vtu"} <= names
+    assert all(Path(p).is_file() for p in run.written)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "converged" and len(summary["steps"]) == 5
 

@@ -8,9 +8,9 @@
 //! metres and newtons), so that a bad point is refused with the program's message, the
 //! point named by its 1-based number (`data:3: the depth … (depths must increase)`).
 //!
-//! The model tables are built once per process and kind of model (join, onset depth, cache
-//! folder) and shared by every later fit ([`model`]); on disk they are cached where the
-//! program caches them, unless told otherwise.
+//! The model tables are cached on disk where the program caches them (unless told
+//! otherwise) and read from there by every fit, or, in memory only, built once per process
+//! ([`model`]).
 
 use super::Failure;
 use shellindent_fit::estimator::{check_input, fit as fit_curve, Fit, FitError, Setup};
@@ -22,7 +22,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 
 /// Where the model tables are cached on disk.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Cache {
     /// The program's folder: $SHELLINDENT_CACHE, else $XDG_CACHE_HOME/shellindent, else
     /// ~/.cache/shellindent (each with `fit/` below it).
@@ -104,15 +104,31 @@ fn theory_failure(e: shellindent_fit::shell_theory::TheoryFailure) -> Failure {
     }
 }
 
-/// The model of a join, onset depth and cache, built on first use and kept for the process.
+/// The model of a join, onset depth and cache. With a cache folder, a fresh model on the
+/// tables there, as the program builds one per run (so that a fit gives the program's
+/// numbers to the last bit, its `interpolation_error` covering the tables it used: a table
+/// read back from the cache can differ from the freshly computed one in the last bit).
+/// Without one, the model is built on first use and kept for the process (its
+/// `interpolation_error` then covers every table built so far).
 fn model(join: Join, onset_delta: Option<f64>, cache: &Cache) -> Result<Arc<ForceModel>, Failure> {
-    type Key = (bool, Option<u64>, Cache);
+    let dir = match cache {
+        Cache::Default => default_cache(),
+        Cache::Dir(d) => Some(d.clone()),
+        Cache::Memory => None,
+    };
+    let build = |dir: Option<PathBuf>| -> Result<Arc<ForceModel>, Failure> {
+        let mut m = ForceModel::new(join, dir).map_err(theory_failure)?;
+        if let Some(d) = onset_delta {
+            m = m.with_join_depth(d).map_err(|e| Failure::BadInput(e.0))?;
+        }
+        Ok(Arc::new(m))
+    };
+    if dir.is_some() {
+        return build(dir);
+    }
+    type Key = (bool, Option<u64>);
     static MODELS: OnceLock<Mutex<HashMap<Key, Arc<ForceModel>>>> = OnceLock::new();
-    let key: Key = (
-        join == Join::Switch,
-        onset_delta.map(f64::to_bits),
-        cache.clone(),
-    );
+    let key: Key = (join == Join::Switch, onset_delta.map(f64::to_bits));
     let models = MODELS.get_or_init(|| Mutex::new(HashMap::new()));
     // Held while a model is tabulated: a second thread asking for the same model waits for
     // it instead of tabulating it again.
@@ -122,16 +138,7 @@ fn model(join: Join, onset_delta: Option<f64>, cache: &Cache) -> Result<Arc<Forc
     if let Some(m) = map.get(&key) {
         return Ok(m.clone());
     }
-    let dir = match cache {
-        Cache::Default => default_cache(),
-        Cache::Dir(d) => Some(d.clone()),
-        Cache::Memory => None,
-    };
-    let mut m = ForceModel::new(join, dir).map_err(theory_failure)?;
-    if let Some(d) = onset_delta {
-        m = m.with_join_depth(d).map_err(|e| Failure::BadInput(e.0))?;
-    }
-    let m = Arc::new(m);
+    let m = build(None)?;
     map.insert(key, m.clone());
     Ok(m)
 }
@@ -155,7 +162,10 @@ fn setup(r: &Request) -> Result<(Setup, Join), Failure> {
         }
     }
     if !r.offset.is_finite() {
-        return Err(bad(format!("offset = {} must be a finite number", r.offset)));
+        return Err(bad(format!(
+            "offset = {} must be a finite number",
+            r.offset
+        )));
     }
     let (mut fp, mut fy, mut fo) = (false, false, false);
     for item in r.unknowns.iter().map(|s| s.trim()) {

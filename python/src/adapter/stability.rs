@@ -9,7 +9,6 @@
 
 use super::{increasing, unsort, Failure};
 use shellindent_theory::stability::{onset_from, StabilityOnset};
-use shellindent_theory::TheoryError;
 
 /// The onset of wrinkling at one τ.
 #[derive(Debug, Clone)]
@@ -41,15 +40,16 @@ impl From<&StabilityOnset> for Stability {
 }
 
 /// The onset at every τ of `taus`, solved in increasing τ, results in the order of `taus`.
-/// Every τ is checked first (the library's range (4, 1e6] and message), so that a bad one
-/// fails before any solve.
+/// Every τ is checked first (the library's range (4, 1e6], the program's message), so that
+/// a bad one fails before any solve.
 pub fn stability(taus: &[f64]) -> Result<Vec<Stability>, Failure> {
-    if let Some(&t) = taus.iter().find(|t| !(t.is_finite() && **t > 4.0 && **t <= 1e6)) {
-        return Err(Failure::from(TheoryError::OutOfRange {
-            name: "tau",
-            value: t,
-            range: "(4, 1e6]",
-        }));
+    if let Some(&t) = taus
+        .iter()
+        .find(|t| !(t.is_finite() && **t > 4.0 && **t <= 1e6))
+    {
+        return Err(Failure::BadInput(format!(
+            "tau = {t} is out of range: tau must lie in (4, 1e6] (at tau <= 4 the axisymmetric far field changes type)"
+        )));
     }
     let order = increasing(taus);
     let mut prev: Option<StabilityOnset> = None;
