@@ -6,8 +6,10 @@
 //! their spread.
 
 mod common;
+mod paper_shell;
 
-use common::{force, model, Gauss, NU, P, R, T, Y};
+use common::model;
+use paper_shell::{force, NU, P, R, T, Y};
 use shellindent_fit::estimator::{fit, Setup};
 use shellindent_fit::measured_curve::Curve;
 
@@ -112,5 +114,26 @@ fn coverage_over_2000_seeds() {
                 "noise {noise}: coverage {cov:?}"
             );
         }
+    }
+}
+
+/// A small deterministic Gaussian generator (xorshift64* and Box–Muller): the tests need
+/// reproducible noise, not a statistics library.
+pub struct Gauss(u64);
+
+impl Gauss {
+    pub fn new(seed: u64) -> Self {
+        Gauss(seed.wrapping_mul(0x9E3779B97F4A7C15) | 1)
+    }
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let r = self.0.wrapping_mul(0x2545F4914F6CDD1D);
+        ((r >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    pub fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform(), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
     }
 }

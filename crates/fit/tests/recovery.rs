@@ -2,8 +2,10 @@
 //! parameters; curves that cannot fix a parameter are refused with the reason.
 
 mod common;
+mod paper_shell;
 
-use common::{force, model, NU, P, R, T, Y};
+use common::model;
+use paper_shell::{force, NU, P, R, T, Y};
 use shellindent_fit::estimator::{fit, FitError, Setup};
 use shellindent_fit::measured_curve::Curve;
 

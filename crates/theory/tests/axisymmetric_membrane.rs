@@ -5,6 +5,7 @@
 
 mod reference;
 
+use serde_json::Value;
 use shellindent_theory::membrane::MembraneShell;
 use shellindent_theory::Model;
 
@@ -17,7 +18,7 @@ fn rel(a: f64, b: f64) -> f64 {
 /// Measured at the default tol 1e-6: worst relative error 1.0e-9 (Δ = 1).
 #[test]
 fn force_matches_the_independent_computation() {
-    let r = reference::axisym();
+    let r = axisym();
     let mut forces: Vec<(f64, f64)> = r["F"]
         .as_object()
         .expect("F is a table")
@@ -47,7 +48,7 @@ const TOL_F_MEASURED: f64 = 1.0e-9;
 /// Measured: relative errors 1.7e-9 (Δ_c), 6.3e-9 (ρ_c), 1.4e-9 (F_c); bounds 3× those.
 #[test]
 fn onset_matches_the_independent_computation() {
-    let r = reference::axisym();
+    let r = axisym();
     let o = MembraneShell::default().onset(1e-10).expect("converges");
     let errs = [
         rel(o.delta_c, reference::num(&r, "Delta_c")),
@@ -66,14 +67,14 @@ fn onset_matches_the_independent_computation() {
 /// place is conditioned like the square root of its value's error); bounds 3× those.
 #[test]
 fn compressive_annulus_matches_the_independent_computation() {
-    let r = reference::axisym();
+    let r = axisym();
     let m = MembraneShell::default();
     let s4 = m.solve_depth(4.0, None).expect("converges");
     let s10 = m.solve_depth(10.0, Some(&s4)).expect("converges");
     let mut worst = [0.0f64; 3];
     for (s, tag) in [(s4, "4"), (s10, "10")] {
-        let (r1, r2) = reference::pair(&r, &format!("annulus_{tag}"));
-        let (rho_min, hoop_min) = reference::pair(&r, &format!("min_sigma_tt_{tag}"));
+        let (r1, r2) = pair(&r, &format!("annulus_{tag}"));
+        let (rho_min, hoop_min) = pair(&r, &format!("min_sigma_tt_{tag}"));
         let (a, b) = s.compressive_zone().expect("compressed");
         let (h, at) = s.hoop_minimum();
         let errs = [rel(a, r1), rel(b, r2), rel(h, hoop_min), rel(at, rho_min)];
@@ -135,7 +136,7 @@ const TOL_PROFILE_MEASURED: f64 = 1.0e-8;
 #[test]
 #[ignore = "convergence study (run with --ignored --nocapture)"]
 fn force_error_falls_with_the_tolerance_at_the_observed_order() {
-    let want = reference::num(&reference::axisym()["F"], "4");
+    let want = reference::num(&axisym()["F"], "4");
     let tols = [1e-3, 1e-4, 1e-5, 1e-6];
     let mut pts = vec![];
     for tol in tols {
@@ -166,3 +167,18 @@ fn force_error_falls_with_the_tolerance_at_the_observed_order() {
 /// The exponent measured by the study above: 1.153 (errors 1.5e-6, 5.7e-7, 2.0e-8, 6.7e-10
 /// at tol 1e-3 … 1e-6).
 const ORDER_MEASURED: f64 = 1.15;
+
+/// `bench/ref_axisym_default.json`: the axisymmetric membrane shell (`bench/ref_axisym.py`,
+/// tol 1e-8; REFERENCE.md section B, trusted to ~1e-10).
+fn axisym() -> Value {
+    serde_json::from_str(&reference::read("ref_axisym_default.json")).expect("valid JSON")
+}
+
+/// A pair `[a, b]` of a reference record.
+fn pair(v: &Value, key: &str) -> (f64, f64) {
+    let a = &v[key];
+    match (a[0].as_f64(), a[1].as_f64()) {
+        (Some(x), Some(y)) => (x, y),
+        _ => panic!("reference field {key:?} is not a pair of numbers"),
+    }
+}
