@@ -129,6 +129,33 @@ fn bad_input_is_refused_in_one_line() {
     }
 }
 
+/// The columns and units of a `shellindent curve --csv` file (SI, the paper's R = 1 m).
+const SI_CURVE: [&str; 10] = [
+    "--depth-column",
+    "depth",
+    "--force-column",
+    "force",
+    "--depth-unit",
+    "m",
+    "--force-unit",
+    "N",
+    "--radius",
+    "1",
+];
+
+/// `fit` of an SI curve file with `extra` options; it must succeed.
+fn fit_si(file: &Path, extra: &[&str]) -> Output {
+    let mut args = SI_CURVE.to_vec();
+    args.extend_from_slice(extra);
+    let out = fit(file, &args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 /// Pull the `depth (m)` and `force (N)` columns out of `shellindent curve --csv`.
 fn curve_csv(depths: &str) -> String {
     let out = run(&["curve", "--depth", depths, "--csv"]);
@@ -147,31 +174,7 @@ fn the_paper_shell_from_curve_is_recovered_to_1e_4() {
     // the onset without a shift, so the fit uses --join switch (the same model).
     let text = curve_csv("0.002:0.048:24");
     let p = scratch("paper.csv", &text);
-    let out = fit(
-        &p,
-        &[
-            "--depth-column",
-            "depth",
-            "--force-column",
-            "force",
-            "--depth-unit",
-            "m",
-            "--force-unit",
-            "N",
-            "--radius",
-            "1",
-            "--thickness",
-            "3e-4",
-            "--join",
-            "switch",
-            "--json",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = fit_si(&p, &["--thickness", "3e-4", "--join", "switch", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     let pr = v["fit"]["pressure"].as_f64().expect("p");
     let e = v["fit"]["young"].as_f64().expect("E");
@@ -184,27 +187,7 @@ fn the_paper_shell_from_curve_is_recovered_to_1e_4() {
 fn csv_output_has_data_fit_residuals_and_regime() {
     let text = curve_csv("0.004:0.04:10");
     let p = scratch("paper_csv.csv", &text);
-    let out = fit(
-        &p,
-        &[
-            "--depth-column",
-            "depth",
-            "--force-column",
-            "force",
-            "--depth-unit",
-            "m",
-            "--force-unit",
-            "N",
-            "--radius",
-            "1",
-            "--csv",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = fit_si(&p, &["--csv"]);
     let s = String::from_utf8(out.stdout).expect("utf-8");
     let mut lines = s.lines();
     let header = lines.next().expect("header");
@@ -237,31 +220,11 @@ fn the_simulated_wrinkled_shell_gives_p_and_et() {
         .map(|(_, l)| format!("{l}\n"))
         .collect();
     let p = scratch("sim52.csv", &text);
-    let args = [
-        "--depth-column",
-        "depth",
-        "--force-column",
-        "force",
-        "--depth-unit",
-        "m",
-        "--force-unit",
-        "N",
-        "--radius",
-        "1",
-        "--json",
-    ];
     for (extra, p_tol, e_tol) in [
-        (&[][..], 0.05, 0.10),
-        (&["--thickness", "3e-4"][..], 0.062, 0.10),
+        (&["--json"][..], 0.05, 0.10),
+        (&["--json", "--thickness", "3e-4"][..], 0.062, 0.10),
     ] {
-        let mut a = args.to_vec();
-        a.extend_from_slice(extra);
-        let out = fit(&p, &a);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let out = fit_si(&p, extra);
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
         let pr = v["fit"]["pressure"].as_f64().expect("p") / 1e5 - 1.0;
         let y = v["fit"]["stretching"].as_f64().expect("Et") / (70e9 * 3e-4) - 1.0;
