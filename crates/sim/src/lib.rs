@@ -1,7 +1,8 @@
 //! Shell simulator (issue 6): meshes, discrete shell energy, pressure, indenter, Newton solver.
 //!
 //! * [`mesh`]: graded ring meshes of caps, spheres and zones, with quality report;
-//! * [`shell`]: per-element energy (membrane + bending) with gradient and Hessian;
+//! * [`shell`]: per-element energy (membrane + bending) and the pressure potential;
+//! * [`element`]: their gradients and Hessians;
 //! * [`model`]: global DOFs, constraints, energy and its assembly;
 //! * [`pattern`]: the fixed sparse pattern of the Hessian and its fill-reducing ordering;
 //! * [`contact`]: the rigid indenter tip (penalty);
@@ -12,6 +13,7 @@
 
 pub mod config;
 pub mod contact;
+pub mod element;
 pub mod jet;
 pub mod mesh;
 pub mod model;

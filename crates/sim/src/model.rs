@@ -12,6 +12,7 @@
 //! parallel (rayon, chunks of faces) and scattered serially.
 
 pub use crate::contact::Tip;
+use crate::element;
 use crate::mesh::Mesh;
 use crate::pattern::entity_dofs;
 pub use crate::pattern::Pattern;
@@ -240,12 +241,12 @@ impl ShellModel {
         (e, mag)
     }
 
-    fn element(&self, x: &[f64], f: usize) -> (shell::ElementDerivs, [usize; 9]) {
+    fn element(&self, x: &[f64], f: usize) -> (element::ElementDerivs, [usize; 9]) {
         let (p, has, th) = self.stencil_state(x, f);
         let sign = self.topo.face_edge_sign[f];
-        let mut d = shell::face_elastic_derivs(&p, has, th, sign, &self.refs[f], &self.material);
+        let mut d = element::face_elastic_derivs(&p, has, th, sign, &self.refs[f], &self.material);
         if self.pressure != 0.0 {
-            let v = shell::face_volume_derivs(&[p[0], p[1], p[2]]);
+            let v = element::face_volume_derivs(&[p[0], p[1], p[2]]);
             d.e -= self.pressure * v.v;
             for a in 0..9 {
                 d.g[a] -= self.pressure * v.g[a];
@@ -285,7 +286,7 @@ impl ShellModel {
         let big = CHUNK * rayon::current_num_threads().max(1) * 4;
         while start < nf {
             let end = (start + big).min(nf);
-            let block: Vec<(shell::ElementDerivs, [usize; 9])> = (start..end)
+            let block: Vec<(element::ElementDerivs, [usize; 9])> = (start..end)
                 .into_par_iter()
                 .with_min_len(64)
                 .map(|f| self.element(x, f))

@@ -44,9 +44,9 @@
 //! edge `i` in the neighbouring face (absent on a boundary edge), plus its three edges. Its
 //! 21 local DOFs are `[x,y,z of v0, x,y,z of v1, …, x,y,z of w2, θ of edge 0, 1, 2]`.
 //! Internally each mid-edge quantity is differentiated with respect to the 13 DOFs
-//! `[v0,v1,v2,w_i,θ_i]` with [`Jet`]s and the chain rule is applied once per face.
+//! `[v0,v1,v2,w_i,θ_i]` and the chain rule is applied once per face ([`crate::element`]).
 
-use crate::jet::{v3, Jet, Real};
+use crate::jet::{v3, Real};
 use std::collections::HashMap;
 
 /// Marks an absent stencil vertex.
@@ -155,7 +155,7 @@ impl Topology {
 }
 
 #[inline]
-fn unit_normal<T: Real>(x0: [T; 3], x1: [T; 3], x2: [T; 3]) -> [T; 3] {
+pub(crate) fn unit_normal<T: Real>(x0: [T; 3], x1: [T; 3], x2: [T; 3]) -> [T; 3] {
     v3::normalize(v3::cross(v3::sub(x1, x0), v3::sub(x2, x0)))
 }
 
@@ -163,7 +163,7 @@ fn unit_normal<T: Real>(x0: [T; 3], x1: [T; 3], x2: [T; 3]) -> [T; 3] {
 /// `(x0,x1,x2)` (see module doc); `w` is the opposite vertex across edge `i` if any,
 /// `theta` the edge angle times its orientation sign.
 #[inline]
-fn midedge<T: Real>(
+pub(crate) fn midedge<T: Real>(
     x: [[T; 3]; 3],
     nf: [T; 3],
     i: usize,
@@ -278,143 +278,6 @@ pub fn reference_edge_angle(x: &[[f64; 3]; 6], has: [bool; 3], i: usize) -> f64 
     psi - half
 }
 
-/// Element output: energy, gradient and Hessian over the 21 local DOFs.
-#[derive(Clone, Debug)]
-pub struct ElementDerivs {
-    /// energy (membrane + bending)
-    pub e: f64,
-    /// gradient
-    pub g: [f64; NDOF],
-    /// Hessian
-    pub h: [[f64; NDOF]; NDOF],
-}
-
-/// Elastic energy of one face with gradient and Hessian in the local DOF order of the module
-/// doc. `theta` are the signed edge angles `s_i θ_i`; `sign` the signs `s_i` (needed to map
-/// derivatives back to the unsigned DOFs).
-pub fn face_elastic_derivs(
-    x: &[[f64; 3]; 6],
-    has: [bool; 3],
-    theta: [f64; 3],
-    sign: [f64; 3],
-    r: &FaceRef,
-    mat: &Material,
-) -> ElementDerivs {
-    type J13 = Jet<13>;
-    let x9: [[Jet<9>; 3]; 3] =
-        std::array::from_fn(|a| std::array::from_fn(|c| Jet::<9>::var(x[a][c], 3 * a + c)));
-    let nf9 = unit_normal(x9[0], x9[1], x9[2]);
-    let map9: [usize; 9] = std::array::from_fn(|k| k);
-    let nf: [J13; 3] = std::array::from_fn(|c| J13::lift(&nf9[c], &map9));
-    let xf: [[J13; 3]; 3] =
-        std::array::from_fn(|a| std::array::from_fn(|c| J13::var(x[a][c], 3 * a + c)));
-    // q = [a11, a12, a22, then m_j·e_i for (j,i) in ORDER]; q's variable maps are those of j
-    const ORDER: [(usize, usize); 6] = [(1, 0), (2, 0), (2, 1), (0, 1), (0, 2), (1, 2)];
-    let mut q: [J13; 9] = [J13::cst(0.0); 9];
-    let qj: [usize; 9] = [0, 0, 0, 1, 2, 2, 0, 0, 1];
-    {
-        let e1 = v3::sub(xf[0], xf[2]);
-        let e2 = v3::sub(xf[1], xf[0]);
-        q[0] = v3::dot(e2, e2);
-        q[1] = -v3::dot(e2, e1);
-        q[2] = v3::dot(e1, e1);
-    }
-    let mut me = [[J13::cst(0.0); 3]; 3];
-    for j in 0..3 {
-        let w = if has[j] {
-            Some(std::array::from_fn(|c| J13::var(x[3 + j][c], 9 + c)))
-        } else {
-            None
-        };
-        let th = J13::var(theta[j], 12);
-        let (sp, t) = midedge(xf, nf, j, w, th);
-        for i in 0..3 {
-            if i != j {
-                let e = v3::sub(xf[(i + 2) % 3], xf[(i + 1) % 3]);
-                me[j][i] = sp * v3::dot(t, e);
-            }
-        }
-    }
-    for (k, &(j, i)) in ORDER.iter().enumerate() {
-        q[3 + k] = me[j][i];
-    }
-    for qk in q.iter_mut() {
-        qk.symmetrize();
-    }
-    // W(q) with a 9-variable jet
-    let qv: [Jet<9>; 9] = std::array::from_fn(|k| Jet::<9>::var(q[k].v, k));
-    let beta0 = (qv[3] - qv[4]) * 2.0; // m1·e0 − m2·e0
-    let beta1 = (qv[5] - qv[6]) * 2.0; // m2·e1 − m0·e1
-    let beta2 = (qv[7] - qv[8]) * 2.0; // m0·e2 − m1·e2
-    let s = [
-        qv[0],
-        qv[1],
-        qv[2],
-        beta2,
-        (beta1 + beta2 - beta0) * 0.5,
-        beta1,
-    ];
-    let (wm, wb) = face_energy_from_forms(s, r, mat);
-    let mut w = wm + wb;
-    w.symmetrize();
-    // local maps of the 13 variables of mid-edge j into the 21 element DOFs (θ with sign)
-    let maps: [[usize; 13]; 3] = std::array::from_fn(|j| {
-        std::array::from_fn(|k| {
-            if k < 9 {
-                k
-            } else if k < 12 {
-                9 + 3 * j + (k - 9)
-            } else {
-                18 + j
-            }
-        })
-    });
-    let mut out = ElementDerivs {
-        e: w.v,
-        g: [0.0; NDOF],
-        h: [[0.0; NDOF]; NDOF],
-    };
-    let mut jac = [[0.0f64; NDOF]; 9];
-    for k in 0..9 {
-        let j = qj[k];
-        let map = &maps[j];
-        let sc = |a: usize| if a == 12 { sign[j] } else { 1.0 };
-        let wk = w.g[k];
-        for a in 0..13 {
-            let ga = q[k].g[a] * sc(a);
-            jac[k][map[a]] = ga;
-            out.g[map[a]] += wk * ga;
-            if wk != 0.0 {
-                for b in 0..13 {
-                    out.h[map[a]][map[b]] += wk * q[k].h[a][b] * sc(a) * sc(b);
-                }
-            }
-        }
-    }
-    let mut wj = [[0.0f64; NDOF]; 9];
-    for k in 0..9 {
-        for l in 0..9 {
-            let c = w.h[k][l];
-            if c != 0.0 {
-                for a in 0..NDOF {
-                    wj[k][a] += c * jac[l][a];
-                }
-            }
-        }
-    }
-    for k in 0..9 {
-        for a in 0..NDOF {
-            let ja = jac[k][a];
-            if ja != 0.0 {
-                for b in 0..NDOF {
-                    out.h[a][b] += ja * wj[k][b];
-                }
-            }
-        }
-    }
-    out
-}
-
 /// Elastic energy (membrane, bending) of one face, value only.
 pub fn face_elastic_energy(
     x: &[[f64; 3]; 6],
@@ -432,21 +295,12 @@ pub fn face_volume<T: Real>(x0: [T; 3], x1: [T; 3], x2: [T; 3]) -> T {
     v3::dot(x0, v3::cross(x1, x2)) * (1.0 / 6.0)
 }
 
-/// Swept volume of one face with gradient and Hessian over `[v0,v1,v2]` (9 DOFs).
-pub fn face_volume_derivs(x: &[[f64; 3]; 3]) -> Jet<9> {
-    let x9: [[Jet<9>; 3]; 3] =
-        std::array::from_fn(|a| std::array::from_fn(|c| Jet::<9>::var(x[a][c], 3 * a + c)));
-    let mut v = face_volume(x9[0], x9[1], x9[2]);
-    v.symmetrize();
-    v
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::mesh::{Mesh, Sizing};
 
-    fn stencil_x(m_nodes: &[[f64; 3]], st: &[usize; 6]) -> ([[f64; 3]; 6], [bool; 3]) {
+    pub(crate) fn stencil_x(m_nodes: &[[f64; 3]], st: &[usize; 6]) -> ([[f64; 3]; 6], [bool; 3]) {
         let has = [st[3] != NONE, st[4] != NONE, st[5] != NONE];
         let x = std::array::from_fn(|k| {
             if st[k] == NONE {
@@ -494,135 +348,5 @@ mod tests {
         assert!(e[2] < 1e-2, "{e:?}");
         assert!(e[0] / e[1] > 3.0 && e[1] / e[2] > 3.0, "{e:?}");
         assert!(shape_err(r, 0.05, false) > 0.05);
-    }
-
-    #[allow(clippy::type_complexity)]
-    fn perturbed_stencil(face: usize) -> ([[f64; 3]; 6], [[f64; 3]; 6], [bool; 3], [f64; 3]) {
-        let m = Mesh::cap(1.0, 1.0, &Sizing::uniform(0.3), 0);
-        let topo = Topology::new(&m.tris);
-        let st = topo.stencils[face];
-        let (x0, has) = stencil_x(&m.nodes, &st);
-        let mut x = x0;
-        for (k, p) in x.iter_mut().enumerate() {
-            for c in 0..3 {
-                p[c] += 0.03 * (((k * 3 + c) as f64 * 1.7).sin());
-            }
-        }
-        (x0, x, has, topo.face_edge_sign[face])
-    }
-
-    /// Central finite differences of the energy and of the gradient over all 21 DOFs, on an
-    /// interior face and on a boundary face; the error falls as ε².
-    #[test]
-    fn element_gradient_and_hessian_match_finite_differences() {
-        let m = Mesh::cap(1.0, 1.0, &Sizing::uniform(0.3), 0);
-        let nf = m.tris.len();
-        for face in [20usize, nf - 1] {
-            let (x0, x, has, sign) = perturbed_stencil(face);
-            let mat = Material {
-                young: 1.0,
-                poisson: 0.3,
-                thickness: 0.1,
-            };
-            let th0: [f64; 3] = std::array::from_fn(|i| reference_edge_angle(&x0, has, i));
-            let fr = face_ref(&x0, has, th0);
-            // unsigned DOFs u_i = s_i·theta_i
-            let u0: [f64; 3] =
-                std::array::from_fn(|i| sign[i] * (th0[i] + 0.05 * (i as f64 + 1.0)));
-            let pack = |x: &[[f64; 3]; 6], u: &[f64; 3]| -> [f64; NDOF] {
-                std::array::from_fn(|k| if k < 18 { x[k / 3][k % 3] } else { u[k - 18] })
-            };
-            let unpack = |y: &[f64; NDOF]| -> ([[f64; 3]; 6], [f64; 3]) {
-                (
-                    std::array::from_fn(|a| std::array::from_fn(|c| y[3 * a + c])),
-                    std::array::from_fn(|i| y[18 + i] * sign[i]),
-                )
-            };
-            let y0 = pack(&x, &u0);
-            let derivs = |y: &[f64; NDOF]| {
-                let (xx, th) = unpack(y);
-                face_elastic_derivs(&xx, has, th, sign, &fr, &mat)
-            };
-            let energy = |y: &[f64; NDOF]| {
-                let (xx, th) = unpack(y);
-                let (a, b) = face_elastic_energy(&xx, has, th, &fr, &mat);
-                a + b
-            };
-            let d = derivs(&y0);
-            assert!((d.e - energy(&y0)).abs() < 1e-13 * d.e.abs());
-            let mut errs_g = vec![];
-            let mut errs_h = vec![];
-            for eps in [4e-4, 2e-4] {
-                let (mut eg, mut eh): (f64, f64) = (0.0, 0.0);
-                for k in 0..NDOF {
-                    if (9..18).contains(&k) && !has[(k - 9) / 3] {
-                        continue;
-                    }
-                    let mut yp = y0;
-                    let mut ym = y0;
-                    yp[k] += eps;
-                    ym[k] -= eps;
-                    let fdg = (energy(&yp) - energy(&ym)) / (2.0 * eps);
-                    eg = eg.max((fdg - d.g[k]).abs());
-                    let (gp, gm) = (derivs(&yp).g, derivs(&ym).g);
-                    for l in 0..NDOF {
-                        eh = eh.max(((gp[l] - gm[l]) / (2.0 * eps) - d.h[l][k]).abs());
-                    }
-                }
-                errs_g.push(eg);
-                errs_h.push(eh);
-            }
-            let gscale = d.g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-            let hscale = d.h.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-            assert!(
-                errs_g[0] < 1e-4 * gscale && errs_h[0] < 1e-4 * hscale,
-                "face {face}: {errs_g:?} {errs_h:?} scales {gscale} {hscale}"
-            );
-            let rg = errs_g[0] / errs_g[1];
-            let rh = errs_h[0] / errs_h[1];
-            assert!(rg > 3.0 && rg < 5.0, "gradient FD ratio {rg}");
-            assert!(rh > 3.0 && rh < 5.0, "Hessian FD ratio {rh}");
-            for a in 0..NDOF {
-                for b in 0..NDOF {
-                    assert!((d.h[a][b] - d.h[b][a]).abs() <= 1e-12 * hscale);
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn rest_state_has_zero_energy_and_gradient() {
-        let (x0, _, has, sign) = perturbed_stencil(20);
-        let mat = Material {
-            young: 1.0,
-            poisson: 0.3,
-            thickness: 0.1,
-        };
-        let th0: [f64; 3] = std::array::from_fn(|i| reference_edge_angle(&x0, has, i));
-        let fr = face_ref(&x0, has, th0);
-        let d = face_elastic_derivs(&x0, has, th0, sign, &fr, &mat);
-        assert!(d.e.abs() < 1e-20);
-        assert!(d.g.iter().all(|g| g.abs() < 1e-12));
-    }
-
-    #[test]
-    fn volume_derivatives_match_finite_differences() {
-        let x = [[1.0, 0.2, 0.1], [0.1, 1.1, 0.3], [0.2, 0.1, 0.9]];
-        let j = face_volume_derivs(&x);
-        let eps = 1e-5;
-        for k in 0..9 {
-            let mut xp = x;
-            let mut xm = x;
-            xp[k / 3][k % 3] += eps;
-            xm[k / 3][k % 3] -= eps;
-            let fd =
-                (face_volume(xp[0], xp[1], xp[2]) - face_volume(xm[0], xm[1], xm[2])) / (2.0 * eps);
-            assert!((fd - j.g[k]).abs() < 1e-9);
-            let gp = face_volume_derivs(&xp).g;
-            let gm = face_volume_derivs(&xm).g;
-            for l in 0..9 {
-                assert!(((gp[l] - gm[l]) / (2.0 * eps) - j.h[l][k]).abs() < 1e-8);
-            }
-        }
     }
 }

@@ -1,0 +1,193 @@
+//! The simulation protocol: build the mesh and model from a [`SimConfig`], inflate at
+//! pressure `p`, then impose the depth δ at the pole by continuation: with a point indenter
+//! the pole node is moved and `F = −∂E/∂z_pole` (its reaction) is read; with a rigid
+//! spherical tip of radius `a` the tip centre is put at `z_pole,inflated + a − δ` and `F` is
+//! the total penalty contact force. δ is measured from the inflated state.
+//!
+//! Progress goes to an observer callback; the state after each converged step can be saved
+//! as a small [`Checkpoint`] (JSON) and a run resumed from it.
+//!
+//! * [`setup`]: mesh, model, boundary conditions, imperfection and initial guess;
+//! * [`continuation`]: the inflation and the load steps, with onset detection and branch
+//!   switching.
+
+mod continuation;
+mod setup;
+
+pub use continuation::run;
+pub use setup::{build_model, inflation_radius_change, InflatedReference};
+
+use crate::config::{ConfigError, SimConfig};
+use crate::model::ShellModel;
+use crate::solver::NewtonStats;
+use crate::stability::{Onset, Stability};
+use crate::wrinkles::Measures;
+use serde::{Deserialize, Serialize};
+
+/// One converged (or failed) load step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepResult {
+    /// step index (0 = inflation)
+    pub step: usize,
+    /// indentation depth δ \[m\]
+    pub depth: f64,
+    /// indentation force F \[N\]
+    pub force: f64,
+    /// membrane energy \[J\]
+    pub membrane_energy: f64,
+    /// bending energy \[J\]
+    pub bending_energy: f64,
+    /// enclosed (swept) volume \[m³\]
+    pub volume: f64,
+    /// Newton statistics of the last solve of this step
+    pub stats: NewtonStats,
+    /// number of Newton solves (1 + number of increment halvings)
+    pub solves: usize,
+    /// lowest eigenpairs of the Hessian (with `stability.track`)
+    #[serde(default)]
+    pub stability: Option<Stability>,
+    /// dominant azimuthal number of the normal displacement (None: axisymmetric)
+    #[serde(default)]
+    pub wrinkle_m: Option<usize>,
+    /// largest azimuthal envelope of the normal displacement over the rings \[m\]
+    #[serde(default)]
+    pub wrinkle_amplitude: f64,
+    /// this state was reached by a perturbation along the lowest mode of an unstable
+    /// equilibrium (branch switching)
+    #[serde(default)]
+    pub switched: bool,
+    /// the paper's measurements ([`crate::wrinkles`])
+    #[serde(default)]
+    pub measures: Option<Measures>,
+}
+
+impl StepResult {
+    /// Whether this state left the axisymmetric branch, judged against the previous state
+    /// of the branch: reached by branch switching, or an azimuthal envelope above 10⁻³ of
+    /// the thickness that grew more than 5 times faster than the depth (the asymmetry that
+    /// the ring mesh imprints on an axisymmetric state grows in proportion to the depth).
+    ///
+    /// Also when the dominant number of the deflection jumped to the number of the previous
+    /// state's lowest mode while the envelope grew more than twice as fast as the depth (the
+    /// mesh's imprint has its own m; measured on a 5 mm ring mesh of the paper's shell: the
+    /// imprint is m = 5 at 3e-5 m, the first wrinkled state m = 10 at 1.5e-4 m).
+    pub fn left_branch(&self, prev: &StepResult, thickness: f64) -> bool {
+        let noise = prev.wrinkle_amplitude * self.depth / prev.depth.max(f64::MIN_POSITIVE);
+        let critical = prev.stability.as_ref().and_then(|s| s.mode_m);
+        let jumped = self.wrinkle_m.is_some()
+            && self.wrinkle_m != prev.wrinkle_m
+            && self.wrinkle_m == critical
+            && self.wrinkle_amplitude > 2.0 * noise;
+        self.switched
+            || (self.wrinkle_m.is_some()
+                && self.wrinkle_amplitude > 1e-3 * thickness
+                && (self.wrinkle_amplitude > 5.0 * noise || jumped))
+    }
+}
+
+/// Progress events.
+#[derive(Clone, Debug)]
+pub enum Progress<'a> {
+    /// mesh and model built
+    Setup {
+        /// nodes
+        nodes: usize,
+        /// degrees of freedom
+        dofs: usize,
+    },
+    /// a Newton solve ended (accepted or not): what was tried and how it went
+    Solve {
+        /// load step
+        step: usize,
+        /// depth tried \[m\]
+        depth: f64,
+        /// what the solve was: "step", "switch" (perturbed along the lowest mode)
+        kind: &'static str,
+        /// its statistics
+        stats: NewtonStats,
+        /// lowest eigenvalue at its final state, if computed \[Pa/m\]
+        lowest_eigenvalue: Option<f64>,
+    },
+    /// a step converged: its result, the model and a checkpoint holding the state (save it
+    /// to resume from this step; write `checkpoint.x` with [`crate::output::write_vtu`])
+    Step {
+        /// the step
+        result: &'a StepResult,
+        /// the model (mesh, constraints, tip)
+        model: &'a ShellModel,
+        /// the state after this step, with all results so far
+        checkpoint: &'a Checkpoint,
+    },
+}
+
+/// Why a run ended early.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// bad configuration
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// the solver failed at a step even after halving the increment
+    #[error("solver failed at step {step} (depth {depth} m): {stats:?}{}", lowest_eigenvalue.map(|l| format!(", lowest Hessian eigenvalue {l:e} Pa/m")).unwrap_or_default())]
+    Solver {
+        /// step
+        step: usize,
+        /// depth reached
+        depth: f64,
+        /// last statistics
+        stats: NewtonStats,
+        /// lowest eigenvalue at the last state tried, if computed
+        lowest_eigenvalue: Option<f64>,
+    },
+    /// factorization set-up failed
+    #[error("linear algebra: {0}")]
+    Linear(String),
+    /// checkpoint does not match the configuration
+    #[error("checkpoint incompatible: {0}")]
+    Checkpoint(String),
+}
+
+/// Saved state after a converged step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// the configuration of the run
+    pub config: SimConfig,
+    /// results so far
+    pub steps: Vec<StepResult>,
+    /// pole height after inflation
+    pub z_inflated: f64,
+    /// state vector (positions, then edge angles)
+    pub x: Vec<f64>,
+    /// previous state (for the predictor), if any
+    pub x_prev: Option<Vec<f64>>,
+    /// the onset of wrinkling, once found
+    #[serde(default)]
+    pub onset: Option<Onset>,
+}
+
+impl Checkpoint {
+    /// Writes JSON, atomically (see `shellindent_files::write_atomic`).
+    pub fn save(&self, path: &std::path::Path) -> std::io::Result<()> {
+        let s = serde_json::to_string(self).map_err(std::io::Error::other)?;
+        shellindent_files::write_atomic(path, s.as_bytes())
+    }
+    /// Reads JSON.
+    pub fn load(path: &std::path::Path) -> std::io::Result<Self> {
+        let s = std::fs::read_to_string(path)?;
+        serde_json::from_str(&s).map_err(std::io::Error::other)
+    }
+}
+
+/// Result of a run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// per-step results, step 0 being inflation
+    pub steps: Vec<StepResult>,
+    /// the model (mesh, constraints)
+    pub model: ShellModel,
+    /// final state
+    pub x: Vec<f64>,
+    /// checkpoint after the last converged step
+    pub checkpoint: Checkpoint,
+    /// the onset of wrinkling, if the path crossed it
+    pub onset: Option<Onset>,
+}
