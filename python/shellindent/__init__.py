@@ -533,7 +533,7 @@ def onset(tau: Optional[float] = None, nu: float = 0.3) -> Onset:
 
     ``tau=None``: the membrane model (the paper: Δ_c ≈ 2.52, r_c ≈ 0.58ℓ_p); a number: the
     model with bending at that τ. (This is where the hoop stress first vanishes, the onset
-    of tension-field theory, not the linear-stability threshold.)
+    of tension-field theory, not the linear-stability threshold: :func:`stability`.)
     """
     t = None if tau is None else _number(tau, "tau")
     raw = _native.onset(t, _number(nu, "nu"))
