@@ -327,10 +327,7 @@ fn simulate<'py>(
         ("lowest_mode_m", &|r| as_f64(r.lowest_mode_m)),
     ];
     for (name, f) in cols {
-        let v: Vec<f64> = rows
-            .iter()
-            .map(|r| r.and_then(|r| f(r)).unwrap_or(nan))
-            .collect();
+        let v: Vec<f64> = rows.iter().map(|r| r.and_then(f).unwrap_or(nan)).collect();
         d.set_item(name, array(py, v))?;
     }
     let flag =
