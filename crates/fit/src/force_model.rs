@@ -352,7 +352,7 @@ fn stencil_start(v: f64) -> i64 {
 }
 
 /// A table from `dir/NAME.json` if it is there and was built by this version, else built and
-/// written there (atomically: a temporary file, then a rename).
+/// written there (atomically, [`shellindent_files::write_atomic`]).
 fn cached(
     dir: Option<&PathBuf>,
     name: &str,
@@ -366,12 +366,10 @@ fn cached(
         }
     }
     let t = build()?;
+    // A cache that cannot be written costs only the next run's tabulation.
     if std::fs::create_dir_all(dir).is_ok() {
-        let tmp = path.with_extension(format!("json.tmp{}", std::process::id()));
         if let Ok(text) = serde_json::to_string(&t) {
-            if std::fs::write(&tmp, text).is_ok() {
-                let _ = std::fs::rename(&tmp, &path);
-            }
+            let _ = shellindent_files::write_atomic(&path, text.as_bytes());
         }
     }
     Ok(t)

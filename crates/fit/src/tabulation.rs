@@ -209,6 +209,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_table_read_back_from_its_json_is_bit_equal() {
+        // The cache must give back the very numbers it was given (serde_json's
+        // `float_roundtrip`): values of every magnitude and the last bits of each.
+        let y: Vec<f64> = (0..200)
+            .map(|k| (0.37 * k as f64).exp().sin() * 10f64.powi(k % 40 - 20) + 1e-3 / 3.0)
+            .collect();
+        let t = Table::new(-1.0 / 3.0, 0.1 + 1e-17, y);
+        let back: Table =
+            serde_json::from_str(&serde_json::to_string(&t).expect("written")).expect("read");
+        assert_eq!(back, t);
+    }
+
+    #[test]
     fn hermite_error_falls_like_h4_and_the_estimate_bounds_it() {
         // sin on [0, 3]: the error of the interpolant at off-node points falls ~16× per halving.
         let err = |n: usize| {
