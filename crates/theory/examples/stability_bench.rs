@@ -21,11 +21,16 @@ fn main() {
         let tau = lo * (hi / lo).powf(i as f64 / (count.max(2) - 1) as f64);
         match stability::onset_from(tau, prev.as_ref()) {
             Ok(o) => {
-                solves += o.dense_solves;
+                solves += o.eigen_solves;
                 println!(
-                    "tau {tau:.4} delta_c {:.8} m_c {} ({:.2} s)",
+                    "tau {tau:.4} delta_c {:.8} m_c {} m_cont {:.4} delta_cont {:.8} hoop {:.8} [{} eig, {} base] ({:.2} s)",
                     o.delta_c,
                     o.m_c,
+                    o.m_c_continuous,
+                    o.delta_c_continuous,
+                    o.hoop_onset,
+                    o.eigen_solves,
+                    o.base_solves,
                     t.elapsed().as_secs_f64()
                 );
                 prev = Some(o);
@@ -37,7 +42,7 @@ fn main() {
         }
     }
     println!(
-        "{count} values of tau in [{lo}, {hi}]: {:.2} s, {solves} dense solves; load average before: {}",
+        "{count} values of tau in [{lo}, {hi}]: {:.2} s, {solves} eigenvalue solves; load average before: {}",
         t.elapsed().as_secs_f64(),
         load.trim()
     );

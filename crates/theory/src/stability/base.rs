@@ -7,7 +7,7 @@
 //! which costs tens of refinement rounds at τ ≳ 10³). A test checks F(Δ) against
 //! [`crate::bending::BendingShell::solve_depth`].
 
-use shellindent_bvp::{solve, BvpProblem, Guess, Options, Solution};
+use shellindent_bvp::{solve, BvpProblem, Guess, Method, Options, Solution};
 use std::f64::consts::PI;
 
 pub const IZ: usize = 0;
@@ -203,6 +203,10 @@ impl BaseState {
     }
 }
 
+/// The discretization of the base-state solves by continuation (sixth order: at τ = 52.5
+/// a tolerance of 1e-8 takes a quarter of the nodes of the fourth-order method).
+pub(crate) const BASE_METHOD: Method = Method::Mirk6;
+
 /// Solve the base state at (τ, Δ) from a previous one (any τ, Δ): its fields on its own
 /// (coarsened) mesh, Z, θ, M and F scaled by the ratio of depths. `None` when the solver fails.
 pub fn solve_from(prev: &BaseState, tau: f64, delta: f64, tol: f64) -> Option<BaseState> {
@@ -247,6 +251,7 @@ pub fn solve_from(prev: &BaseState, tau: f64, delta: f64, tol: f64) -> Option<Ba
     let opt = Options {
         tol,
         max_nodes: 60_000,
+        method: BASE_METHOD,
         ..Default::default()
     };
     let sol = solve(&problem, guess, &opt).ok()?;
@@ -326,4 +331,39 @@ impl BaseState {
     pub fn sol_nodes(&self) -> usize {
         self.sol.x.len()
     }
+}
+
+/// Solve the base state at a new depth Δ (same τ) on `prev`'s mesh, without refinement:
+/// every state of one τ solved this way shares one discretization, so quantities computed
+/// from them are smooth in Δ. `None` when Newton's method fails.
+pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
+    let ratio = delta / prev.delta;
+    let x = prev.sol.x.clone();
+    let guess = Guess::from_fn(x, vec![prev.force * ratio], |s| {
+        let y = prev.sol.eval(s);
+        vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
+    });
+    let (s0, sb) = prev.sol.interpolant.domain();
+    let problem = BaseProblem {
+        tau: prev.tau,
+        delta,
+        s0,
+        rho_inf: sb.exp(),
+    };
+    let opt = Options {
+        tol: 1e-9,
+        fixed_mesh: true,
+        method: prev.sol.method,
+        ..Default::default()
+    };
+    let sol = solve(&problem, guess, &opt).ok()?;
+    if !sol.converged() || !sol.p[0].is_finite() || sol.p[0] <= 0.0 {
+        return None;
+    }
+    Some(BaseState {
+        tau: prev.tau,
+        delta,
+        force: sol.p[0],
+        sol,
+    })
 }

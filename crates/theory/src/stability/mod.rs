@@ -83,8 +83,10 @@
 //! minimum over integer m ≥ 2; the continuous minimum (m real) by successive parabolic
 //! interpolation.
 
+pub mod banded;
 pub mod base;
 pub mod chebyshev;
+pub mod continuation;
 pub mod mode;
 pub mod search;
 
@@ -108,10 +110,15 @@ pub struct StabilityOnset {
     pub hoop_onset: f64,
     /// Every neutral point (m, Δ_n) computed on the way, sorted by m.
     pub neutral: Vec<(f64, f64)>,
-    /// Dense eigenvalue solves used.
-    pub dense_solves: usize,
+    /// Banded eigenvalue solves used ([`banded`]).
+    pub eigen_solves: usize,
+    /// Base-state solves on the shared meshes (the adaptive ones not counted).
+    pub base_solves: usize,
     /// The base state at Δ_c.
     pub base: BaseState,
+    /// The base state at the hoop-stress onset.
+    pub hoop_base: BaseState,
+    trend: Trend,
 }
 
 /// Chebyshev points of the production dense solve (at τ = 52.5, m = 10, Δ_n moves by
@@ -162,164 +169,44 @@ pub fn base_state(tau: f64, delta: f64) -> Result<BaseState, TheoryError> {
     Ok(b)
 }
 
-/// The depth at which the hoop stress of the base state first vanishes (secant method on
-/// the minimum nodal σ_θθ, refined by a parabola through its neighbours), from `b`.
+/// The depth at which the hoop stress of the base state first vanishes: the secant method
+/// on the least σ_θθ (nodal minimum refined on the interpolant), the states solved on the
+/// mesh of `b` refined at `b`'s depth.
 pub fn hoop_onset(b: &BaseState) -> Result<(f64, BaseState), TheoryError> {
-    let minq = |s: &BaseState| refined_min_hoop(s);
-    let mut b0 = b.clone();
-    let mut q0 = minq(&b0);
-    let mut d1 = b.delta * 1.01;
-    let mut b1 = base::solve_from(&b0, b.tau, d1, 1e-9)
-        .ok_or_else(|| TheoryError::NotApplicable("no base state near the hoop onset".into()))?;
-    let mut q1 = minq(&b1);
-    for _ in 0..40 {
-        let d2 = d1 - q1 * (d1 - b0.delta) / (q1 - q0);
-        if (d2 - d1).abs() < 1e-11 * d1 {
-            return Ok((d2, b1));
-        }
-        let b2 = base::solve_from(&b1, b.tau, d2, 1e-9)
-            .ok_or_else(|| TheoryError::NotApplicable(format!("no base state at Delta = {d2}")))?;
-        q0 = q1;
-        b0 = b1;
-        q1 = minq(&b2);
-        d1 = d2;
-        b1 = b2;
-    }
-    Err(TheoryError::NotApplicable(
-        "the hoop-stress onset did not converge in 40 secant steps".into(),
-    ))
+    let (d, s, _) = continuation::hoop_onset_chain(b.clone())?;
+    Ok((d, s))
 }
 
-fn refined_min_hoop(b: &BaseState) -> f64 {
-    let n = 5;
-    let x = &b.sol.x;
-    let q: Vec<f64> = (0..x.len())
-        .map(|i| base::stresses(b.force, x[i].exp(), &b.sol.y[i * n..(i + 1) * n]).1)
-        .collect();
-    let i = (1..x.len() - 1)
-        .min_by(|&a, &c| q[a].total_cmp(&q[c]))
-        .unwrap_or(1);
-    // Sample the cubic finely between the neighbours.
-    let (lo, hi) = (x[i - 1], x[i + 1]);
-    (0..=200)
-        .map(|k| {
-            let s = lo + (hi - lo) * k as f64 / 200.0;
-            base::stresses(b.force, s.exp(), &b.y(s)).1
-        })
-        .fold(f64::INFINITY, f64::min)
+/// The membrane-limit onset Δ* (the hoop-stress onset as τ → ∞, `axisym --onset` of the
+/// membrane model), used only by the predictors of the continuation in τ.
+const DELTA_MEMBRANE: f64 = 2.5196073;
+
+/// Predictors at τ from nothing (a rough power-law fit of earlier results, only a starting
+/// point): Δ_c − Δ* ≈ 2.28 (τ/26.2)^{−0.78}, m_c ≈ 7.2 (τ/26.2)^{0.5},
+/// Δ* − Δ_hoop ≈ 0.073 (τ/26.2)^{−0.95}.
+fn cold_prediction(tau: f64) -> (f64, f64, f64) {
+    let r = tau / 26.2;
+    (
+        DELTA_MEMBRANE + 2.28 * r.powf(-0.78),
+        (7.2 * r.sqrt()).max(2.5),
+        DELTA_MEMBRANE - 0.073 * r.powf(-0.95),
+    )
 }
 
-/// A first guess of the wrinkle number at threshold (only a starting point of the search).
-fn m_guess(tau: f64) -> f64 {
-    (0.7 * tau.powf(2.0 / 3.0)).max(2.0)
+/// Local power laws of the excess Δ_c − Δ*, of m_c and of the hoop deficit in τ (used to
+/// predict the next τ of a continuation).
+#[derive(Debug, Clone, Copy)]
+struct Trend {
+    excess: f64,
+    m: f64,
+    hoop: f64,
 }
 
-/// Neutral points known at one τ: (m, Δ_n, base state at Δ_n).
-struct Known {
-    pts: Vec<(f64, f64, BaseState)>,
-    solves: usize,
-}
-
-impl Known {
-    /// Δ_n at real m by the dense method, bracketed from 1 % below the nearest known point.
-    fn at(&mut self, m: f64) -> Result<f64, TheoryError> {
-        if let Some(p) = self.pts.iter().find(|p| (p.0 - m).abs() < 1e-12) {
-            return Ok(p.1);
-        }
-        let near = self
-            .pts
-            .iter()
-            .min_by(|a, b| (a.0 - m).abs().total_cmp(&(b.0 - m).abs()))
-            .ok_or_else(|| TheoryError::NotApplicable("no base state to continue from".into()))?;
-        let tau = near.2.tau;
-        let start = base::solve_from(&near.2, tau, near.1 / 1.01, 1e-9).ok_or_else(|| {
-            TheoryError::NotApplicable(format!(
-                "no axisymmetric base state at tau = {tau}, Delta = {}",
-                near.1 / 1.03
-            ))
-        })?;
-        let (d, b, k) = chebyshev::dense_neutral(&start, m, DENSE_N, 1.01).ok_or_else(|| {
-            TheoryError::NotApplicable(format!(
-                "no neutral mode found for m = {m} at tau = {tau}: no sign change of the lowest eigenvalue \
-                 between Delta = {:.6} and {:.6} ({} dense solves of {} Chebyshev points, base mesh {} nodes)",
-                start.delta,
-                3.0 * start.delta,
-                self.solves,
-                DENSE_N + 1,
-                start.sol_nodes()
-            ))
-        })?;
-        self.solves += k;
-        self.pts.push((m, d, b));
-        Ok(d)
-    }
-}
-
-/// The minimum over real m ≥ 2: bracket from m0, then successive parabolic interpolation.
-fn minimize(known: &mut Known, m0: f64) -> Result<(f64, f64), TheoryError> {
-    let h = (0.2 * m0).max(1.0);
-    let mut a = (m0 - h).max(2.0);
-    let mut b = a + h;
-    let mut c = b + h;
-    let (mut fa, mut fb, mut fc) = (known.at(a)?, known.at(b)?, known.at(c)?);
-    for _ in 0..40 {
-        if fb <= fa && fb <= fc {
-            break;
-        }
-        if fa < fb {
-            if a <= 2.0 {
-                return Ok((2.0, fa));
-            }
-            c = b;
-            fc = fb;
-            b = a;
-            fb = fa;
-            a = (b - (c - b) * 1.5).max(2.0);
-            fa = known.at(a)?;
-        } else {
-            a = b;
-            fa = fb;
-            b = c;
-            fb = fc;
-            c = b + (b - a) * 1.5;
-            fc = known.at(c)?;
-        }
-    }
-    for _ in 0..30 {
-        let num = (b - a).powi(2) * (fb - fc) - (b - c).powi(2) * (fb - fa);
-        let den = (b - a) * (fb - fc) - (b - c) * (fb - fa);
-        let mut x = if den.abs() > 0.0 {
-            b - 0.5 * num / den
-        } else {
-            0.5 * (a + c)
-        };
-        if !(x > a && x < c && x.is_finite()) {
-            x = 0.5 * (a + c);
-        }
-        if (x - b).abs() < 1e-3 * b || (c - a) < 2e-3 * b {
-            return Ok((b, fb));
-        }
-        let fx = known.at(x)?;
-        if fx < fb {
-            if x < b {
-                c = b;
-                fc = fb;
-            } else {
-                a = b;
-                fa = fb;
-            }
-            b = x;
-            fb = fx;
-        } else if x < b {
-            a = x;
-            fa = fx;
-        } else {
-            c = x;
-            fc = fx;
-        }
-    }
-    Ok((b, fb))
-}
+const COLD_TREND: Trend = Trend {
+    excess: -0.78,
+    m: 0.5,
+    hoop: -0.95,
+};
 
 /// The onset of wrinkling at τ ∈ (4, 1e6]: Δ_c, m_c (integer and continuous), the
 /// hoop-stress onset. Bad τ → [`TheoryError::OutOfRange`].
@@ -327,19 +214,29 @@ pub fn onset(tau: f64) -> Result<StabilityOnset, TheoryError> {
     onset_from(tau, None)
 }
 
-/// As [`onset`], continuing from the onset at a neighbouring τ when given.
+/// As [`onset`], continuing from the onset at a neighbouring τ when given (its states are
+/// the starting meshes, its Δ_c, m_c and hoop onset, with the local power laws between it and
+/// its own predecessor, the predictors).
 pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOnset, TheoryError> {
     check_tau(tau)?;
-    let fail = |d: f64| {
+    let clock = std::time::Instant::now();
+    let fail = |d: f64, t: f64| {
         TheoryError::NotApplicable(format!(
-            "no axisymmetric base state at tau = {tau}, Delta = {d}"
+            "no axisymmetric base state at tau = {t}, Delta = {d}"
         ))
     };
-    let (b, m0) = match prev {
+    let predict = |p: &StabilityOnset, t: f64| {
+        let r = t / p.tau;
+        (
+            DELTA_MEMBRANE + (p.delta_c_continuous - DELTA_MEMBRANE) * r.powf(p.trend.excess),
+            (p.m_c_continuous * r.powf(p.trend.m)).max(2.0),
+            DELTA_MEMBRANE - (DELTA_MEMBRANE - p.hoop_onset) * r.powf(p.trend.hoop),
+        )
+    };
+    let (d_pred, m_pred, h_pred, reference, hoop_start) = match prev {
         Some(p) => {
-            let m = (p.m_c_continuous * (tau / p.tau).powf(2.0 / 3.0)).max(2.0);
-            let mut b = p.base.clone();
-            // Continue in τ by factors of at most 3.
+            // Continue in τ by factors of at most 3, each at its predicted depths.
+            let (mut b, mut bh) = (p.base.clone(), p.hoop_base.clone());
             let mut t = p.tau;
             while (t - tau).abs() > 1e-12 * tau {
                 t = if tau > t {
@@ -347,40 +244,59 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
                 } else {
                     (t / 3.0).max(tau)
                 };
-                b = base::solve_from(&b, t, 2.45, 1e-9).ok_or_else(|| fail(2.45))?;
+                let (d, _, h) = predict(p, t);
+                b = base::solve_from(&b, t, d, continuation::BASE_TOL).ok_or_else(|| fail(d, t))?;
+                bh = base::solve_from(&bh, t, h, continuation::BASE_TOL).ok_or_else(|| fail(h, t))?;
             }
-            (b, m)
+            let (d, m, h) = predict(p, tau);
+            (d, m, h, b, bh)
         }
-        None => (base_state(tau, 2.45)?, m_guess(tau)),
+        None => {
+            let (d, m, h) = cold_prediction(tau);
+            let b0 = base_state(tau, d)?;
+            let b = base::solve_from(&b0, tau, d, continuation::BASE_TOL).ok_or_else(|| fail(d, tau))?;
+            let bh = base::solve_from(&b, tau, h, continuation::BASE_TOL).ok_or_else(|| fail(h, tau))?;
+            (d, m, h, b, bh)
+        }
     };
-    let (hoop, bh) = hoop_onset(&b)?;
-    let mut known = Known {
-        pts: vec![],
-        solves: 0,
-    };
-    // Seed: bracket upward from the hoop-stress onset.
-    let (d0, b0, k) = chebyshev::dense_neutral(&bh, m0, DENSE_N, 1.03).ok_or_else(|| {
-        TheoryError::NotApplicable(format!(
-            "no neutral mode found for m = {m0:.3} at tau = {tau} between Delta = {hoop:.6} and {:.6} (Chebyshev N = {DENSE_N})",
-            3.0 * hoop
-        ))
-    })?;
-    known.solves += k;
-    known.pts.push((m0, d0, b0));
-    let (mc, dcc) = minimize(&mut known, m0)?;
+    let _ = (d_pred, h_pred);
+    if std::env::var("STAB_TIME").is_ok() {
+        eprintln!("adaptive states done {:.4}", clock.elapsed().as_secs_f64());
+    }
+    let (hoop, hoop_base, hoop_solves) = continuation::hoop_onset_chain(hoop_start)?;
+    if std::env::var("STAB_TIME").is_ok() {
+        eprintln!("hoop done {:.4}", clock.elapsed().as_secs_f64());
+    }
+    let mut chain = continuation::Chain::new(reference);
+    let (dcc, mc) = chain.continuous_minimum(d_pred, m_pred)?;
+    if std::env::var("STAB_TIME").is_ok() {
+        eprintln!("continuous done {:.4}", clock.elapsed().as_secs_f64());
+    }
     let lo = mc.floor().max(2.0);
     let hi = lo + 1.0;
-    let dlo = known.at(lo)?;
-    let dhi = known.at(hi)?;
+    let (dlo, _) = chain.neutral_near(lo, dcc)?;
+    let (dhi, _) = chain.neutral_near(hi, dcc)?;
     let (m_c, delta_c) = if dlo <= dhi { (lo, dlo) } else { (hi, dhi) };
-    let base = known
-        .pts
-        .iter()
-        .find(|p| p.0 == m_c)
-        .map(|p| p.2.clone())
-        .ok_or_else(|| fail(delta_c))?;
-    let mut neutral: Vec<(f64, f64)> = known.pts.iter().map(|p| (p.0, p.1)).collect();
-    neutral.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let jc = chain.at(delta_c)?;
+    let base = chain.state(jc).clone();
+    let trend = match prev {
+        Some(p) if (tau / p.tau - 1.0).abs() > 1e-3 => {
+            let lr = (tau / p.tau).ln();
+            let rate = |a: f64, b: f64| (a / b).ln() / lr;
+            Trend {
+                excess: rate(dcc - DELTA_MEMBRANE, p.delta_c_continuous - DELTA_MEMBRANE),
+                m: rate(mc, p.m_c_continuous),
+                hoop: rate(DELTA_MEMBRANE - hoop, DELTA_MEMBRANE - p.hoop_onset),
+            }
+        }
+        Some(p) => p.trend,
+        None => COLD_TREND,
+    };
+    let trend = if [trend.excess, trend.m, trend.hoop].iter().all(|v| v.is_finite()) {
+        trend
+    } else {
+        COLD_TREND
+    };
     Ok(StabilityOnset {
         tau,
         delta_c,
@@ -388,23 +304,39 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
         m_c_continuous: mc,
         delta_c_continuous: dcc,
         hoop_onset: hoop,
-        neutral,
-        dense_solves: known.solves,
+        neutral: vec![(lo, dlo), (mc, dcc), (hi, dhi)],
+        eigen_solves: chain.eigen_solves,
+        base_solves: chain.base_solves + hoop_solves,
         base,
+        hoop_base,
+        trend,
     })
 }
 
-/// The neutral curve Δ_n(m; τ) at the integers `ms` (each ≥ 2), by continuation from the
-/// onset. Returns (m, Δ_n) pairs.
+/// The neutral curve Δ_n(m; τ) at the integers `ms` (each ≥ 2), in the order given, each
+/// continued from the previous one (the first from the onset). The mode mesh is rebuilt
+/// from a state refined at the current depth whenever Δ has moved by more than 2 % from
+/// the reference of the mesh. Returns (m, Δ_n) pairs.
 pub fn neutral_curve(on: &StabilityOnset, ms: &[u32]) -> Result<Vec<(u32, f64)>, TheoryError> {
-    let mut known = Known {
-        pts: vec![(on.m_c as f64, on.delta_c, on.base.clone())],
-        solves: 0,
-    };
+    let mut chain = continuation::Chain::new(on.base.clone());
+    let mut d = on.delta_c;
     let mut out = Vec::with_capacity(ms.len());
     for &m in ms {
         check_m(m as f64)?;
-        out.push((m, known.at(m as f64)?));
+        let (dn, j) = chain.neutral(m as f64, d)?;
+        d = dn;
+        if (d / chain.grid.reference().delta - 1.0).abs() > 0.02 {
+            let b = base::solve_from(chain.state(j), on.tau, d, continuation::BASE_TOL).ok_or_else(|| {
+                TheoryError::NotApplicable(format!(
+                    "no axisymmetric base state at tau = {}, Delta = {d}",
+                    on.tau
+                ))
+            })?;
+            chain = continuation::Chain::new(b);
+            // Re-solve on the new mesh.
+            d = chain.neutral(m as f64, d)?.0;
+        }
+        out.push((m, d));
     }
     Ok(out)
 }

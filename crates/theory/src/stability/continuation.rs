@@ -1,0 +1,273 @@
+//! The onset at one τ with the banded method ([`super::banded`]): the base states of one τ
+//! share one mesh (solved without refinement from a reference state, so that λ(Δ, m) is
+//! smooth in Δ), and
+//!
+//! 1. the continuous minimum: Λ(Δ) = min over real m of λ(Δ, m) (successive parabolic
+//!    interpolation in m, restarted at each Δ from the previous minimizer) vanishes at
+//!    Δ_c,cont, where ∂λ/∂m = 0 too, i.e. at the minimum of Δ_n(m) (Δ_n is defined by
+//!    λ(Δ_n(m), m) = 0 and dΔ_n/dm = −λ_m/λ_Δ); the zero of Λ by the secant method;
+//! 2. Δ_n at the two integers around m_c,cont by the secant method on λ(·, m), from the
+//!    states of step 1;
+//! 3. the hoop-stress onset, the zero of the least σ_θθ, by the secant method on its own
+//!    chain of states (its mesh refined once at the predicted onset).
+//!
+//! Every secant iteration stops when the step falls below 1e-9 Δ relative (the discretization error of Δ_n is ~3e-9 relative, [`banded::STEP`]).
+
+use super::banded::{self, ModeGrid};
+use super::base::{self, BaseState};
+use crate::TheoryError;
+
+/// Residual tolerance of the adaptive base-state solves (Δ_n at τ = 52.5, m = 10 agrees with
+/// the 1e-9 state to 1e-10).
+pub(crate) const BASE_TOL: f64 = 1e-8;
+
+/// Relative step at which a secant iteration stops.
+const DELTA_TOL: f64 = 1e-9;
+
+/// The states of one τ on one mesh and the eigenvalues computed on them.
+pub(crate) struct Chain {
+    pub grid: ModeGrid,
+    /// The states, each with its cached (m, λ) values.
+    states: Vec<(BaseState, Vec<(f64, f64)>)>,
+    /// Every mode computed: (state, m, the eigenvalue with its nodes and mode).
+    modes: Vec<(usize, f64, banded::BandedEigen)>,
+    pub eigen_solves: usize,
+    pub base_solves: usize,
+}
+
+impl Chain {
+    pub fn new(reference: BaseState) -> Self {
+        Chain {
+            grid: ModeGrid::new(&reference),
+            states: vec![(reference, vec![])],
+            modes: vec![],
+            eigen_solves: 0,
+            base_solves: 0,
+        }
+    }
+
+    fn tau(&self) -> f64 {
+        self.grid.tau()
+    }
+
+    pub fn state(&self, j: usize) -> &BaseState {
+        &self.states[j].0
+    }
+
+    /// The index of the state at depth Δ (solved on the shared mesh from the nearest one).
+    pub fn at(&mut self, delta: f64) -> Result<usize, TheoryError> {
+        if let Some(j) = self
+            .states
+            .iter()
+            .position(|s| (s.0.delta - delta).abs() <= 1e-15 * delta)
+        {
+            return Ok(j);
+        }
+        let near = self
+            .states
+            .iter()
+            .min_by(|a, b| (a.0.delta - delta).abs().total_cmp(&(b.0.delta - delta).abs()))
+            .map(|s| &s.0)
+            .ok_or_else(|| TheoryError::NotApplicable("no base state".into()))?;
+        let t0 = std::time::Instant::now();
+        let b = base::solve_fixed(near, delta);
+        if std::env::var("STAB_TIME").is_ok() {
+            eprintln!("base fixed {:.4} s ({} nodes) {:?}", t0.elapsed().as_secs_f64(), near.sol_nodes(), b.as_ref().map(|b| (b.sol.stats.newton_iterations, b.sol.stats.factorizations, b.sol.stats.function_evaluations)));
+        }
+        let b = b.ok_or_else(|| {
+            TheoryError::NotApplicable(format!(
+                "no axisymmetric base state at tau = {}, Delta = {delta} (Newton on the {}-node mesh of Delta = {})",
+                self.tau(),
+                near.sol_nodes(),
+                near.delta
+            ))
+        })?;
+        self.base_solves += 1;
+        self.states.push((b, vec![]));
+        Ok(self.states.len() - 1)
+    }
+
+    /// λ(Δ_j, m).
+    pub fn lambda(&mut self, j: usize, m: f64) -> Result<f64, TheoryError> {
+        if let Some(v) = self.states[j].1.iter().find(|p| p.0 == m) {
+            return Ok(v.1);
+        }
+        // Follow the branch from the nearest point computed (in Δ and m).
+        let dj = self.states[j].0.delta;
+        let near = self.modes.iter().min_by(|a, b| {
+            let dist = |p: &(usize, f64, banded::BandedEigen)| {
+                10.0 * (self.states[p.0].0.delta / dj - 1.0).abs() + (p.1 / m - 1.0).abs()
+            };
+            dist(a).total_cmp(&dist(b))
+        });
+        let start = near.map(|p| banded::Start {
+            s: &p.2.s,
+            y: &p.2.y,
+            shift: p.2.lambda,
+        });
+        let t0 = std::time::Instant::now();
+        let e = banded::eigen(&self.grid, &self.states[j].0, m, start);
+        if std::env::var("STAB_TIME").is_ok() {
+            eprintln!("eigen {:.4} s ({:?} its)", t0.elapsed().as_secs_f64(), e.as_ref().map(|e| (e.iterations, e.s.len())));
+        }
+        let e = e.ok_or_else(|| {
+            TheoryError::NotApplicable(format!(
+                "no neutral mode found for m = {m} at tau = {}: the eigenvalue nearest zero at Delta = {} did not settle \
+                 ({} eigenvalue and {} base-state solves so far, {} mode nodes)",
+                self.tau(),
+                self.states[j].0.delta,
+                self.eigen_solves,
+                self.base_solves,
+                self.grid.nodes(m).len()
+            ))
+        })?;
+        self.eigen_solves += 1;
+        self.states[j].1.push((m, e.lambda));
+        let l = e.lambda;
+        self.modes.push((j, m, e));
+        Ok(l)
+    }
+
+    /// min over real m ≥ 2 of λ(Δ_j, m), from m0 with the initial spacing h: three points,
+    /// shifted until they bracket the minimum, then the parabola's vertex, re-centred until
+    /// it lies within the middle spacing. Returns (m*, λ*) (λ* the parabola's value).
+    pub fn min_over_m(&mut self, j: usize, m0: f64, h0: f64) -> Result<(f64, f64), TheoryError> {
+        let mut h = h0;
+        let mut c = m0.max(2.0 + h);
+        for _ in 0..60 {
+            let (a, b) = (c - h, c + h);
+            let (fa, fc, fb) = (self.lambda(j, a)?, self.lambda(j, c)?, self.lambda(j, b)?);
+            if std::env::var("STAB_DEBUG").is_ok() {
+                eprintln!("Delta {} m {a} {c} {b}: {fa} {fc} {fb}", self.states[j].0.delta);
+            }
+            if fa < fc && fa <= fb {
+                if a <= 2.0 + 1e-12 {
+                    return Ok((2.0, fa));
+                }
+                c = (c - h).max(2.0 + h);
+                continue;
+            }
+            if fb < fc {
+                c += h;
+                continue;
+            }
+            // Bracketed: vertex of the parabola through (c − h, c, c + h).
+            let d1 = 0.5 * (fb - fa) / h;
+            let d2 = (fa - 2.0 * fc + fb) / (h * h);
+            let x = c - d1 / d2;
+            let v = fc - 0.5 * d1 * d1 / d2;
+            if (x - c).abs() <= 0.5 * h {
+                return Ok((x, v));
+            }
+            c = x.max(2.0 + h);
+            h = (0.5 * h).max(1e-3 * c);
+        }
+        Err(TheoryError::NotApplicable(format!(
+            "the minimum over m of the eigenvalue at tau = {}, Delta = {} was not bracketed in 60 steps",
+            self.tau(),
+            self.states[j].0.delta
+        )))
+    }
+
+    /// The zero in Δ of `g(chain, state)` by the secant method from the depths d0, d1.
+    fn secant<G>(&mut self, d0: f64, d1: f64, mut g: G) -> Result<(f64, usize), TheoryError>
+    where
+        G: FnMut(&mut Chain, usize) -> Result<f64, TheoryError>,
+    {
+        let mut j0 = self.at(d0)?;
+        let mut g0 = g(self, j0)?;
+        let mut j1 = self.at(d1)?;
+        let mut g1 = g(self, j1)?;
+        for _ in 0..40 {
+            let (x0, x1) = (self.state(j0).delta, self.state(j1).delta);
+            let mut x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
+            if !x2.is_finite() {
+                break;
+            }
+            // Keep the step within a factor of the previous distance (no wild jumps).
+            let lim = 10.0 * (x1 - x0).abs().max(1e-3 * x1);
+            x2 = x2.clamp(x1 - lim, x1 + lim).max(0.5 * x1);
+            if (x2 - x1).abs() <= DELTA_TOL * x1 {
+                return Ok((x1, j1));
+            }
+            let j2 = self.at(x2)?;
+            let g2 = g(self, j2)?;
+            (j0, g0, j1, g1) = (j1, g1, j2, g2);
+            if g2 == 0.0 {
+                return Ok((x2, j2));
+            }
+        }
+        Err(TheoryError::NotApplicable(format!(
+            "the secant iteration in Delta did not converge at tau = {} (last Delta = {}, {} eigenvalue and {} base-state solves)",
+            self.tau(),
+            self.state(j1).delta,
+            self.eigen_solves,
+            self.base_solves
+        )))
+    }
+
+    /// Δ_n(m) by the secant method from d0 (and 1.002 d0).
+    pub fn neutral(&mut self, m: f64, d0: f64) -> Result<(f64, usize), TheoryError> {
+        self.secant(d0, d0 * 1.002, |c, j| c.lambda(j, m))
+    }
+
+    /// Δ_n(m) by the secant method from the two states nearest d0 (no new state to start).
+    pub fn neutral_near(&mut self, m: f64, d0: f64) -> Result<(f64, usize), TheoryError> {
+        let mut d: Vec<f64> = self.states.iter().map(|s| s.0.delta).collect();
+        d.sort_by(|a, b| (a - d0).abs().total_cmp(&(b - d0).abs()));
+        if d.len() < 2 {
+            return self.neutral(m, d0);
+        }
+        self.secant(d[1], d[0], |c, j| c.lambda(j, m))
+    }
+
+    /// Δ_c,cont and m_c,cont by the secant method on Λ(Δ) from d0, the minimizer sought
+    /// from m0.
+    pub fn continuous_minimum(&mut self, d0: f64, m0: f64) -> Result<(f64, f64), TheoryError> {
+        let mut mstar = m0;
+        let mut first = true;
+        let (d, j) = self.secant(d0, d0 * 1.002, |c, j| {
+            let h = if first { 0.08 * mstar } else { 0.02 * mstar };
+            first = false;
+            let (m, v) = c.min_over_m(j, mstar, h.max(0.02))?;
+            mstar = m;
+            Ok(v)
+        })?;
+        let _ = j;
+        Ok((d, mstar))
+    }
+}
+
+/// The least σ_θθ of a state (nodal minimum refined on the interpolant between its
+/// neighbours).
+pub(crate) fn least_hoop(b: &BaseState) -> f64 {
+    let x = &b.sol.x;
+    let q: Vec<f64> = (0..x.len())
+        .map(|i| base::stresses(b.force, x[i].exp(), &b.sol.y[i * 5..(i + 1) * 5]).1)
+        .collect();
+    let i = (1..x.len() - 1)
+        .min_by(|&a, &c| q[a].total_cmp(&q[c]))
+        .unwrap_or(1);
+    let (lo, hi) = (x[i - 1], x[i + 1]);
+    (0..=200)
+        .map(|k| {
+            let s = lo + (hi - lo) * k as f64 / 200.0;
+            base::stresses(b.force, s.exp(), &b.y(s)).1
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The hoop-stress onset at the τ of `start` (a state refined at a depth near it): the
+/// secant method on the least σ_θθ over states on `start`'s mesh.
+pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usize), TheoryError> {
+    let d0 = start.delta;
+    let mut chain = Chain {
+        grid: ModeGrid::new(&start),
+        states: vec![(start, vec![])],
+        modes: vec![],
+        eigen_solves: 0,
+        base_solves: 0,
+    };
+    let (d, j) = chain.secant(d0, d0 * 1.001, |c, j| Ok(least_hoop(c.state(j))))?;
+    Ok((d, chain.state(j).clone(), chain.base_solves))
+}
