@@ -1,18 +1,58 @@
 //! Linear stability of the indented shell with bending (`shellindent_theory::stability`).
 //!
-//! The independent check: the dense Chebyshev eigenvalue method and the coupled
-//! boundary-value problem (base state and mode solved together by `shellindent-bvp`, F and
-//! Δ unknown) give the same neutral depth; the BVP's mode satisfies the linear equations
-//! written in ρ (a separate transcription of (L1), (L2) from the one that was solved).
+//! The independent checks of the production (banded) method: the dense Chebyshev
+//! eigenvalue method (a different discretization on a different domain, with a dense QZ
+//! solve) and the coupled boundary-value problem (base state and mode solved together by
+//! `shellindent-bvp`, F and Δ unknown) give the same neutral depth; the BVP's mode satisfies
+//! the linear equations written in ρ (a separate transcription of (L1), (L2)).
+//! Slow studies (more pairs, the approach to the membrane limit) are `#[ignore]`d.
 
 use shellindent_theory::bending::BendingShell;
 use shellindent_theory::stability::{self, base, chebyshev};
 use shellindent_theory::{Model, TheoryError};
 
-/// Dense and BVP neutral depths at (τ, m), the BVP seeded 2 % off in Δ and F.
-fn check_pair(tau: f64, m: f64, delta_guess: f64) {
-    let b = stability::base_state(tau, 2.45).expect("solves");
-    let b = base::solve_from(&b, tau, delta_guess, 1e-9).expect("solves");
+/// The base state at (τ, Δ).
+fn state(tau: f64, delta: f64) -> base::BaseState {
+    stability::base_state(tau, delta).expect("solves")
+}
+
+/// Banded and dense neutral depths at (τ, m) agree to 1e-4 relative (both from a state at
+/// `delta_guess`), and Δ_n lies beyond the hoop-stress onset.
+fn banded_vs_dense(tau: f64, m: f64, delta_guess: f64) {
+    let b = state(tau, delta_guess);
+    let banded = stability::neutral_depth(&b, m, None).expect("solves");
+    let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).expect("solves");
+    let rel = (banded / dense - 1.0).abs();
+    assert!(
+        rel < 1e-4,
+        "tau {tau}, m {m}: banded {banded}, dense {dense} (rel {rel:.2e})"
+    );
+    let (hoop, _) = stability::hoop_onset(&b).expect("solves");
+    assert!(
+        banded > hoop,
+        "tau {tau}, m {m}: Delta_n = {banded} not beyond the hoop onset {hoop}"
+    );
+}
+
+#[test]
+fn banded_and_dense_agree_tau_30_m_6() {
+    banded_vs_dense(30.0, 6.0, 4.6);
+}
+
+#[test]
+fn banded_and_dense_agree_tau_52_5_m_10() {
+    banded_vs_dense(52.5, 10.0, 3.75);
+}
+
+#[test]
+fn banded_and_dense_agree_tau_100_m_14() {
+    banded_vs_dense(100.0, 14.0, 3.2);
+}
+
+/// Dense and BVP neutral depths at (τ, m), the BVP seeded 2 % off in Δ and F; the BVP's mode
+/// in the ρ-form equations.
+fn dense_vs_bvp(tau: f64, m: f64, delta_guess: f64) {
+    let b = state(tau, delta_guess);
     let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).expect("solves");
     let bvp = stability::neutral_bvp(&b, m, 1.02).expect("solves");
     let rel = (bvp.delta / dense - 1.0).abs();
@@ -26,27 +66,63 @@ fn check_pair(tau: f64, m: f64, delta_guess: f64) {
         res < 1e-5,
         "tau {tau}, m {m}: residual of the mode in the rho-form equations {res:.2e}"
     );
-    // A mode needs compression: the neutral depth lies beyond the hoop-stress onset.
-    let (hoop, _) = stability::hoop_onset(&b).expect("solves");
-    assert!(
-        dense > hoop,
-        "tau {tau}, m {m}: Delta_n = {dense} not beyond the hoop onset {hoop}"
-    );
 }
 
 #[test]
 fn dense_and_bvp_agree_tau_52_5_m_10() {
-    check_pair(52.5, 10.0, 3.75);
+    dense_vs_bvp(52.5, 10.0, 3.75);
 }
 
 #[test]
+#[ignore = "slow (about a minute): run with --ignored"]
 fn dense_and_bvp_agree_tau_30_m_6() {
-    check_pair(30.0, 6.0, 4.6);
+    dense_vs_bvp(30.0, 6.0, 4.6);
 }
 
 #[test]
+#[ignore = "slow (about a minute): run with --ignored"]
 fn dense_and_bvp_agree_tau_100_m_14() {
-    check_pair(100.0, 14.0, 3.2);
+    dense_vs_bvp(100.0, 14.0, 3.2);
+}
+
+/// The onset: the continuous minimum lies below both integer neighbours, which differ from
+/// each other (no stale value), and everything lies beyond the hoop-stress onset.
+#[test]
+fn onset_is_the_minimum_of_the_neutral_curve() {
+    let o = stability::onset(52.5).expect("solves");
+    let pts = stability::neutral_curve(&o, &[o.m_c - 1, o.m_c, o.m_c + 1]).expect("solves");
+    let (dm, d0, dp) = (pts[0].1, pts[1].1, pts[2].1);
+    assert!((d0 / o.delta_c - 1.0).abs() < 1e-8, "{d0} vs {}", o.delta_c);
+    assert!(d0 < dm && d0 < dp, "{pts:?}");
+    assert!((dm - d0).abs() > 1e-6 && (dp - d0).abs() > 1e-6, "{pts:?}");
+    assert!(o.delta_c_continuous <= o.delta_c + 1e-12, "{o:?}");
+    assert!(o.hoop_onset < o.delta_c_continuous);
+    assert!((o.m_c_continuous - o.m_c as f64).abs() <= 1.0);
+}
+
+/// Far-field truncation for small m: the mode has an algebraic tail (w ~ ρ^{−m}), and the
+/// far-field conditions neglect O(ρ^{−2}) relative terms of it, so the error of Δ_n in the
+/// cut radius R is algebraic, estimated as R^{−2m−2} (module documentation). Cutting the
+/// window at R = 5.66, 8, 11.3 against R = 16 (m = 2, τ = 52.5, Δ_n ≈ 14.84, base state
+/// solved to its default ρ∞ ≈ 20), the errors fall monotonically and the observed order
+/// between the first two is 2m + 2 = 6 within ±1 (measured 5.84).
+#[test]
+fn far_field_truncation_converges_m_2() {
+    let tau = 52.5;
+    let m = 2.0;
+    let b0 = state(tau, 6.0);
+    let guess = stability::neutral_depth(&b0, m, None).expect("solves");
+    let b = stability::base_state(tau, guess).expect("solves");
+    let rs = [5.66, 8.0, 11.31, 16.0];
+    let d: Vec<f64> = rs
+        .iter()
+        .map(|&r| stability::neutral_depth(&b, m, Some(r)).expect("solves"))
+        .collect();
+    let e: Vec<f64> = (0..3).map(|k| (d[k] - d[3]).abs()).collect();
+    let order = (e[0] / e[1]).ln() / (rs[1] / rs[0]).ln();
+    eprintln!("Delta_n(m = 2) at R = {rs:?}: {d:?}; errors {e:?}; order {order:.2}");
+    assert!((order - (2.0 * m + 2.0)).abs() < 1.0, "observed order {order:.2} ({e:?})");
+    assert!(e[0] > e[1] && e[1] > e[2], "{e:?}");
 }
 
 /// The base state carried by the stability module is the bending model's: F(Δ) agrees.
@@ -77,6 +153,18 @@ fn dense_converges_in_n() {
     assert!(e2 <= e1, "{l:?}");
 }
 
+/// The banded Δ_n converges at fourth order in the mesh step (Simpson collocation).
+#[test]
+fn banded_converges_at_fourth_order() {
+    let b = state(52.5, 3.8);
+    let d: Vec<f64> = [1.4, 0.7, 0.35]
+        .iter()
+        .map(|&h| stability::neutral_depth_with_step(&b, 10.0, h).expect("solves"))
+        .collect();
+    let order = ((d[0] - d[1]) / (d[1] - d[2])).abs().log2();
+    assert!((3.3..4.7).contains(&order), "order {order:.2}: {d:?}");
+}
+
 #[test]
 fn bad_input_names_the_range() {
     for t in [4.0, 3.0, f64::NAN, -1.0] {
@@ -92,5 +180,27 @@ fn bad_input_names_the_range() {
     match stability::neutral_bvp(&b, 1.5, 1.0) {
         Err(TheoryError::OutOfRange { name, .. }) => assert_eq!(name, "m"),
         other => panic!("{other:?}"),
+    }
+    match stability::neutral_depth(&b, 1.0, None) {
+        Err(TheoryError::OutOfRange { name, .. }) => assert_eq!(name, "m"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The approach to the membrane limit (item 4): over τ = 10³ … 10⁴, Δ_c decreases towards
+/// the membrane onset Δ* = 2.5196073 from above, the hoop-stress onset increases towards it
+/// from below, and m_c grows.
+#[test]
+#[ignore = "slow (minutes): run with --ignored"]
+fn membrane_limit_from_above() {
+    let mut prev: Option<stability::StabilityOnset> = None;
+    for tau in [1e3, 2e3, 4e3, 1e4] {
+        let o = stability::onset_from(tau, prev.as_ref()).expect("solves");
+        assert!(o.delta_c > 2.5196073 && o.hoop_onset < 2.5196073, "{o:?}");
+        if let Some(p) = &prev {
+            assert!(o.delta_c < p.delta_c && o.hoop_onset > p.hoop_onset);
+            assert!(o.m_c_continuous > p.m_c_continuous);
+        }
+        prev = Some(o);
     }
 }

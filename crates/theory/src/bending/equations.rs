@@ -8,8 +8,32 @@ use crate::model::Control;
 use shellindent_bvp::BvpProblem;
 use std::f64::consts::PI;
 
+/// The core radius ρ₀ = 1e-8 min(1, τ^(−3/2)) (see [`super::BendingShell`]).
+pub(crate) fn core_radius(tau: f64) -> f64 {
+    1e-8 * tau.powf(-1.5).min(1.0)
+}
+
+/// The slowest far-field decay rate μ: the smallest real part of the decaying roots of
+/// `λ⁴ − (τ²/2)λ² + τ² = 0`, i.e. of `λ² + σλ + τ = 0`, `σ = √(τ²/2 + 2τ)`.
+pub(crate) fn slowest_decay_rate(tau: f64) -> f64 {
+    let sigma = (0.5 * tau * tau + 2.0 * tau).sqrt();
+    let disc = 0.25 * sigma * sigma - tau;
+    if disc > 0.0 {
+        // Real roots: the slow one, written without cancellation.
+        tau / (0.5 * sigma + disc.sqrt())
+    } else {
+        0.5 * sigma
+    }
+}
+
+/// The default truncation radius for depth Δ: the deformed region (the mirror-buckling
+/// ridge sits at ρ = √Δ) plus 15 decay lengths 1/μ.
+pub(crate) fn default_rho_inf(tau: f64, delta: f64) -> f64 {
+    2.0 * delta.sqrt() + 2.0 + 15.0 / slowest_decay_rate(tau)
+}
+
 /// `φ(ρ) = (1 − e^{−ρ²})/ρ²`: 1/ρ² up to exponentially small terms, 1 at ρ = 0.
-pub(super) fn phi(rho: f64) -> f64 {
+pub(crate) fn phi(rho: f64) -> f64 {
     let u = rho * rho;
     if u < 1e-300 {
         1.0
@@ -19,7 +43,7 @@ pub(super) fn phi(rho: f64) -> f64 {
 }
 
 /// `β = dφ/d(ln ρ) = 2e^{−u} − 2(1 − e^{−u})/u`, u = ρ².
-pub(super) fn beta(rho: f64) -> f64 {
+pub(crate) fn beta(rho: f64) -> f64 {
     let u = rho * rho;
     if u < 1e-4 {
         -u + 2.0 * u * u / 3.0 - u * u * u / 4.0
@@ -29,25 +53,25 @@ pub(super) fn beta(rho: f64) -> f64 {
 }
 
 /// σ_rr = P = 1/2 − aφ + p̃ and D = Q − P = d̃ − aβ from the solver's variables, a = F/2π.
-pub(super) fn stresses(force: f64, rho: f64, pt: f64, dt: f64) -> (f64, f64) {
+pub(crate) fn stresses(force: f64, rho: f64, pt: f64, dt: f64) -> (f64, f64) {
     let a = force / (2.0 * PI);
     (0.5 - a * phi(rho) + pt, dt - a * beta(rho))
 }
 
 /// The boundary-value problem in `s = ln ρ` on `[ln ρ₀, ln ρ∞]`; `y = (Z, θ, M, p̃, d̃)`.
-pub(super) struct ShellProblem {
-    pub(super) tau: f64,
+pub(crate) struct ShellProblem {
+    pub(crate) tau: f64,
     /// ln ρ₀.
-    pub(super) s0: f64,
-    pub(super) rho_inf: f64,
-    pub(super) control: Control,
+    pub(crate) s0: f64,
+    pub(crate) rho_inf: f64,
+    pub(crate) control: Control,
 }
 
-pub(super) const IZ: usize = 0;
-pub(super) const ITH: usize = 1;
-pub(super) const IM: usize = 2;
-pub(super) const IP: usize = 3;
-pub(super) const ID: usize = 4;
+pub(crate) const IZ: usize = 0;
+pub(crate) const ITH: usize = 1;
+pub(crate) const IM: usize = 2;
+pub(crate) const IP: usize = 3;
+pub(crate) const ID: usize = 4;
 
 impl ShellProblem {
     fn force(&self, p: &[f64]) -> f64 {

@@ -123,7 +123,7 @@
 //! `f/δ = (F/Δ) pR = 8pR/τ = 8√(YB)/R = 4Et²/(R√(3(1−ν²)))`, Reissner's stiffness of the
 //! pressureless shell. As τ → ∞, `F/Δ ≈ π/ln(τ/2) → 0` (the membrane has no linear stiffness).
 
-mod equations;
+pub(crate) mod equations;
 mod ladder;
 
 use crate::model::{
@@ -300,28 +300,20 @@ impl BendingShell {
     /// dominates), so that the neglected terms O(τ²ρ₀²(1 + P)) of the core expansion are
     /// below rounding.
     fn core_radius(&self) -> f64 {
-        1e-8 * self.tau.powf(-1.5).min(1.0)
+        equations::core_radius(self.tau)
     }
 
     /// The slowest far-field decay rate μ: the smallest real part of the decaying roots of
     /// `λ⁴ − (τ²/2)λ² + τ² = 0`, i.e. of `λ² + σλ + τ = 0`, `σ = √(τ²/2 + 2τ)`.
     pub fn slowest_decay_rate(&self) -> f64 {
-        let tau = self.tau;
-        let sigma = (0.5 * tau * tau + 2.0 * tau).sqrt();
-        let disc = 0.25 * sigma * sigma - tau;
-        if disc > 0.0 {
-            // Real roots: the slow one, written without cancellation.
-            tau / (0.5 * sigma + disc.sqrt())
-        } else {
-            0.5 * sigma
-        }
+        equations::slowest_decay_rate(self.tau)
     }
 
     /// The default truncation radius for depth Δ (or force F ≈ πΔ): the deformed region
     /// (the mirror-buckling ridge sits at ρ = √Δ) plus 15 decay lengths 1/μ, so that the
     /// truncation error `~ exp(−2μ(ρ∞ − ρ_ridge))` is below 1e-12.
     pub fn default_rho_inf(&self, delta: f64) -> f64 {
-        2.0 * delta.sqrt() + 2.0 + 15.0 / self.slowest_decay_rate()
+        equations::default_rho_inf(self.tau, delta)
     }
 
     fn rho_inf_for(&self, control: Control) -> f64 {

@@ -62,6 +62,9 @@ pub struct ModeGrid {
     rho_r: f64,
     /// Mesh step factor (see [`STEP`]).
     pub step: f64,
+    /// A radius at which the window is cut (the far-field conditions applied there), for
+    /// the truncation study; `None`: the base state's ρ∞.
+    pub truncation: Option<f64>,
 }
 
 impl ModeGrid {
@@ -86,6 +89,7 @@ impl ModeGrid {
             band: (lo, hi),
             rho_r: rc,
             step: STEP,
+            truncation: None,
         }
     }
 
@@ -101,6 +105,7 @@ impl ModeGrid {
     /// The window [s_a, s_b] for wavenumber m.
     pub fn window(&self, m: f64) -> (f64, f64) {
         let (da, db) = self.reference.sol.interpolant.domain();
+        let db = self.truncation.map_or(db, |r| r.ln().min(db));
         (
             (self.band.0 - K_WINDOW / m).max(da),
             (self.band.1 + K_WINDOW / m).min(db),

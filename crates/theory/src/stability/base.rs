@@ -1,175 +1,43 @@
 //! The axisymmetric state about which the modes are perturbed: the formulation of
 //! [`crate::bending`] (SI eqs. (fvk1:p>0), (fvk2:p>0) in s = ln ρ, unknowns
-//! `y = (Z, θ, M, p̃, d̃)`, the point-load core and the membrane far field), repeated here as
-//! functions so that the coupled neutral-mode problem ([`super::mode`]) can carry it on its
-//! own mesh and so that a base state at a new τ or Δ can start from the previous one's
-//! refined mesh (the bending module restarts every continuation step from its initial mesh,
-//! which costs tens of refinement rounds at τ ≳ 10³). A test checks F(Δ) against
+//! `y = (Z, θ, M, p̃, d̃)`, the point-load core and the membrane far field): its equations,
+//! boundary conditions and stresses are the bending model's own
+//! ([`crate::bending::equations`], one source), solved here from the previous state's
+//! refined mesh so that a base state at a new τ or Δ costs a few Newton steps (the bending
+//! module restarts every continuation step from its initial mesh, which costs tens of
+//! refinement rounds at τ ≳ 10³), and carried on one mesh by the coupled neutral-mode
+//! problem ([`super::mode`]). A test checks F(Δ) against
 //! [`crate::bending::BendingShell::solve_depth`].
 
-use shellindent_bvp::{solve, BvpProblem, Guess, Method, Options, Solution};
+use shellindent_bvp::{solve, Guess, Method, Options, Solution};
 use std::f64::consts::PI;
 
-pub const IZ: usize = 0;
-pub(crate) const ITH: usize = 1;
-pub(crate) const IM: usize = 2;
-pub(crate) const IP: usize = 3;
-pub(crate) const ID: usize = 4;
-
-/// `φ(ρ) = (1 − e^{−ρ²})/ρ²` (see [`crate::bending`]).
-pub(crate) fn phi(rho: f64) -> f64 {
-    let u = rho * rho;
-    if u < 1e-300 {
-        1.0
-    } else {
-        -(-u).exp_m1() / u
-    }
-}
-
-/// `β = dφ/d(ln ρ)`.
-pub(crate) fn beta(rho: f64) -> f64 {
-    let u = rho * rho;
-    if u < 1e-4 {
-        -u + 2.0 * u * u / 3.0 - u * u * u / 4.0
-    } else {
-        2.0 * (-u).exp() + 2.0 * (-u).exp_m1() / u
-    }
-}
-
-/// The core radius ρ₀ = 1e-8 min(1, τ^(−3/2)) of [`crate::bending`].
-pub(crate) fn core_radius(tau: f64) -> f64 {
-    1e-8 * tau.powf(-1.5).min(1.0)
-}
-
-/// The slowest far-field decay rate of the base state (roots of `λ² + σλ + τ = 0`).
-pub(crate) fn slowest_decay_rate(tau: f64) -> f64 {
-    let sigma = (0.5 * tau * tau + 2.0 * tau).sqrt();
-    let disc = 0.25 * sigma * sigma - tau;
-    if disc > 0.0 {
-        tau / (0.5 * sigma + disc.sqrt())
-    } else {
-        0.5 * sigma
-    }
-}
+pub(crate) use crate::bending::equations::IZ;
+pub(crate) use crate::bending::equations::{
+    core_radius, slowest_decay_rate, ShellProblem as BaseProblemEq, ID, IM, IP, ITH,
+};
+use crate::bending::equations;
+use crate::model::Control;
 
 /// Truncation radius: the bending module's default for depth Δ.
 pub(crate) fn rho_inf(tau: f64, delta: f64) -> f64 {
-    2.0 * delta.sqrt() + 2.0 + 15.0 / slowest_decay_rate(tau)
+    equations::default_rho_inf(tau, delta)
 }
 
-/// The right-hand side of the base system at s, with a = F/2π.
-pub(crate) fn rhs(tau: f64, a: f64, s: f64, y: &[f64], f: &mut [f64]) {
-    let t2 = tau * tau;
-    let r = s.exp();
-    let u = r * r;
-    let e = (-u).exp();
-    let th = y[ITH];
-    let pp = 0.5 - a * phi(r) + y[IP];
-    f[IZ] = r * th;
-    f[ITH] = r * y[IM] - th;
-    f[IM] = -t2 * a * e - t2 * u * y[IP] + t2 * r * pp * th;
-    f[IP] = y[ID];
-    f[ID] = r * th - 0.5 * th * th - 2.0 * y[ID] - 4.0 * a * u * e;
-}
-
-/// `∂f/∂y` (into rows of length `ld`, columns 0..5) and `∂f/∂a` of the base system.
-pub(crate) fn jacobian(
-    tau: f64,
-    a: f64,
-    s: f64,
-    y: &[f64],
-    dfdy: &mut [f64],
-    ld: usize,
-) -> [f64; 5] {
-    let t2 = tau * tau;
-    let r = s.exp();
-    let u = r * r;
-    let e = (-u).exp();
-    let th = y[ITH];
-    let ph = phi(r);
-    let pp = 0.5 - a * ph + y[IP];
-    dfdy[IZ * ld + ITH] = r;
-    dfdy[ITH * ld + IM] = r;
-    dfdy[ITH * ld + ITH] = -1.0;
-    dfdy[IM * ld + IP] = t2 * (r * th - u);
-    dfdy[IM * ld + ITH] = t2 * r * pp;
-    dfdy[IP * ld + ID] = 1.0;
-    dfdy[ID * ld + ITH] = r - th;
-    dfdy[ID * ld + ID] = -2.0;
-    [0.0, 0.0, -t2 * e - t2 * r * th * ph, 0.0, -4.0 * u * e]
-}
-
-/// The six boundary residuals of the base state (core at s₀, far field at ρ∞).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn bc(
-    tau: f64,
-    s0: f64,
-    b: f64,
-    force: f64,
-    delta: f64,
-    ya: &[f64],
-    yb: &[f64],
-    g: &mut [f64],
-) {
-    let a = force / (2.0 * PI);
-    let c = tau * tau * a;
-    let r0 = s0.exp();
-    g[0] = ya[IZ] + delta - 0.25 * r0 * r0 * (ya[IM] + c);
-    g[1] = ya[ITH] - 0.5 * r0 * (ya[IM] + 0.5 * c);
-    g[2] = ya[ID] - a * beta(r0) - 0.25 * r0 * ya[ITH] - c * r0 * r0 / 32.0;
-    let u = b * b;
-    let e = (-u).exp();
-    let t = 0.5 - a / u;
-    let sigma = (tau * tau * t + 2.0 * tau).max(0.0).sqrt();
-    let psi = b * yb[IP] + a * e / b;
-    let chi = yb[IP] + yb[ID] - a * e * (2.0 + 1.0 / u);
-    g[3] = yb[IZ] - (2.0 * yb[IP] + yb[ID] - 2.0 * a * e);
-    g[4] = (yb[ITH] + tau * psi + sigma * chi) / (1.0 + tau);
-    g[5] = (yb[IM] - tau * sigma * psi - tau * (tau * t + 1.0) * chi) / (1.0 + tau * tau);
-}
-
-/// σ_rr = P, σ_θθ = Q at ρ from the base variables.
+/// σ_rr = P, σ_θθ = Q at ρ from the base variables `(Z, θ, M, p̃, d̃)`.
 pub(crate) fn stresses(force: f64, rho: f64, y: &[f64]) -> (f64, f64) {
-    let a = force / (2.0 * PI);
-    let p = 0.5 - a * phi(rho) + y[IP];
-    (p, p + y[ID] - a * beta(rho))
+    let (p, d) = equations::stresses(force, rho, y[IP], y[ID]);
+    (p, p + d)
 }
 
-/// The base state at prescribed Δ; the unknown parameter is F.
-pub(crate) struct BaseProblem {
-    pub tau: f64,
-    pub delta: f64,
-    pub s0: f64,
-    pub rho_inf: f64,
-}
-
-impl BvpProblem for BaseProblem {
-    fn dimension(&self) -> usize {
-        5
-    }
-    fn parameters(&self) -> usize {
-        1
-    }
-    fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
-        rhs(self.tau, p[0] / (2.0 * PI), s, y, f);
-    }
-    fn rhs_jacobian(
-        &self,
-        s: f64,
-        y: &[f64],
-        p: &[f64],
-        dfdy: &mut [f64],
-        dfdp: &mut [f64],
-    ) -> bool {
-        dfdy.iter_mut().for_each(|v| *v = 0.0);
-        let da = jacobian(self.tau, p[0] / (2.0 * PI), s, y, dfdy, 5);
-        for i in 0..5 {
-            dfdp[i] = da[i] / (2.0 * PI);
-        }
-        true
-    }
-    fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
-        bc(self.tau, self.s0, self.rho_inf, p[0], self.delta, ya, yb, g);
+/// The bending model's boundary-value problem at prescribed Δ on `[s0, ln ρ∞]` (the
+/// unknown parameter is F).
+pub(crate) fn base_problem(tau: f64, delta: f64, s0: f64, rho_inf: f64) -> BaseProblemEq {
+    BaseProblemEq {
+        tau,
+        s0,
+        rho_inf,
+        control: Control::Depth(delta),
     }
 }
 
@@ -203,9 +71,10 @@ impl BaseState {
     }
 }
 
-/// The discretization of the base-state solves by continuation (sixth order: at τ = 52.5
-/// a tolerance of 1e-8 takes a quarter of the nodes of the fourth-order method).
-pub(crate) const BASE_METHOD: Method = Method::Mirk6;
+/// The discretization of the base-state solves by continuation (the bending model's
+/// fourth-order method; the sixth-order one takes a third of the nodes at τ = 52.5, but its
+/// Newton iteration fails from the coarser guesses of the continuation in τ at τ ≳ 300).
+pub(crate) const BASE_METHOD: Method = Method::Lobatto4;
 
 /// Solve the base state at (τ, Δ) from a previous one (any τ, Δ): its fields on its own
 /// (coarsened) mesh, Z, θ, M and F scaled by the ratio of depths. `None` when the solver fails.
@@ -242,12 +111,7 @@ pub fn solve_from(prev: &BaseState, tau: f64, delta: f64, tol: f64) -> Option<Ba
         let y = prev.sol.eval(s.max(pa));
         vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
     });
-    let problem = BaseProblem {
-        tau,
-        delta,
-        s0,
-        rho_inf: rinf,
-    };
+    let problem = base_problem(tau, delta, s0, rinf);
     let opt = Options {
         tol,
         max_nodes: 60_000,
@@ -289,8 +153,8 @@ pub(crate) fn from_bending(tau: f64, delta: f64, tol: f64) -> Option<BaseState> 
         let m = (dth + th[i]) / rho;
         let p = pr.sigma_rr[i + 1];
         let q = pr.sigma_tt[i + 1];
-        let pt = p - 0.5 + a * phi(rho);
-        let dt = q - p + a * beta(rho);
+        let pt = p - 0.5 + a * equations::phi(rho);
+        let dt = q - p + a * equations::beta(rho);
         rows.push([pr.z[i + 1], th[i], m, pt, dt]);
     }
     let x = s.clone();
@@ -302,12 +166,7 @@ pub(crate) fn from_bending(tau: f64, delta: f64, tol: f64) -> Option<BaseState> 
             .collect::<Vec<f64>>()
     };
     let s0 = core_radius(tau).ln();
-    let problem = BaseProblem {
-        tau,
-        delta,
-        s0,
-        rho_inf: b.rho_inf,
-    };
+    let problem = base_problem(tau, delta, s0, b.rho_inf);
     let guess = Guess::from_fn(x, vec![b.force], interp);
     let opt = Options {
         tol,
@@ -344,19 +203,18 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
         vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
     });
     let (s0, sb) = prev.sol.interpolant.domain();
-    let problem = BaseProblem {
-        tau: prev.tau,
-        delta,
-        s0,
-        rho_inf: sb.exp(),
-    };
+    let problem = base_problem(prev.tau, delta, s0, sb.exp());
     let opt = Options {
-        tol: 1e-9,
+        tol: super::continuation::BASE_TOL,
         fixed_mesh: true,
         method: prev.sol.method,
         ..Default::default()
     };
     let sol = solve(&problem, guess, &opt).ok()?;
+    if std::env::var("STAB_DEBUG").is_ok() && !sol.converged() {
+        eprintln!("solve_fixed {} -> {delta}: {} {:?}", prev.delta, sol.message, sol.stats);
+    }
+
     if !sol.converged() || !sol.p[0].is_finite() || sol.p[0] <= 0.0 {
         return None;
     }

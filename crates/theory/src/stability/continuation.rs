@@ -54,7 +54,9 @@ impl Chain {
         &self.states[j].0
     }
 
-    /// The index of the state at depth Δ (solved on the shared mesh from the nearest one).
+    /// The index of the state at depth Δ: solved on the shared mesh from the nearest state;
+    /// where Newton's method fails there (a step far from every state), refined from the
+    /// nearest state, through intermediate depths (halving the step, up to 6 times) if need be.
     pub fn at(&mut self, delta: f64) -> Result<usize, TheoryError> {
         if let Some(j) = self
             .states
@@ -67,22 +69,32 @@ impl Chain {
             .states
             .iter()
             .min_by(|a, b| (a.0.delta - delta).abs().total_cmp(&(b.0.delta - delta).abs()))
-            .map(|s| &s.0)
+            .map(|s| s.0.clone())
             .ok_or_else(|| TheoryError::NotApplicable("no base state".into()))?;
-        let t0 = std::time::Instant::now();
-        let b = base::solve_fixed(near, delta);
-        if std::env::var("STAB_TIME").is_ok() {
-            eprintln!("base fixed {:.4} s ({} nodes) {:?}", t0.elapsed().as_secs_f64(), near.sol_nodes(), b.as_ref().map(|b| (b.sol.stats.newton_iterations, b.sol.stats.factorizations, b.sol.stats.function_evaluations)));
+        let mut from = near.clone();
+        let mut b = None;
+        for _ in 0..6 {
+            b = base::solve_fixed(&from, delta)
+                .or_else(|| base::solve_from(&from, from.tau, delta, BASE_TOL));
+            if b.is_some() {
+                break;
+            }
+            // Halve the step: a state between, then try again from it.
+            let mid = 0.5 * (from.delta + delta);
+            match base::solve_from(&from, from.tau, mid, BASE_TOL) {
+                Some(m) => from = m,
+                None => break,
+            }
         }
+        self.base_solves += 1;
         let b = b.ok_or_else(|| {
             TheoryError::NotApplicable(format!(
-                "no axisymmetric base state at tau = {}, Delta = {delta} (Newton on the {}-node mesh of Delta = {})",
+                "no axisymmetric base state at tau = {}, Delta = {delta} (from the {}-node state at Delta = {})",
                 self.tau(),
                 near.sol_nodes(),
                 near.delta
             ))
         })?;
-        self.base_solves += 1;
         self.states.push((b, vec![]));
         Ok(self.states.len() - 1)
     }
@@ -178,15 +190,15 @@ impl Chain {
         let mut g0 = g(self, j0)?;
         let mut j1 = self.at(d1)?;
         let mut g1 = g(self, j1)?;
-        for _ in 0..40 {
+        for _ in 0..60 {
             let (x0, x1) = (self.state(j0).delta, self.state(j1).delta);
             let mut x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
             if !x2.is_finite() {
                 break;
             }
-            // Keep the step within a factor of the previous distance (no wild jumps).
-            let lim = 10.0 * (x1 - x0).abs().max(1e-3 * x1);
-            x2 = x2.clamp(x1 - lim, x1 + lim).max(0.5 * x1);
+            // Keep the step within 3 times the previous distance and 15 % (no wild jumps).
+            let lim = (3.0 * (x1 - x0).abs()).max(1e-3 * x1).min(0.15 * x1);
+            x2 = x2.clamp(x1 - lim, x1 + lim);
             if (x2 - x1).abs() <= DELTA_TOL * x1 {
                 return Ok((x1, j1));
             }

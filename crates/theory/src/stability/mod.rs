@@ -70,18 +70,35 @@
 //! λ² + σλ + τ = 0, and C₁[g] is evaluated with g ∝ ρ^{−m}, which removes the algebraic
 //! part of w). The neglected terms are O(ρ∞⁻²) relative in the algebraic sector and
 //! exponentially small in the exponential one; the error they put into Δ_n falls like
-//! ρ∞^{−2m−2} or faster (an estimate: no convergence study in ρ∞ has been run yet).
+//! ρ∞^{−2m−2} (an estimate; measured for m = 2 at τ = 52.5, Δ_n ≈ 14.84: cutting the mode
+//! at R = 5.66, 8, 11.3, 16 moves Δ_n by 7.3e-2, 9.7e-3, 1.0e-3 against R = 16, order 5.8,
+//! test `far_field_truncation_converges_m_2`; at the default ρ∞ ≈ 20 this extrapolates to
+//! ~2e-6 relative for m = 2, and it is far smaller for the m ≳ 5 of the onset).
 //!
 //! # The neutral curve
 //!
 //! For each m, Δ_n(m; τ) is the depth at which (L1), (L2) have a non-trivial solution.
-//! [`mode::NeutralProblem`] solves the base state (5 equations, [`base`]) and the mode
-//! (8 equations) together on one mesh, with both F and Δ unknown parameters and the
-//! normalization `∫ w² d(ln ρ) = 1` (a 14th equation I' = w², I(s₀) = 0, I(s∞) = 1):
-//! 16 boundary conditions for 14 + 2 unknowns. The first mode at a τ is seeded by the
-//! dense method ([`chebyshev`]); others follow by continuation in m and τ. Δ_c(τ) is the
-//! minimum over integer m ≥ 2; the continuous minimum (m real) by successive parabolic
-//! interpolation.
+//! Three discretizations compute it:
+//!
+//! - **Production** ([`banded`], driven by [`continuation`]): Simpson collocation of the
+//!   8 mode equations on a graded mesh resolving every rate of the equations, an
+//!   almost-block-diagonal matrix factorized in O(N) by `shellindent-bvp`'s elimination, and
+//!   the eigenvalue of the discrete pencil nearest the branch's prediction by inverse
+//!   iteration; its zero in Δ by the secant method over base states of one τ solved on one
+//!   mesh. Δ_c,cont is the zero of min_m λ (m real, successive parabolic interpolation),
+//!   Δ_c the smaller of Δ_n at the two integers around m_c,cont; each τ of a range starts
+//!   from the previous one (meshes, and power-law predictors of Δ_c, m_c, the hoop onset).
+//! - **Check 1** ([`chebyshev`]): Chebyshev collocation on a window, dense QZ.
+//! - **Check 2** ([`mode::NeutralProblem`]): the base state (5 equations, [`base`]) and the
+//!   mode (8 equations) solved together by `shellindent-bvp` on one adaptive mesh, with F
+//!   and Δ unknown parameters and the normalization `∫ w² d(ln ρ) = 1` (a 14th equation
+//!   I' = w², I(s₀) = 0, I(s∞) = 1): 16 boundary conditions for 14 + 2 unknowns, seeded by
+//!   the dense method.
+//!
+//! The three agree to 1e-8 relative at τ = 30, 52.5, 100 (tests). Why the dense method
+//! fails at τ ≳ 10³: inside its window the equations have the fast tension rates
+//! D ≈ τρ√σ_rr (10× m at τ = 10³, 10²× at 10⁵) that its 161 points do not resolve (see
+//! [`banded`]); the banded mesh is graded by them.
 
 pub mod banded;
 pub mod base;
@@ -163,7 +180,7 @@ pub fn base_state(tau: f64, delta: f64) -> Result<BaseState, TheoryError> {
     let mut b = base::from_bending(t0, delta, 1e-9).ok_or_else(|| fail(t0))?;
     let mut t = t0;
     while t < tau {
-        t = (t * 3.0).min(tau);
+        t = (t * 1.5).min(tau);
         b = base::solve_from(&b, t, delta, 1e-9).ok_or_else(|| fail(t))?;
     }
     Ok(b)
@@ -235,14 +252,14 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
     };
     let (d_pred, m_pred, h_pred, reference, hoop_start) = match prev {
         Some(p) => {
-            // Continue in τ by factors of at most 3, each at its predicted depths.
+            // Continue in τ by factors of at most 1.5, each at its predicted depths.
             let (mut b, mut bh) = (p.base.clone(), p.hoop_base.clone());
             let mut t = p.tau;
             while (t - tau).abs() > 1e-12 * tau {
                 t = if tau > t {
-                    (t * 3.0).min(tau)
+                    (t * 1.5).min(tau)
                 } else {
-                    (t / 3.0).max(tau)
+                    (t / 1.5).max(tau)
                 };
                 let (d, _, h) = predict(p, t);
                 b = base::solve_from(&b, t, d, continuation::BASE_TOL).ok_or_else(|| fail(d, t))?;
@@ -339,6 +356,28 @@ pub fn neutral_curve(on: &StabilityOnset, ms: &[u32]) -> Result<Vec<(u32, f64)>,
         out.push((m, d));
     }
     Ok(out)
+}
+
+/// Δ_n(m; τ) by the banded method ([`banded`]), the states solved on the mesh of `b` (a
+/// base state at a depth near Δ_n), with the mode window cut at `truncation` when given.
+pub fn neutral_depth(
+    b: &BaseState,
+    m: f64,
+    truncation: Option<f64>,
+) -> Result<f64, TheoryError> {
+    check_m(m)?;
+    let mut chain = continuation::Chain::new(b.clone());
+    chain.grid.truncation = truncation;
+    Ok(chain.neutral(m, b.delta)?.0)
+}
+
+/// As [`neutral_depth`] with the mesh step factor `step` (see [`banded::STEP`]), for the
+/// convergence study.
+pub fn neutral_depth_with_step(b: &BaseState, m: f64, step: f64) -> Result<f64, TheoryError> {
+    check_m(m)?;
+    let mut chain = continuation::Chain::new(b.clone());
+    chain.grid.step = step;
+    Ok(chain.neutral(m, b.delta)?.0)
 }
 
 /// The neutral mode at (τ, m) by the boundary-value problem (the base state and the mode

@@ -9,7 +9,6 @@
 
 use super::base::{self, IM, ITH};
 use shellindent_bvp::{BvpProblem, Solution};
-use std::f64::consts::PI;
 
 pub(crate) const NB: usize = 5;
 pub(crate) const IW: usize = 5;
@@ -106,23 +105,15 @@ impl BvpProblem for NeutralProblem {
         2
     }
     fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
-        let a = p[0] / (2.0 * PI);
-        base::rhs(self.tau, a, s, &y[..NB], &mut f[..NB]);
+        let shell = base::base_problem(self.tau, p[1], self.s0, self.rho_inf);
+        shell.rhs(s, &y[..NB], &p[..1], &mut f[..NB]);
         let c = coefficients(p[0], s, &y[..NB]);
         mode_rhs(self.tau, self.m, s, &c, &y[IW..II], &mut f[IW..II]);
         f[II] = y[IW] * y[IW];
     }
     fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
-        base::bc(
-            self.tau,
-            self.s0,
-            self.rho_inf,
-            p[0],
-            p[1],
-            &ya[..NB],
-            &yb[..NB],
-            &mut g[..6],
-        );
+        let shell = base::base_problem(self.tau, p[1], self.s0, self.rho_inf);
+        shell.bc(&ya[..NB], &yb[..NB], &p[..1], &mut g[..6]);
         let pw = pole_conditions(self.m, &ya[IW..IF]);
         let pf = pole_conditions(self.m, &ya[IF..II]);
         g[6] = pw[0];
