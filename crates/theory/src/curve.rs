@@ -336,6 +336,27 @@ pub fn force_curve(
     force_curve_to(scales, depths, 1e-6, observe)
 }
 
+/// As [`force_curve_to`], with the onset of wrinkling from the linear stability of the
+/// shell with bending ([`crate::stability::onset`], Δ_c and m_c) when `linear_stability`
+/// is set and that onset lies above the hoop-stress one (it does for every τ computed: a
+/// mode needs some compression); [`ForceCurve::onset`] says which was used.
+pub fn force_curve_with_onset_to(
+    scales: &Scales,
+    depths: &[f64],
+    tol: f64,
+    linear_stability: bool,
+    observe: impl FnMut(usize),
+) -> Result<ForceCurve, TheoryError> {
+    let mut solver = CurveSolver::new(scales.tau, scales.shell.poisson)?.with_tol(tol)?;
+    if linear_stability {
+        let on = crate::stability::onset(scales.tau)?.wrinkling_onset();
+        if on.delta_c > solver.onset().delta_c {
+            solver = solver.with_onset(on);
+        }
+    }
+    solve_scaled(&solver, scales, depths, observe)
+}
+
 /// [`force_curve`] with the models solved to the relative tolerance `tol` ∈ [1e-12, 1e-2].
 pub fn force_curve_to(
     scales: &Scales,
@@ -344,6 +365,16 @@ pub fn force_curve_to(
     observe: impl FnMut(usize),
 ) -> Result<ForceCurve, TheoryError> {
     let solver = CurveSolver::new(scales.tau, scales.shell.poisson)?.with_tol(tol)?;
+    solve_scaled(&solver, scales, depths, observe)
+}
+
+/// The curve of `solver` at the SI depths, with the warnings.
+fn solve_scaled(
+    solver: &CurveSolver,
+    scales: &Scales,
+    depths: &[f64],
+    observe: impl FnMut(usize),
+) -> Result<ForceCurve, TheoryError> {
     let deltas: Vec<f64> = depths
         .iter()
         .map(|&d| scales.depth_to_dimensionless(d))

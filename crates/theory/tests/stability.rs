@@ -121,7 +121,10 @@ fn far_field_truncation_converges_m_2() {
     let e: Vec<f64> = (0..3).map(|k| (d[k] - d[3]).abs()).collect();
     let order = (e[0] / e[1]).ln() / (rs[1] / rs[0]).ln();
     eprintln!("Delta_n(m = 2) at R = {rs:?}: {d:?}; errors {e:?}; order {order:.2}");
-    assert!((order - (2.0 * m + 2.0)).abs() < 1.0, "observed order {order:.2} ({e:?})");
+    assert!(
+        (order - (2.0 * m + 2.0)).abs() < 1.0,
+        "observed order {order:.2} ({e:?})"
+    );
     assert!(e[0] > e[1] && e[1] > e[2], "{e:?}");
 }
 

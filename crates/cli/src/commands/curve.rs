@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::{json, Map, Value};
 use shellindent_figure::{write_png, write_svg, Axis, Figure, Marker, Series, Style};
-use shellindent_theory::curve::force_curve_to;
+use shellindent_theory::curve::{force_curve_with_onset_to, OnsetCriterion};
 use shellindent_theory::{Scales, Shell};
 use std::path::PathBuf;
 
@@ -79,6 +79,11 @@ pub struct CurveArgs {
     /// Space a range of depths geometrically.
     #[arg(long)]
     pub log: bool,
+    /// Take the onset of wrinkling from the linear stability of the shell with bending
+    /// (`shellindent stability`: Δ_c and m_c, ~1 s more) where it lies above the hoop-stress
+    /// onset (the default, the first zero of the hoop stress).
+    #[arg(long)]
+    pub stability_onset: bool,
     /// Also draw the curve into FILE.svg or FILE.png.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
@@ -138,7 +143,16 @@ pub fn run(a: CurveArgs) -> Result<()> {
     }
     let tau = scales.tau;
     let progress = Progress::new("curve", depths.len());
-    let curve = force_curve_to(&scales, &depths, tol, |done| progress.tick(done))?;
+    let curve = force_curve_with_onset_to(&scales, &depths, tol, a.stability_onset, |done| {
+        progress.tick(done)
+    })?;
+    let criterion = match curve.onset.criterion {
+        OnsetCriterion::HoopStress if a.stability_onset => {
+            "hoop stress (the linear-stability onset lies below it)".to_string()
+        }
+        OnsetCriterion::HoopStress => "hoop stress".to_string(),
+        OnsetCriterion::LinearStability { m } => format!("linear stability, m_c = {m}"),
+    };
     let (k_lin, delta_c) = (curve.linear_stiffness, curve.onset.delta_c);
     let warnings = curve.warnings.clone();
     let records: Vec<Map<String, Value>> = curve
@@ -177,7 +191,7 @@ pub fn run(a: CurveArgs) -> Result<()> {
     let onset_si = scales.depth_to_si(delta_c);
     let summary = format!(
         "shell: E = {} Pa, t = {} m, R = {} m, ν = {}, p = {} Pa; ℓ_p = {:.6e} m, τ = {:.4}; \
-         linear stiffness {:.6e} N/m = {:.6} pR; onset of wrinkling δ_c = {:.6e} m (Δ_c = {:.5}); \
+         linear stiffness {:.6e} N/m = {:.6} pR; onset of wrinkling ({criterion}) δ_c = {:.6e} m (Δ_c = {:.5}); \
          wrinkled stiffness → 1.99 pR = {:.6e} N/m",
         a.young,
         a.thickness,

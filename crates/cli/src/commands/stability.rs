@@ -64,7 +64,8 @@ fn onset_record(o: &StabilityOnset) -> Map<String, Value> {
         ("m_c_continuous", num(o.m_c_continuous)),
         ("delta_c_continuous", num(o.delta_c_continuous)),
         ("hoop_onset", num(o.hoop_onset)),
-        ("dense_solves", Value::from(o.dense_solves)),
+        ("eigen_solves", Value::from(o.eigen_solves)),
+        ("base_solves", Value::from(o.base_solves)),
     ])
 }
 

@@ -12,11 +12,11 @@
 use shellindent_bvp::{solve, Guess, Method, Options, Solution};
 use std::f64::consts::PI;
 
+use crate::bending::equations;
 pub(crate) use crate::bending::equations::IZ;
 pub(crate) use crate::bending::equations::{
     core_radius, slowest_decay_rate, ShellProblem as BaseProblemEq, ID, IM, IP, ITH,
 };
-use crate::bending::equations;
 use crate::model::Control;
 
 /// Truncation radius: the bending module's default for depth Δ.
@@ -212,7 +212,10 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
     };
     let sol = solve(&problem, guess, &opt).ok()?;
     if std::env::var("STAB_DEBUG").is_ok() && !sol.converged() {
-        eprintln!("solve_fixed {} -> {delta}: {} {:?}", prev.delta, sol.message, sol.stats);
+        eprintln!(
+            "solve_fixed {} -> {delta}: {} {:?}",
+            prev.delta, sol.message, sol.stats
+        );
     }
 
     if !sol.converged() || !sol.p[0].is_finite() || sol.p[0] <= 0.0 {

@@ -68,7 +68,11 @@ impl Chain {
         let near = self
             .states
             .iter()
-            .min_by(|a, b| (a.0.delta - delta).abs().total_cmp(&(b.0.delta - delta).abs()))
+            .min_by(|a, b| {
+                (a.0.delta - delta)
+                    .abs()
+                    .total_cmp(&(b.0.delta - delta).abs())
+            })
             .map(|s| s.0.clone())
             .ok_or_else(|| TheoryError::NotApplicable("no base state".into()))?;
         let mut from = near.clone();
@@ -120,7 +124,11 @@ impl Chain {
         let t0 = std::time::Instant::now();
         let e = banded::eigen(&self.grid, &self.states[j].0, m, start);
         if std::env::var("STAB_TIME").is_ok() {
-            eprintln!("eigen {:.4} s ({:?} its)", t0.elapsed().as_secs_f64(), e.as_ref().map(|e| (e.iterations, e.s.len())));
+            eprintln!(
+                "eigen {:.4} s ({:?} its)",
+                t0.elapsed().as_secs_f64(),
+                e.as_ref().map(|e| (e.iterations, e.s.len()))
+            );
         }
         let e = e.ok_or_else(|| {
             TheoryError::NotApplicable(format!(
@@ -150,7 +158,10 @@ impl Chain {
             let (a, b) = (c - h, c + h);
             let (fa, fc, fb) = (self.lambda(j, a)?, self.lambda(j, c)?, self.lambda(j, b)?);
             if std::env::var("STAB_DEBUG").is_ok() {
-                eprintln!("Delta {} m {a} {c} {b}: {fa} {fc} {fb}", self.states[j].0.delta);
+                eprintln!(
+                    "Delta {} m {a} {c} {b}: {fa} {fc} {fb}",
+                    self.states[j].0.delta
+                );
             }
             if fa < fc && fa <= fb {
                 if a <= 2.0 + 1e-12 {

@@ -263,7 +263,8 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
                 };
                 let (d, _, h) = predict(p, t);
                 b = base::solve_from(&b, t, d, continuation::BASE_TOL).ok_or_else(|| fail(d, t))?;
-                bh = base::solve_from(&bh, t, h, continuation::BASE_TOL).ok_or_else(|| fail(h, t))?;
+                bh = base::solve_from(&bh, t, h, continuation::BASE_TOL)
+                    .ok_or_else(|| fail(h, t))?;
             }
             let (d, m, h) = predict(p, tau);
             (d, m, h, b, bh)
@@ -271,8 +272,10 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
         None => {
             let (d, m, h) = cold_prediction(tau);
             let b0 = base_state(tau, d)?;
-            let b = base::solve_from(&b0, tau, d, continuation::BASE_TOL).ok_or_else(|| fail(d, tau))?;
-            let bh = base::solve_from(&b, tau, h, continuation::BASE_TOL).ok_or_else(|| fail(h, tau))?;
+            let b = base::solve_from(&b0, tau, d, continuation::BASE_TOL)
+                .ok_or_else(|| fail(d, tau))?;
+            let bh =
+                base::solve_from(&b, tau, h, continuation::BASE_TOL).ok_or_else(|| fail(h, tau))?;
             (d, m, h, b, bh)
         }
     };
@@ -309,7 +312,10 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
         Some(p) => p.trend,
         None => COLD_TREND,
     };
-    let trend = if [trend.excess, trend.m, trend.hoop].iter().all(|v| v.is_finite()) {
+    let trend = if [trend.excess, trend.m, trend.hoop]
+        .iter()
+        .all(|v| v.is_finite())
+    {
         trend
     } else {
         COLD_TREND
@@ -343,12 +349,13 @@ pub fn neutral_curve(on: &StabilityOnset, ms: &[u32]) -> Result<Vec<(u32, f64)>,
         let (dn, j) = chain.neutral(m as f64, d)?;
         d = dn;
         if (d / chain.grid.reference().delta - 1.0).abs() > 0.02 {
-            let b = base::solve_from(chain.state(j), on.tau, d, continuation::BASE_TOL).ok_or_else(|| {
-                TheoryError::NotApplicable(format!(
-                    "no axisymmetric base state at tau = {}, Delta = {d}",
-                    on.tau
-                ))
-            })?;
+            let b = base::solve_from(chain.state(j), on.tau, d, continuation::BASE_TOL)
+                .ok_or_else(|| {
+                    TheoryError::NotApplicable(format!(
+                        "no axisymmetric base state at tau = {}, Delta = {d}",
+                        on.tau
+                    ))
+                })?;
             chain = continuation::Chain::new(b);
             // Re-solve on the new mesh.
             d = chain.neutral(m as f64, d)?.0;
@@ -360,11 +367,7 @@ pub fn neutral_curve(on: &StabilityOnset, ms: &[u32]) -> Result<Vec<(u32, f64)>,
 
 /// Δ_n(m; τ) by the banded method ([`banded`]), the states solved on the mesh of `b` (a
 /// base state at a depth near Δ_n), with the mode window cut at `truncation` when given.
-pub fn neutral_depth(
-    b: &BaseState,
-    m: f64,
-    truncation: Option<f64>,
-) -> Result<f64, TheoryError> {
+pub fn neutral_depth(b: &BaseState, m: f64, truncation: Option<f64>) -> Result<f64, TheoryError> {
     check_m(m)?;
     let mut chain = continuation::Chain::new(b.clone());
     chain.grid.truncation = truncation;

@@ -1,10 +1,12 @@
 //! `shellindent paper`: the paper's figures 2–4 and its table of constants, from the
-//! theory models. One module per figure (`fig2`, `fig3`, `fig4`) and for the `table`; the
+//! theory models. One module per figure (`fig2`, `fig3`, `fig4`, and our own `neutral`,
+//! with `--stability`) and for the `table`; the
 //! simulation points overlaid on the figures come from `overlay` (the hook for `--sim`).
 
 mod fig2;
 mod fig3;
 mod fig4;
+mod neutral;
 pub mod overlay;
 mod table;
 
@@ -37,6 +39,10 @@ pub struct PaperArgs {
     /// of its last wrinkled step are read from wrinkles.csv and profile_NNNN.csv.
     #[arg(long, value_name = "FILE|DIR")]
     pub sim: Option<PathBuf>,
+    /// Also draw our figure of the neutral curves Δ_n(m) of the linear stability with bending
+    /// at τ = 26.2, 52.5, 177, 378 (neutral.svg/png/csv; not in the paper; ~10 s more).
+    #[arg(long)]
+    pub stability: bool,
     #[command(flatten)]
     pub accuracy: crate::commands::ToleranceArgs,
 }
@@ -181,6 +187,16 @@ pub fn run(a: PaperArgs) -> Result<()> {
     )?);
     written.extend(table::write(&theory, &a.out)?);
     progress.tick(6);
+    if a.stability {
+        let curves = neutral::curves()?;
+        written.extend(write_figure(
+            &a.out,
+            "neutral",
+            &neutral::figure(&curves),
+            "m",
+            "delta_n (dR/l_p^2)",
+        )?);
+    }
     for w in &written {
         crate::output::line(w.display())?;
     }
