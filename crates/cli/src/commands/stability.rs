@@ -14,9 +14,13 @@ use shellindent_theory::stability::{self, StabilityOnset};
 ///
 /// Depths Δ = δR/ℓ_p² (ℓ_p = (pR³/Et)^{1/2}), τ = pR²/(Et·B)^{1/2} > 4. `hoop_onset` is the
 /// depth at which the hoop stress of the axisymmetric solution first vanishes (the older
-/// estimate of the onset, `axisym --onset`). Method: Chebyshev collocation (N = 160) with a
-/// dense eigenvalue solve, the base state by collocation; checked against the coupled
-/// boundary-value problem in the tests.
+/// estimate of the onset, `axisym --onset`). Method: fourth-order collocation of the mode
+/// equations on a mesh graded by their local rates, a banded (O(N)) factorization and
+/// inverse iteration for the eigenvalue that crosses zero, found in Δ by the secant method
+/// (Δ_n to ~1e-7 relative); a range of τ continues each from the previous one. Checked
+/// against a dense Chebyshev eigenvalue method and the coupled boundary-value problem in the
+/// tests. About 0.5 s of CPU per τ at τ ≲ 400 (more for the first of a range), a few seconds
+/// at τ ~ 10⁴.
 #[derive(Args, Debug)]
 pub struct StabilityArgs {
     /// τ = pR²/(Et·B)^{1/2} (> 4): one value, or start:stop:count (see --log).

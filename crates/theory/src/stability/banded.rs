@@ -260,9 +260,9 @@ fn assemble(grid: &ModeGrid, b: &BaseState, m: f64, s: &[f64], shift: f64) -> Op
     for k in 0..4 {
         e[k] = 1.0;
         let pw = pole_conditions(m, &e);
-        for r in 0..2 {
-            j.ba[r * NM + k] = pw[r];
-            j.ba[(2 + r) * NM + 4 + k] = pw[r];
+        for (r, &v) in pw.iter().enumerate() {
+            j.ba[r * NM + k] = v;
+            j.ba[(2 + r) * NM + 4 + k] = v;
         }
         e[k] = 0.0;
     }

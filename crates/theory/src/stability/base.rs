@@ -211,12 +211,6 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
         ..Default::default()
     };
     let sol = solve(&problem, guess, &opt).ok()?;
-    if std::env::var("STAB_DEBUG").is_ok() && !sol.converged() {
-        eprintln!(
-            "solve_fixed {} -> {delta}: {} {:?}",
-            prev.delta, sol.message, sol.stats
-        );
-    }
 
     if !sol.converged() || !sol.p[0].is_finite() || sol.p[0] <= 0.0 {
         return None;

@@ -121,15 +121,7 @@ impl Chain {
             y: &p.2.y,
             shift: p.2.lambda,
         });
-        let t0 = std::time::Instant::now();
         let e = banded::eigen(&self.grid, &self.states[j].0, m, start);
-        if std::env::var("STAB_TIME").is_ok() {
-            eprintln!(
-                "eigen {:.4} s ({:?} its)",
-                t0.elapsed().as_secs_f64(),
-                e.as_ref().map(|e| (e.iterations, e.s.len()))
-            );
-        }
         let e = e.ok_or_else(|| {
             TheoryError::NotApplicable(format!(
                 "no neutral mode found for m = {m} at tau = {}: the eigenvalue nearest zero at Delta = {} did not settle \
@@ -157,12 +149,6 @@ impl Chain {
         for _ in 0..60 {
             let (a, b) = (c - h, c + h);
             let (fa, fc, fb) = (self.lambda(j, a)?, self.lambda(j, c)?, self.lambda(j, b)?);
-            if std::env::var("STAB_DEBUG").is_ok() {
-                eprintln!(
-                    "Delta {} m {a} {c} {b}: {fa} {fc} {fb}",
-                    self.states[j].0.delta
-                );
-            }
             if fa < fc && fa <= fb {
                 if a <= 2.0 + 1e-12 {
                     return Ok((2.0, fa));
@@ -291,6 +277,13 @@ pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usiz
         eigen_solves: 0,
         base_solves: 0,
     };
-    let (d, j) = chain.secant(d0, d0 * 1.001, |c, j| Ok(least_hoop(c.state(j))))?;
+    // The second point a tenth of the way to the membrane onset (the hoop onset lies below
+    // it and approaches it like 1/τ; a fixed relative step would overshoot at large τ).
+    let d1 = if d0 < super::DELTA_MEMBRANE {
+        d0 + 0.1 * (super::DELTA_MEMBRANE - d0)
+    } else {
+        d0 * 0.999
+    };
+    let (d, j) = chain.secant(d0, d1, |c, j| Ok(least_hoop(c.state(j))))?;
     Ok((d, chain.state(j).clone(), chain.base_solves))
 }

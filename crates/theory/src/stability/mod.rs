@@ -196,7 +196,7 @@ pub fn hoop_onset(b: &BaseState) -> Result<(f64, BaseState), TheoryError> {
 
 /// The membrane-limit onset Δ* (the hoop-stress onset as τ → ∞, `axisym --onset` of the
 /// membrane model), used only by the predictors of the continuation in τ.
-const DELTA_MEMBRANE: f64 = 2.5196073;
+pub(crate) const DELTA_MEMBRANE: f64 = 2.5196073;
 
 /// Predictors at τ from nothing (a rough power-law fit of earlier results, only a starting
 /// point): Δ_c − Δ* ≈ 2.28 (τ/26.2)^{−0.78}, m_c ≈ 7.2 (τ/26.2)^{0.5},
@@ -225,6 +225,23 @@ const COLD_TREND: Trend = Trend {
     hoop: -0.95,
 };
 
+/// The state at (τ, Δ) from `b` (another τ and Δ): directly, or through intermediate
+/// values (geometric means of τ and the mean of Δ, halving up to 5 times) where the
+/// solver fails.
+fn continue_in_tau(b: &BaseState, tau: f64, delta: f64) -> Option<BaseState> {
+    fn go(b: &BaseState, tau: f64, delta: f64, depth: u32) -> Option<BaseState> {
+        if let Some(s) = base::solve_from(b, tau, delta, continuation::BASE_TOL) {
+            return Some(s);
+        }
+        if depth == 0 {
+            return None;
+        }
+        let mid = go(b, (b.tau * tau).sqrt(), 0.5 * (b.delta + delta), depth - 1)?;
+        go(&mid, tau, delta, depth - 1)
+    }
+    go(b, tau, delta, 5)
+}
+
 /// The onset of wrinkling at τ ∈ (4, 1e6]: Δ_c, m_c (integer and continuous), the
 /// hoop-stress onset. Bad τ → [`TheoryError::OutOfRange`].
 pub fn onset(tau: f64) -> Result<StabilityOnset, TheoryError> {
@@ -236,7 +253,6 @@ pub fn onset(tau: f64) -> Result<StabilityOnset, TheoryError> {
 /// its own predecessor, the predictors).
 pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOnset, TheoryError> {
     check_tau(tau)?;
-    let clock = std::time::Instant::now();
     let fail = |d: f64, t: f64| {
         TheoryError::NotApplicable(format!(
             "no axisymmetric base state at tau = {t}, Delta = {d}"
@@ -262,9 +278,8 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
                     (t / 1.5).max(tau)
                 };
                 let (d, _, h) = predict(p, t);
-                b = base::solve_from(&b, t, d, continuation::BASE_TOL).ok_or_else(|| fail(d, t))?;
-                bh = base::solve_from(&bh, t, h, continuation::BASE_TOL)
-                    .ok_or_else(|| fail(h, t))?;
+                b = continue_in_tau(&b, t, d).ok_or_else(|| fail(d, t))?;
+                bh = continue_in_tau(&bh, t, h).ok_or_else(|| fail(h, t))?;
             }
             let (d, m, h) = predict(p, tau);
             (d, m, h, b, bh)
@@ -280,18 +295,9 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
         }
     };
     let _ = (d_pred, h_pred);
-    if std::env::var("STAB_TIME").is_ok() {
-        eprintln!("adaptive states done {:.4}", clock.elapsed().as_secs_f64());
-    }
     let (hoop, hoop_base, hoop_solves) = continuation::hoop_onset_chain(hoop_start)?;
-    if std::env::var("STAB_TIME").is_ok() {
-        eprintln!("hoop done {:.4}", clock.elapsed().as_secs_f64());
-    }
     let mut chain = continuation::Chain::new(reference);
     let (dcc, mc) = chain.continuous_minimum(d_pred, m_pred)?;
-    if std::env::var("STAB_TIME").is_ok() {
-        eprintln!("continuous done {:.4}", clock.elapsed().as_secs_f64());
-    }
     let lo = mc.floor().max(2.0);
     let hi = lo + 1.0;
     let (dlo, _) = chain.neutral_near(lo, dcc)?;
