@@ -18,9 +18,12 @@ fn wavenumbers(o: &StabilityOnset) -> Vec<u32> {
     (lo..=hi).step_by(step as usize).collect()
 }
 
-/// The onsets and neutral curves (m, Δ_n) at [`TAUS`], each τ continued from the previous.
-pub fn curves() -> Result<Vec<(StabilityOnset, Vec<(u32, f64)>)>> {
-    let mut out: Vec<(StabilityOnset, Vec<(u32, f64)>)> = vec![];
+/// The onset at one τ and its neutral curve (m, Δ_n).
+pub type NeutralCurve = (StabilityOnset, Vec<(u32, f64)>);
+
+/// The onsets and neutral curves at [`TAUS`], each τ continued from the previous.
+pub fn curves() -> Result<Vec<NeutralCurve>> {
+    let mut out: Vec<NeutralCurve> = vec![];
     for tau in TAUS {
         let o = stability::onset_from(tau, out.last().map(|p| &p.0))?;
         let ms = wavenumbers(&o);
@@ -36,7 +39,7 @@ pub fn curves() -> Result<Vec<(StabilityOnset, Vec<(u32, f64)>)>> {
 }
 
 /// The figure from [`curves`].
-pub fn figure(curves: &[(StabilityOnset, Vec<(u32, f64)>)]) -> Figure {
+pub fn figure(curves: &[NeutralCurve]) -> Figure {
     let dmax = curves
         .iter()
         .flat_map(|c| c.1.iter().map(|p| p.1))
