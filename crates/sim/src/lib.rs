@@ -1,17 +1,21 @@
 //! Shell simulator (issue 6): meshes, discrete shell energy, pressure, indenter, Newton solver.
 //!
 //! * [`mesh`]: graded ring meshes of caps, spheres and zones, with quality report;
-//! * [`shell`]: per-element energy (membrane + bending) with gradient and Hessian;
+//! * [`shell`]: per-element energy (membrane + bending) and the pressure potential;
+//! * [`element`]: their gradients and Hessians;
 //! * [`model`]: global DOFs, constraints, energy and its assembly;
 //! * [`pattern`]: the fixed sparse pattern of the Hessian and its fill-reducing ordering;
 //! * [`contact`]: the rigid indenter tip (penalty);
 //! * [`solver`]: Newton with line search, sparse Cholesky, Hessian shifts;
 //! * [`config`], [`run`]: the simulation protocol (inflation, indentation), checkpoints;
-//! * [`output`]: VTU/PVD files for ParaView.
+//! * [`output`]: VTU/PVD files for ParaView;
+//! * [`wrinkles`], [`tables`]: the paper's measurements on a state and the tables of a run
+//!   (`wrinkles.csv`, per-ring profiles and spectra).
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 pub mod config;
 pub mod contact;
+pub mod element;
 pub mod jet;
 pub mod mesh;
 pub mod model;
@@ -23,5 +27,6 @@ pub mod shell;
 pub mod solver;
 pub mod spectrum;
 pub mod stability;
+pub mod tables;
 pub mod wrinkle_mesh;
 pub mod wrinkles;
