@@ -23,6 +23,7 @@ fn banded_vs_dense(tau: f64, m: f64, delta_guess: f64) {
     let banded = stability::neutral_depth(&b, m, None).expect("solves");
     let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).expect("solves");
     let rel = (banded / dense - 1.0).abs();
+    eprintln!("tau {tau}, m {m}: banded {banded:.10}, dense {dense:.10} (rel {rel:.2e})");
     assert!(
         rel < 1e-4,
         "tau {tau}, m {m}: banded {banded}, dense {dense} (rel {rel:.2e})"
@@ -56,6 +57,7 @@ fn dense_vs_bvp(tau: f64, m: f64, delta_guess: f64) {
     let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).expect("solves");
     let bvp = stability::neutral_bvp(&b, m, 1.02).expect("solves");
     let rel = (bvp.delta / dense - 1.0).abs();
+    eprintln!("tau {tau}, m {m}: bvp {:.10}, dense {dense:.10} (rel {rel:.2e})", bvp.delta);
     assert!(
         rel < 1e-4,
         "tau {tau}, m {m}: dense {dense}, bvp {} (rel {rel:.2e})",

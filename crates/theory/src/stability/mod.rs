@@ -95,7 +95,9 @@
 //!   I' = w², I(s₀) = 0, I(s∞) = 1): 16 boundary conditions for 14 + 2 unknowns, seeded by
 //!   the dense method.
 //!
-//! The three agree to 1e-8 relative at τ = 30, 52.5, 100 (tests). Why the dense method
+//! Measured (tests): banded and BVP agree to 3e-9 relative at τ = 52.5, m = 10; the dense
+//! method (N = 160) differs from the banded by 4.7e-7 (τ = 30, m = 6), 5.4e-7 (52.5, 10) and
+//! 4.7e-6 (100, 14), its resolution error growing with τ. Why the dense method
 //! fails at τ ≳ 10³: inside its window the equations have the fast tension rates
 //! D ≈ τρ√σ_rr (10× m at τ = 10³, 10²× at 10⁵) that its 161 points do not resolve (see
 //! [`banded`]); the banded mesh is graded by them.
