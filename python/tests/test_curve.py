@@ -91,19 +91,17 @@ def test_the_same_as_the_program(program):
     # the program's own depths (a range and np.linspace may differ in the last bit)
     c = si.curve(np.array([p["depth"] for p in pts]))
     assert list(c.depth) == pytest.approx([p["depth"] for p in pts], rel=1e-15)
-    # Known defect (issue 11, open): after other solves in the same process the wrinkled
-    # forces differ from a fresh process by up to 3e-10 relative (solver state carried
-    # between solves); alone, this call equals the program to the last bit. Compared here
-    # at the stated accuracy of F at the default tol (tol/100 = 1e-8).
-    assert list(c.force) == pytest.approx([p["force"] for p in pts], rel=1e-8)
+    # The same numbers to the last bit, whatever this process solved before (a difference
+    # of 3e-10 once seen here came from an extension module built at an older commit than
+    # the program; crates/cli/tests/call_history.rs checks the property in Rust).
+    assert list(c.force) == [p["force"] for p in pts]
     assert list(c.regime) == [p["regime"] for p in pts]
     for i, p in enumerate(pts):
         if p["l_inner"] is None:
             assert np.isnan(c.l_inner[i]) and np.isnan(c.wrinkle_number[i])
         else:
-            # the same known defect, at the stated accuracy of L_I (tol) and L_O (tol/10)
-            assert c.l_inner[i] == pytest.approx(p["l_inner"], rel=1e-6)
-            assert c.l_outer[i] == pytest.approx(p["l_outer"], rel=1e-7)
+            assert c.l_inner[i] == p["l_inner"]
+            assert c.l_outer[i] == p["l_outer"]
             assert round(c.wrinkle_number[i]) == p["wrinkle_number"]
     assert c.onset_depth == pytest.approx(doc["onset_depth"], rel=1e-13)
     assert c.linear_stiffness == pytest.approx(doc["linear_stiffness"], rel=1e-13)
