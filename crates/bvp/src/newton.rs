@@ -29,6 +29,22 @@ pub(crate) struct Workspace {
     y_new: Vec<f64>,
     p_new: Vec<f64>,
     tol_r: Vec<f64>,
+    /// The affine-invariant cost `|J⁻¹ r|²` at the start of the last Newton solve and of
+    /// its last iterate: their ratio tells a Newton solve that was still converging when
+    /// its iterations ran out from one that stalled.
+    pub(crate) first_cost: f64,
+    pub(crate) last_cost: f64,
+}
+
+impl Workspace {
+    /// `last_cost / first_cost` of the last Newton solve (1 when it took no step).
+    pub(crate) fn cost_reduction(&self) -> f64 {
+        if self.first_cost > 0.0 && self.first_cost.is_finite() && self.last_cost.is_finite() {
+            self.last_cost / self.first_cost
+        } else {
+            1.0
+        }
+    }
 }
 
 /// `out = (a, b)`.
@@ -84,6 +100,8 @@ pub(crate) fn newton<P: BvpProblem + ?Sized>(
     let mut recompute = true;
     ws.y_new.clone_from(y);
     ws.p_new.clone_from(p);
+    ws.first_cost = f64::NAN;
+    ws.last_cost = f64::NAN;
     for _ in 0..MAX_ITER {
         stats.newton_iterations += 1;
         if recompute {
@@ -111,6 +129,9 @@ pub(crate) fn newton<P: BvpProblem + ?Sized>(
                 f.solve_into(&ws.residual, &mut ws.step, &mut ws.solve);
             }
             cost = dot(&ws.step, &ws.step);
+            if ws.first_cost.is_nan() {
+                ws.first_cost = cost;
+            }
         }
         let Some(fact) = ws.factorization.as_ref() else {
             return Newton::Singular;
@@ -141,6 +162,7 @@ pub(crate) fn newton<P: BvpProblem + ?Sized>(
         }
         std::mem::swap(y, &mut ws.y_new);
         std::mem::swap(p, &mut ws.p_new);
+        ws.last_cost = cost_new;
         std::mem::swap(col, &mut ws.trial);
         // The test has a floor at the rounding error of y_{i+1} - y_i, which on very short
         // intervals is larger than tol_r.

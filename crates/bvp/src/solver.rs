@@ -6,7 +6,11 @@
 //! 1. Solve the collocation equations ([`crate::collocation`]) by a damped Newton method with
 //!    an affine-invariant test: a step `Δ = J⁻¹ r` is accepted with the largest
 //!    `α ∈ {1, ½, ¼, …}` for which `|J⁻¹ r(z - αΔ)|² < (1 - 2ασ)|Δ|²` (σ = 0.2), the same
-//!    factorized `J` being kept while full steps are taken.
+//!    factorized `J` being kept while full steps are taken. Unlike `solve_bvp`, a Newton
+//!    solve that runs out of iterations while still converging (its cost fell by 100 or
+//!    more) goes on from its last iterate on the same mesh before any refinement, up to
+//!    three times: refining by the residuals of an unconverged iterate multiplies the mesh
+//!    (a 200-node mesh became 83 227 nodes and failed in the tension-field model at tol 1e-8).
 //! 2. Measure on each interval the RMS of the relative residual `(S'(x) - F(x, S)) / (1 + |F|)`
 //!    of the C¹ cubic `S`, by 5-point Lobatto quadrature (the residual vanishes at the ends and
 //!    the midpoint is already known, so 2 new evaluations at `x_{i+½} ± h/2 √(3/7)`).
@@ -378,6 +382,7 @@ pub fn solve<P: BvpProblem + ?Sized>(
     let mut bc_res = Vec::new();
     let mut rms;
     let mut spline;
+    let mut retries = 0;
     loop {
         stats.rounds += 1;
         let outcome = newton(
@@ -421,6 +426,21 @@ pub fn solve<P: BvpProblem + ?Sized>(
             message = "Newton's iterates became non-finite".to_string();
             break;
         }
+        // A Newton solve that ran out of iterations while still converging (its affine-invariant
+        // cost fell by a factor 100 or more) goes on from its last iterate on the same mesh, up
+        // to MAX_RETRIES times: the residuals of an unconverged iterate are not those of the
+        // discretization, and refining by them (as `solve_bvp` does) multiplies the mesh where
+        // a few more iterations were needed. A solve that stalls is refined as before.
+        const MAX_RETRIES: usize = 3;
+        if outcome == Newton::Stopped
+            && retries < MAX_RETRIES
+            && ws.cost_reduction() < 1e-2
+            && stats.rounds < opt.max_rounds
+        {
+            retries += 1;
+            continue;
+        }
+        retries = 0;
         if opt.fixed_mesh {
             if outcome == Newton::Converged && stats.max_bc_residual <= bc_tol {
                 status = Status::Converged;

@@ -156,3 +156,38 @@ fn tol_sets_the_accuracy_of_f() {
         "tol 1e-4 as accurate as 1e-6: {e:?}"
     );
 }
+
+/// `--tol 1e-8` on the tension-field list that used to fail at Δ ≈ 6.05 (TooManyNodes at
+/// 83 227 nodes: the solver refined the mesh from the residuals of Newton iterates that had
+/// not converged yet): every depth solved, F within 1e-9 of the references (D) (their trusted
+/// digits) and meshes of a few thousand nodes.
+#[test]
+fn tight_tolerance_reaches_the_whole_list() {
+    let refs = [
+        (3.0, 4.44612429255),
+        (5.0, 8.17348183336),
+        (10.0, 17.7956632315),
+        (100.0, 195.956785145),
+        (1000.0, 1986.14044702),
+    ];
+    let v = json(&[
+        "ft",
+        "--delta",
+        "3,5,10,100,1000",
+        "--tol",
+        "1e-8",
+        "--json",
+    ]);
+    let recs = v.as_array().expect("records");
+    assert_eq!(recs.len(), refs.len());
+    for (r, (d, f)) in recs.iter().zip(refs) {
+        let fo = r["force"].as_f64().expect("F");
+        let nodes = r["solver"]["nodes"].as_u64().expect("nodes");
+        eprintln!(
+            "Δ = {d}: F rel. err. {:.1e}, {nodes} nodes",
+            (fo / f - 1.0).abs()
+        );
+        assert!((fo / f - 1.0).abs() < 1e-9, "Δ = {d}: F = {fo} vs {f}");
+        assert!(nodes < 5000, "Δ = {d}: {nodes} nodes");
+    }
+}
