@@ -485,13 +485,42 @@ def tf_solve_depth(delta, previous=None):
     return march(first, delta, 1.3, lambda s: s.delta, tf_continue_from)
 
 
+# The tolerance of the tension field's continuation steps when TOL is tighter. With
+# solve_bvp, marching at tol 1e-8 itself does not finish: from each predicted state Newton
+# (8 iterations, 4 Jacobians, fixed in scipy) does not converge, solve_bvp then refines every
+# interval by the residuals of that unconverged iterate (1–2 nodes each), the coarsening does
+# not undo it, and the mesh grows from depth to depth (measured: 1 227 → 26 025 nodes and
+# 1 → 18 s per depth over the first 8 depths, more than 30 min for the sweep). A user of
+# solve_bvp does what bench/ref_ft.py does: march at a coarse tolerance, then refine each
+# depth's coarse solution to TOL (Newton starts converged, so refinement follows the
+# discretization error), the next depth continuing from the coarse solution.
+TF_MARCH_TOL = 1e-6
+
+
+def tf_refine(coarse):
+    """The coarse solution `coarse` solved again at TOL from its own mesh and values."""
+    return tf_finish(coarse.delta, coarse.rho_inf, coarse.sol.x, coarse.sol.y, coarse.sol.p)
+
+
+def with_tol(tol, fn, *args):
+    """fn(*args) with solve_bvp's tol (and the coarsening's) set to tol."""
+    global TOL
+    saved = TOL
+    TOL = tol
+    try:
+        return fn(*args)
+    finally:
+        TOL = saved
+
+
 def tf_sweep(deltas):
     out, last = [], None
+    march_tol = max(TOL, TF_MARCH_TOL)
     for d in deltas:
         try:
-            s = tf_solve_depth(d, last)
-            last = s
-            out.append(s)
+            coarse = with_tol(march_tol, tf_solve_depth, d, last)
+            last = coarse
+            out.append(coarse if march_tol == TOL else tf_refine(coarse))
         except Failed:
             out.append(None)
     return out
@@ -565,9 +594,11 @@ def reference():
         print(json.dumps({"model": "axisym", "delta": d, "F": s.force, "F_ref": f,
                           "rel_F": s.force / f - 1.0}))
     prev = None
+    march_tol = max(TOL, TF_MARCH_TOL)
     for d, (f, c, li, lo) in REF_TF.items():
-        s = tf_solve_depth(float(d), prev)
-        prev = s
+        coarse = with_tol(march_tol, tf_solve_depth, float(d), prev)
+        prev = coarse
+        s = coarse if march_tol == TOL else tf_refine(coarse)
         print(json.dumps({"model": "tension_field", "delta": d, "F": s.force, "C": s.c,
                           "L_I": s.l_inner, "L_O": s.l_outer,
                           "rel_F": s.force / f - 1.0, "rel_C": s.c / c - 1.0,
