@@ -114,6 +114,12 @@ fn out_of_range_is_rejected_at_once() {
     );
     rejected(&["axisym", "--delta", "2e4"], &["2e4", "3e2"]);
     rejected(&["wrinkles", "--delta", "1e5"], &["1e5", "1e4"]);
+    // τ beyond the bending solver's reach where bending still matters (τΔ < 260: the
+    // membrane standing in would be off by more than 1 %).
+    rejected(
+        &["axisym", "--tau", "1e8", "--sweep", "1e-7:1:5", "--log"],
+        &["Δ = 0.0000001", "τΔ ≥ 260", "2.600e-6"],
+    );
     for tol in ["0", "1", "-1e-6", "nan", "1e-13"] {
         rejected(
             &["axisym", "--delta", "4", &format!("--tol={tol}")],

@@ -123,6 +123,17 @@ pub(crate) fn check_tolerance(tol: f64) -> Result<(), TheoryError> {
     }
 }
 
+/// The collocation options of a model at tolerance `tol` with the method `method`.
+pub(crate) fn solver_options(
+    tol: f64,
+    method: shellindent_bvp::Method,
+) -> shellindent_bvp::Options {
+    shellindent_bvp::Options {
+        method,
+        ..shellindent_bvp::Options::with_tol(tol)
+    }
+}
+
 /// A theory model: parameters and tolerance held, solved at a prescribed depth or force.
 pub trait Model {
     /// Its solution.

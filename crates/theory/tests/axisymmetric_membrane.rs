@@ -44,7 +44,10 @@ const TOL_F: f64 = 3.0 * TOL_F_MEASURED;
 const TOL_F_MEASURED: f64 = 1.0e-9;
 
 /// Δ_c, ρ_c, F_c against the reference (the paper prints Δ_c ≈ 2.52 and r_c ≈ 0.58 ℓ_p).
-/// Measured: relative errors 1.7e-9 (Δ_c), 6.3e-9 (ρ_c), 1.4e-9 (F_c); bounds 3× those.
+/// Measured: relative errors 1.1e-9 (Δ_c), 3.0e-8 (ρ_c), 1.3e-9 (F_c); bounds 3× those, ρ_c's
+/// at 1e-7 (a minimum's place is conditioned like the square root of its value's error:
+/// before the solver went on with Newton instead of refining from unconverged iterates, the
+/// meshes were finer than the tolerance asked and ρ_c came out at 6.3e-9).
 #[test]
 fn onset_matches_the_independent_computation() {
     let r = reference::axisym();
@@ -56,14 +59,15 @@ fn onset_matches_the_independent_computation() {
     ];
     eprintln!("onset: rel errors Δ_c, ρ_c, F_c = {errs:?}");
     assert!(errs[0] < 5e-9, "Δ_c = {}: {errs:?}", o.delta_c);
-    assert!(errs[1] < 2e-8 && errs[2] < 4e-9, "{errs:?}");
+    assert!(errs[1] < 1e-7 && errs[2] < 4e-9, "{errs:?}");
     assert!((o.delta_c - 2.52).abs() < 0.005);
 }
 
 /// The ends of the compressive annulus at Δ = 4 and 10 (`annulus_4`, `annulus_10`), and the
 /// minimum hoop stress with where it sits (`min_sigma_tt_4`, `min_sigma_tt_10`: ρ, σ_θθ).
-/// Measured relative errors: ends 9.9e-10, minimum 1.7e-9, its place 7.4e-8 (a minimum's
-/// place is conditioned like the square root of its value's error); bounds 3× those.
+/// Measured relative errors: ends 1.5e-9, minimum 5.4e-9, its place 7.4e-8 (a minimum's
+/// place is conditioned like the square root of its value's error); bounds 3× those. (Ends
+/// 9.9e-10 and minimum 1.7e-9 when the solver still refined from unconverged iterates.)
 #[test]
 fn compressive_annulus_matches_the_independent_computation() {
     let r = reference::axisym();
@@ -83,7 +87,7 @@ fn compressive_annulus_matches_the_independent_computation() {
         worst[2] = worst[2].max(errs[3]);
     }
     assert!(
-        worst[0] < 3e-9 && worst[1] < 5e-9 && worst[2] < 2.2e-7,
+        worst[0] < 4.5e-9 && worst[1] < 1.6e-8 && worst[2] < 2.2e-7,
         "worst relative errors (ends, minimum, its place) {worst:?}"
     );
 }

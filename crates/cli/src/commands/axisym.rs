@@ -131,7 +131,18 @@ pub fn run(a: AxisymArgs) -> Result<()> {
     };
     if let Some(tau) = a.tau {
         // τ beyond the reach of the bending solver: bending is neglected, and the note
-        // says by how much that changes F.
+        // says by how much that changes F; where that would be more than 1 % (τΔ < 260,
+        // towards the linear regime where bending sets the stiffness) the depth is refused.
+        if let Some(d) = deltas
+            .iter()
+            .find(|&&d| bending_correction(tau, d) > MAX_NEGLECTED_BENDING)
+        {
+            bail!(
+                "Δ = {d} with τ = {tau:e} is out of range: bending changes F there by about 2.6/(τΔ) = {:.1e} (> 1 %) and the bending solver reaches τ ≤ {BENDING_REACH:e}; accepted: Δ ≥ {:.3e} (τΔ ≥ 260)",
+                bending_correction(tau, *d),
+                2.6 / (MAX_NEGLECTED_BENDING * tau)
+            );
+        }
         let note = bending_neglected(tau, &deltas);
         eprintln!("axisym: {note}");
         if a.onset {
@@ -177,6 +188,11 @@ pub fn run(a: AxisymArgs) -> Result<()> {
 /// converges, 10⁶ fails at τ = 24 300 with a singular Jacobian); above this reach the
 /// membrane model is used instead, see [`bending_neglected`].
 pub const BENDING_REACH: f64 = 1e4;
+
+/// The largest relative change of F by bending that the membrane model may neglect in its
+/// place (beyond [`BENDING_REACH`]): 1 %, where τΔ = 260 and the estimate
+/// [`bending_correction`] still holds (measured down to τΔ = 500).
+pub const MAX_NEGLECTED_BENDING: f64 = 1e-2;
 
 /// The relative change of F by bending, `≈ 2.6/(τΔ)` for τΔ ≫ 1: measured as
 /// (F_bending − F_membrane)/F_membrane = 5.0e-3 at τ = 10⁴, Δ = 0.05 (τΔ·ε = 2.5) and

@@ -85,11 +85,11 @@ pub use annulus::Annulus;
 pub use solution::TensionFieldSolution;
 
 use crate::membrane::{far_field, MembraneShell};
-use crate::model::{check_poisson, Control, Model};
+use crate::model::{check_poisson, solver_options, Control, Model};
 use crate::point_load_core as core;
 use crate::TheoryError;
 use shellindent_bvp::multipoint::{Multipoint, MultipointProblem};
-use shellindent_bvp::{solve, Guess, Options};
+use shellindent_bvp::{solve, Guess};
 use std::f64::consts::PI;
 
 /// The parameters' order in the collocation problem.
@@ -220,6 +220,13 @@ impl Default for TensionField {
     }
 }
 
+/// The discretization: the sixth-order method (issue 11 item 3, the faster at the accuracy
+/// asked). Measured on `ft --sweep 2.6:1000:200 --log` (CPU user time, this 2-core machine):
+/// 0.29 → 0.18 s at tol 1e-6 and 1.64 → 0.32 s at tol 1e-8 (57 596 → 18 122 and
+/// 282 712 → 38 908 nodes summed), with F, C, L_I and L_O at Δ = 3, 5, 10, 100, 1000 at least
+/// as close to the references (D) as with the fourth-order method at tol 1e-4, 1e-6, 1e-8.
+const METHOD: shellindent_bvp::Method = shellindent_bvp::Method::Mirk6;
+
 /// Δ_c of the membrane model, computed once per process.
 pub fn onset_depth() -> Result<f64, TheoryError> {
     static ONSET: std::sync::OnceLock<Result<f64, TheoryError>> = std::sync::OnceLock::new();
@@ -237,7 +244,7 @@ impl TensionField {
     ) -> Result<TensionFieldSolution, TheoryError> {
         let pb = TensionFieldProblem { delta, rho_inf };
         let mp = Multipoint::new(&pb);
-        let sol = solve(&mp, guess, &Options::with_tol(self.tol))?;
+        let sol = solve(&mp, guess, &solver_options(self.tol, METHOD))?;
         if !sol.converged() {
             return Err(TheoryError::not_converged(
                 format!("the tension-field shell at Δ = {delta}"),
