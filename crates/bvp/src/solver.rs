@@ -426,21 +426,6 @@ pub fn solve<P: BvpProblem + ?Sized>(
             message = "Newton's iterates became non-finite".to_string();
             break;
         }
-        // A Newton solve that ran out of iterations while still converging (its affine-invariant
-        // cost fell by a factor 100 or more) goes on from its last iterate on the same mesh, up
-        // to MAX_RETRIES times: the residuals of an unconverged iterate are not those of the
-        // discretization, and refining by them (as `solve_bvp` does) multiplies the mesh where
-        // a few more iterations were needed. A solve that stalls is refined as before.
-        const MAX_RETRIES: usize = 3;
-        if outcome == Newton::Stopped
-            && retries < MAX_RETRIES
-            && ws.cost_reduction() < 1e-2
-            && stats.rounds < opt.max_rounds
-        {
-            retries += 1;
-            continue;
-        }
-        retries = 0;
         if opt.fixed_mesh {
             if outcome == Newton::Converged && stats.max_bc_residual <= bc_tol {
                 status = Status::Converged;
@@ -481,6 +466,24 @@ pub fn solve<P: BvpProblem + ?Sized>(
             insert[i] = nodes;
             added += nodes;
         }
+        // A Newton solve that ran out of iterations while still converging (its affine-invariant
+        // cost fell by a factor 100 or more), on a mesh that its residuals would refine, goes
+        // on from its last iterate on the same mesh instead, up to MAX_RETRIES times: the
+        // residuals of an unconverged iterate are not those of the discretization, and
+        // refining by them (as `solve_bvp` does) multiplies the mesh where a few more
+        // iterations were needed. A solve that stalls is refined as before; one whose
+        // residuals already pass is accepted as before.
+        const MAX_RETRIES: usize = 3;
+        if outcome == Newton::Stopped
+            && added > 0
+            && retries < MAX_RETRIES
+            && ws.cost_reduction() < 1e-2
+            && stats.rounds < opt.max_rounds
+        {
+            retries += 1;
+            continue;
+        }
+        retries = 0;
         if x.len() + added > opt.max_nodes {
             status = Status::TooManyNodes;
             message = format!(
