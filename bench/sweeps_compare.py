@@ -17,6 +17,9 @@ scipy side: bench/sweeps_scipy.py (the same formulation, guesses and continuatio
 `scipy.integrate.solve_bvp`) on the same 200 depths at tol = bc_tol = TOL (default 1e-8),
 timed in this process from the first solve to the last (the interpreter start and the import
 of scipy are left out; Δ_c is the reference constant there, not searched): that favours scipy.
+The scipy tension field marches at tol 1e-6 and solves each depth again at TOL from its
+coarse solution (as bench/ref_ft.py does; marching at 1e-8 itself does not finish in 30 min
+with solve_bvp: see TF_MARCH_TOL in bench/sweeps_scipy.py).
 
 The rounds are interleaved (shellindent, scipy, shellindent, ...) so that both sides see the
 same load; the medians of the wall times are compared, CPU times (user + system) are printed
