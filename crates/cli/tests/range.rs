@@ -49,13 +49,15 @@ fn rejected(args: &[&str], what: &[&str]) {
     eprintln!("{args:?} rejected in {:?}: {}", t.elapsed(), err.trim());
 }
 
-/// The membrane model over its accepted range, here 0.05 ≤ Δ ≤ 100 (a geometric sweep of
-/// 40 depths; the accepted range ends at 300, see `MEMBRANE_MAX_DEPTH`: issue 11's Δ = 10⁴
-/// is not reached): every depth solved, F/Δ increasing and below the mirror-buckling limit
-/// π, and F at Δ = 1, 2, 4, 10, 20 within 1e-8 of the independent references.
+/// The membrane model over its accepted range 0.05 ≤ Δ ≤ 10³ (a geometric sweep of 40
+/// depths, through mirror buckling; issue 11's Δ = 10⁴ is not reached, see
+/// `MEMBRANE_MAX_DEPTH`): every depth solved, F/Δ increasing towards the mirror-buckling
+/// limit π (the pressure on the inverted cap of radius √Δ), F at Δ = 1, 2, 4, 10, 20 within
+/// 1e-8 of the references (B), and at the depths of bench/ref_axisym_large.jsonl (Δ ≥ 100,
+/// an independent scipy computation in another formulation) within 1e-8.
 #[test]
 fn membrane_sweep_over_its_range() {
-    let v = json(&["axisym", "--sweep", "0.05:100:40", "--log", "--json"]);
+    let v = json(&["axisym", "--sweep", "0.05:1000:40", "--log", "--json"]);
     let f = forces(&v);
     assert_eq!(f.len(), 40);
     for w in f.windows(2) {
@@ -64,9 +66,33 @@ fn membrane_sweep_over_its_range() {
     }
     let k_end = f[39].1 / f[39].0;
     assert!(
-        k_end < std::f64::consts::PI && k_end > 2.0,
-        "F/Δ = {k_end} at Δ = 100"
+        k_end < std::f64::consts::PI && k_end > 2.9,
+        "F/Δ = {k_end} at Δ = 1000"
     );
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../bench/ref_axisym_large.jsonl"
+    ))
+    .expect("bench/ref_axisym_large.jsonl");
+    let refs: Vec<(f64, f64)> = text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let r: serde_json::Value = serde_json::from_str(l).expect("a JSON line");
+            (r["delta"].as_f64().expect("Δ"), r["F"].as_f64().expect("F"))
+        })
+        .filter(|&(d, _)| d <= 1e3)
+        .collect();
+    assert!(refs.len() >= 2, "references at Δ = 100 and 300 at least");
+    let list: Vec<String> = refs.iter().map(|(d, _)| d.to_string()).collect();
+    let deep = json(&["axisym", "--delta", &list.join(","), "--json"]);
+    for ((d, fo), (_, r)) in forces(&deep).into_iter().zip(&refs) {
+        eprintln!(
+            "Δ = {d}: F = {fo}, reference {r}, rel. {:.1e}",
+            (fo / r - 1.0).abs()
+        );
+        assert!((fo / r - 1.0).abs() < 1e-8, "Δ = {d}: F = {fo} vs {r}");
+    }
     // bench/REFERENCE.md (B), an independent scipy computation in another formulation.
     let list = json(&["axisym", "--delta", "1,2,4,10,20", "--json"]);
     let refs = [
@@ -112,7 +138,7 @@ fn out_of_range_is_rejected_at_once() {
         &["ft", "--sweep", "3:1e6:5", "--log"],
         &["out of range", "1e4"],
     );
-    rejected(&["axisym", "--delta", "2e4"], &["2e4", "3e2"]);
+    rejected(&["axisym", "--delta", "2e4"], &["2e4", "1e3"]);
     rejected(&["wrinkles", "--delta", "1e5"], &["1e5", "1e4"]);
     // τ beyond the bending solver's reach where bending still matters (τΔ < 260: the
     // membrane standing in would be off by more than 1 %).

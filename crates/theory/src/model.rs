@@ -78,11 +78,14 @@ pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<(), TheoryErr
 /// failing after a long continuation.
 pub const MAX_DEPTH: f64 = 1e4;
 
-/// The deepest indentation the axisymmetric membrane model accepts, Δ ≤ 300. Its mesh does
-/// not yet follow the mirror-buckling ridge: a geometric sweep of 60 depths from 0.05 reaches
-/// Δ = 381 and fails at Δ = 470 (TooManyNodes, 94 122 nodes, 70 s of CPU); Δ ≤ 300 keeps a
-/// margin. Issue 11 asks for Δ = 10⁴: not met.
-pub const MEMBRANE_MAX_DEPTH: f64 = 300.0;
+/// The deepest indentation the axisymmetric membrane model accepts, Δ ≤ 10³. Its mesh follows
+/// the mirror-buckling ridge (near ρ = √Δ) only by refinement, from the previous depth's
+/// mesh: since Newton goes on instead of refining from unconverged iterates, a geometric sweep
+/// of 100 depths from 0.05 passes Δ = 10³ in about 40 s and reached Δ = 4 218 (stopped by a time
+/// limit there, each depth then taking 10–30 s with 3 000–8 000 nodes and 20–25 Newton
+/// iterations); a variant with capped meshes per step failed at Δ = 3 729. Δ ≤ 10³ keeps a
+/// margin; issue 11 asks for Δ = 10⁴: not met.
+pub const MEMBRANE_MAX_DEPTH: f64 = 1e3;
 
 /// Check that a depth lies in (0, `max`] (`range` names it).
 pub(crate) fn check_depth(delta: f64, max: f64, range: &'static str) -> Result<(), TheoryError> {

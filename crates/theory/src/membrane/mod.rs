@@ -243,7 +243,7 @@ impl Model for MembraneShell {
         control.check()?;
         check_poisson(self.nu)?;
         if let Control::Depth(d) = control {
-            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
+            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
         }
         let delta_est = match control {
             Control::Depth(d) => d,
@@ -264,7 +264,7 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let control = Control::Depth(delta);
         control.check()?;
-        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
+        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
         check_poisson(self.nu)?;
         self.march_depth(prev, older, delta)
             .or_else(|_| self.solve(control, Some(prev)))
