@@ -50,6 +50,9 @@ pub struct EigenOptions {
     pub max_steps: usize,
     /// convergence: `|β_j s_ji| ≤ tol · θ_i` for the wanted pairs
     pub tol: f64,
+    /// the factorizer already holds the Cholesky factor of `H` itself (σ = 0), as after a
+    /// Newton solve that ended at a stable state: the first factorization is skipped
+    pub factored_at_zero: bool,
 }
 
 impl Default for EigenOptions {
@@ -58,6 +61,7 @@ impl Default for EigenOptions {
             count: 6,
             max_steps: 200,
             tol: 1e-8,
+            factored_at_zero: false,
         }
     }
 }
@@ -171,6 +175,10 @@ pub fn lowest_eigenpairs(
         for &d in &free {
             let p = model.pattern.diag(d);
             shifted[p] = hval[p] - shift * metric[d];
+        }
+        if k == 0 && opts.factored_at_zero {
+            ok = true;
+            break;
         }
         factorizations += 1;
         if fact.factorize(model, &shifted) {
@@ -374,6 +382,18 @@ mod tests {
             };
             let ep = lowest_eigenpairs(&m, &mut fact, &h, &metric, &opts).expect("lanczos");
             let scale = dense.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            if fact.factorize(&m, &h) {
+                // at the SPD state: the factor of H held by the caller gives the same pairs
+                let held = EigenOptions {
+                    factored_at_zero: true,
+                    ..opts
+                };
+                let ep2 = lowest_eigenpairs(&m, &mut fact, &h, &metric, &held).expect("lanczos");
+                assert_eq!(ep2.factorizations, 0);
+                for (a, b) in ep.values.iter().zip(&ep2.values) {
+                    assert!((a - b).abs() < 1e-12 * scale, "{a} vs {b}");
+                }
+            }
             for (i, (l, r)) in ep.values.iter().zip(&dense).enumerate() {
                 // measured: ≤ 1e-15 of the spectral radius (round-off); 1e-12 leaves room for
                 // another summation order, not for a wrong eigenvalue

@@ -9,7 +9,10 @@
 //! binary search of `I` in `J`'s neighbour list, so no per-element index map is stored.
 //!
 //! # Ordering
-//! [`nested_dissection`]: geometric nested dissection of the entity graph.
+//! [`nested_dissection`]: geometric nested dissection of the entity graph;
+//! [`metis_nested_dissection`]: METIS's multilevel nested dissection (`METIS_NodeND`,
+//! Karypis & Kumar, SIAM J. Sci. Comput. 20, 1998) of the same graph, from the C source
+//! that the `metis-sys` crate vendors (no system library).
 
 use crate::shell::NONE;
 
@@ -184,4 +187,54 @@ pub fn nested_dissection(coords: &[[f64; 3]], adj: &[Vec<u32>], n_nodes: usize) 
         fwd.extend(d0..d0 + k);
     }
     fwd
+}
+
+/// Fill-reducing DOF ordering by METIS's multilevel nested dissection (`METIS_NodeND`) of
+/// the entity graph `adj` (symmetric, no self loops needed), each entity weighted by its
+/// number of DOFs (3 for a node, 1 for an edge) and expanded to its DOFs in place. Returns
+/// `fwd` with `fwd[new] = old` DOF index, or METIS's error code.
+#[allow(unsafe_code)] // the FFI call to METIS_NodeND
+pub fn metis_nested_dissection(adj: &[Vec<u32>], n_nodes: usize) -> Result<Vec<usize>, String> {
+    let ne = adj.len();
+    if ne == 0 {
+        return Ok(Vec::new());
+    }
+    let mut xadj: Vec<metis_sys::idx_t> = Vec::with_capacity(ne + 1);
+    let mut adjncy: Vec<metis_sys::idx_t> = Vec::new();
+    xadj.push(0);
+    for (e, l) in adj.iter().enumerate() {
+        let mut l: Vec<u32> = l.iter().copied().filter(|&n| n as usize != e).collect();
+        l.sort_unstable();
+        l.dedup();
+        adjncy.extend(l.iter().map(|&n| n as metis_sys::idx_t));
+        xadj.push(adjncy.len() as metis_sys::idx_t);
+    }
+    let mut vwgt: Vec<metis_sys::idx_t> = (0..ne)
+        .map(|e| entity_dofs(e, n_nodes).1 as metis_sys::idx_t)
+        .collect();
+    let mut nvtxs = ne as metis_sys::idx_t;
+    let mut perm = vec![0 as metis_sys::idx_t; ne];
+    let mut iperm = vec![0 as metis_sys::idx_t; ne];
+    // SAFETY: the arrays have the sizes METIS_NodeND requires (xadj ne+1, adjncy xadj[ne],
+    // vwgt/perm/iperm ne); a null options pointer selects METIS's defaults.
+    let rc = unsafe {
+        metis_sys::METIS_NodeND(
+            &mut nvtxs,
+            xadj.as_mut_ptr(),
+            adjncy.as_mut_ptr(),
+            vwgt.as_mut_ptr(),
+            std::ptr::null_mut(),
+            perm.as_mut_ptr(),
+            iperm.as_mut_ptr(),
+        )
+    };
+    if rc != metis_sys::rstatus_et_METIS_OK {
+        return Err(format!("METIS_NodeND failed with status {rc}"));
+    }
+    let mut fwd = Vec::with_capacity(3 * n_nodes + ne - n_nodes.min(ne));
+    for &e in &perm {
+        let (d0, k) = entity_dofs(e as usize, n_nodes);
+        fwd.extend(d0..d0 + k);
+    }
+    Ok(fwd)
 }

@@ -121,6 +121,9 @@ pub enum Ordering {
     NestedDissection,
     /// faer's approximate minimum degree on the DOF graph
     Amd,
+    /// METIS's multilevel nested dissection of the entity graph
+    /// ([`crate::pattern::metis_nested_dissection`])
+    Metis,
 }
 
 /// Sparse Cholesky with the symbolic analysis done once for the model's pattern.
@@ -150,8 +153,15 @@ impl Factorizer {
                 SymmetricOrdering::Amd,
                 CholeskySymbolicParams::default(),
             ),
-            Ordering::NestedDissection => {
-                let fwd = model.nested_dissection_order();
+            Ordering::NestedDissection | Ordering::Metis => {
+                let fwd = if ordering == Ordering::Metis {
+                    crate::pattern::metis_nested_dissection(
+                        &model.pattern.entity_adjacency(),
+                        model.n_nodes(),
+                    )?
+                } else {
+                    model.nested_dissection_order()
+                };
                 let mut inv = vec![0usize; fwd.len()];
                 for (new, &old) in fwd.iter().enumerate() {
                     inv[old] = new;
@@ -479,7 +489,7 @@ mod tests {
 
     /// Nested dissection gives a permutation, and the same Newton step as AMD.
     #[test]
-    fn nested_dissection_and_amd_agree() {
+    fn nested_dissection_amd_and_metis_agree() {
         let (m, x) = crumpled();
         let fwd = m.nested_dissection_order();
         let mut sorted = fwd.clone();
@@ -499,7 +509,16 @@ mod tests {
             })
             .collect();
         let mut sols = vec![];
-        for ord in [Ordering::NestedDissection, Ordering::Amd] {
+        let metis =
+            crate::pattern::metis_nested_dissection(&m.pattern.entity_adjacency(), m.n_nodes())
+                .expect("metis");
+        let mut sorted = metis.clone();
+        sorted.sort_unstable();
+        assert!(
+            sorted.iter().enumerate().all(|(i, &v)| i == v),
+            "a permutation"
+        );
+        for ord in [Ordering::NestedDissection, Ordering::Amd, Ordering::Metis] {
             let mut f = Factorizer::with_ordering(&m, ord).expect("symbolic");
             assert!(f.factorize(&m, &h));
             let mut r = rhs.clone();
@@ -507,11 +526,13 @@ mod tests {
             sols.push(r);
         }
         let scale = sols[1].iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        let diff = sols[0]
-            .iter()
-            .zip(&sols[1])
-            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
-        assert!(diff <= 1e-8 * scale, "{diff} vs {scale}");
+        for other in [&sols[0], &sols[2]] {
+            let diff = other
+                .iter()
+                .zip(&sols[1])
+                .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+            assert!(diff <= 1e-8 * scale, "{diff} vs {scale}");
+        }
     }
 
     /// Running out of iterations is reported as a status, not a panic.

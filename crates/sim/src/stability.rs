@@ -105,11 +105,13 @@ pub fn analyse(
     hval: &[f64],
     metric: &[f64],
     count: usize,
+    factored_at_zero: bool,
 ) -> Result<(Stability, Eigenpairs), EigenError> {
     let opts = EigenOptions {
         count,
         max_steps: 300,
         tol: 1e-7,
+        factored_at_zero,
     };
     let ep = lowest_eigenpairs(model, fact, hval, metric, &opts)?;
     let (m, frac) = ep

@@ -183,7 +183,8 @@ pub fn run(
                 let mut g = vec![0.0; x.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&x, &mut g, &mut h);
-                if let Ok((stab, _)) = analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs)
+                if let Ok((stab, _)) =
+                    analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, false)
                 {
                     last.stability = Some(stab);
                 }
@@ -192,6 +193,10 @@ pub fn run(
     }
     // an unstable state of the axisymmetric branch seen beyond the last stable one: (δ, λ₁)
     let mut beyond: Option<(f64, f64)> = None;
+    // the first stable state off the branch reached before the onset was bracketed by an
+    // unstable state of the branch (the solver jumped onto the wrinkled branch): its depth,
+    // state and record; the interval below it is bisected as the bracket above is
+    let mut jumped: Option<(f64, Vec<f64>, Box<StepResult>)> = None;
     for k in first..=n_steps {
         let d_goal = target(k);
         let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
@@ -203,9 +208,48 @@ pub fn run(
         while !recorded {
             // bisection of the onset bracket [last stable, first unstable state of the branch]
             let bracket = beyond.filter(|b| sc.track && onset_found.is_none() && b.0 > d_done);
-            let d_try = match bracket {
-                Some((db, _)) if db - d_done <= sc.onset_resolution * db => db,
-                Some((db, _)) => 0.5 * (d_done + db),
+            let jump_top = jumped
+                .as_ref()
+                .map(|j| j.0)
+                .filter(|_| onset_found.is_none());
+            let top = match (bracket.map(|b| b.0), jump_top) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            };
+            if let (Some(db), Some(dj)) = (top, jump_top) {
+                if db == dj && db - d_done <= sc.onset_resolution * db {
+                    // the bracket below the jump is narrow: accept the state off the branch
+                    if let Some((dj, xj, mut r)) = jumped.take() {
+                        x_prev = Some(std::mem::replace(&mut x, xj));
+                        d_done = dj;
+                        r.step = k;
+                        let o = locate_onset(&steps, beyond, &r);
+                        steps.push(*r);
+                        onset_found = Some(o);
+                        if d_done < d_goal - 1e-15 * d_goal.abs().max(1e-300) {
+                            continue;
+                        }
+                        recorded = true;
+                        let ck = Checkpoint {
+                            config: cfg.clone(),
+                            steps: steps.clone(),
+                            z_inflated: z0,
+                            x: x.clone(),
+                            x_prev: x_prev.clone(),
+                            onset: onset_found.clone(),
+                        };
+                        observer(Progress::Step {
+                            result: &steps[steps.len() - 1],
+                            model: &model,
+                            checkpoint: &ck,
+                        });
+                        continue;
+                    }
+                }
+            }
+            let d_try = match top {
+                Some(db) if db - d_done <= sc.onset_resolution * db => db,
+                Some(db) => 0.5 * (d_done + db),
                 None => (d_done + inc).min(d_goal),
             };
             let mut xt = x.clone();
@@ -279,7 +323,7 @@ pub fn run(
                 let mut g = vec![0.0; xt.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&xt, &mut g, &mut h);
-                let analysis = analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs);
+                let analysis = analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, false);
                 if analysis.is_err() {
                     report("step (eigen-solve failed)", st, None);
                 }
@@ -321,22 +365,21 @@ pub fn run(
             }
             if accepted {
                 if sc.track {
+                    // the solve ended at a stable state: its last factor is that of H
                     let h = newton.hessian().to_vec();
                     if let Ok((stab, _)) =
-                        analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs)
+                        analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, true)
                     {
                         stability = Some(stab);
                     }
                 }
-                x_prev = Some(std::mem::replace(&mut x, xt));
-                d_done = d_try;
                 let mut r = step_result(
                     &model,
-                    &x,
+                    &xt,
                     newton.gradient(),
                     pole,
                     k,
-                    d_done,
+                    d_try,
                     st,
                     solves,
                     &reference,
@@ -344,6 +387,23 @@ pub fn run(
                 r.stability = stability;
                 r.switched = switched;
                 let left = steps.last().is_some_and(|p| r.left_branch(p, thickness));
+                let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
+                if left
+                    && !switched
+                    && sc.track
+                    && onset_found.is_none()
+                    && !narrow
+                    && bisections < 40
+                {
+                    // jumped off the branch: narrow the interval below before accepting
+                    if jumped.as_ref().is_none_or(|j| d_try < j.0) {
+                        jumped = Some((d_try, xt, Box::new(r)));
+                    }
+                    bisections += 1;
+                    continue;
+                }
+                x_prev = Some(std::mem::replace(&mut x, xt));
+                d_done = d_try;
                 let onset = if onset_found.is_none() && left {
                     Some(locate_onset(&steps, beyond, &r))
                 } else {
@@ -404,19 +464,32 @@ pub fn run(
 
 /// The onset from the stable steps before the first wrinkled state `r` (see
 /// [`crate::stability`]): interpolated if an unstable state of the branch was solved beyond
-/// the last stable one, extrapolated from the last two stable states otherwise.
+/// the last stable one; otherwise extrapolated from the last two stable states if the lowest
+/// mode of both has the azimuthal number of `r` (the same eigenvalue branch: the lowest
+/// eigenvalue further from the onset may belong to a long-wave membrane mode, and a line
+/// through eigenvalues of two different modes means nothing); else the midpoint between the
+/// last stable state and `r`.
 fn locate_onset(steps: &[StepResult], beyond: Option<(f64, f64)>, r: &StepResult) -> Onset {
-    let stable: Vec<(f64, f64)> = steps
+    let stable: Vec<(f64, f64, Option<usize>)> = steps
         .iter()
         .filter(|s| s.step > 0)
-        .filter_map(|s| s.stability.as_ref().map(|st| (s.depth, st.lowest())))
-        .filter(|(_, l)| *l > 0.0)
+        .filter_map(|s| {
+            s.stability
+                .as_ref()
+                .map(|st| (s.depth, st.lowest(), st.mode_m))
+        })
+        .filter(|(_, l, _)| *l > 0.0)
         .collect();
-    let last = stable.last().copied().unwrap_or((0.0, 0.0));
+    let last = stable.last().copied().unwrap_or((0.0, 0.0, None));
     let m = r.wrinkle_m;
-    let (depth, method) = match (beyond, stable.len()) {
-        (Some(b), _) if b.0 > last.0 => (crossing(last, b), "interpolated"),
-        (_, n) if n >= 2 => (crossing(stable[n - 2], last), "extrapolated"),
+    let n = stable.len();
+    let same_mode = n >= 2 && m.is_some() && stable[n - 2].2 == m && last.2 == m;
+    let (depth, method) = match beyond {
+        Some(b) if b.0 > last.0 => (crossing((last.0, last.1), b), "interpolated"),
+        _ if same_mode => (
+            crossing((stable[n - 2].0, stable[n - 2].1), (last.0, last.1)).min(r.depth),
+            "extrapolated",
+        ),
         _ => (0.5 * (last.0 + r.depth), "midpoint"),
     };
     Onset {
