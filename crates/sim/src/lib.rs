@@ -21,6 +21,7 @@ pub mod modes;
 pub mod output;
 pub mod pattern;
 pub mod run;
+pub mod seeding;
 pub mod shell;
 pub mod solver;
 pub mod spectrum;

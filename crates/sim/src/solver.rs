@@ -117,12 +117,14 @@ impl NewtonOptions {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Ordering {
     /// geometric nested dissection of nodes and edges ([`ShellModel::nested_dissection_order`])
-    #[default]
     NestedDissection,
     /// faer's approximate minimum degree on the DOF graph
     Amd,
     /// METIS's multilevel nested dissection of the entity graph
-    /// ([`crate::pattern::metis_nested_dissection`])
+    /// ([`crate::pattern::metis_nested_dissection`]); the default: on a 20.3k-node graded
+    /// cap it gives 0.58 times the factor entries of the geometric dissection and 0.70 times
+    /// its numeric factorization time (`step_phases` example)
+    #[default]
     Metis,
 }
 
@@ -333,6 +335,7 @@ impl Newton {
         let mut trial = vec![0.0; n];
         let mut best = f64::INFINITY;
         let mut since_best = 0usize;
+        let mut last_shift = 0.0f64;
         loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
             st.residual = self.residual(model, opt);
@@ -384,7 +387,9 @@ impl Newton {
                 continue;
             }
             if !pd {
-                let mut mu = 1e-8 * mean_diag;
+                // start a decade below the shift that worked last (the Hessian changes
+                // little between iterations), never below 1e-8 of the mean diagonal
+                let mut mu = (0.1 * last_shift).max(1e-8 * mean_diag);
                 let mut ok = false;
                 let diag: Vec<f64> = (0..n).map(|d| self.hval[model.pattern.diag(d)]).collect();
                 for _ in 0..30 {
@@ -397,6 +402,7 @@ impl Newton {
                     st.factorizations += 1;
                     if self.fact.factorize(model, &self.hval) {
                         ok = true;
+                        last_shift = mu;
                         break;
                     }
                     mu *= 10.0;

@@ -13,6 +13,11 @@ use crate::modes::lumped_metric;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus};
 use crate::stability::{analyse, crossing, scaled_mode, Onset, Stability};
 
+/// Newton iterations above which the next load increment is halved.
+const ADAPT_SLOW: usize = 10;
+/// Newton iterations at or below which the next load increment is doubled.
+const ADAPT_FAST: usize = 4;
+
 /// `dx/dδ` at the converged state `x` with the pole prescribed: `H_ff t_f = −∂g_f/∂δ`, the
 /// right-hand side by a forward difference of the gradient (a predictor only).
 fn first_step_tangent(
@@ -197,10 +202,14 @@ pub fn run(
     // unstable state of the branch (the solver jumped onto the wrinkled branch): its depth,
     // state and record; the interval below it is bisected as the bracket above is
     let mut jumped: Option<(f64, Vec<f64>, Box<StepResult>)> = None;
+    // load stepping that adapts to the Newton count: the increment the next solve starts
+    // with, halved after a solve of more than ADAPT_SLOW iterations, doubled after one of at
+    // most ADAPT_FAST (never above a load step)
+    let mut inc_hint = f64::INFINITY;
     for k in first..=n_steps {
         let d_goal = target(k);
         let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
-        let mut inc = d_goal - d_done;
+        let mut inc = (d_goal - d_done).min(inc_hint);
         let mut solves = 0;
         let mut halvings = 0;
         let mut bisections = 0;
@@ -403,6 +412,18 @@ pub fn run(
                     continue;
                 }
                 x_prev = Some(std::mem::replace(&mut x, xt));
+                let used = d_try - d_done;
+                if used > 0.0 && bracket.is_none() && jump_top.is_none() {
+                    let n = r.stats.iterations;
+                    inc_hint = if n > ADAPT_SLOW {
+                        0.5 * used
+                    } else if n <= ADAPT_FAST {
+                        2.0 * used
+                    } else {
+                        used
+                    };
+                    inc = inc_hint;
+                }
                 d_done = d_try;
                 let onset = if onset_found.is_none() && left {
                     Some(locate_onset(&steps, beyond, &r))

@@ -64,24 +64,32 @@ pub struct StepResult {
 impl StepResult {
     /// Whether this state left the axisymmetric branch, judged against the previous state
     /// of the branch: reached by branch switching, or an azimuthal envelope above 10⁻³ of
-    /// the thickness that grew more than 5 times faster than the depth (the asymmetry that
-    /// the ring mesh imprints on an axisymmetric state grows in proportion to the depth).
+    /// the thickness that grew by more than twice and more than 5 times faster than the
+    /// depth in the logarithmic sense (`ln(A/A_prev) > 5 ln(δ/δ_prev)`). The asymmetry
+    /// that the ring mesh imprints on an axisymmetric state grows like the depth (measured
+    /// on a 3.5 mm ring mesh of the paper's shell: `d ln A/d ln δ ≈ 2` just below the onset),
+    /// a wrinkle grows from it by a factor 3.5 over 1.8 % of the depth (rate 70); a rate
+    /// criterion holds for the small steps of the bisection of the onset, a ratio of
+    /// amplitudes alone would not.
     ///
     /// Also when the dominant number of the deflection jumped to the number of the previous
     /// state's lowest mode while the envelope grew more than twice as fast as the depth (the
     /// mesh's imprint has its own m; measured on a 5 mm ring mesh of the paper's shell: the
     /// imprint is m = 5 at 3e-5 m, the first wrinkled state m = 10 at 1.5e-4 m).
     pub fn left_branch(&self, prev: &StepResult, thickness: f64) -> bool {
-        let noise = prev.wrinkle_amplitude * self.depth / prev.depth.max(f64::MIN_POSITIVE);
+        let ratio = self.depth / prev.depth.max(f64::MIN_POSITIVE);
+        let noise = prev.wrinkle_amplitude * ratio;
         let critical = prev.stability.as_ref().and_then(|s| s.mode_m);
         let jumped = self.wrinkle_m.is_some()
             && self.wrinkle_m != prev.wrinkle_m
             && self.wrinkle_m == critical
             && self.wrinkle_amplitude > 2.0 * noise;
+        let growth = self.wrinkle_amplitude / prev.wrinkle_amplitude.max(f64::MIN_POSITIVE);
+        let fast = growth > 2.0 && growth.ln() > 5.0 * ratio.ln().max(0.0);
         self.switched
             || (self.wrinkle_m.is_some()
                 && self.wrinkle_amplitude > 1e-3 * thickness
-                && (self.wrinkle_amplitude > 5.0 * noise || jumped))
+                && (fast || jumped))
     }
 }
 
