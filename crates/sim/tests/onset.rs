@@ -109,3 +109,63 @@ fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
     );
     assert!(last.stability.as_ref().is_some_and(|s| s.lowest() > 0.0));
 }
+
+/// A run that wrinkles on purpose, small enough for CI (a 0.15 rad cap of the paper's shell,
+/// h = 5 mm to r = 10 cm: about 8 elements per wavelength of the m = 10 wrinkles at
+/// r ≈ 6 cm; three load steps to Δ = 3.9 and the bisection of the onset to 2 %).
+///
+/// Independent references: the linear stability of the axisymmetric state of the theory
+/// with bending (`shellindent_theory::stability::onset`, the shallow-shell equations,
+/// Δ_c = 3.808, m_c = 10 at τ = 52.5) and the hoop-stress onset of the same state
+/// (Δ = 2.481), below which no wrinkle can form.
+///
+/// Tolerances. m_c: the neutral curve of the theory is flat about its minimum (continuous
+/// minimizer m = 9.62, between 9 and 10), so the 3D shell may pick either neighbour:
+/// |m_c − 10| ≤ 1. Δ_c: the 3D crossing lies 8 % below the theory's on the finer meshes
+/// measured (h = 5 mm: bracket 3.465..3.581; h = 3.5 mm, 5.5k nodes: 3.499..3.530; the
+/// difference is the model's, not the mesh's, as it hardly moves under refinement): a
+/// relative difference within 15 % (twice the measured one), and strictly above the hoop
+/// onset (a physical bound).
+#[test]
+fn small_cap_wrinkles_near_the_linear_stability_onset() {
+    let mut cfg = SimConfig::default();
+    cfg.mesh.cap_angle = 0.15;
+    cfg.mesh.h_min = 5e-3;
+    cfg.mesh.r_fine = 0.1;
+    cfg.mesh.h_max = 1e-2;
+    let sc = scales(&cfg);
+    cfg.indent.depth = sc.depth_to_si(3.9);
+    cfg.indent.steps = 3;
+    cfg.stability.onset_resolution = 0.02;
+    cfg.stability.eigenpairs = 2;
+    let res = run(&cfg, None, &mut |_| {}).unwrap_or_else(|e| panic!("run: {e}"));
+    let theory = shellindent_theory::stability::onset(sc.tau).expect("theory onset");
+    let onset = res.onset.clone().expect("the path crosses the onset");
+    let dc = sc.depth_to_dimensionless(onset.depth);
+    let m_c = onset.m.expect("critical mode has an azimuthal number");
+    println!(
+        "nodes {}: Δ_c = {dc:.4} ({}, bracket Δ {:.4}..{:.4}), m_c = {m_c}; theory Δ_c = {:.4}, m_c = {}, hoop onset {:.4}",
+        res.model.n_nodes(),
+        onset.method,
+        sc.depth_to_dimensionless(onset.stable_depth),
+        sc.depth_to_dimensionless(onset.beyond_depth),
+        theory.delta_c,
+        theory.m_c,
+        theory.hoop_onset
+    );
+    assert_ne!(onset.method, "midpoint", "{onset:?}");
+    assert!(
+        (m_c as i64 - theory.m_c as i64).abs() <= 1,
+        "m_c = {m_c}, theory {}",
+        theory.m_c
+    );
+    assert!(dc > theory.hoop_onset, "Δ_c = {dc}, hoop onset {}", theory.hoop_onset);
+    assert!(
+        (dc / theory.delta_c - 1.0).abs() < 0.15,
+        "Δ_c = {dc}, theory {}",
+        theory.delta_c
+    );
+    let last = res.steps.last().expect("steps");
+    assert!(last.stats.stable && last.wrinkle_m.is_some(), "{last:?}");
+    assert!(last.wrinkle_amplitude > 0.1 * cfg.shell.thickness, "{last:?}");
+}
