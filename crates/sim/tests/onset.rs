@@ -112,7 +112,9 @@ fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
 
 /// A run that wrinkles on purpose, small enough for CI (a 0.15 rad cap of the paper's shell,
 /// h = 5 mm to r = 10 cm: about 8 elements per wavelength of the m = 10 wrinkles at
-/// r ≈ 6 cm; three load steps to Δ = 3.9 and the bisection of the onset to 2 %).
+/// r ≈ 6 cm; three load steps to Δ = 3.9 and the bisection of the onset to 2 %). Measured:
+/// 324 s with its build on the shared 2-core machine at load 13–16 (the theory's onset
+/// included).
 ///
 /// Independent references: the linear stability of the axisymmetric state of the theory
 /// with bending (`shellindent_theory::stability::onset`, the shallow-shell equations,
@@ -121,11 +123,14 @@ fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
 ///
 /// Tolerances. m_c: the neutral curve of the theory is flat about its minimum (continuous
 /// minimizer m = 9.62, between 9 and 10), so the 3D shell may pick either neighbour:
-/// |m_c − 10| ≤ 1. Δ_c: the 3D crossing lies 8 % below the theory's on the finer meshes
-/// measured (h = 5 mm: bracket 3.465..3.581; h = 3.5 mm, 5.5k nodes: 3.499..3.530; the
-/// difference is the model's, not the mesh's, as it hardly moves under refinement): a
-/// relative difference within 15 % (twice the measured one), and strictly above the hoop
-/// onset (a physical bound).
+/// |m_c − 10| ≤ 1. Δ_c: the 3D crossing depends on the size of the clamped cap, because
+/// the membrane far field of the indented shell decays only algebraically (∓ a/ρ²): measured
+/// with h = 3.5 mm, Δ_c = 3.507 (bracket 3.499..3.530) on a 0.2 rad cap and 3.663
+/// (3.654..3.686) on a 0.3 rad cap, against 3.808 for the unbounded shallow shell; the mesh
+/// matters less (0.2 rad cap, h = 5 mm: bracket 3.465..3.581). This 0.15 rad cap gave
+/// Δ_c = 3.303 (13 % below the theory, 2144 nodes, measured when the test was written):
+/// the test asks for the theory's side of the hoop onset, and for a relative difference
+/// within 20 % (1.5 times the measured one, which the cap size explains).
 #[test]
 fn small_cap_wrinkles_near_the_linear_stability_onset() {
     let mut cfg = SimConfig::default();
@@ -159,13 +164,20 @@ fn small_cap_wrinkles_near_the_linear_stability_onset() {
         "m_c = {m_c}, theory {}",
         theory.m_c
     );
-    assert!(dc > theory.hoop_onset, "Δ_c = {dc}, hoop onset {}", theory.hoop_onset);
     assert!(
-        (dc / theory.delta_c - 1.0).abs() < 0.15,
+        dc > theory.hoop_onset,
+        "Δ_c = {dc}, hoop onset {}",
+        theory.hoop_onset
+    );
+    assert!(
+        (dc / theory.delta_c - 1.0).abs() < 0.2,
         "Δ_c = {dc}, theory {}",
         theory.delta_c
     );
     let last = res.steps.last().expect("steps");
     assert!(last.stats.stable && last.wrinkle_m.is_some(), "{last:?}");
-    assert!(last.wrinkle_amplitude > 0.1 * cfg.shell.thickness, "{last:?}");
+    assert!(
+        last.wrinkle_amplitude > 0.1 * cfg.shell.thickness,
+        "{last:?}"
+    );
 }
