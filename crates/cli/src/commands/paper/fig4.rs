@@ -1,6 +1,8 @@
 //! Figure 4 of the paper: cross-sections ζ/δ against r/(δR)^{1/2} of the tension field at
 //! Δ = 6.1, 15 and 90.3, approaching the universal shape of eq. UniversalShape, with the
-//! mirror-buckled shape for comparison.
+//! mirror-buckled shape for comparison. Where simulation sections are drawn at r < 0 (the
+//! trough, as the paper draws it; the crest at r > 0) the axis covers both signs and the
+//! axisymmetric theory's curves are mirrored.
 
 use super::overlay::{with_sim, SimPoint};
 use super::Theory;
@@ -12,9 +14,23 @@ use shellindent_theory::Model;
 /// from the sweep's first solution above Δ = 6.
 pub fn figure(t: &Theory, sim: &[SimPoint]) -> Result<Figure> {
     let (ft, ft_model, consts) = (&t.ft, &t.ft_model, &t.consts);
+    let both = sim.iter().any(|p| p.figure == "fig4" && p.x < 0.0);
+    let x_min = if both { -1.6 } else { 0.0 };
+    // an axisymmetric curve given for r ≥ 0, drawn over the axis (mirrored when r < 0 shows)
+    let sym = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+        if !both {
+            return pts;
+        }
+        let left = pts
+            .iter()
+            .rev()
+            .filter(|p| p.0 > 0.0)
+            .map(|&(x, y)| (-x, y));
+        left.chain(pts.iter().copied()).collect()
+    };
     let mut fig4 = Figure::new(
         "Fig. 4: approach to the wrinkly isometry",
-        Axis::linear("r/(δR)^{1/2}").range(0.0, 1.6),
+        Axis::linear("r/(δR)^{1/2}").range(x_min, 1.6),
         Axis::linear("ζ/δ").range(-1.05, 0.25),
     );
     let mut prev = ft.iter().find(|s| s.delta > 6.0).cloned();
@@ -27,7 +43,7 @@ pub fn figure(t: &Theory, sim: &[SimPoint]) -> Result<Figure> {
             })
             .collect();
         fig4 = fig4.with_series(
-            Series::line(format!("tension field, Δ = {d}"), pts).style(Style::DashDot),
+            Series::line(format!("tension field, Δ = {d}"), sym(pts)).style(Style::DashDot),
         );
         prev = Some(s);
     }
@@ -48,8 +64,8 @@ pub fn figure(t: &Theory, sim: &[SimPoint]) -> Result<Figure> {
     fig4 = fig4
         .with_series(Series::line(
             "universal shape (eq. UniversalShape)",
-            universal,
+            sym(universal),
         ))
-        .with_series(Series::line("mirror buckling", mirror).style(Style::Dotted));
+        .with_series(Series::line("mirror buckling", sym(mirror)).style(Style::Dotted));
     Ok(with_sim(fig4, sim, "fig4"))
 }
