@@ -199,3 +199,52 @@ pub struct RunResult {
     /// the onset of wrinkling, if the path crossed it
     pub onset: Option<Onset>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::NewtonStatus;
+
+    fn state(depth: f64, m: usize, amplitude: f64) -> StepResult {
+        StepResult {
+            step: 1,
+            depth,
+            force: 0.0,
+            membrane_energy: 0.0,
+            bending_energy: 0.0,
+            volume: 0.0,
+            stats: NewtonStats {
+                status: NewtonStatus::Converged,
+                iterations: 3,
+                residual: 1e-10,
+                shifts: 0,
+                factorizations: 3,
+                stable: true,
+            },
+            solves: 1,
+            stability: None,
+            wrinkle_m: Some(m),
+            wrinkle_amplitude: amplitude,
+            switched: false,
+            measures: None,
+        }
+    }
+
+    /// The measured states of the paper's shell on the 3.5 mm ring mesh (0.2 rad cap): the
+    /// mesh's imprint growing over a load step is not a wrinkle, the jump in a small step of
+    /// the onset bisection is; an imprint growing like the depth in a small step is not.
+    #[test]
+    fn left_branch_by_growth_rate() {
+        let t = 3e-4;
+        let d = |delta: f64| delta * 4.7619e-3;
+        // Δ 2.9988 → 3.4986: envelope 2.17e-5 → 3.02e-5 m (ln-rate 2.1): on the branch
+        assert!(!state(d(3.4986), 10, 3.02e-5).left_branch(&state(d(2.9988), 10, 2.17e-5), t));
+        // Δ 3.4986 → 3.5298: 3.02e-5 → 7.5e-5 m (ln-rate 100): left
+        assert!(state(d(3.5298), 10, 7.5e-5).left_branch(&state(d(3.4986), 10, 3.02e-5), t));
+        // the same small step with the envelope growing like the depth: on the branch
+        let a = 3.02e-5 * 3.5298 / 3.4986;
+        assert!(!state(d(3.5298), 10, a).left_branch(&state(d(3.4986), 10, 3.02e-5), t));
+        // below 1e-3 t nothing counts
+        assert!(!state(d(3.5298), 10, 2e-7).left_branch(&state(d(3.4986), 10, 1e-8), t));
+    }
+}
