@@ -10,7 +10,11 @@
 //! * [`config`], [`run`]: the simulation protocol (inflation, indentation), checkpoints;
 //! * [`output`]: VTU/PVD files for ParaView;
 //! * [`wrinkles`], [`tables`]: the paper's measurements on a state and the tables of a run
-//!   (`wrinkles.csv`, per-ring profiles and spectra).
+//!   (`wrinkles.csv`, per-ring profiles and spectra);
+//! * [`modes`], [`spectrum`], [`stability`]: the lowest Hessian eigenpairs, azimuthal
+//!   spectra, the onset of wrinkling and branch switching;
+//! * [`seeding`]: equilibria seeded with a chosen wrinkle number (energy against m);
+//! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 pub mod config;
