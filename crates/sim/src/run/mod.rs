@@ -7,8 +7,8 @@
 //! Progress goes to an observer callback; the state after each converged step can be saved
 //! as a small [`Checkpoint`] (JSON) and a run resumed from it.
 //!
-//! * [`setup`]: mesh, model, boundary conditions, imperfection and initial guess;
-//! * [`continuation`]: the inflation and the load steps, with onset detection and branch
+//! * `setup`: mesh, model, boundary conditions, imperfection and initial guess;
+//! * `continuation`: the inflation and the load steps, with onset detection and branch
 //!   switching.
 
 mod continuation;
