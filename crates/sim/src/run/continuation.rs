@@ -340,7 +340,12 @@ pub fn run(
                     let lowest = stab.lowest();
                     report("step", st, Some(lowest));
                     let on_branch = onset_found.is_none();
-                    if lowest < 0.0 && on_branch && st.status.is_success() {
+                    // a stagnated solve beside an unstable equilibrium is evidence of the
+                    // instability at d_try too: without it the bisection would retry the same
+                    // depth (seen on a jittered ring mesh: 40 identical stagnated solves)
+                    let settled =
+                        matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated);
+                    if lowest < 0.0 && on_branch && settled {
                         beyond = Some((d_try, lowest));
                     }
                     let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
