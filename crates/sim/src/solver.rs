@@ -117,10 +117,15 @@ impl NewtonOptions {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Ordering {
     /// geometric nested dissection of nodes and edges ([`ShellModel::nested_dissection_order`])
-    #[default]
     NestedDissection,
     /// faer's approximate minimum degree on the DOF graph
     Amd,
+    /// METIS's multilevel nested dissection of the entity graph
+    /// ([`crate::pattern::metis_nested_dissection`]); the default: on a 20.3k-node graded
+    /// cap it gives 0.58 times the factor entries of the geometric dissection and 0.70 times
+    /// its numeric factorization time (`step_phases` example)
+    #[default]
+    Metis,
 }
 
 /// Sparse Cholesky with the symbolic analysis done once for the model's pattern.
@@ -150,8 +155,15 @@ impl Factorizer {
                 SymmetricOrdering::Amd,
                 CholeskySymbolicParams::default(),
             ),
-            Ordering::NestedDissection => {
-                let fwd = model.nested_dissection_order();
+            Ordering::NestedDissection | Ordering::Metis => {
+                let fwd = if ordering == Ordering::Metis {
+                    crate::pattern::metis_nested_dissection(
+                        &model.pattern.entity_adjacency(),
+                        model.n_nodes(),
+                    )?
+                } else {
+                    model.nested_dissection_order()
+                };
                 let mut inv = vec![0usize; fwd.len()];
                 for (new, &old) in fwd.iter().enumerate() {
                     inv[old] = new;
@@ -323,6 +335,7 @@ impl Newton {
         let mut trial = vec![0.0; n];
         let mut best = f64::INFINITY;
         let mut since_best = 0usize;
+        let mut last_shift = 0.0f64;
         loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
             st.residual = self.residual(model, opt);
@@ -374,7 +387,9 @@ impl Newton {
                 continue;
             }
             if !pd {
-                let mut mu = 1e-8 * mean_diag;
+                // start a decade below the shift that worked last (the Hessian changes
+                // little between iterations), never below 1e-8 of the mean diagonal
+                let mut mu = (0.1 * last_shift).max(1e-8 * mean_diag);
                 let mut ok = false;
                 let diag: Vec<f64> = (0..n).map(|d| self.hval[model.pattern.diag(d)]).collect();
                 for _ in 0..30 {
@@ -387,6 +402,7 @@ impl Newton {
                     st.factorizations += 1;
                     if self.fact.factorize(model, &self.hval) {
                         ok = true;
+                        last_shift = mu;
                         break;
                     }
                     mu *= 10.0;
@@ -479,7 +495,7 @@ mod tests {
 
     /// Nested dissection gives a permutation, and the same Newton step as AMD.
     #[test]
-    fn nested_dissection_and_amd_agree() {
+    fn nested_dissection_amd_and_metis_agree() {
         let (m, x) = crumpled();
         let fwd = m.nested_dissection_order();
         let mut sorted = fwd.clone();
@@ -499,7 +515,16 @@ mod tests {
             })
             .collect();
         let mut sols = vec![];
-        for ord in [Ordering::NestedDissection, Ordering::Amd] {
+        let metis =
+            crate::pattern::metis_nested_dissection(&m.pattern.entity_adjacency(), m.n_nodes())
+                .expect("metis");
+        let mut sorted = metis.clone();
+        sorted.sort_unstable();
+        assert!(
+            sorted.iter().enumerate().all(|(i, &v)| i == v),
+            "a permutation"
+        );
+        for ord in [Ordering::NestedDissection, Ordering::Amd, Ordering::Metis] {
             let mut f = Factorizer::with_ordering(&m, ord).expect("symbolic");
             assert!(f.factorize(&m, &h));
             let mut r = rhs.clone();
@@ -507,11 +532,13 @@ mod tests {
             sols.push(r);
         }
         let scale = sols[1].iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        let diff = sols[0]
-            .iter()
-            .zip(&sols[1])
-            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
-        assert!(diff <= 1e-8 * scale, "{diff} vs {scale}");
+        for other in [&sols[0], &sols[2]] {
+            let diff = other
+                .iter()
+                .zip(&sols[1])
+                .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+            assert!(diff <= 1e-8 * scale, "{diff} vs {scale}");
+        }
     }
 
     /// Running out of iterations is reported as a status, not a panic.
