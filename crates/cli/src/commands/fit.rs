@@ -20,7 +20,8 @@ use std::path::PathBuf;
 ///
 /// Input: a CSV (or whitespace/semicolon table) with an optional header; columns by name or
 /// 1-based index; depths must increase; forces ≥ 0; '#' starts a comment line. The model
-/// tables are computed once (a minute or two) and cached.
+/// tables are computed once and cached (0.25 s without --thickness, 1.7 s with it, for the
+/// paper's shell on this project's 2-core machine; longer when the fit wanders in τ).
 #[derive(Args, Debug)]
 pub struct FitArgs {
     /// The measured curve (CSV or whitespace table).
@@ -250,7 +251,7 @@ pub fn run(a: FitArgs) -> Result<()> {
         let fresh = !dir.is_dir();
         if fresh {
             eprintln!(
-                "fit: tabulating the model force curve once (a minute or two); cached in {}",
+                "fit: tabulating the model force curve once (seconds; more with --thickness); cached in {}",
                 dir.display()
             );
         }
