@@ -259,7 +259,15 @@ pub fn run(
             let d_try = match top {
                 Some(db) if db - d_done <= sc.onset_resolution * db => db,
                 Some(db) => 0.5 * (d_done + db),
-                None => (d_done + inc).min(d_goal),
+                None => {
+                    // snap to the target when only a rounding residue would be left
+                    let d = (d_done + inc).min(d_goal);
+                    if d_goal - d <= 1e-9 * (d_goal - target(k - 1)) {
+                        d_goal
+                    } else {
+                        d
+                    }
+                }
             };
             let mut xt = x.clone();
             if let (None, Some(tg)) = (&x_prev, &tangent) {
@@ -418,7 +426,11 @@ pub fn run(
                 }
                 x_prev = Some(std::mem::replace(&mut x, xt));
                 let used = d_try - d_done;
-                if used > 0.0 && bracket.is_none() && jump_top.is_none() {
+                // a sub-step of the rounding residue left below a step's target says nothing
+                // about the Newton count (a run fell into 2e-18 m increments after one)
+                let step_len = d_goal - target(k - 1);
+                let least = step_len / f64::powi(2.0, cfg.solver.max_halvings as i32);
+                if used > 1e-6 * step_len && bracket.is_none() && jump_top.is_none() {
                     let n = r.stats.iterations;
                     inc_hint = if n > ADAPT_SLOW {
                         0.5 * used
@@ -426,7 +438,8 @@ pub fn run(
                         2.0 * used
                     } else {
                         used
-                    };
+                    }
+                    .max(least);
                     inc = inc_hint;
                 }
                 d_done = d_try;
