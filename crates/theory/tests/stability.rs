@@ -57,7 +57,10 @@ fn dense_vs_bvp(tau: f64, m: f64, delta_guess: f64) {
     let (dense, _, _) = chebyshev::dense_neutral(&b, m, stability::DENSE_N, 1.01).expect("solves");
     let bvp = stability::neutral_bvp(&b, m, 1.02).expect("solves");
     let rel = (bvp.delta / dense - 1.0).abs();
-    eprintln!("tau {tau}, m {m}: bvp {:.10}, dense {dense:.10} (rel {rel:.2e})", bvp.delta);
+    eprintln!(
+        "tau {tau}, m {m}: bvp {:.10}, dense {dense:.10} (rel {rel:.2e})",
+        bvp.delta
+    );
     assert!(
         rel < 1e-4,
         "tau {tau}, m {m}: dense {dense}, bvp {} (rel {rel:.2e})",

@@ -204,8 +204,10 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
     });
     let (s0, sb) = prev.sol.interpolant.domain();
     let problem = base_problem(prev.tau, delta, s0, sb.exp());
+    // Newton's test on the residual scaled like τ² stalls at round-off above τ ~ 10³ at
+    // the tolerance of the adaptive solves: relax it in proportion to τ there.
     let opt = Options {
-        tol: super::continuation::BASE_TOL,
+        tol: super::continuation::BASE_TOL * (prev.tau / 1e3).max(1.0),
         fixed_mesh: true,
         method: prev.sol.method,
         ..Default::default()

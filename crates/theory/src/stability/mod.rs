@@ -186,7 +186,7 @@ pub fn base_state(tau: f64, delta: f64) -> Result<BaseState, TheoryError> {
     let mut t = t0;
     while t < tau {
         t = (t * 1.5).min(tau);
-        b = base::solve_from(&b, t, delta, 1e-9).ok_or_else(|| fail(t))?;
+        b = continue_in_tau(&b, t, delta).ok_or_else(|| fail(t))?;
     }
     Ok(b)
 }

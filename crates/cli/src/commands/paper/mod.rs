@@ -40,7 +40,8 @@ pub struct PaperArgs {
     #[arg(long, value_name = "FILE|DIR")]
     pub sim: Option<PathBuf>,
     /// Also draw our figure of the neutral curves Δ_n(m) of the linear stability with bending
-    /// at τ = 26.2, 52.5, 177, 378 (neutral.svg/png/csv; not in the paper; ~10 s more).
+    /// at τ = 26.2, 52.5, 177, 378 (neutral.svg/png/csv; not in the paper; a few CPU seconds
+    /// more, minutes on a loaded machine).
     #[arg(long)]
     pub stability: bool,
     #[command(flatten)]

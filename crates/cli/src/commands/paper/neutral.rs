@@ -49,7 +49,7 @@ pub fn figure(curves: &[NeutralCurve]) -> Figure {
         .flat_map(|c| c.1.iter().map(|p| p.0 as f64))
         .fold(2.0f64, f64::max);
     let mut fig = Figure::new(
-        "Neutral curves of the indented shell with bending (ours, not in the paper)",
+        "Neutral curves Δ_n(m) with bending (ours, not the paper's)",
         Axis::log10("wrinkle number m").range(2.0, mmax * 1.1),
         Axis::linear("Δ = δR/ℓ_p²").range(2.0, dmax.min(12.0)),
     );
