@@ -60,14 +60,24 @@
 //! which hold up to terms of relative size ρ⁻² times a quantity that has decayed like
 //! `e^{−√2 ρ}`: the result does not depend on ρ_∞ (a test doubles it).
 
-use crate::model::{check_depth, check_poisson, Model, ModelSolution};
+use crate::model::{check_depth, check_poisson, solver_options, Model};
 pub use crate::model::{Control, Profiles};
 use crate::onset::{hoop_stress_onset, Bracket, Onset};
 use crate::point_load_core as core;
-use crate::roots::golden_minimum;
 use crate::TheoryError;
-use shellindent_bvp::{solve, BvpProblem, Guess, Options, Solution, Stats};
+use shellindent_bvp::{solve, BvpProblem, Guess};
 use std::f64::consts::PI;
+
+mod guesses;
+mod solution;
+pub(crate) use solution::core_state;
+pub use solution::MembraneSolution;
+
+/// The discretization: the fourth-order method. The sixth-order one is twice as fast on
+/// the 200-depth sweep (0.30 → 0.15 s CPU at tol 1e-6) with F as accurate, but its
+/// interpolant puts the ends of the compressive annulus 4× further from the reference
+/// (3.7e-9 against 9.9e-10 at Δ = 4: tests/axisymmetric_membrane.rs).
+const METHOD: shellindent_bvp::Method = shellindent_bvp::Method::Lobatto4;
 
 /// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, ω, σ)` of
 /// [`crate::point_load_core`], the one
@@ -141,116 +151,6 @@ impl BvpProblem for MembraneProblem {
     }
 }
 
-/// A solved axisymmetric membrane shell.
-#[derive(Debug, Clone)]
-pub struct MembraneSolution {
-    /// Depth Δ and force F.
-    pub delta: f64,
-    pub force: f64,
-    /// Poisson's ratio ν of the model (it enters the radial displacement only).
-    pub nu: f64,
-    pub rho_inf: f64,
-    /// The collocation solution in `t = ρ^{2/3}`.
-    pub bvp: Solution,
-}
-
-/// `(Z, Z', Ψ, σ_rr, σ_θθ)` at `t > 0` of the point-load core from its unknowns.
-pub(crate) fn core_state(t: f64, y: &[f64], force: f64) -> [f64; 5] {
-    let mut f = [0.0; 3];
-    core::rhs(t, y, force, &mut f);
-    let [z, w, _] = core::physical(t, y, force);
-    [
-        z,
-        f[0] / (1.5 * t.sqrt()),
-        t.sqrt() * w,
-        w / t,
-        core::hoop_times_t(t, y, force) / t,
-    ]
-}
-
-impl Profiles {
-    /// Append a point of the point-load core at `t > 0`, `U_r = ρσ_θθ − νΨ − ρZ`.
-    pub(crate) fn push_core(&mut self, t: f64, y: &[f64], force: f64, nu: f64) {
-        let [z, slope, psi, srr, stt] = core_state(t, y, force);
-        let rho = t.powf(1.5);
-        self.push(rho, z, slope, psi, srr, stt, rho * stt - nu * psi - rho * z);
-    }
-}
-
-impl MembraneSolution {
-    /// `(Z, Z', Ψ, σ_rr, σ_θθ)` at ρ > 0 from the interpolant.
-    pub fn state(&self, rho: f64) -> [f64; 5] {
-        let t = rho.powf(2.0 / 3.0);
-        let y = self.bvp.eval(t);
-        core_state(t, &y, self.force)
-    }
-
-    /// Hoop stress σ_θθ at ρ > 0.
-    pub fn hoop(&self, rho: f64) -> f64 {
-        self.state(rho)[4]
-    }
-
-    /// The profiles on the mesh (the node at ρ = 0 left out: Z', σ_rr and σ_θθ are singular
-    /// under a point force), with the radial displacement for Poisson's ratio ν.
-    pub fn profiles_for(&self, nu: f64) -> Profiles {
-        let mut p = Profiles::default();
-        for (i, &t) in self.bvp.x.iter().enumerate().skip(1) {
-            p.push_core(t, &self.bvp.y[3 * i..3 * i + 3], self.force, nu);
-        }
-        p
-    }
-
-    /// The annulus `[ρ₁, ρ₂]` where σ_θθ < 0, or `None` below the onset.
-    pub fn compressive_zone(&self) -> Option<(f64, f64)> {
-        crate::onset::compressive_zone(|r| self.hoop(r), self.hoop_minimum(), self.rho_inf)
-    }
-
-    /// The minimum of the hoop stress over ρ > 0 and where it is: located on the mesh, then
-    /// refined by golden-section search on the interpolant.
-    pub fn hoop_minimum(&self) -> (f64, f64) {
-        let x = &self.bvp.x;
-        let n = 3;
-        let mut best = (f64::INFINITY, 1);
-        for (i, &xi) in x.iter().enumerate().skip(1) {
-            let y = &self.bvp.y[n * i..n * i + n];
-            let s = core::hoop_times_t(xi, y, self.force) / xi;
-            if s < best.0 {
-                best = (s, i);
-            }
-        }
-        let i = best.1;
-        let lo = x[i - 1].max(x[1] * 1e-3);
-        let hi = x[(i + 1).min(x.len() - 1)];
-        let h = |t: f64| core::hoop_times_t(t, &self.bvp.eval(t), self.force) / t;
-        let (tmin, smin) = golden_minimum(h, lo, hi);
-        (smin, tmin.powf(1.5))
-    }
-}
-
-/// A mesh cut or extended to end at `end`: nodes beyond are dropped, and past the old end
-/// nodes are added with the last spacing, growing by 10% each.
-pub(crate) fn extend_mesh(x: &[f64], end: f64) -> Vec<f64> {
-    let mut out: Vec<f64> = x
-        .iter()
-        .copied()
-        .take_while(|&t| t < end * (1.0 - 1e-12))
-        .collect();
-    let last = out.last().copied().unwrap_or(0.0);
-    let mut h = if x.len() >= 2 {
-        (x[x.len() - 1] - x[x.len() - 2]).max((end - last) * 1e-3)
-    } else {
-        end - last
-    };
-    let mut t = last;
-    while t + h < end - 0.5 * h {
-        t += h;
-        out.push(t);
-        h *= 1.1;
-    }
-    out.push(end);
-    out
-}
-
 /// The axisymmetric membrane model.
 #[derive(Debug, Clone, Copy)]
 pub struct MembraneShell {
@@ -274,37 +174,12 @@ impl Default for MembraneShell {
 }
 
 impl MembraneShell {
+    /// The truncation radius ρ_∞ at depth Δ.
     fn truncation(&self, delta: f64) -> f64 {
         self.rho_inf.unwrap_or(2.0 * delta.sqrt() + 24.0)
     }
 
-    /// A rough starting state at depth Δ: the linear membrane's decay and the Föppl core.
-    fn cold_guess(&self, delta: f64, rho_inf: f64) -> Guess {
-        let force = delta * (1.0 + 0.1 * delta);
-        let t_inf = rho_inf.powf(2.0 / 3.0);
-        let m = 60;
-        let x: Vec<f64> = (0..m)
-            .map(|i| t_inf * (i as f64 / (m - 1) as f64).powi(2))
-            .collect();
-        // W = a e^{−t²} + (t/2)(1 − e^{−t²}): the core value at the indenter, smooth in the
-        // variables of the core (W − a = O(t²)), and exactly the far field W = t/2 (Ψ = ρ/2)
-        // beyond; U = (2W + tW_t)/3 satisfies the W-equation exactly, which makes σ
-        // consistent (σ(0) = 0).
-        let a = core::core_coefficient(force);
-        Guess::from_fn(x, vec![force], |t| {
-            let rho = t.powf(1.5);
-            let z = -delta * (-(2f64).sqrt() * rho).exp();
-            if t == 0.0 {
-                return vec![z, -a, 0.0];
-            }
-            let e = (-t * t).exp();
-            let w = a * e + 0.5 * t * (1.0 - e);
-            let dw = -2.0 * a * t * e + 0.5 * (1.0 - e) + t * t * e;
-            let u = (2.0 * w + t * dw) / 3.0;
-            core::unknowns(t, z, w, u, force).to_vec()
-        })
-    }
-
+    /// Solve the collocation problem under `control` from `guess`.
     fn solve_with(
         &self,
         control: Control,
@@ -312,7 +187,7 @@ impl MembraneShell {
         guess: Guess,
     ) -> Result<MembraneSolution, TheoryError> {
         let problem = MembraneProblem { control, rho_inf };
-        let sol = solve(&problem, guess, &Options::with_tol(self.tol))?;
+        let sol = solve(&problem, guess, &solver_options(self.tol, METHOD))?;
         let (force, delta) = problem.force_depth(&sol.p);
         if !sol.converged() {
             let at = match control {
@@ -330,69 +205,6 @@ impl MembraneShell {
         })
     }
 
-    /// A previous solution as the guess on a new truncation radius: its mesh is kept where it
-    /// fits and extended (or cut) at the far end, where the state is the flat far field.
-    /// Deflection and force are scaled by the ratio of the depths, a first-order predictor.
-    fn warm_guess(&self, prev: &MembraneSolution, control: Control, rho_inf: f64) -> Guess {
-        let t_inf = rho_inf.powf(2.0 / 3.0);
-        let ratio = match control {
-            Control::Depth(d) => d / prev.delta,
-            Control::Force(f) => f / prev.force,
-        };
-        let p = match control {
-            Control::Depth(_) => vec![prev.force * ratio],
-            Control::Force(_) => vec![prev.delta * ratio],
-        };
-        let x_prev = prev.bvp.coarsened_mesh(self.tol);
-        Guess {
-            x: extend_mesh(&x_prev, t_inf),
-            y: vec![],
-            p,
-        }
-        .filled(|t| {
-            // The variables (Z, ω, σ) carry the core coefficient a(F) implicitly: they keep.
-            let mut y = prev.bvp.eval(t.min(prev.bvp.x[prev.bvp.x.len() - 1]));
-            y[0] *= ratio;
-            y
-        })
-    }
-
-    /// The secant predictor at depth Δ from the last two solutions of a sweep: the state
-    /// and F extrapolated linearly in Δ through `prev` and `older`, on the mesh of `prev`
-    /// (coarsened where its residual allows, extended to the new truncation radius).
-    /// `None` when the step is more than twice the last one (the extrapolation would not
-    /// be better than [`Self::warm_guess`]).
-    fn secant_guess(
-        &self,
-        prev: &MembraneSolution,
-        older: &MembraneSolution,
-        delta: f64,
-        rho_inf: f64,
-    ) -> Option<Guess> {
-        let r = (delta - prev.delta) / (prev.delta - older.delta);
-        if !(r.is_finite() && r.abs() <= 2.0) {
-            return None;
-        }
-        let t_inf = rho_inf.powf(2.0 / 3.0);
-        let (end_p, end_o) = (
-            prev.bvp.x[prev.bvp.x.len() - 1],
-            older.bvp.x[older.bvp.x.len() - 1],
-        );
-        let x_prev = prev.bvp.coarsened_mesh(self.tol);
-        Some(
-            Guess {
-                x: extend_mesh(&x_prev, t_inf),
-                y: vec![],
-                p: vec![prev.force + r * (prev.force - older.force)],
-            }
-            .filled(|t| {
-                let a = prev.bvp.eval(t.min(end_p));
-                let b = older.bvp.eval(t.min(end_o));
-                a.iter().zip(&b).map(|(a, b)| a + r * (a - b)).collect()
-            }),
-        )
-    }
-
     /// Δ_c, ρ_c and F_c, with Δ found to `xtol` (default use: 1e-9) by Brent's method on
     /// `[2.2, 2.9]` (the paper's 2.52 lies inside).
     pub fn onset(&self, xtol: f64) -> Result<Onset<MembraneSolution>, TheoryError> {
@@ -405,77 +217,6 @@ impl MembraneShell {
             },
             xtol,
         )
-    }
-
-    /// Continuation in depth from `prev` to Δ in steps of at most a factor 1.5, each from
-    /// the secant predictor through the last two states where there are two, else (or if
-    /// Newton fails from it) from [`Self::warm_guess`].
-    fn march_depth(
-        &self,
-        prev: &MembraneSolution,
-        older: Option<&MembraneSolution>,
-        delta: f64,
-    ) -> Result<MembraneSolution, TheoryError> {
-        crate::continuation::march_secant(
-            prev.clone(),
-            older.cloned(),
-            delta,
-            1.5,
-            |s| s.delta,
-            |s, o, d| {
-                let c = Control::Depth(d);
-                let r = self.truncation(d);
-                if let Some(g) = o.and_then(|o| self.secant_guess(s, o, d, r)) {
-                    if let Ok(sol) = self.solve_with(c, r, g) {
-                        return Ok(sol);
-                    }
-                }
-                self.solve_with(c, r, self.warm_guess(s, c, r))
-            },
-        )
-    }
-
-    fn solve_control(
-        &self,
-        control: Control,
-        delta_est: f64,
-        previous: Option<&MembraneSolution>,
-    ) -> Result<MembraneSolution, TheoryError> {
-        let rho_inf = self.truncation(delta_est);
-        if let Some(prev) = previous {
-            let g = self.warm_guess(prev, control, rho_inf);
-            if let Ok(s) = self.solve_with(control, rho_inf, g) {
-                return Ok(s);
-            }
-        }
-        // Continuation in depth from Δ = 0.5.
-        let start = 0.5f64.min(delta_est);
-        let first = self.solve_with(
-            Control::Depth(start),
-            self.truncation(start),
-            self.cold_guess(start, self.truncation(start)),
-        )?;
-        let reach = match control {
-            Control::Depth(d) => d,
-            Control::Force(_) => delta_est,
-        };
-        let near = crate::continuation::march(
-            first,
-            reach,
-            1.5,
-            |s| s.delta,
-            |s, d| {
-                let c = Control::Depth(d);
-                let r = self.truncation(d);
-                self.solve_with(c, r, self.warm_guess(s, c, r))
-            },
-        )?;
-        match control {
-            Control::Depth(_) => Ok(near),
-            Control::Force(_) => {
-                self.solve_with(control, rho_inf, self.warm_guess(&near, control, rho_inf))
-            }
-        }
     }
 }
 
@@ -502,7 +243,7 @@ impl Model for MembraneShell {
         control.check()?;
         check_poisson(self.nu)?;
         if let Control::Depth(d) = control {
-            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
+            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
         }
         let delta_est = match control {
             Control::Depth(d) => d,
@@ -523,31 +264,10 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let control = Control::Depth(delta);
         control.check()?;
-        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 300]")?;
+        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
         check_poisson(self.nu)?;
         self.march_depth(prev, older, delta)
             .or_else(|_| self.solve(control, Some(prev)))
-    }
-}
-
-impl ModelSolution for MembraneSolution {
-    fn depth(&self) -> f64 {
-        self.delta
-    }
-    fn force(&self) -> f64 {
-        self.force
-    }
-    fn profiles(&self) -> Profiles {
-        self.profiles_for(self.nu)
-    }
-    fn hoop_minimum(&self) -> (f64, f64) {
-        MembraneSolution::hoop_minimum(self)
-    }
-    fn hoop_zone(&self) -> Option<(f64, f64)> {
-        self.compressive_zone()
-    }
-    fn stats(&self) -> &Stats {
-        &self.bvp.stats
     }
 }
 
