@@ -183,8 +183,10 @@ class Stability:
     :func:`onset`, below Δ_c: a wrinkle needs compression to pay for its bending)."""
     neutral: Union[Tuple[np.ndarray, np.ndarray], Tuple[Tuple[np.ndarray, np.ndarray], ...]]
     """The neutral points computed on the way, ``(m, delta_n)`` arrays sorted by m."""
-    dense_solves: Union[int, np.ndarray]
-    """Dense (Chebyshev) eigenvalue solves used."""
+    eigen_solves: Union[int, np.ndarray]
+    """Eigenvalue solves of the banded collocation of the mode equations used."""
+    base_solves: Union[int, np.ndarray]
+    """Axisymmetric base-state solves used."""
 
 
 @dataclass(frozen=True)
@@ -633,14 +635,15 @@ def stability(tau) -> Stability:
     hoop-stress onset of the same state.
 
     ``tau``: τ = pR²/(Et·B)^{1/2} in (4, 1e6] (the paper's shell: 52.5), a number or a 1-D
-    array (solved in increasing τ, each from the previous one). Takes seconds to tens of
-    seconds per τ.
+    array (solved in increasing τ, each from the previous one). Takes about 0.5 s of CPU
+    per τ up to τ ≈ 400 and ≈ 10 s at τ = 1e3 (measured on a 2-core machine).
     """
     t, scalar = _depths(tau, "tau")
     raw = _native.stability(t)
     neutral = tuple(zip(raw["neutral_m"], raw["neutral_delta"]))
     m_c = np.asarray(raw["m_c"], dtype=np.int64)
-    solves = np.asarray(raw["dense_solves"], dtype=np.int64)
+    eigen = np.asarray(raw["eigen_solves"], dtype=np.int64)
+    base = np.asarray(raw["base_solves"], dtype=np.int64)
     return Stability(
         tau=_one(raw["tau"], scalar),
         delta_c=_one(raw["delta_c"], scalar),
@@ -649,7 +652,8 @@ def stability(tau) -> Stability:
         delta_c_continuous=_one(raw["delta_c_continuous"], scalar),
         hoop_onset=_one(raw["hoop_onset"], scalar),
         neutral=neutral[0] if scalar else neutral,
-        dense_solves=int(solves[0]) if scalar else solves,
+        eigen_solves=int(eigen[0]) if scalar else eigen,
+        base_solves=int(base[0]) if scalar else base,
     )
 
 

@@ -105,7 +105,7 @@ def curve(
 ) -> Columns: ...
 def stability(tau: npt.NDArray[np.float64]) -> Columns:
     """The linear-stability onset at each τ in (4, 1e6]: tau, delta_c, m_c, m_c_continuous,
-    delta_c_continuous, hoop_onset, dense_solves, neutral_m and neutral_delta (one array per
+    delta_c_continuous, hoop_onset, eigen_solves, base_solves, neutral_m and neutral_delta (one array per
     τ)."""
 def fit(
     depth: npt.NDArray[np.float64],

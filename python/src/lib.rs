@@ -388,8 +388,12 @@ fn stability<'py>(
     )?;
     d.set_item("hoop_onset", column(py, &pts, |p| p.hoop_onset))?;
     d.set_item(
-        "dense_solves",
-        pts.iter().map(|p| p.dense_solves).collect::<Vec<_>>(),
+        "eigen_solves",
+        pts.iter().map(|p| p.eigen_solves).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "base_solves",
+        pts.iter().map(|p| p.base_solves).collect::<Vec<_>>(),
     )?;
     let ms = PyList::empty(py);
     let ds = PyList::empty(py);

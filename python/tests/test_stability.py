@@ -21,7 +21,7 @@ def onset():
 def test_the_same_as_the_program(onset, program):
     prog = program("stability", "--tau", TAU)
     for key in ["tau", "delta_c", "m_c", "m_c_continuous", "delta_c_continuous", "hoop_onset",
-                "dense_solves"]:
+                "eigen_solves", "base_solves"]:
         assert getattr(onset, key) == prog[key], key
     assert isinstance(onset.m_c, int) and isinstance(onset.delta_c, float)
 

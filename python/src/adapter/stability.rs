@@ -21,7 +21,9 @@ pub struct Stability {
     pub hoop_onset: f64,
     /// The neutral points (m, Δ_n(m)) computed on the way, sorted by m.
     pub neutral: Vec<(f64, f64)>,
-    pub dense_solves: usize,
+    /// Banded eigenvalue solves and base-state solves used.
+    pub eigen_solves: usize,
+    pub base_solves: usize,
 }
 
 impl From<&StabilityOnset> for Stability {
@@ -34,7 +36,8 @@ impl From<&StabilityOnset> for Stability {
             delta_c_continuous: o.delta_c_continuous,
             hoop_onset: o.hoop_onset,
             neutral: o.neutral.clone(),
-            dense_solves: o.dense_solves,
+            eigen_solves: o.eigen_solves,
+            base_solves: o.base_solves,
         }
     }
 }

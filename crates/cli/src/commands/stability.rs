@@ -69,7 +69,6 @@ fn onset_record(o: &StabilityOnset) -> Map<String, Value> {
         ("delta_c_continuous", num(o.delta_c_continuous)),
         ("hoop_onset", num(o.hoop_onset)),
         ("eigen_solves", Value::from(o.eigen_solves)),
-        ("dense_solves", Value::from(o.dense_solves)),
         ("base_solves", Value::from(o.base_solves)),
     ])
 }

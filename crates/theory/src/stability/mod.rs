@@ -131,9 +131,6 @@ pub struct StabilityOnset {
     pub neutral: Vec<(f64, f64)>,
     /// Banded eigenvalue solves used ([`banded`]).
     pub eigen_solves: usize,
-    /// Dense (Chebyshev) eigenvalue solves used: 0 since the production path became the
-    /// banded method (kept for the Python adapter, which reads it; see `eigen_solves`).
-    pub dense_solves: usize,
     /// Base-state solves on the shared meshes (the adaptive ones not counted).
     pub base_solves: usize,
     /// The base state at Δ_c.
@@ -340,7 +337,6 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
         hoop_onset: hoop,
         neutral: vec![(lo, dlo), (mc, dcc), (hi, dhi)],
         eigen_solves: chain.eigen_solves,
-        dense_solves: 0,
         base_solves: chain.base_solves + hoop_solves,
         base,
         hoop_base,
