@@ -132,9 +132,9 @@ def main():
                 err_ours = max(err_ours, rel(o["force"], f), rel(o["l_inner"], li),
                                rel(o["l_outer"], lo_))
             for d, (f, _, li, lo_) in peer.REF_TF.items():
-                prev = peer.tf_solve_depth(float(d), prev)
-                err_theirs = max(err_theirs, rel(prev.force, f), rel(prev.l_inner, li),
-                                 rel(prev.l_outer, lo_))
+                s, prev = peer.tf_depth_at_tol(float(d), prev)
+                err_theirs = max(err_theirs, rel(s.force, f), rel(s.l_inner, li),
+                                 rel(s.l_outer, lo_))
         wo = statistics.median(w for w, _ in ours)
         wt = statistics.median(w for w, _ in theirs)
         co = statistics.median(c for _, c in ours)

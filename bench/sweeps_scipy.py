@@ -513,14 +513,19 @@ def with_tol(tol, fn, *args):
         TOL = saved
 
 
+def tf_depth_at_tol(delta, previous_coarse):
+    """(the solution at `delta` at TOL, its coarse solution to continue from)."""
+    march_tol = max(TOL, TF_MARCH_TOL)
+    coarse = with_tol(march_tol, tf_solve_depth, delta, previous_coarse)
+    return (coarse if march_tol == TOL else tf_refine(coarse)), coarse
+
+
 def tf_sweep(deltas):
     out, last = [], None
-    march_tol = max(TOL, TF_MARCH_TOL)
     for d in deltas:
         try:
-            coarse = with_tol(march_tol, tf_solve_depth, d, last)
-            last = coarse
-            out.append(coarse if march_tol == TOL else tf_refine(coarse))
+            s, last = tf_depth_at_tol(d, last)
+            out.append(s)
         except Failed:
             out.append(None)
     return out
@@ -594,11 +599,8 @@ def reference():
         print(json.dumps({"model": "axisym", "delta": d, "F": s.force, "F_ref": f,
                           "rel_F": s.force / f - 1.0}))
     prev = None
-    march_tol = max(TOL, TF_MARCH_TOL)
     for d, (f, c, li, lo) in REF_TF.items():
-        coarse = with_tol(march_tol, tf_solve_depth, float(d), prev)
-        prev = coarse
-        s = coarse if march_tol == TOL else tf_refine(coarse)
+        s, prev = tf_depth_at_tol(float(d), prev)
         print(json.dumps({"model": "tension_field", "delta": d, "F": s.force, "C": s.c,
                           "L_I": s.l_inner, "L_O": s.l_outer,
                           "rel_F": s.force / f - 1.0, "rel_C": s.c / c - 1.0,
