@@ -73,11 +73,12 @@ mod solution;
 pub(crate) use solution::core_state;
 pub use solution::MembraneSolution;
 
-/// The discretization: the fourth-order method. The sixth-order one is twice as fast on
-/// the 200-depth sweep (0.30 → 0.15 s CPU at tol 1e-6) with F as accurate, but its
-/// interpolant puts the ends of the compressive annulus 4× further from the reference
-/// (3.7e-9 against 9.9e-10 at Δ = 4: tests/axisymmetric_membrane.rs).
-const METHOD: shellindent_bvp::Method = shellindent_bvp::Method::Lobatto4;
+/// The discretization: the sixth-order method, twice as fast on the 200-depth sweep as the
+/// fourth-order one (0.30 → 0.15 s CPU at tol 1e-6, 1.41 → 0.39 s at 1e-8) with F at least as
+/// close to the references (B) (≤ 1.4e-10 at tol 1e-6); its interpolant puts the ends of the
+/// compressive annulus at 3.7e-9 of the reference at Δ = 4 (1.5e-9 with the fourth-order
+/// method): tests/axisymmetric_membrane.rs.
+const METHOD: shellindent_bvp::Method = shellindent_bvp::Method::Mirk6;
 
 /// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, ω, σ)` of
 /// [`crate::point_load_core`], the one
