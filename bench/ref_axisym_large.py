@@ -12,6 +12,10 @@ mesh variable serves the whole continuation. Continuation in Δ from 0.5 at tol 
 steps of at most a factor 1.15 (halved in ln after a failure), then each target depth solved
 again at --tol from its coarse solution. One JSON line per target: Δ, F, F/Δ, nodes,
 and the same solve at 10 × tol (the change is printed as `dF_tol`).
+
+The committed bench/ref_axisym_large.jsonl holds Δ = 100, 300, 1000 (about 25 min of one
+core under load; the run was stopped on its way to Δ = 3000). F at 10 × tol changes by
+≤ 6e-12 relative.
 """
 import argparse
 import json
