@@ -7,8 +7,8 @@
 //! Progress goes to an observer callback; the state after each converged step can be saved
 //! as a small [`Checkpoint`] (JSON) and a run resumed from it.
 //!
-//! * [`setup`]: mesh, model, boundary conditions, imperfection and initial guess;
-//! * [`continuation`]: the inflation and the load steps, with onset detection and branch
+//! * `setup`: mesh, model, boundary conditions, imperfection and initial guess;
+//! * `continuation`: the inflation and the load steps, with onset detection and branch
 //!   switching.
 
 mod continuation;
@@ -64,24 +64,32 @@ pub struct StepResult {
 impl StepResult {
     /// Whether this state left the axisymmetric branch, judged against the previous state
     /// of the branch: reached by branch switching, or an azimuthal envelope above 10⁻³ of
-    /// the thickness that grew more than 5 times faster than the depth (the asymmetry that
-    /// the ring mesh imprints on an axisymmetric state grows in proportion to the depth).
+    /// the thickness that grew by more than twice and more than 5 times faster than the
+    /// depth in the logarithmic sense (`ln(A/A_prev) > 5 ln(δ/δ_prev)`). The asymmetry
+    /// that the ring mesh imprints on an axisymmetric state grows like the depth (measured
+    /// on a 3.5 mm ring mesh of the paper's shell: `d ln A/d ln δ ≈ 2` just below the onset),
+    /// a wrinkle grows from it by a factor 3.5 over 1.8 % of the depth (rate 70); a rate
+    /// criterion holds for the small steps of the bisection of the onset, a ratio of
+    /// amplitudes alone would not.
     ///
     /// Also when the dominant number of the deflection jumped to the number of the previous
     /// state's lowest mode while the envelope grew more than twice as fast as the depth (the
     /// mesh's imprint has its own m; measured on a 5 mm ring mesh of the paper's shell: the
     /// imprint is m = 5 at 3e-5 m, the first wrinkled state m = 10 at 1.5e-4 m).
     pub fn left_branch(&self, prev: &StepResult, thickness: f64) -> bool {
-        let noise = prev.wrinkle_amplitude * self.depth / prev.depth.max(f64::MIN_POSITIVE);
+        let ratio = self.depth / prev.depth.max(f64::MIN_POSITIVE);
+        let noise = prev.wrinkle_amplitude * ratio;
         let critical = prev.stability.as_ref().and_then(|s| s.mode_m);
         let jumped = self.wrinkle_m.is_some()
             && self.wrinkle_m != prev.wrinkle_m
             && self.wrinkle_m == critical
             && self.wrinkle_amplitude > 2.0 * noise;
+        let growth = self.wrinkle_amplitude / prev.wrinkle_amplitude.max(f64::MIN_POSITIVE);
+        let fast = growth > 2.0 && growth.ln() > 5.0 * ratio.ln().max(0.0);
         self.switched
             || (self.wrinkle_m.is_some()
                 && self.wrinkle_amplitude > 1e-3 * thickness
-                && (self.wrinkle_amplitude > 5.0 * noise || jumped))
+                && (fast || jumped))
     }
 }
 
@@ -190,4 +198,53 @@ pub struct RunResult {
     pub checkpoint: Checkpoint,
     /// the onset of wrinkling, if the path crossed it
     pub onset: Option<Onset>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::NewtonStatus;
+
+    fn state(depth: f64, m: usize, amplitude: f64) -> StepResult {
+        StepResult {
+            step: 1,
+            depth,
+            force: 0.0,
+            membrane_energy: 0.0,
+            bending_energy: 0.0,
+            volume: 0.0,
+            stats: NewtonStats {
+                status: NewtonStatus::Converged,
+                iterations: 3,
+                residual: 1e-10,
+                shifts: 0,
+                factorizations: 3,
+                stable: true,
+            },
+            solves: 1,
+            stability: None,
+            wrinkle_m: Some(m),
+            wrinkle_amplitude: amplitude,
+            switched: false,
+            measures: None,
+        }
+    }
+
+    /// The measured states of the paper's shell on the 3.5 mm ring mesh (0.2 rad cap): the
+    /// mesh's imprint growing over a load step is not a wrinkle, the jump in a small step of
+    /// the onset bisection is; an imprint growing like the depth in a small step is not.
+    #[test]
+    fn left_branch_by_growth_rate() {
+        let t = 3e-4;
+        let d = |delta: f64| delta * 4.7619e-3;
+        // Δ 2.9988 → 3.4986: envelope 2.17e-5 → 3.02e-5 m (ln-rate 2.1): on the branch
+        assert!(!state(d(3.4986), 10, 3.02e-5).left_branch(&state(d(2.9988), 10, 2.17e-5), t));
+        // Δ 3.4986 → 3.5298: 3.02e-5 → 7.5e-5 m (ln-rate 100): left
+        assert!(state(d(3.5298), 10, 7.5e-5).left_branch(&state(d(3.4986), 10, 3.02e-5), t));
+        // the same small step with the envelope growing like the depth: on the branch
+        let a = 3.02e-5 * 3.5298 / 3.4986;
+        assert!(!state(d(3.5298), 10, a).left_branch(&state(d(3.4986), 10, 3.02e-5), t));
+        // below 1e-3 t nothing counts
+        assert!(!state(d(3.5298), 10, 2e-7).left_branch(&state(d(3.4986), 10, 1e-8), t));
+    }
 }
