@@ -351,6 +351,21 @@ fn stencil_start(v: f64) -> i64 {
     (v / TAU_H).floor() as i64 - 1
 }
 
+/// The folder the program and the Python package cache the tables in when none is given:
+/// `$SHELLINDENT_CACHE`, else `$XDG_CACHE_HOME/shellindent`, else `~/.cache/shellindent`
+/// (each with `fit/` appended); None when none of them is set.
+pub fn default_cache_dir() -> Option<PathBuf> {
+    let env = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    env("SHELLINDENT_CACHE")
+        .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("shellindent")))
+        .or_else(|| env("HOME").map(|d| d.join(".cache").join("shellindent")))
+        .map(|d| d.join("fit"))
+}
+
 /// A table from `dir/NAME.json` if it is there and was built by this version, else built and
 /// written there (atomically, [`shellindent_files::write_atomic`]).
 fn cached(

@@ -65,19 +65,6 @@ fn positive(name: &str, v: f64) -> Result<f64, Failure> {
     }
 }
 
-/// The program's default cache folder (`shellindent fit --help`).
-fn default_cache() -> Option<PathBuf> {
-    let env = |k: &str| {
-        std::env::var_os(k)
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-    };
-    env("SHELLINDENT_CACHE")
-        .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("shellindent")))
-        .or_else(|| env("HOME").map(|d| d.join(".cache").join("shellindent")))
-        .map(|d| d.join("fit"))
-}
-
 /// A failure of the crate: bad input and curves that cannot fix the unknowns are
 /// `BadInput`, as is a τ outside the tables of the model with bending (the crate reports it
 /// as a theory failure beginning `τ = `); the rest did not converge.
@@ -112,7 +99,7 @@ fn theory_failure(e: shellindent_fit::shell_theory::TheoryFailure) -> Failure {
 /// `interpolation_error` then covers every table built so far).
 fn model(join: Join, onset_delta: Option<f64>, cache: &Cache) -> Result<Arc<ForceModel>, Failure> {
     let dir = match cache {
-        Cache::Default => default_cache(),
+        Cache::Default => shellindent_fit::force_model::default_cache_dir(),
         Cache::Dir(d) => Some(d.clone()),
         Cache::Memory => None,
     };

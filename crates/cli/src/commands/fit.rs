@@ -114,18 +114,6 @@ pub struct FitArgs {
     pub json: bool,
 }
 
-fn default_cache() -> Option<PathBuf> {
-    let env = |k: &str| {
-        std::env::var_os(k)
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-    };
-    env("SHELLINDENT_CACHE")
-        .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("shellindent")))
-        .or_else(|| env("HOME").map(|d| d.join(".cache").join("shellindent")))
-        .map(|d| d.join("fit"))
-}
-
 fn positive(name: &str, v: f64) -> Result<f64> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
@@ -240,7 +228,9 @@ pub fn run(a: FitArgs) -> Result<()> {
     let cache = if a.no_cache {
         None
     } else {
-        a.cache_dir.clone().or_else(default_cache)
+        a.cache_dir
+            .clone()
+            .or_else(shellindent_fit::force_model::default_cache_dir)
     };
     let join = if a.join == "switch" {
         Join::Switch

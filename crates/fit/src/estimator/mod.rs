@@ -187,23 +187,8 @@ pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitE
     let n = curve.depth.len();
     let free = [setup.fit_pressure, setup.fit_stretching, setup.fit_offset];
     let kf = free.iter().filter(|&&f| f).count();
-    if kf == 0 {
-        return Err(FitError::Input(
-            "nothing to fit: --fit names no unknown".into(),
-        ));
-    }
-    if n <= kf {
-        return Err(FitError::Input(format!(
-            "{n} points cannot determine {kf} unknowns: at least {} points are needed",
-            kf + 1
-        )));
-    }
+    // check_input: kf ≥ 1, n > kf and some force > 0.
     let fmax = curve.force.iter().fold(0.0f64, |m, v| m.max(*v));
-    if fmax <= 0.0 {
-        return Err(FitError::Input(
-            "every force is zero: nothing to fit".into(),
-        ));
-    }
     let sigma = curve.sigma.clone().unwrap_or_else(|| vec![fmax; n]);
     let scale_offset = curve.depth[n - 1].abs().max(1e-300);
     let x0s = start(curve, setup, model)?;
