@@ -150,19 +150,8 @@ pub fn run(
             &reference,
         );
         steps.push(r);
-        let ck = Checkpoint {
-            config: cfg.clone(),
-            steps: steps.clone(),
-            z_inflated: x[pole_z],
-            x: x.clone(),
-            x_prev: None,
-            onset: None,
-        };
-        observer(Progress::Step {
-            result: &steps[steps.len() - 1],
-            model: &model,
-            checkpoint: &ck,
-        });
+        let ck = checkpoint(cfg, &steps, x[pole_z], &x, &None, &None);
+        report_step(observer, &model, &ck);
         z0 = x[pole_z];
         model.fixed[pole_z] = point;
     }
@@ -239,19 +228,8 @@ pub fn run(
                             continue;
                         }
                         recorded = true;
-                        let ck = Checkpoint {
-                            config: cfg.clone(),
-                            steps: steps.clone(),
-                            z_inflated: z0,
-                            x: x.clone(),
-                            x_prev: x_prev.clone(),
-                            onset: onset_found.clone(),
-                        };
-                        observer(Progress::Step {
-                            result: &steps[steps.len() - 1],
-                            model: &model,
-                            checkpoint: &ck,
-                        });
+                        let ck = checkpoint(cfg, &steps, z0, &x, &x_prev, &onset_found);
+                        report_step(observer, &model, &ck);
                         continue;
                     }
                 }
@@ -457,19 +435,8 @@ pub fn run(
                     continue;
                 }
                 recorded = true;
-                let ck = Checkpoint {
-                    config: cfg.clone(),
-                    steps: steps.clone(),
-                    z_inflated: z0,
-                    x: x.clone(),
-                    x_prev: x_prev.clone(),
-                    onset: onset_found.clone(),
-                };
-                observer(Progress::Step {
-                    result: &steps[steps.len() - 1],
-                    model: &model,
-                    checkpoint: &ck,
-                });
+                let ck = checkpoint(cfg, &steps, z0, &x, &x_prev, &onset_found);
+                report_step(observer, &model, &ck);
             } else {
                 halvings += 1;
                 inc *= 0.5;
@@ -484,14 +451,7 @@ pub fn run(
             }
         }
     }
-    let checkpoint = Checkpoint {
-        config: cfg.clone(),
-        steps: steps.clone(),
-        z_inflated: z0,
-        x: x.clone(),
-        x_prev,
-        onset: onset_found.clone(),
-    };
+    let checkpoint = checkpoint(cfg, &steps, z0, &x, &x_prev, &onset_found);
     Ok(RunResult {
         steps,
         model,
@@ -499,6 +459,34 @@ pub fn run(
         checkpoint,
         onset: onset_found,
     })
+}
+
+/// The run so far, as a checkpoint to resume from.
+fn checkpoint(
+    cfg: &SimConfig,
+    steps: &[StepResult],
+    z_inflated: f64,
+    x: &[f64],
+    x_prev: &Option<Vec<f64>>,
+    onset: &Option<Onset>,
+) -> Checkpoint {
+    Checkpoint {
+        config: cfg.clone(),
+        steps: steps.to_vec(),
+        z_inflated,
+        x: x.to_vec(),
+        x_prev: x_prev.clone(),
+        onset: onset.clone(),
+    }
+}
+
+/// Hand the last recorded step of `ck` to the observer, with the checkpoint.
+fn report_step(observer: &mut dyn FnMut(Progress<'_>), model: &ShellModel, ck: &Checkpoint) {
+    observer(Progress::Step {
+        result: &ck.steps[ck.steps.len() - 1],
+        model,
+        checkpoint: ck,
+    });
 }
 
 /// The onset from the stable steps before the first wrinkled state `r` (see
