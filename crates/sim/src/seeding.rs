@@ -148,17 +148,22 @@ mod tests {
     use crate::spectrum::{dominant_m, ring_spectra};
     use crate::stability::normal_displacement;
 
-    /// Making a seeded axisymmetric state axisymmetric removes the seed, and leaves an
-    /// axisymmetric displacement (a uniform radial expansion and lift) as it is.
-    #[test]
-    fn axisymmetrize_removes_the_seed_only() {
+    /// A unit sphere's cap of half-angle 0.3 rad, uniform 0.01 mesh, t = 1e-3, E = 1.
+    fn unit_cap() -> ShellModel {
         let mesh = Mesh::cap(1.0, 0.3, &Sizing::uniform(0.01), 0);
         let mat = Material {
             young: 1.0,
             poisson: 0.3,
             thickness: 1e-3,
         };
-        let model = ShellModel::new(mesh, mat, 0.0);
+        ShellModel::new(mesh, mat, 0.0)
+    }
+
+    /// Making a seeded axisymmetric state axisymmetric removes the seed, and leaves an
+    /// axisymmetric displacement (a uniform radial expansion and lift) as it is.
+    #[test]
+    fn axisymmetrize_removes_the_seed_only() {
+        let model = unit_cap();
         let mut x = model.x_ref.clone();
         for i in 0..model.n_nodes() {
             for c in 0..3 {
@@ -185,13 +190,7 @@ mod tests {
     /// annulus, and vanishes outside it.
     #[test]
     fn seed_has_its_number_and_support() {
-        let mesh = Mesh::cap(1.0, 0.3, &Sizing::uniform(0.01), 0);
-        let mat = Material {
-            young: 1.0,
-            poisson: 0.3,
-            thickness: 1e-3,
-        };
-        let model = ShellModel::new(mesh, mat, 0.0);
+        let model = unit_cap();
         let x = model.x_ref.clone();
         for m in [7usize, 12] {
             let y = seed(&model, &x, m, 1e-4, (0.05, 0.2));
