@@ -19,21 +19,25 @@ def membrane():
 
 
 def test_membrane_force_against_scipy(membrane):
-    # Measured: ≤ 1.0e-9 relative (library tolerance 1e-6 on the collocation residual).
+    # Measured (sixth-order method since issue 11, one continuation 1 → 2 → 4 at the default
+    # tol 1e-6): 1.3e-10 (Δ = 1), 1.5e-10 (2), 3.9e-9 (4: the mesh comes from Δ = 2, below the
+    # onset, where the compressive dip does not exist yet; a cold solve at 4 gives 1.3e-9).
+    # Bound 3× the worst; the stated accuracy of F is tol/100 = 1e-8.
     assert list(membrane.delta) == [4.0, 1.0, 2.0]
     for d, f in zip(membrane.delta, membrane.force):
-        assert f == pytest.approx(REF["F"][str(int(d))], rel=3e-9)
+        assert f == pytest.approx(REF["F"][str(int(d))], rel=1.2e-8)
     assert membrane.stiffness == pytest.approx(membrane.force / membrane.delta, rel=1e-15)
 
 
 def test_membrane_compressive_zone_against_scipy(membrane):
     zone = membrane.compressive_zone
     assert zone.shape == (3, 2)
-    # Measured: 3.1e-9 (zone ends), 1.1e-8 (min σ_θθ), 1.2e-8 (its position: a flat minimum,
-    # located to about the square root of the error in σ_θθ).
-    assert zone[0] == pytest.approx(REF["annulus_4"], rel=1e-8)
-    assert membrane.hoop_min[0] == pytest.approx(REF["min_sigma_tt_4"][1], rel=3e-8)
-    assert membrane.rho_hoop_min[0] == pytest.approx(REF["min_sigma_tt_4"][0], rel=4e-8)
+    # Measured at Δ = 4 on the continuation's mesh (see above): 1.8e-8 (zone ends), 2.8e-7
+    # (min σ_θθ; 4.5e-9 from a cold solve, 7e-12 at --tol 1e-7), 5.8e-8 (its position);
+    # bounds 3× those, below the tolerance 1e-6 the solver is asked for.
+    assert zone[0] == pytest.approx(REF["annulus_4"], rel=5.4e-8)
+    assert membrane.hoop_min[0] == pytest.approx(REF["min_sigma_tt_4"][1], rel=8.3e-7)
+    assert membrane.rho_hoop_min[0] == pytest.approx(REF["min_sigma_tt_4"][0], rel=1.7e-7)
     # Below the onset Δ_c ≈ 2.52 the hoop stress stays tensile: no zone (NaN rows).
     assert np.isnan(zone[1:]).all()
     assert (membrane.hoop_min[1:] > 0).all()
