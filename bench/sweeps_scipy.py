@@ -1,4 +1,7 @@
 #!/usr/bin/env python3
+# Over 600 lines on purpose: the scipy peer of the benchmark is one self-contained script
+# (both models, their onsets and starts, as a user would write them) so that it can be read
+# and run alone, beside the program it is compared with.
 """scipy.integrate.solve_bvp peers of the two model sweeps of
 `crates/theory/examples/sweeps.rs`, on the SAME formulation as shellindent-theory.
 

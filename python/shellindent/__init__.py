@@ -1,3 +1,7 @@
+# Over 600 lines on purpose: the whole public API is this one module, mirroring the native
+# module `_native` (and its stub `_native.pyi`) function for function, so that
+# `help(shellindent)` and an editor show every call with its units in one place: the result
+# classes first, then the calls, each a few lines of conversion.
 """shellindent: point indentation and wrinkling of thin pressurized elastic shells.
 
 The theory of Vella, Ebrahimi, Vaziri & Davidovitch, *Wrinkling reveals a new isometry of
