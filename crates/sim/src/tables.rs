@@ -207,6 +207,31 @@ pub fn wrinkles_csv(rows: &[WrinkleRow]) -> String {
     out
 }
 
+/// `force.csv` from the steps of a run (atomically): step, depth, force and the two
+/// elastic energies in SI units.
+pub fn write_force(path: &Path, steps: &[StepResult]) -> io::Result<()> {
+    let rows = steps.iter().map(|s| {
+        [
+            s.step as f64,
+            s.depth,
+            s.force,
+            s.membrane_energy,
+            s.bending_energy,
+        ]
+    });
+    shellindent_files::write_csv(
+        path,
+        &[
+            "step",
+            "depth (m)",
+            "force (N)",
+            "membrane energy (J)",
+            "bending energy (J)",
+        ],
+        rows,
+    )
+}
+
 /// `wrinkles.csv` from the steps of a run (atomically), with the onset of the run `onset`.
 pub fn write_wrinkles(
     path: &Path,

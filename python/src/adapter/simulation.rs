@@ -10,11 +10,13 @@
 //! the end (no checkpoint: a run here does not resume).
 
 use super::Failure;
-use shellindent_files::{write_atomic, write_csv};
+use shellindent_files::write_atomic;
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::{run, Progress, RunError, StepResult};
-use shellindent_sim::tables::{wrinkle_rows, write_profiles, write_wrinkles, WrinkleRow};
+use shellindent_sim::tables::{
+    wrinkle_rows, write_force, write_profiles, write_wrinkles, WrinkleRow,
+};
 use std::path::{Path, PathBuf};
 
 /// The statistics of the simulator's last Newton solve of a load step.
@@ -210,32 +212,8 @@ impl Writer {
         self.pvd.push((result.depth, name));
         let pvd = self.out.join("simulation.pvd");
         write_pvd(&pvd, &self.pvd).map_err(|e| io(&pvd, e))?;
-        let rows: Vec<[f64; 5]> = checkpoint
-            .steps
-            .iter()
-            .map(|s| {
-                [
-                    s.step as f64,
-                    s.depth,
-                    s.force,
-                    s.membrane_energy,
-                    s.bending_energy,
-                ]
-            })
-            .collect();
         let csv = self.out.join("force.csv");
-        write_csv(
-            &csv,
-            &[
-                "step",
-                "depth (m)",
-                "force (N)",
-                "membrane energy (J)",
-                "bending energy (J)",
-            ],
-            rows,
-        )
-        .map_err(|e| io(&csv, e))?;
+        write_force(&csv, &checkpoint.steps).map_err(|e| io(&csv, e))?;
         let table = self.out.join("wrinkles.csv");
         write_wrinkles(
             &table,

@@ -3,7 +3,7 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
-use shellindent_files::{write_atomic, write_csv};
+use shellindent_files::write_atomic;
 use shellindent_sim::config::{ConfigError, SimConfig};
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError};
@@ -128,29 +128,9 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     pvd.retain(|(_, n)| n != &name);
                     pvd.push((result.depth, name.clone()));
                     write_pvd(&out.join("simulation.pvd"), &pvd)?;
-                    let rows: Vec<[f64; 5]> = checkpoint
-                        .steps
-                        .iter()
-                        .map(|s| {
-                            [
-                                s.step as f64,
-                                s.depth,
-                                s.force,
-                                s.membrane_energy,
-                                s.bending_energy,
-                            ]
-                        })
-                        .collect();
-                    write_csv(
-                        out.join("force.csv"),
-                        &[
-                            "step",
-                            "depth (m)",
-                            "force (N)",
-                            "membrane energy (J)",
-                            "bending energy (J)",
-                        ],
-                        rows,
+                    shellindent_sim::tables::write_force(
+                        &out.join("force.csv"),
+                        &checkpoint.steps,
                     )?;
                     shellindent_sim::tables::write_wrinkles(
                         &out.join("wrinkles.csv"),
