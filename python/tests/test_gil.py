@@ -57,10 +57,12 @@ def test_other_threads_run_during_a_solve():
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
 def test_two_threads_solve_concurrently():
     """Serialized by the GIL, two solves in two threads would take twice one solve; with it
-    released and two free cores, about one. Asserted: < 1.6 (best of two, interleaved).
-    Where it is not met on a machine whose load average exceeds its cores (no second core
-    free), the test is skipped with the measured numbers instead: the heartbeat test above
-    still proves the release there."""
+    released and two free cores, about one. Asserted: the pair used more than 1.3 cores
+    (impossible if the GIL serialized it), and the wall ratio < 1.6 (best of two,
+    interleaved). Where the ratio is not met on a machine whose load average exceeds its
+    cores (no second core free), or although the pair ran concurrently (the two CPUs are
+    not independent), the test is skipped with the measured numbers instead: the heartbeat
+    test above still proves the release there."""
     solve()
 
     def timed(n):
@@ -86,4 +88,10 @@ def test_two_threads_solve_concurrently():
     print(report)
     if ratio >= 1.6 and load > cores:
         pytest.skip("machine overloaded: " + report)
+    # Serialized by the GIL, the pair could not use more than one core: CPU/wall ≤ 1.
+    assert c2 / w2 > 1.3, report
+    if ratio >= 1.6:
+        # Both ran at once (above) but each more slowly: two virtual CPUs that share a core
+        # or its memory bandwidth (seen here: ratio 1.61 at CPU/wall 1.63, load 1.9 on 2).
+        pytest.skip("threads concurrent, CPUs not independent: " + report)
     assert ratio < 1.6, report
