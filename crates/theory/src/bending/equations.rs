@@ -65,6 +65,22 @@ pub(crate) struct ShellProblem {
     pub(crate) s0: f64,
     pub(crate) rho_inf: f64,
     pub(crate) control: Control,
+    /// The unit of the moment variable: the solver's third unknown is `M / m_scale`
+    /// (1 for the bending model; τ² for the stability base states, see [`moment_scale`]).
+    pub(crate) m_scale: f64,
+}
+
+/// The moment unit that keeps the residual of the moment equation above round-off at
+/// large τ: with `M̂ = M/τ²`, SI (fvk1:p>0) reads `dM̂/ds = −a e^{−ρ²} − ρ²p̃ + ρPθ`, whose
+/// terms are O(1), instead of `dM/ds` = τ² times them. Outside the boundary layers those
+/// terms cancel to O(1) in `dM/ds`, so their rounding error, ~1e-16 τ², is a floor on the
+/// relative residual of the unscaled equation: 1e-8 at τ = 10⁴, above the base-state
+/// tolerance, and refinement on that noise drives the mesh to 60 000 nodes (intervals of
+/// 5e-9 at ρ = 1.23, τ = 10⁴, Δ = 2.54). In the scaled form a defect δ of the moment
+/// equation moves the slaved slope θ ≈ (a e^{−ρ²} + ρ²p̃)/(ρP) by δ/(ρP), the accuracy
+/// wanted; in the layers dM̂/ds = O(1) and the control is that of the unscaled form.
+pub(crate) fn moment_scale(tau: f64) -> f64 {
+    tau * tau
 }
 
 pub(crate) const IZ: usize = 0;
@@ -110,8 +126,10 @@ impl BvpProblem for ShellProblem {
         let e = (-u).exp();
         let th = y[ITH];
         let pp = 0.5 - a * phi(r) + y[IP];
+        let ms = self.m_scale;
+        let t2 = t2 / ms;
         f[IZ] = r * th;
-        f[ITH] = r * y[IM] - th;
+        f[ITH] = r * ms * y[IM] - th;
         f[IM] = -t2 * a * e - t2 * u * y[IP] + t2 * r * pp * th;
         f[IP] = y[ID];
         f[ID] = r * th - 0.5 * th * th - 2.0 * y[ID] - 4.0 * a * u * e;
@@ -134,10 +152,12 @@ impl BvpProblem for ShellProblem {
         let ph = phi(r);
         let pp = 0.5 - a * ph + y[IP];
         let da = self.df_dp() / (2.0 * PI);
+        let ms = self.m_scale;
+        let t2 = t2 / ms;
         dfdy.iter_mut().for_each(|v| *v = 0.0);
         dfdp.iter_mut().for_each(|v| *v = 0.0);
         dfdy[IZ * n + ITH] = r;
-        dfdy[ITH * n + IM] = r;
+        dfdy[ITH * n + IM] = r * ms;
         dfdy[ITH * n + ITH] = -1.0;
         dfdy[IM * n + IP] = t2 * (r * th - u);
         dfdy[IM * n + ITH] = t2 * r * pp;
@@ -157,8 +177,9 @@ impl BvpProblem for ShellProblem {
         // Z = −Δ + ρ²(M + c)/4, D = ρθ/4 + cρ²/32 (errors O(τ²ρ₀²(1 + P)) relative),
         // with D = d̃ − aβ(ρ₀).
         let r0 = self.s0.exp();
-        g[0] = ya[IZ] + self.depth(p) - 0.25 * r0 * r0 * (ya[IM] + c);
-        g[1] = ya[ITH] - 0.5 * r0 * (ya[IM] + 0.5 * c);
+        let (ma, mb) = (self.m_scale * ya[IM], self.m_scale * yb[IM]);
+        g[0] = ya[IZ] + self.depth(p) - 0.25 * r0 * r0 * (ma + c);
+        g[1] = ya[ITH] - 0.5 * r0 * (ma + 0.5 * c);
         g[2] = ya[ID] - a * beta(r0) - 0.25 * r0 * ya[ITH] - c * r0 * r0 / 32.0;
         // Far field: v = (θ, M, ψ̃, ψ̃'), ψ̃ = ρp̃ + a e^{−ρ²}/ρ,
         // ψ̃' = p̃ + d̃ − a e^{−ρ²}(2 + 1/ρ²), and ψ̃' + ψ̃/ρ = 2p̃ + d̃ − 2a e^{−ρ²}.
@@ -171,6 +192,6 @@ impl BvpProblem for ShellProblem {
         let chi = yb[IP] + yb[ID] - a * e * (2.0 + 1.0 / u);
         g[3] = yb[IZ] - (2.0 * yb[IP] + yb[ID] - 2.0 * a * e);
         g[4] = (yb[ITH] + tau * psi + sigma * chi) / (1.0 + tau);
-        g[5] = (yb[IM] - tau * sigma * psi - tau * (tau * t + 1.0) * chi) / (1.0 + tau * tau);
+        g[5] = (mb - tau * sigma * psi - tau * (tau * t + 1.0) * chi) / (1.0 + tau * tau);
     }
 }

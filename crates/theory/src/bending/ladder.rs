@@ -42,6 +42,7 @@ impl BendingShell {
             s0: self.core_radius().ln(),
             rho_inf: self.rho_inf_for(control),
             control,
+            m_scale: 1.0,
         }
     }
 

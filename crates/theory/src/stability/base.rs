@@ -31,14 +31,50 @@ pub(crate) fn stresses(force: f64, rho: f64, y: &[f64]) -> (f64, f64) {
 }
 
 /// The bending model's boundary-value problem at prescribed Δ on `[s0, ln ρ∞]` (the
-/// unknown parameter is F).
-pub(crate) fn base_problem(tau: f64, delta: f64, s0: f64, rho_inf: f64) -> BaseProblemEq {
+/// unknown parameter is F), its moment variable in units of `m_scale`.
+pub(crate) fn base_problem(
+    tau: f64,
+    delta: f64,
+    s0: f64,
+    rho_inf: f64,
+    m_scale: f64,
+) -> BaseProblemEq {
     BaseProblemEq {
         tau,
         s0,
         rho_inf,
         control: Control::Depth(delta),
+        m_scale,
     }
+}
+
+/// Solve the base state at (τ, Δ) on `[s0, ln ρ∞]` from `guess` (in the bending model's
+/// variables) with the moment scaled by [`equations::moment_scale`], and return the solution
+/// in the bending model's variables (M = τ² M̂ at the nodes, in the derivatives and the
+/// interpolant). `None` when the solver stops with an error.
+fn solve_scaled(
+    tau: f64,
+    delta: f64,
+    s0: f64,
+    rho_inf: f64,
+    mut guess: Guess,
+    opt: &Options,
+) -> Option<Solution> {
+    let ms = equations::moment_scale(tau);
+    let n = 5;
+    guess.y.chunks_mut(n).for_each(|c| c[IM] /= ms);
+    let problem = base_problem(tau, delta, s0, rho_inf, ms);
+    let mut sol = solve(&problem, guess, opt).ok()?;
+    sol.y.chunks_mut(n).for_each(|c| c[IM] *= ms);
+    sol.yp.chunks_mut(n).for_each(|c| c[IM] *= ms);
+    // The cubic Hermite interpolant of the fourth-order method is rebuilt from the nodal
+    // values and slopes (the sixth-order one has interior data that would need scaling too).
+    if sol.method != shellindent_bvp::Method::Lobatto4 {
+        return None;
+    }
+    sol.interpolant =
+        shellindent_bvp::Interpolant::new(sol.x.clone(), sol.y.clone(), sol.yp.clone(), n);
+    Some(sol)
 }
 
 /// A solved base state.
@@ -111,14 +147,13 @@ pub fn solve_from(prev: &BaseState, tau: f64, delta: f64, tol: f64) -> Option<Ba
         let y = prev.sol.eval(s.max(pa));
         vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
     });
-    let problem = base_problem(tau, delta, s0, rinf);
     let opt = Options {
         tol,
         max_nodes: 60_000,
         method: BASE_METHOD,
         ..Default::default()
     };
-    let sol = solve(&problem, guess, &opt).ok()?;
+    let sol = solve_scaled(tau, delta, s0, rinf, guess, &opt)?;
     if !sol.converged() || !sol.p[0].is_finite() || sol.p[0] <= 0.0 {
         return None;
     }
@@ -166,14 +201,14 @@ pub(crate) fn from_bending(tau: f64, delta: f64, tol: f64) -> Option<BaseState> 
             .collect::<Vec<f64>>()
     };
     let s0 = core_radius(tau).ln();
-    let problem = base_problem(tau, delta, s0, b.rho_inf);
     let guess = Guess::from_fn(x, vec![b.force], interp);
     let opt = Options {
         tol,
         max_nodes: 60_000,
+        method: BASE_METHOD,
         ..Default::default()
     };
-    let sol = solve(&problem, guess, &opt).ok()?;
+    let sol = solve_scaled(tau, delta, s0, b.rho_inf, guess, &opt)?;
     if !sol.converged() {
         return None;
     }
@@ -203,7 +238,7 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
         vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
     });
     let (s0, sb) = prev.sol.interpolant.domain();
-    let problem = base_problem(prev.tau, delta, s0, sb.exp());
+
     // Newton's test on the residual scaled like τ² stalls at round-off above τ ~ 10³ at
     // the tolerance of the adaptive solves: relax it in proportion to τ there.
     let opt = Options {
@@ -212,8 +247,7 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
         method: prev.sol.method,
         ..Default::default()
     };
-    let sol = solve(&problem, guess, &opt).ok()?;
-
+    let sol = solve_scaled(prev.tau, delta, s0, sb.exp(), guess, &opt)?;
     if !sol.converged() || !sol.p[0].is_finite() || sol.p[0] <= 0.0 {
         return None;
     }

@@ -105,14 +105,14 @@ impl BvpProblem for NeutralProblem {
         2
     }
     fn rhs(&self, s: f64, y: &[f64], p: &[f64], f: &mut [f64]) {
-        let shell = base::base_problem(self.tau, p[1], self.s0, self.rho_inf);
+        let shell = base::base_problem(self.tau, p[1], self.s0, self.rho_inf, 1.0);
         shell.rhs(s, &y[..NB], &p[..1], &mut f[..NB]);
         let c = coefficients(p[0], s, &y[..NB]);
         mode_rhs(self.tau, self.m, s, &c, &y[IW..II], &mut f[IW..II]);
         f[II] = y[IW] * y[IW];
     }
     fn bc(&self, ya: &[f64], yb: &[f64], p: &[f64], g: &mut [f64]) {
-        let shell = base::base_problem(self.tau, p[1], self.s0, self.rho_inf);
+        let shell = base::base_problem(self.tau, p[1], self.s0, self.rho_inf, 1.0);
         shell.bc(&ya[..NB], &yb[..NB], &p[..1], &mut g[..6]);
         let pw = pole_conditions(self.m, &ya[IW..IF]);
         let pf = pole_conditions(self.m, &ya[IF..II]);
