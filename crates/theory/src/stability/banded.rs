@@ -48,8 +48,20 @@ const NM: usize = 8;
 /// Mesh step in units of the inverse local rate (Simpson's error per step ∝ (h·rate)⁵).
 pub const STEP: f64 = 0.7;
 
-/// Widening of the compressive band, in units of 1/m.
+/// Widening of the compressive band, in units of 1/m, at τ ≤ 130 (see [`window_widening`]).
 const K_WINDOW: f64 = 18.0;
+
+/// The widening K(τ) = max(18, 30 (τ/10³)^{1/4}) of the band, in units of 1/m. The decay
+/// e^{−m|s − s_band|} outside the band is the pole/far-field rate of `L₄`; at large τ the mode
+/// is held instead by the hoop tension that rises quadratically beyond the band edge, over a
+/// width that shrinks more slowly than 1/m. Measured Δ_n against K (reference state at Δ_n):
+/// τ = 52.5, m = 10: K = 18…60 agree to 5e-11; τ = 10³, m = 47: K = 18 is 4.8e-7 high,
+/// K = 30 within 6e-11 of K = 45, 60; τ = 10⁴, m = 209: K = 18, 30, 45, 60 give 2.5505050,
+/// 2.5501139, 2.55010772, 2.55010772 (and with K = 18 Δ_n moved by 3e-3 with the reference
+/// depth, the band being that of the reference).
+pub(crate) fn window_widening(tau: f64) -> f64 {
+    K_WINDOW.max(30.0 * (tau / 1e3).powf(0.25))
+}
 
 /// The mode mesh of one τ: the band, the window and the node density of a reference base
 /// state (see the module documentation).
@@ -65,6 +77,8 @@ pub struct ModeGrid {
     /// A radius at which the window is cut (the far-field conditions applied there), for
     /// the truncation study; `None`: the base state's ρ∞.
     pub truncation: Option<f64>,
+    /// Widening of the band in units of 1/m (see [`K_WINDOW`]).
+    pub k_window: f64,
 }
 
 impl ModeGrid {
@@ -90,6 +104,7 @@ impl ModeGrid {
             rho_r: rc,
             step: STEP,
             truncation: None,
+            k_window: window_widening(b.tau),
         }
     }
 
@@ -107,8 +122,8 @@ impl ModeGrid {
         let (da, db) = self.reference.sol.interpolant.domain();
         let db = self.truncation.map_or(db, |r| r.ln().min(db));
         (
-            (self.band.0 - K_WINDOW / m).max(da),
-            (self.band.1 + K_WINDOW / m).min(db),
+            (self.band.0 - self.k_window / m).max(da),
+            (self.band.1 + self.k_window / m).min(db),
         )
     }
 
@@ -325,7 +340,16 @@ pub struct Start<'a> {
 pub fn eigen(grid: &ModeGrid, b: &BaseState, m: f64, start: Option<Start>) -> Option<BandedEigen> {
     let s = grid.nodes(m);
     let shift = start.as_ref().map(|st| st.shift).unwrap_or(0.0);
-    let p = assemble(grid, b, m, &s, shift)?;
+    // A shift at an eigenvalue to working precision makes J₀ + σJ₁ singular: move it off by
+    // a relative 1e-7 (inverse iteration then converges in a step or two).
+    let (p, shift) = match assemble(grid, b, m, &s, shift) {
+        Some(p) => (p, shift),
+        None if shift != 0.0 => {
+            let moved = shift * (1.0 + 1e-7);
+            (assemble(grid, b, m, &s, moved)?, moved)
+        }
+        None => return None,
+    };
     let nn = s.len();
     let dim = nn * NM;
     let mut y: Vec<f64> = match &start {

@@ -105,7 +105,13 @@ impl Chain {
 
     /// λ(Δ_j, m).
     pub fn lambda(&mut self, j: usize, m: f64) -> Result<f64, TheoryError> {
-        if let Some(v) = self.states[j].1.iter().find(|p| p.0 == m) {
+        // A wavenumber equal to a computed one up to rounding (a parabola's vertex at its
+        // middle point) is that one: its eigenvalue would be the shift, J₀ + σJ₁ singular.
+        if let Some(v) = self.states[j]
+            .1
+            .iter()
+            .find(|p| (p.0 - m).abs() <= 1e-12 * m)
+        {
             return Ok(v.1);
         }
         // Follow the branch from the nearest point computed (in Δ and m).

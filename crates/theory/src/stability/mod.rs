@@ -200,10 +200,21 @@ pub fn hoop_onset(b: &BaseState) -> Result<(f64, BaseState), TheoryError> {
 /// membrane model), used only by the predictors of the continuation in τ.
 pub(crate) const DELTA_MEMBRANE: f64 = 2.5196073;
 
-/// Predictors at τ from nothing (a rough power-law fit of earlier results, only a starting
-/// point): Δ_c − Δ* ≈ 2.28 (τ/26.2)^{−0.78}, m_c ≈ 7.2 (τ/26.2)^{0.5},
-/// Δ* − Δ_hoop ≈ 0.073 (τ/26.2)^{−0.95}.
+/// Predictors at τ from nothing (rough power-law fits of earlier results, only a starting
+/// point): up to τ = 10³, Δ_c − Δ* ≈ 2.28 (τ/26.2)^{−0.78}, m_c ≈ 7.2 (τ/26.2)^{0.5},
+/// Δ* − Δ_hoop ≈ 0.073 (τ/26.2)^{−0.95}; above, the local laws between τ = 10³ and 10⁴
+/// (Δ_c − Δ* ≈ 0.145 (τ/10³)^{−0.67}, m_c ≈ 47.3 (τ/10³)^{0.65}, Δ* − Δ_hoop ≈
+/// 0.00211 (τ/10³)^{−1}); the m search of the first state starts ±8 % around the prediction,
+/// so a prediction off by a factor 1.5 (the first law's at 10⁴) costs many steps.
 fn cold_prediction(tau: f64) -> (f64, f64, f64) {
+    if tau > 1e3 {
+        let r = tau / 1e3;
+        return (
+            DELTA_MEMBRANE + 0.145 * r.powf(-0.67),
+            47.3 * r.powf(0.65),
+            DELTA_MEMBRANE - 0.00211 / r,
+        );
+    }
     let r = tau / 26.2;
     (
         DELTA_MEMBRANE + 2.28 * r.powf(-0.78),
@@ -388,6 +399,15 @@ pub fn neutral_depth_with_step(b: &BaseState, m: f64, step: f64) -> Result<f64, 
     check_m(m)?;
     let mut chain = continuation::Chain::new(b.clone());
     chain.grid.step = step;
+    Ok(chain.neutral(m, b.delta)?.0)
+}
+
+/// As [`neutral_depth`] with the band widened by `k`/m (see [`banded::window_widening`]),
+/// for the window study.
+pub fn neutral_depth_with_window(b: &BaseState, m: f64, k: f64) -> Result<f64, TheoryError> {
+    check_m(m)?;
+    let mut chain = continuation::Chain::new(b.clone());
+    chain.grid.k_window = k;
     Ok(chain.neutral(m, b.delta)?.0)
 }
 
