@@ -36,6 +36,10 @@ pub struct StabilityArgs {
     /// The largest m of --neutral (≥ 2).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub m_max: Option<i64>,
+    /// Threads for a τ range (default: the available cores); each takes every N-th value and
+    /// continues it from its own previous one. The output keeps the order of the range.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub threads: Option<i64>,
     #[command(flatten)]
     pub output: crate::output::FormatArgs,
 }
@@ -84,6 +88,9 @@ pub fn run(a: StabilityArgs) -> Result<()> {
             bail!("--m-max goes with --neutral");
         }
     }
+    if a.neutral && a.threads.is_some() {
+        bail!("--threads goes with a --tau range, not --neutral");
+    }
     if a.neutral {
         if ts.len() != 1 {
             bail!("--neutral takes one --tau, not a range");
@@ -120,15 +127,16 @@ pub fn run(a: StabilityArgs) -> Result<()> {
         };
         return output::print(&records, format, UNITS, Some(&note));
     }
+    let threads = match a.threads {
+        Some(n) if !(1..=256).contains(&n) => {
+            bail!("--threads = {n} is out of range: it must be an integer in [1, 256]")
+        }
+        Some(n) => n as usize,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
     let progress = Progress::new("stability", ts.len());
-    let mut records = vec![];
-    let mut prev: Option<StabilityOnset> = None;
-    for (i, &t) in ts.iter().enumerate() {
-        let o = stability::onset_from(t, prev.as_ref())?;
-        records.push(onset_record(&o));
-        prev = Some(o);
-        progress.tick(i + 1);
-    }
+    let onsets = stability::onset_sweep(&ts, threads, |done| progress.tick(done))?;
+    let records: Vec<Map<String, Value>> = onsets.iter().map(onset_record).collect();
     output::print(
         &records,
         format,

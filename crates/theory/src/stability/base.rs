@@ -227,6 +227,26 @@ impl BaseState {
     }
 }
 
+/// As [`solve_fixed`], from the secant through two states `a`, `b` of one τ on one mesh
+/// (the nodal values and F extrapolated linearly in Δ: an error O(δΔ²) instead of the
+/// O(δΔ) of a scaled state, so Newton's method takes one or two steps). `None` when the
+/// meshes differ or Newton's method fails.
+pub fn solve_fixed_secant(a: &BaseState, b: &BaseState, delta: f64) -> Option<BaseState> {
+    if a.sol.x != b.sol.x || a.delta == b.delta {
+        return None;
+    }
+    let w = (delta - a.delta) / (b.delta - a.delta);
+    let lerp = |u: &[f64], v: &[f64]| -> Vec<f64> {
+        u.iter().zip(v).map(|(p, q)| p + w * (q - p)).collect()
+    };
+    let guess = Guess {
+        x: b.sol.x.clone(),
+        y: lerp(&a.sol.y, &b.sol.y),
+        p: lerp(&a.sol.p, &b.sol.p),
+    };
+    fixed_from_guess(b, delta, guess)
+}
+
 /// Solve the base state at a new depth Δ (same τ) on `prev`'s mesh, without refinement:
 /// every state of one τ solved this way shares one discretization, so quantities computed
 /// from them are smooth in Δ. `None` when Newton's method fails.
@@ -237,6 +257,11 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
         let y = prev.sol.eval(s);
         vec![ratio * y[IZ], ratio * y[ITH], ratio * y[IM], y[IP], y[ID]]
     });
+    fixed_from_guess(prev, delta, guess)
+}
+
+/// The state at Δ on `prev`'s mesh from `guess` (Newton's method without refinement).
+fn fixed_from_guess(prev: &BaseState, delta: f64, guess: Guess) -> Option<BaseState> {
     let (s0, sb) = prev.sol.interpolant.domain();
 
     // Newton's test on the residual scaled like τ² stalls at round-off above τ ~ 10³ at

@@ -75,9 +75,22 @@ impl Chain {
             })
             .map(|s| s.0.clone())
             .ok_or_else(|| TheoryError::NotApplicable("no base state".into()))?;
+        // The secant through the two nearest states (on the shared mesh) first.
+        let mut order: Vec<usize> = (0..self.states.len()).collect();
+        order.sort_by(|&a, &b| {
+            (self.states[a].0.delta - delta)
+                .abs()
+                .total_cmp(&(self.states[b].0.delta - delta).abs())
+        });
+        let mut b = match order[..] {
+            [i, j, ..] => base::solve_fixed_secant(&self.states[j].0, &self.states[i].0, delta),
+            _ => None,
+        };
         let mut from = near.clone();
-        let mut b = None;
         for _ in 0..6 {
+            if b.is_some() {
+                break;
+            }
             b = base::solve_fixed(&from, delta)
                 .or_else(|| base::solve_from(&from, from.tau, delta, BASE_TOL));
             if b.is_some() {

@@ -355,6 +355,63 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
     })
 }
 
+/// The onsets at the values `taus` (in their order, e.g. a range), on `threads` threads:
+/// thread k takes every `threads`-th value from the k-th and continues each from its previous
+/// one ([`onset_from`]; the first from nothing), so the threads share the work evenly over a
+/// range and a value's neighbour in the chain is `threads` steps away in the range.
+/// `progress(done)` is called after each onset (from the worker threads). The first failure
+/// in the order of `taus` is returned.
+pub fn onset_sweep<P: Fn(usize) + Sync>(
+    taus: &[f64],
+    threads: usize,
+    progress: P,
+) -> Result<Vec<StabilityOnset>, TheoryError> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let threads = threads.clamp(1, taus.len().max(1));
+    let done = AtomicUsize::new(0);
+    let chain = |k: usize| -> Vec<(usize, Result<StabilityOnset, TheoryError>)> {
+        let mut out = Vec::new();
+        let mut prev: Option<StabilityOnset> = None;
+        for i in (k..taus.len()).step_by(threads) {
+            let r = onset_from(taus[i], prev.as_ref());
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+            let failed = r.is_err();
+            prev = r.as_ref().ok().cloned();
+            out.push((i, r));
+            if failed {
+                break;
+            }
+        }
+        out
+    };
+    let mut all: Vec<(usize, Result<StabilityOnset, TheoryError>)> = if threads == 1 {
+        chain(0)
+    } else {
+        std::thread::scope(|sc| {
+            let hs: Vec<_> = (0..threads).map(|k| sc.spawn(move || chain(k))).collect();
+            hs.into_iter()
+                .flat_map(|h| h.join().expect("a stability worker thread panicked"))
+                .collect()
+        })
+    };
+    all.sort_by_key(|e| e.0);
+    let mut res = Vec::with_capacity(taus.len());
+    for (i, r) in all {
+        if i != res.len() {
+            break;
+        }
+        res.push(r?);
+    }
+    if res.len() < taus.len() {
+        // A chain stopped at its failure; the failure came before the first missing value.
+        return Err(TheoryError::NotApplicable(format!(
+            "no onset at tau = {}",
+            taus[res.len()]
+        )));
+    }
+    Ok(res)
+}
+
 /// The neutral curve Δ_n(m; τ) at the integers `ms` (each ≥ 2), in the order given, each
 /// continued from the previous one (the first from the onset). The mode mesh is rebuilt
 /// from a state refined at the current depth whenever Δ has moved by more than 2 % from
