@@ -1,6 +1,7 @@
 //! Where the time of a load step goes: builds the model of a simulation config, inflates it
 //! (one Newton solve), then times each phase of a Newton iteration separately at the
-//! inflated state: the element derivatives alone (all faces, in parallel, no scatter), the
+//! inflated state: the element derivatives alone (all faces, in parallel, no scatter; the
+//! closed-form route and the nested-jet reference of `element`), the
 //! whole assembly (derivatives + serial scatter into the Hessian pattern), an energy
 //! evaluation (one line-search trial), the numeric Cholesky factorization, one triangular
 //! solve, and the stability analysis (lowest eigenpairs by shift-invert Lanczos). Then the
@@ -14,10 +15,11 @@
 
 use rayon::prelude::*;
 use shellindent_sim::config::SimConfig;
-use shellindent_sim::element::face_elastic_derivs;
+use shellindent_sim::element::{face_elastic_derivs, face_elastic_derivs_jet, ElementDerivs};
 use shellindent_sim::model::stencil_positions;
 use shellindent_sim::modes::lumped_metric;
 use shellindent_sim::run::build_model;
+use shellindent_sim::shell::{FaceRef, Material};
 use shellindent_sim::solver::{Factorizer, Newton, NewtonOptions, Ordering};
 use shellindent_sim::stability::analyse;
 use std::time::Instant;
@@ -108,29 +110,35 @@ fn main() {
     );
     let nf = model.topo.stencils.len();
     let nn = model.n_nodes();
-    let t_derivs = time(repeats, || {
-        let e: f64 = (0..nf)
-            .into_par_iter()
-            .with_min_len(64)
-            .map(|f| {
-                let st = &model.topo.stencils[f];
-                let (p, has) = stencil_positions(&model.mesh.nodes, st);
-                let mut p = p;
-                for k in 0..6 {
-                    if st[k] != usize::MAX {
-                        for c in 0..3 {
-                            p[k][c] = x[3 * st[k] + c];
+    type Derivs =
+        fn(&[[f64; 3]; 6], [bool; 3], [f64; 3], [f64; 3], &FaceRef, &Material) -> ElementDerivs;
+    let derivs_time = |derivs: Derivs| {
+        time(repeats, || {
+            let e: f64 = (0..nf)
+                .into_par_iter()
+                .with_min_len(64)
+                .map(|f| {
+                    let st = &model.topo.stencils[f];
+                    let (p, has) = stencil_positions(&model.mesh.nodes, st);
+                    let mut p = p;
+                    for k in 0..6 {
+                        if st[k] != usize::MAX {
+                            for c in 0..3 {
+                                p[k][c] = x[3 * st[k] + c];
+                            }
                         }
                     }
-                }
-                let sign = model.topo.face_edge_sign[f];
-                let th: [f64; 3] =
-                    std::array::from_fn(|i| sign[i] * x[3 * nn + model.topo.face_edges[f][i]]);
-                face_elastic_derivs(&p, has, th, sign, &model.refs[f], &model.material).e
-            })
-            .sum();
-        std::hint::black_box(e);
-    });
+                    let sign = model.topo.face_edge_sign[f];
+                    let th: [f64; 3] =
+                        std::array::from_fn(|i| sign[i] * x[3 * nn + model.topo.face_edges[f][i]]);
+                    derivs(&p, has, th, sign, &model.refs[f], &model.material).e
+                })
+                .sum();
+            std::hint::black_box(e);
+        })
+    };
+    let t_derivs = derivs_time(face_elastic_derivs);
+    let t_jets = derivs_time(face_elastic_derivs_jet);
     let mut g = vec![0.0; x.len()];
     let mut h = vec![0.0; model.pattern.nnz()];
     let t_assemble = time(repeats, || {
@@ -162,7 +170,15 @@ fn main() {
         }
     });
     println!("phase                         time [s]");
-    println!("element derivatives (par.)  {t_derivs:10.4}");
+    println!(
+        "element derivatives, jets   {t_jets:10.4}   ({:.3} µs per face and core)",
+        t_jets * 1e6 * rayon::current_num_threads() as f64 / nf as f64
+    );
+    println!(
+        "element derivatives (par.)  {t_derivs:10.4}   ({:.3} µs per face and core; {:.2}x faster than the jets)",
+        t_derivs * 1e6 * rayon::current_num_threads() as f64 / nf as f64,
+        t_jets / t_derivs
+    );
     println!(
         "assembly (derivs + scatter) {t_assemble:10.4}   scatter ≈ {:.4}",
         t_assemble - t_derivs

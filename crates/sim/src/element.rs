@@ -2,12 +2,23 @@
 //! (membrane + bending) with its gradient and Hessian over the 21 local DOFs, and the swept
 //! volume with its derivatives over the face's 9 coordinates.
 //!
-//! The energy is written once in [`crate::shell`], generically over [`Real`]; here it is
-//! evaluated with nested [`Jet`]s: each mid-edge quantity `m_j·e_i` over the 13 DOFs
-//! `[v0,v1,v2,w_j,θ_j]` (the face normal over the 9 face coordinates, lifted), then the
-//! energy over the 9 quantities `[a11, a12, a22, m_j·e_i]`, and the chain rule once per face.
+//! # Two derivations of the same energy
+//! * [`face_elastic_derivs`] (used by the solver): the energy is a quadratic function
+//!   `W(s)` of the fundamental forms `s = [a11, a12, a22, b11, b12, b22]`, and
+//!   `s = L q` is linear in `q = [a11, a12, a22, Z0, Z1, Z2]` ([`crate::midedge`]:
+//!   `b11 = 2(Z0+Z1)`, `b12 = 2Z0`, `b22 = 2(Z0+Z2)`). The `a`'s have closed-form
+//!   gradients and constant Hessians, the `Z_k` closed-form gradients whose Jacobian
+//!   (the Hessian) is taken by first-order duals; then
+//!   `∇²W = Jᵀ (Lᵀ W_ss L) J + Σ_k (Lᵀ W_s)_k ∇²q_k` with `J = ∂q/∂(DOFs)`.
+//! * [`face_elastic_derivs_jet`] (the reference in the tests): the energy as written in
+//!   [`crate::shell`], generically over [`Real`], evaluated with nested second-order
+//!   [`Jet`]s: each mid-edge quantity `m_j·e_i` over the 13 DOFs `[v0,v1,v2,w_j,θ_j]` (the
+//!   face normal over the 9 face coordinates, lifted), then the energy over the 9
+//!   quantities `[a11, a12, a22, m_j·e_i]`, and the chain rule once per face. About 4–6×
+//!   slower (`step_phases` prints both).
 
 use crate::jet::{v3, Jet, Real};
+use crate::midedge::{self, NVAR};
 use crate::shell::{
     face_energy_from_forms, face_volume, midedge, unit_normal, FaceRef, Material, NDOF,
 };
@@ -23,10 +34,159 @@ pub struct ElementDerivs {
     pub h: [[f64; NDOF]; NDOF],
 }
 
-/// Elastic energy of one face with gradient and Hessian in the local DOF order of the module
-/// doc. `theta` are the signed edge angles `s_i θ_i`; `sign` the signs `s_i` (needed to map
-/// derivatives back to the unsigned DOFs).
+/// Elastic energy of one face with gradient and Hessian in the local DOF order of
+/// [`crate::shell`], by the closed-form route of the module doc. `theta` are the signed edge
+/// angles `s_i θ_i`; `sign` the signs `s_i` (needed to map derivatives back to the unsigned
+/// DOFs).
 pub fn face_elastic_derivs(
+    x: &[[f64; 3]; 6],
+    has: [bool; 3],
+    theta: [f64; 3],
+    sign: [f64; 3],
+    r: &FaceRef,
+    mat: &Material,
+) -> ElementDerivs {
+    let xf = [x[0], x[1], x[2]];
+    let e1 = v3::sub(x[0], x[2]);
+    let e2 = v3::sub(x[1], x[0]);
+    let a = [v3::dot(e2, e2), -v3::dot(e2, e1), v3::dot(e1, e1)];
+    let mut z = [0.0; 3];
+    let mut zg = [[0.0; NVAR]; 3];
+    let mut zh = [[[0.0; NVAR]; NVAR]; 3];
+    for k in 0..3 {
+        let w = if has[k] { Some(x[3 + k]) } else { None };
+        (z[k], zg[k], zh[k]) = midedge::z_derivatives(&xf, k, w, theta[k]);
+    }
+    // W(s) is quadratic: one 6-variable jet gives W_s and the constant W_ss exactly
+    let s = [
+        a[0],
+        a[1],
+        a[2],
+        2.0 * (z[0] + z[1]),
+        2.0 * z[0],
+        2.0 * (z[0] + z[2]),
+    ];
+    let sv: [Jet<6>; 6] = std::array::from_fn(|k| Jet::<6>::var(s[k], k));
+    let (wm, wb) = face_energy_from_forms(sv, r, mat);
+    let mut w = wm + wb;
+    w.symmetrize();
+    // s = L q, L = [I3, 0; 0, Lb], Lb = [[2,2,0],[2,0,0],[2,0,2]]
+    const LB: [[f64; 3]; 3] = [[2.0, 2.0, 0.0], [2.0, 0.0, 0.0], [2.0, 0.0, 2.0]];
+    let lmat = |i: usize, j: usize| -> f64 {
+        match (i < 3, j < 3) {
+            (true, true) => f64::from(u8::from(i == j)),
+            (false, false) => LB[i - 3][j - 3],
+            _ => 0.0,
+        }
+    };
+    let wq: [f64; 6] = std::array::from_fn(|j| (0..6).map(|i| lmat(i, j) * w.g[i]).sum());
+    let mut wqq = [[0.0; 6]; 6];
+    for i in 0..6 {
+        for j in 0..6 {
+            let mut acc = 0.0;
+            for k in 0..6 {
+                let lki = lmat(k, i);
+                if lki != 0.0 {
+                    for l in 0..6 {
+                        acc += lki * w.h[k][l] * lmat(l, j);
+                    }
+                }
+            }
+            wqq[i][j] = acc;
+        }
+    }
+    // Jacobian of q over the 21 element DOFs
+    let mut jac = [[0.0f64; NDOF]; 6];
+    for d in 0..3 {
+        jac[0][d] = -2.0 * e2[d];
+        jac[0][3 + d] = 2.0 * e2[d];
+        jac[1][d] = e1[d] - e2[d];
+        jac[1][3 + d] = -e1[d];
+        jac[1][6 + d] = e2[d];
+        jac[2][d] = 2.0 * e1[d];
+        jac[2][6 + d] = -2.0 * e1[d];
+    }
+    let local = |k: usize, v: usize| -> (usize, f64) {
+        if v < 9 {
+            (v, 1.0)
+        } else if v < 12 {
+            (9 + 3 * k + (v - 9), 1.0)
+        } else {
+            (18 + k, sign[k])
+        }
+    };
+    let mut out = ElementDerivs {
+        e: w.v,
+        g: [0.0; NDOF],
+        h: [[0.0; NDOF]; NDOF],
+    };
+    for k in 0..3 {
+        for v in 0..NVAR {
+            let (a, sa) = local(k, v);
+            jac[3 + k][a] = zg[k][v] * sa;
+        }
+    }
+    for q in 0..6 {
+        for a in 0..NDOF {
+            out.g[a] += wq[q] * jac[q][a];
+        }
+    }
+    // Σ_k W_q ∇²q_k: the a's (constant, multiples of I3 on vertex blocks), then the Z's
+    let (w0, w1, w2) = (wq[0], wq[1], wq[2]);
+    let blocks = [
+        (0, 0, 2.0 * (w0 + w1 + w2)),
+        (1, 1, 2.0 * w0),
+        (2, 2, 2.0 * w2),
+        (0, 1, -2.0 * w0 - w1),
+        (0, 2, -w1 - 2.0 * w2),
+        (1, 2, w1),
+    ];
+    for (i, j, c) in blocks {
+        for d in 0..3 {
+            out.h[3 * i + d][3 * j + d] += c;
+            if i != j {
+                out.h[3 * j + d][3 * i + d] += c;
+            }
+        }
+    }
+    for k in 0..3 {
+        let wk = wq[3 + k];
+        for u in 0..NVAR {
+            let (a, sa) = local(k, u);
+            for v in 0..NVAR {
+                let (b, sb) = local(k, v);
+                out.h[a][b] += wk * zh[k][u][v] * sa * sb;
+            }
+        }
+    }
+    // Jᵀ W_qq J
+    let mut pj = [[0.0f64; NDOF]; 6];
+    for i in 0..6 {
+        for l in 0..6 {
+            let c = wqq[i][l];
+            if c != 0.0 {
+                for b in 0..NDOF {
+                    pj[i][b] += c * jac[l][b];
+                }
+            }
+        }
+    }
+    for i in 0..6 {
+        for a in 0..NDOF {
+            let ja = jac[i][a];
+            if ja != 0.0 {
+                for b in 0..NDOF {
+                    out.h[a][b] += ja * pj[i][b];
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The same derivatives as [`face_elastic_derivs`] by nested jets over the energy as written
+/// in [`crate::shell`] (the reference of the tests; see the module doc).
+pub fn face_elastic_derivs_jet(
     x: &[[f64; 3]; 6],
     has: [bool; 3],
     theta: [f64; 3],
@@ -149,8 +309,29 @@ pub fn face_elastic_derivs(
     out
 }
 
-/// Swept volume of one face with gradient and Hessian over `[v0,v1,v2]` (9 DOFs).
+/// Swept volume of one face, `V = v0·(v1×v2)/6`, with gradient and Hessian over
+/// `[v0,v1,v2]` (9 DOFs) in closed form: `∂V/∂v_a = v_b × v_c / 6` and
+/// `∂²V/∂v_a∂v_b = −[v_c]ₓ/6` for `(a,b,c)` cyclic (`[u]ₓ` the cross-product matrix).
 pub fn face_volume_derivs(x: &[[f64; 3]; 3]) -> Jet<9> {
+    let mut v = Jet::<9>::cst(face_volume(x[0], x[1], x[2]));
+    for (a, b, c) in [(0, 1, 2), (1, 2, 0), (2, 0, 1)] {
+        let g = v3::cross(x[b], x[c]);
+        let u = x[c];
+        // −[u]ₓ / 6
+        let m = [[0.0, u[2], -u[1]], [-u[2], 0.0, u[0]], [u[1], -u[0], 0.0]];
+        for i in 0..3 {
+            v.g[3 * a + i] = g[i] / 6.0;
+            for j in 0..3 {
+                v.h[3 * a + i][3 * b + j] = m[i][j] / 6.0;
+                v.h[3 * b + j][3 * a + i] = m[i][j] / 6.0;
+            }
+        }
+    }
+    v
+}
+
+/// [`face_volume_derivs`] by a jet over [`face_volume`] (reference of the tests).
+pub fn face_volume_derivs_jet(x: &[[f64; 3]; 3]) -> Jet<9> {
     let x9: [[Jet<9>; 3]; 3] =
         std::array::from_fn(|a| std::array::from_fn(|c| Jet::<9>::var(x[a][c], 3 * a + c)));
     let mut v = face_volume(x9[0], x9[1], x9[2]);
@@ -290,6 +471,86 @@ mod tests {
             let gm = face_volume_derivs(&xm).g;
             for l in 0..9 {
                 assert!(((gp[l] - gm[l]) / (2.0 * eps) - j.h[l][k]).abs() < 1e-8);
+            }
+        }
+    }
+
+    /// The closed-form derivatives ([`face_elastic_derivs`]) against the nested jets of the
+    /// energy as written ([`face_elastic_derivs_jet`]): energy, gradient and Hessian agree to
+    /// 1e-12 of their largest entry, on every face of a small cap (interior and boundary
+    /// faces) at a perturbed state, and on a cap of the paper's shell (R = 1 m, t = 0.3 mm,
+    /// h = 3 mm) indented by a smooth dimple.
+    #[test]
+    fn closed_form_derivatives_match_the_jets() {
+        let cases = [
+            (
+                Mesh::cap(1.0, 1.0, &Sizing::uniform(0.3), 0),
+                Material {
+                    young: 1.0,
+                    poisson: 0.3,
+                    thickness: 0.1,
+                },
+                0.03,
+            ),
+            (
+                Mesh::cap(1.0, 0.02, &Sizing::uniform(3e-3), 0),
+                Material {
+                    young: 7e10,
+                    poisson: 0.3,
+                    thickness: 3e-4,
+                },
+                1e-4,
+            ),
+        ];
+        let mut worst: f64 = 0.0;
+        for (m, mat, amp) in cases {
+            let topo = Topology::new(&m.tris);
+            let mut n_boundary = 0;
+            for (f, st) in topo.stencils.iter().enumerate() {
+                let (x0, has) = stencil_x(&m.nodes, st);
+                n_boundary += usize::from(has.iter().any(|h| !h));
+                let th0: [f64; 3] = std::array::from_fn(|i| reference_edge_angle(&x0, has, i));
+                let fr = face_ref(&x0, has, th0);
+                let mut x = x0;
+                for (k, p) in x.iter_mut().enumerate() {
+                    let node = if st[k] == usize::MAX { 0 } else { st[k] };
+                    let r2 = m.nodes[node][0].powi(2) + m.nodes[node][1].powi(2);
+                    for c in 0..3 {
+                        p[c] += amp * ((node * 3 + c) as f64 * 1.7).sin()
+                            - 0.5 * amp * (-r2 / (0.1 * amp)).exp() * f64::from(u8::from(c == 2));
+                    }
+                }
+                let th: [f64; 3] = std::array::from_fn(|i| th0[i] + 0.3 * amp * (f + i) as f64);
+                let sign = topo.face_edge_sign[f];
+                let d = face_elastic_derivs(&x, has, th, sign, &fr, &mat);
+                let j = face_elastic_derivs_jet(&x, has, th, sign, &fr, &mat);
+                let gs = j.g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                let hs = j.h.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+                let ee = (d.e - j.e).abs() / j.e.abs();
+                let eg = (0..NDOF).fold(0.0f64, |a, k| a.max((d.g[k] - j.g[k]).abs())) / gs;
+                let eh = (0..NDOF * NDOF).fold(0.0f64, |a, k| {
+                    a.max((d.h[k / NDOF][k % NDOF] - j.h[k / NDOF][k % NDOF]).abs())
+                }) / hs;
+                worst = worst.max(ee).max(eg).max(eh);
+                assert!(
+                    ee < 1e-12 && eg < 1e-12 && eh < 1e-12,
+                    "face {f}: energy {ee:e}, gradient {eg:e}, Hessian {eh:e}"
+                );
+            }
+            assert!(n_boundary > 0);
+        }
+        eprintln!("closed form vs jets: worst relative difference {worst:e}");
+    }
+
+    #[test]
+    fn closed_form_volume_derivatives_match_the_jet() {
+        let x = [[1.0, 0.2, 0.1], [0.1, 1.1, 0.3], [0.2, 0.1, 0.9]];
+        let (a, b) = (face_volume_derivs(&x), face_volume_derivs_jet(&x));
+        assert!((a.v - b.v).abs() < 1e-15);
+        for k in 0..9 {
+            assert!((a.g[k] - b.g[k]).abs() < 1e-15);
+            for l in 0..9 {
+                assert!((a.h[k][l] - b.h[k][l]).abs() < 1e-15, "{k} {l}");
             }
         }
     }

@@ -234,6 +234,135 @@ impl<const N: usize> Div for Jet<N> {
     }
 }
 
+/// First-order forward-mode dual number: a value and its gradient with respect to `N` seed
+/// variables. Evaluating a hand-derived *gradient* formula (generic over [`Real`]) with duals
+/// gives its Jacobian, i.e. the Hessian of the energy, at O(N) per operation instead of the
+/// O(N²) of a [`Jet`] (used by [`crate::midedge`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Dual<const N: usize> {
+    /// value
+    pub v: f64,
+    /// gradient
+    pub g: [f64; N],
+}
+
+impl<const N: usize> Dual<N> {
+    /// The seed variable number `i` with value `v`.
+    #[inline]
+    pub fn var(v: f64, i: usize) -> Self {
+        let mut d = Self::cst(v);
+        d.g[i] = 1.0;
+        d
+    }
+    #[inline]
+    fn unary(self, f: f64, df: f64) -> Self {
+        let mut r = Self::cst(f);
+        for a in 0..N {
+            r.g[a] = df * self.g[a];
+        }
+        r
+    }
+}
+
+impl<const N: usize> Real for Dual<N> {
+    #[inline]
+    fn cst(v: f64) -> Self {
+        Dual { v, g: [0.0; N] }
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        self.unary(s, 0.5 / s)
+    }
+    #[inline]
+    fn val(&self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.unary(s, c)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.unary(c, -s)
+    }
+}
+
+impl<const N: usize> Add for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn add(mut self, o: Self) -> Self {
+        self.v += o.v;
+        for a in 0..N {
+            self.g[a] += o.g[a];
+        }
+        self
+    }
+}
+impl<const N: usize> Sub for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(mut self, o: Self) -> Self {
+        self.v -= o.v;
+        for a in 0..N {
+            self.g[a] -= o.g[a];
+        }
+        self
+    }
+}
+impl<const N: usize> Neg for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        self * -1.0
+    }
+}
+impl<const N: usize> Add<f64> for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn add(mut self, o: f64) -> Self {
+        self.v += o;
+        self
+    }
+}
+impl<const N: usize> Mul<f64> for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(mut self, o: f64) -> Self {
+        self.v *= o;
+        for a in 0..N {
+            self.g[a] *= o;
+        }
+        self
+    }
+}
+impl<const N: usize> Mul for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        let mut r = Self::cst(self.v * o.v);
+        for a in 0..N {
+            r.g[a] = self.v * o.g[a] + o.v * self.g[a];
+        }
+        r
+    }
+}
+impl<const N: usize> Div for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.v;
+        let q = self.v * inv;
+        let mut r = Self::cst(q);
+        for a in 0..N {
+            r.g[a] = (self.g[a] - q * o.g[a]) * inv;
+        }
+        r
+    }
+}
+
 /// 3-vector helpers, generic over [`Real`].
 pub mod v3 {
     use super::Real;
@@ -290,5 +419,17 @@ mod tests {
             (f(x + e, y + e) - f(x + e, y - e) - f(x - e, y + e) + f(x - e, y - e)) / (4.0 * e * e);
         assert!((j.h[0][1] - hxy).abs() < 1e-5);
         assert!((j.h[0][1] - j.h[1][0]).abs() < 1e-14);
+    }
+
+    /// A dual number carries the same gradient as the jet (to round-off).
+    #[test]
+    fn dual_gradient_matches_jet() {
+        let (x, y) = (0.7, 1.3);
+        let j = f(Jet::<2>::var(x, 0), Jet::<2>::var(y, 1));
+        let d = f(Dual::<2>::var(x, 0), Dual::<2>::var(y, 1));
+        assert!((d.v - j.v).abs() < 1e-15);
+        for a in 0..2 {
+            assert!((d.g[a] - j.g[a]).abs() < 1e-14 * j.g[a].abs().max(1.0));
+        }
     }
 }

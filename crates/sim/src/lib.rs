@@ -2,7 +2,8 @@
 //!
 //! * [`mesh`]: graded ring meshes of caps, spheres and zones, with quality report;
 //! * [`shell`]: per-element energy (membrane + bending) and the pressure potential;
-//! * [`element`]: their gradients and Hessians;
+//! * [`element`], [`midedge`]: their gradients and Hessians (closed form; nested jets as
+//!   the reference);
 //! * [`model`]: global DOFs, constraints, energy and its assembly;
 //! * [`pattern`]: the fixed sparse pattern of the Hessian and its fill-reducing ordering;
 //! * [`contact`]: the rigid indenter tip (penalty);
@@ -22,6 +23,7 @@ pub mod contact;
 pub mod element;
 pub mod jet;
 pub mod mesh;
+pub mod midedge;
 pub mod model;
 pub mod modes;
 pub mod output;

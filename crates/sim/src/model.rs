@@ -16,7 +16,7 @@ use crate::element;
 use crate::mesh::Mesh;
 use crate::pattern::entity_dofs;
 pub use crate::pattern::Pattern;
-use crate::shell::{self, FaceRef, Material, Topology, NDOF, NONE};
+use crate::shell::{self, FaceRef, Material, Topology, NONE};
 use rayon::prelude::*;
 
 /// A shell problem: mesh, reference data, material, loads and constraints.
@@ -265,6 +265,59 @@ impl ShellModel {
         (d, ent)
     }
 
+    /// Adds one element's gradient and upper Hessian (free rows and columns only) into the
+    /// global arrays; the pattern position is looked up once per entity pair.
+    fn scatter(
+        &self,
+        d: &element::ElementDerivs,
+        ent: &[usize; 9],
+        grad: &mut [f64],
+        hval: &mut [f64],
+    ) {
+        let nn = self.n_nodes();
+        // local DOF of component c of stencil slot s (module doc of `shell`)
+        let loc = |s: usize, c: usize| if s < 6 { 3 * s + c } else { 18 + (s - 6) };
+        let col_ptr = &self.pattern.col_ptr;
+        for sa in 0..9 {
+            let ea = ent[sa];
+            if ea == NONE {
+                continue;
+            }
+            let (da, ka) = entity_dofs(ea, nn);
+            for ca in 0..ka {
+                grad[da + ca] += d.g[loc(sa, ca)];
+            }
+            for sb in 0..9 {
+                let eb = ent[sb];
+                if eb == NONE || eb < ea {
+                    continue;
+                }
+                let (db, kb) = entity_dofs(eb, nn);
+                // rows of ea inside the columns of eb; the own block keeps its upper triangle
+                let off = if eb == ea {
+                    None
+                } else {
+                    Some(self.pattern.block_offset(ea, eb))
+                };
+                for cb in 0..kb {
+                    if self.fixed[db + cb] {
+                        continue;
+                    }
+                    let lb = loc(sb, cb);
+                    let (base, top) = match off {
+                        Some(o) => (col_ptr[db + cb] + o, ka),
+                        None => (col_ptr[db + cb + 1] - (cb + 1), cb + 1),
+                    };
+                    for ca in 0..top {
+                        if !self.fixed[da + ca] {
+                            hval[base + ca] += d.h[loc(sa, ca)][lb];
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// Assembles energy, gradient (all DOFs, fixed included) and Hessian values in
     /// [`Pattern`] order (fixed rows/columns replaced by `diag_fixed` on the diagonal).
     /// Returns (energy, mean |diagonal| of the free DOFs).
@@ -274,14 +327,6 @@ impl ShellModel {
         let nn = self.n_nodes();
         let nf = self.topo.stencils.len();
         let mut energy = 0.0;
-        let loc = |a: usize| -> (usize, usize) {
-            // local dof a -> (entity slot, component)
-            if a < 18 {
-                (a / 3, a % 3)
-            } else {
-                (6 + (a - 18), 0)
-            }
-        };
         let mut start = 0;
         let big = CHUNK * rayon::current_num_threads().max(1) * 4;
         while start < nf {
@@ -293,33 +338,7 @@ impl ShellModel {
                 .collect();
             for (d, ent) in &block {
                 energy += d.e;
-                for a in 0..NDOF {
-                    let (sa, ca) = loc(a);
-                    let ea = ent[sa];
-                    if ea == NONE {
-                        continue;
-                    }
-                    let (da0, _) = entity_dofs(ea, nn);
-                    let ga = da0 + ca;
-                    grad[ga] += d.g[a];
-                    if self.fixed[ga] {
-                        continue;
-                    }
-                    for b in 0..NDOF {
-                        let (sb, cb) = loc(b);
-                        let eb = ent[sb];
-                        if eb == NONE {
-                            continue;
-                        }
-                        let gb = entity_dofs(eb, nn).0 + cb;
-                        // store (ga row, gb col) when ga <= gb
-                        if ga > gb || self.fixed[gb] {
-                            continue;
-                        }
-                        let pos = self.pattern.pos(nn, ea, ca, eb, cb);
-                        hval[pos] += d.h[a][b];
-                    }
-                }
+                self.scatter(d, ent, grad, hval);
             }
             start = end;
         }

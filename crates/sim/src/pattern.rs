@@ -107,6 +107,15 @@ impl Pattern {
         }
     }
 
+    /// Offset inside every column of entity `j` of the rows of entity `i < j` (one binary
+    /// search per entity pair: the entry (row `ri` of `i`, column `cj` of `j`) is at
+    /// `col_ptr[dof(j) + cj] + block_offset(i, j) + ri`).
+    #[inline]
+    pub(crate) fn block_offset(&self, i: usize, j: usize) -> usize {
+        let k = self.nbr[j].binary_search(&(i as u32)).unwrap_or(0);
+        self.nbr_off[j][k] as usize
+    }
+
     /// Position of the diagonal entry of DOF `d`.
     #[inline]
     pub fn diag(&self, d: usize) -> usize {
