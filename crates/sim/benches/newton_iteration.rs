@@ -1,6 +1,6 @@
 //! Times one Newton iteration (assembly, numeric sparse Cholesky, solve) on caps of
 //! ~10k, 40k and 160k nodes and prints the growth exponents d log(time) / d log(nodes).
-//! The symbolic analysis (nested-dissection ordering + symbolic factorization), done once per
+//! The symbolic analysis (METIS nested-dissection ordering + symbolic factorization), done once per
 //! mesh, is timed separately.
 //!
 //! `cargo bench -p shellindent-sim --bench newton_iteration` (sizes can be overridden:
@@ -9,8 +9,8 @@
 //! `SHELLINDENT_BENCH_EXPORT=DIR` also writes, per size (after its timings, outside them),
 //! `DIR/hessian_<nodes>.mtx` (the factorized SPD Hessian, Matrix Market coordinate real
 //! symmetric, lower triangle, 1-based, with the explicit zeros of the pattern kept, so the
-//! structure is exactly the one faer analyses), `DIR/perm_<nodes>.txt` (the nested-dissection
-//! ordering faer used, one 0-based index a line, `perm[new] = old`) and `DIR/faer_<nodes>.json`
+//! structure is exactly the one faer analyses), `DIR/perm_<nodes>.txt` (the METIS
+//! nested-dissection ordering faer used, one 0-based index a line, `perm[new] = old`) and `DIR/faer_<nodes>.json`
 //! (faer's factorization time and factor entries). Each file is written to a temporary name
 //! and renamed. `bench/cholmod.sh` factorizes the same matrices with SuiteSparse CHOLMOD.
 
@@ -119,7 +119,7 @@ fn main() {
                 "dofs": m.ndof(),
                 "a_nnz_upper": m.pattern.nnz(),
                 "a_explicit_zeros": hv.iter().filter(|v| **v == 0.0).count(),
-                "ordering": "geometric nested dissection (ShellModel::nested_dissection_order)",
+                "ordering": "METIS nested dissection of the entity graph (the solver's default, pattern::metis_nested_dissection)",
                 "threads": rayon::current_num_threads(),
                 "reps": reps,
                 "faer_symbolic_s": t_symb,
@@ -216,7 +216,12 @@ fn export_size(
         }
         Ok(())
     })?;
-    let perm = m.nested_dissection_order();
+    // the ordering faer used: the solver's default, METIS on the entity graph
+    let perm = shellindent_sim::pattern::metis_nested_dissection(
+        &m.pattern.entity_adjacency(),
+        m.n_nodes(),
+    )
+    .map_err(std::io::Error::other)?;
     write_atomic(&dir.join(format!("perm_{nn}.txt")), |w| {
         for v in &perm {
             writeln!(w, "{v}")?;

@@ -9,7 +9,8 @@
 //!
 //! # Assembly
 //! Into the fixed [`Pattern`] (see [`crate::pattern`]): element derivatives are computed in
-//! parallel (rayon, chunks of faces) and scattered serially.
+//! parallel (rayon, blocks of faces) and scattered serially, the scatter of one block
+//! overlapping the derivatives of the next.
 
 pub use crate::contact::Tip;
 use crate::element;
@@ -265,6 +266,21 @@ impl ShellModel {
         (d, ent)
     }
 
+    /// [`Self::scatter`] of a block of elements; returns their energy.
+    fn scatter_block(
+        &self,
+        block: &[(element::ElementDerivs, [usize; 9])],
+        grad: &mut [f64],
+        hval: &mut [f64],
+    ) -> f64 {
+        let mut e = 0.0;
+        for (d, ent) in block {
+            e += d.e;
+            self.scatter(d, ent, grad, hval);
+        }
+        e
+    }
+
     /// Adds one element's gradient and upper Hessian (free rows and columns only) into the
     /// global arrays; the pattern position is looked up once per entity pair.
     fn scatter(
@@ -327,20 +343,28 @@ impl ShellModel {
         let nn = self.n_nodes();
         let nf = self.topo.stencils.len();
         let mut energy = 0.0;
-        let mut start = 0;
+        // blocks of faces: the serial scatter of one block overlaps the parallel element
+        // derivatives of the next
         let big = CHUNK * rayon::current_num_threads().max(1) * 4;
-        while start < nf {
-            let end = (start + big).min(nf);
-            let block: Vec<(element::ElementDerivs, [usize; 9])> = (start..end)
+        let compute = |start: usize| -> Vec<(element::ElementDerivs, [usize; 9])> {
+            (start..(start + big).min(nf))
                 .into_par_iter()
                 .with_min_len(64)
                 .map(|f| self.element(x, f))
-                .collect();
-            for (d, ent) in &block {
-                energy += d.e;
-                self.scatter(d, ent, grad, hval);
+                .collect()
+        };
+        let mut block = compute(0);
+        let mut start = big;
+        loop {
+            if start >= nf {
+                energy += self.scatter_block(&block, grad, hval);
+                break;
             }
-            start = end;
+            let (e, next) =
+                rayon::join(|| self.scatter_block(&block, grad, hval), || compute(start));
+            energy += e;
+            block = next;
+            start += big;
         }
         for (i, f) in &self.point_loads {
             for c in 0..3 {

@@ -276,6 +276,26 @@ impl Factorizer {
     }
 }
 
+/// `y = A x` for the symmetric matrix whose upper triangle `hval` is stored in `pattern`.
+pub fn sym_upper_matvec(pattern: &crate::model::Pattern, hval: &[f64], x: &[f64], y: &mut [f64]) {
+    y.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..pattern.n {
+        let xj = x[j];
+        let mut acc = 0.0;
+        for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+            let i = pattern.row_idx[p];
+            let a = hval[p];
+            if i == j {
+                acc += a * xj;
+            } else {
+                acc += a * x[i];
+                y[i] += a * xj;
+            }
+        }
+        y[j] += acc;
+    }
+}
+
 /// Workspace reused across Newton solves of one model.
 pub struct Newton {
     /// the factorizer (symbolic analysis reused)
@@ -336,6 +356,7 @@ impl Newton {
         let mut best = f64::INFINITY;
         let mut since_best = 0usize;
         let mut last_shift = 0.0f64;
+        let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
         loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
             st.residual = self.residual(model, opt);
@@ -421,6 +442,39 @@ impl Newton {
                     dir[d] = 0.0;
                 }
             }
+            if trace {
+                // relative residual of the linear solve (H d + g), max norm
+                let mut hd = vec![0.0; n];
+                sym_upper_matvec(&model.pattern, &self.hval, &dir, &mut hd);
+                let (mut r, mut gm, mut dm, mut dhd, mut dd) = (0.0f64, 0.0f64, 0.0f64, 0.0, 0.0);
+                let mut worst = 0;
+                for d in 0..n {
+                    if !model.fixed[d] {
+                        r = r.max((hd[d] + self.grad[d]).abs());
+                        if self.grad[d].abs() > gm {
+                            gm = self.grad[d].abs();
+                            worst = d;
+                        }
+                        if !model.is_angle(d) {
+                            dm = dm.max(dir[d].abs());
+                            dhd += dir[d] * hd[d];
+                            dd += dir[d] * dir[d];
+                        }
+                    }
+                }
+                let wn = if model.is_angle(worst) { 0 } else { worst / 3 };
+                let p = model.mesh.nodes[wn];
+                eprintln!(
+                    "newton {:3}: residual {:.3e}, pd {pd}, shift {:.2e}, linear solve {:.2e}, max |step| {dm:.2e} m, step stiffness {:.2e} N/m, worst dof {worst} (angle {}, r {:.4} m)",
+                    st.iterations,
+                    st.residual,
+                    if pd { 0.0 } else { last_shift },
+                    r / gm,
+                    dhd / dd,
+                    model.is_angle(worst),
+                    (p[0] * p[0] + p[1] * p[1]).sqrt()
+                );
+            }
             let slope: f64 = (0..n)
                 .filter(|&d| !model.fixed[d])
                 .map(|d| self.grad[d] * dir[d])
@@ -435,6 +489,12 @@ impl Newton {
                 }
                 let (e1, _) = model.energy(&trial);
                 if e1.is_finite() && e1 <= e0 + 1e-4 * alpha * slope.min(0.0) + slack {
+                    if trace {
+                        eprintln!(
+                            "            alpha {alpha:.3e}, e1 - e0 {:.3e}, slope {slope:.3e}, slack {slack:.3e}",
+                            e1 - e0
+                        );
+                    }
                     accepted = true;
                     break;
                 }
