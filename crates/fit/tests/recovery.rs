@@ -71,3 +71,53 @@ fn a_linear_curve_cannot_separate_p_from_et() {
         other => panic!("expected a refusal, got {other:?}"),
     }
 }
+
+#[test]
+fn a_straight_curve_is_refused_in_either_regime_before_any_search() {
+    let m = model();
+    // Deep in the isometry regime, f = 1.99… pR δ (main text eq. FTforcelaw) fixes p alone;
+    // shallow, f = k(τ) pR δ (k = π s/artanh s, s = √(1 − 16/τ²)) fixes k(τ) p alone.
+    let isometry = shellindent_fit::shell_theory::isometry_stiffness();
+    let tau = paper_shell::tau(P, Y);
+    let s = (1.0 - 16.0 / (tau * tau)).sqrt();
+    let linear = std::f64::consts::PI * s / s.atanh();
+    // The isometry case at p = Y/2000 (τ = 5.5): Δ = δY/(pR²) = 2000 δ/R from 8 to 96 with
+    // δ ≤ 0.048 R, inside the shallow-shell depth.
+    for (k, p, depth0) in [(isometry, Y / 2000.0, 4e-3), (linear, P, 2e-6)] {
+        let depth: Vec<f64> = (1..=12).map(|i| depth0 * i as f64).collect();
+        let force: Vec<f64> = depth.iter().map(|d| k * p * R * d).collect();
+        // With uncertainties too: 1 % scatter about the line, σ given.
+        let sigma: Vec<f64> = force.iter().map(|f| 0.01 * f).collect();
+        let noisy: Vec<f64> = force
+            .iter()
+            .enumerate()
+            .map(|(i, f)| f * (1.0 + 0.01 * [0.3, -0.8, 0.5, 1.1, -0.2, -0.6][i % 6]))
+            .collect();
+        for c in [
+            Curve {
+                depth: depth.clone(),
+                force,
+                sigma: None,
+            },
+            Curve {
+                depth,
+                force: noisy,
+                sigma: Some(sigma),
+            },
+        ] {
+            match fit(&c, &setup(Some(T), false), m) {
+                Err(FitError::NotIdentifiable(msg)) => {
+                    assert!(msg.contains("straight line"), "{msg}");
+                    let kk: f64 = msg
+                        .split("K = ")
+                        .nth(1)
+                        .and_then(|r| r.split(' ').next())
+                        .and_then(|v| v.parse().ok())
+                        .expect("K in the message");
+                    assert!((kk / (k * p * R) - 1.0).abs() < 1e-2, "{msg}");
+                }
+                other => panic!("expected a refusal, got {other:?}"),
+            }
+        }
+    }
+}

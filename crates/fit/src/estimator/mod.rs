@@ -176,6 +176,52 @@ impl Residuals for Problem<'_> {
 mod intervals;
 mod start;
 
+/// The stiffness f/δ of the line through the origin that fits the curve best (N/m).
+fn secant_line_stiffness(curve: &Curve) -> f64 {
+    let n = curve.depth.len();
+    (0..n).map(|i| curve.force[i] * curve.depth[i]).sum::<f64>()
+        / curve.depth.iter().map(|d| d * d).sum::<f64>()
+}
+
+/// Whether the line f = k δ leaves no curvature for the model to see: with uncertainties, its
+/// χ²/dof within three standard deviations of 1; without, every residual within 0.1 % of the
+/// largest force (a tenth of the 1 % that defines [`Regime::Linear`]: a curve bent by more
+/// goes to the search, which refuses it there if it ends wholly in the linear regime).
+fn straight_line_explains(curve: &Curve) -> bool {
+    let k = secant_line_stiffness(curve);
+    let n = curve.depth.len();
+    let res = |i: usize| curve.force[i] - k * curve.depth[i];
+    match &curve.sigma {
+        Some(s) => {
+            let dof = (n - 1).max(1) as f64;
+            let chi2: f64 = (0..n).map(|i| (res(i) / s[i]).powi(2)).sum();
+            chi2 / dof <= 1.0 + 3.0 * (2.0 / dof).sqrt()
+        }
+        None => {
+            let fmax = curve.force.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            (0..n).all(|i| res(i).abs() <= 1e-3 * fmax)
+        }
+    }
+}
+
+/// The refusal of a straight curve f = K δ (p and Et both free).
+fn straight_line_refusal(curve: &Curve) -> FitError {
+    let n = curve.depth.len();
+    let k_si = secant_line_stiffness(curve);
+    FitError::NotIdentifiable(format!(
+        "the {n} points lie on a straight line f = K δ with K = {k_si:.6e} N/m (within 0.1 % of the largest force, or within the given uncertainties): such a curve fixes one combination of p and Et — k(τ) pR in the linear regime (shallow), 1.99 pR in the isometry regime (deep) — not both (hold one with --pressure or --stretching, or add points across the onset of wrinkling)"
+    ))
+}
+
+/// The refusal of a curve wholly in the linear regime, f = k(τ) pR δ (p and Et both free).
+fn linear_regime_refusal(curve: &Curve) -> FitError {
+    let n = curve.depth.len();
+    let k_si = secant_line_stiffness(curve);
+    FitError::NotIdentifiable(format!(
+        "all {n} points lie in the linear regime, where f = k(τ) pR δ: the data fix only the stiffness f/δ = {k_si:.6e} N/m, not p and Et separately (hold one with --pressure or --stretching, or indent deeper)"
+    ))
+}
+
 pub use intervals::student_t_975;
 use intervals::{profile, smallest_eigenvalue};
 pub use start::check_input;
@@ -188,6 +234,18 @@ pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitE
     let free = [setup.fit_pressure, setup.fit_stretching, setup.fit_offset];
     let kf = free.iter().filter(|&&f| f).count();
     // check_input: kf ≥ 1, n > kf and some force > 0.
+    // A straight line through the origin fixes one stiffness K = f/δ and so one combination of
+    // p and Et: k(τ) pR in the linear regime (main text eq. 1's small-Δ limit, f = k(τ) pR δ)
+    // and 1.99 pR in the isometry regime (eq. FTforcelaw). Refuse it before the search roams
+    // the valley of equal K to the edge of the model's τ range, tabulating every τ it passes.
+    let linear_pair = setup.fit_pressure && setup.fit_stretching && setup.thickness.is_some();
+    if setup.fit_pressure
+        && setup.fit_stretching
+        && !setup.fit_offset
+        && straight_line_explains(curve)
+    {
+        return Err(straight_line_refusal(curve));
+    }
     let fmax = curve.force.iter().fold(0.0f64, |m, v| m.max(*v));
     let sigma = curve.sigma.clone().unwrap_or_else(|| vec![fmax; n]);
     let scale_offset = curve.depth[n - 1].abs().max(1e-300);
@@ -230,7 +288,12 @@ pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitE
         }
         model.prepare(t / 1.3, t * 1.3)?;
     }
+    let all_linear_at =
+        |x: &[f64]| (0..n).all(|i| matches!(pb.point(x, i), Ok((_, _, _, Regime::Linear))));
     let rep = minimize(&pb, &x, &free, opts).map_err(FitError::NotConverged)?;
+    if !rep.converged && linear_pair && all_linear_at(&rep.x) {
+        return Err(linear_regime_refusal(curve));
+    }
     if !rep.converged {
         return Err(FitError::NotConverged(format!(
             "{} (χ² = {:.4e}, {} evaluations)",
@@ -274,17 +337,12 @@ pub fn fit(curve: &Curve, setup: &Setup, model: &ForceModel) -> Result<Fit, FitE
         || lam_min.is_nan()
         || lam_min <= 1e-9
     {
-        let k_si = (0..n).map(|i| curve.force[i] * curve.depth[i]).sum::<f64>()
-            / curve.depth.iter().map(|d| d * d).sum::<f64>();
-        return Err(FitError::NotIdentifiable(if all_linear {
-            format!(
-                "all {n} points lie in the linear regime, where f = k(τ) pR δ: the data fix only the stiffness f/δ = {k_si:.6e} N/m, not p and Et separately (hold one with --pressure or --stretching, or indent deeper)"
-            )
-        } else {
-            format!(
-                "the data do not separate the unknowns (smallest eigenvalue of the scaled information matrix {lam_min:.2e}); hold one of them"
-            )
-        }));
+        if all_linear {
+            return Err(linear_regime_refusal(curve));
+        }
+        return Err(FitError::NotIdentifiable(format!(
+            "the data do not separate the unknowns (smallest eigenvalue of the scaled information matrix {lam_min:.2e}); hold one of them"
+        )));
     }
     // Covariance.
     let mut cov = vec![0.0; kf * kf];
