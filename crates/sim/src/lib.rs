@@ -14,11 +14,15 @@
 //! * [`modes`], [`spectrum`], [`stability`]: the lowest Hessian eigenpairs, azimuthal
 //!   spectra, the onset of wrinkling and branch switching;
 //! * [`seeding`]: equilibria seeded with a chosen wrinkle number (energy against m);
-//! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles.
+//! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles;
+//! * [`dual`], [`dynamic_relaxation`], [`shell_relaxation`]: gradient-only evaluation and
+//!   damped fictitious dynamics (FIRE, under-damped) that can hop between metastable states.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 pub mod config;
 pub mod contact;
+pub mod dual;
+pub mod dynamic_relaxation;
 pub mod element;
 pub mod jet;
 pub mod mesh;
@@ -29,6 +33,7 @@ pub mod pattern;
 pub mod run;
 pub mod seeding;
 pub mod shell;
+pub mod shell_relaxation;
 pub mod solver;
 pub mod spectrum;
 pub mod stability;

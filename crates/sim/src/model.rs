@@ -154,7 +154,8 @@ impl ShellModel {
         }
     }
 
-    fn stencil_state(&self, x: &[f64], f: usize) -> ([[f64; 3]; 6], [bool; 3], [f64; 3]) {
+    /// Stencil positions, which neighbours exist, and the signed edge angles of face `f`.
+    pub fn stencil_state(&self, x: &[f64], f: usize) -> ([[f64; 3]; 6], [bool; 3], [f64; 3]) {
         let st = &self.topo.stencils[f];
         let has = [st[3] != NONE, st[4] != NONE, st[5] != NONE];
         let p = std::array::from_fn(|k| {
