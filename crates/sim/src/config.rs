@@ -104,6 +104,9 @@ pub struct MeshConfig {
     /// ring phases jittered by up to ± half this many node spacings (0 = the regular
     /// half-spacing offset): a differently built mesh of the same shell
     pub ring_jitter: f64,
+    /// nodes on the first ring about the pole of a cap (0 = from the element size: 5 for a
+    /// uniform size near the pole); another pole-fan symmetry for a differently built mesh
+    pub pole_ring_nodes: usize,
 }
 
 impl Default for MeshConfig {
@@ -119,6 +122,7 @@ impl Default for MeshConfig {
             growth: 0.2,
             wavelength_elements: 0.0,
             ring_jitter: 0.0,
+            pole_ring_nodes: 0,
         }
     }
 }
@@ -334,6 +338,21 @@ impl SimConfig {
         if !(m.ring_jitter.is_finite() && (0.0..=1.0).contains(&m.ring_jitter)) {
             return Err(bad("mesh.ring_jitter", m.ring_jitter, "a number in [0, 1]"));
         }
+        if m.pole_ring_nodes != 0 && !(3..=24).contains(&m.pole_ring_nodes) {
+            return Err(bad(
+                "mesh.pole_ring_nodes",
+                m.pole_ring_nodes,
+                "0 (from the element size) or an integer in 3..=24",
+            ));
+        }
+        let sphere = m.geometry == Geometry::Sphere || m.cap_angle >= std::f64::consts::PI - 1e-9;
+        if m.pole_ring_nodes != 0 && sphere {
+            return Err(bad(
+                "mesh.pole_ring_nodes",
+                m.pole_ring_nodes,
+                "0 on the whole sphere (the pole fan is set on caps only)",
+            ));
+        }
         if !(m.growth.is_finite() && m.growth > 0.0 && m.growth <= 1.0) {
             return Err(bad("mesh.growth", m.growth, "a number in (0, 1]"));
         }
@@ -518,6 +537,11 @@ mod tests {
             ("[imperfection]\nwidth = 0.0\n", "imperfection.width"),
             ("[imperfection]\ncentre = 2.0\n", "imperfection.centre"),
             ("[stability]\neigenpairs = 0\n", "stability.eigenpairs"),
+            ("[mesh]\npole_ring_nodes = 2\n", "mesh.pole_ring_nodes"),
+            (
+                "[mesh]\ngeometry = \"sphere\"\npole_ring_nodes = 7\n",
+                "mesh.pole_ring_nodes",
+            ),
             (
                 "[stability]\nswitch_amplitude = nan\n",
                 "stability.switch_amplitude",

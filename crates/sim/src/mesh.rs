@@ -99,6 +99,9 @@ struct RingSpec {
     /// ring phases: 0 = each ring offset by half a spacing from the previous one; j > 0
     /// adds a deterministic pseudo-random offset of up to ±j/2 spacings per ring
     jitter: f64,
+    /// nodes on the first ring about the north pole (0 = `n_k` of the size function,
+    /// 5 for `h` uniform near the pole): the pole fan's symmetry
+    pole_fan: usize,
 }
 
 impl RingSpec {
@@ -127,6 +130,7 @@ impl Mesh {
                 aligned: false,
                 mirror: false,
                 jitter: 0.0,
+                pole_fan: 0,
             },
             sizing,
         )
@@ -142,6 +146,20 @@ impl Mesh {
         ghost_rings: usize,
         jitter: f64,
     ) -> Self {
+        Self::cap_with_pole_fan(radius, theta_max, size, ghost_rings, jitter, 0)
+    }
+
+    /// As [`Mesh::cap_sized`] with `pole_fan` nodes on the first ring about the pole
+    /// (0 = the size function's count, 5 where `h` is uniform near the pole): a mesh whose
+    /// pole fan has another symmetry (the 5-node fan imprints m = 5, 10 on the states).
+    pub fn cap_with_pole_fan(
+        radius: f64,
+        theta_max: f64,
+        size: &dyn SizeFunction,
+        ghost_rings: usize,
+        jitter: f64,
+        pole_fan: usize,
+    ) -> Self {
         let closed = theta_max >= std::f64::consts::PI - 1e-12;
         build(
             &RingSpec {
@@ -154,6 +172,7 @@ impl Mesh {
                 aligned: false,
                 mirror: false,
                 jitter,
+                pole_fan,
             },
             size,
         )
@@ -172,6 +191,7 @@ impl Mesh {
                 aligned: false,
                 mirror: true,
                 jitter,
+                pole_fan: 0,
             },
             size,
         )
@@ -196,6 +216,7 @@ impl Mesh {
                 aligned: false,
                 mirror: true,
                 jitter: 0.0,
+                pole_fan: 0,
             },
             sizing,
         )
@@ -216,6 +237,7 @@ impl Mesh {
                 aligned: true,
                 mirror: false,
                 jitter: 0.0,
+                pole_fan: 0,
             },
             sizing,
         )
@@ -366,6 +388,9 @@ fn build(spec: &RingSpec, sizing: &dyn SizeFunction) -> Mesh {
         if spec.multiple > 1 {
             n = n.div_ceil(spec.multiple).max(1) * spec.multiple;
         }
+        if k == 1 && spec.s_start == 0.0 && spec.pole_fan >= 3 {
+            n = spec.pole_fan;
+        }
         let dphi = 2.0 * std::f64::consts::PI / n as f64;
         let phase = if spec.aligned {
             0.0
@@ -470,6 +495,29 @@ fn zipper(nodes: &[[f64; 3]], a: &[usize], b: &[usize], tris: &mut Vec<[usize; 3
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A cap built with another pole fan (7 or 6 nodes on the first ring instead of the 5
+    /// of `round(2π·√3/2)`): the fan has its count, the mesh is a disk and its triangles
+    /// stay as good as the default's (≥ 25°).
+    #[test]
+    fn cap_with_another_pole_fan() {
+        let s = Sizing {
+            h_min: 0.002,
+            h_max: 0.02,
+            r_fine: 0.02,
+            growth: 0.2,
+        };
+        let base = Mesh::cap(1.0, 0.3, &s, 0);
+        assert_eq!(base.rings[1].len(), 5);
+        for fan in [6usize, 7] {
+            let m = Mesh::cap_with_pole_fan(1.0, 0.3, &s, 0, 0.0, fan);
+            assert_eq!(m.rings[1].len(), fan);
+            assert_eq!(m.rings[2].len(), base.rings[2].len());
+            assert_eq!(euler_characteristic(&m), 1);
+            let q = m.quality();
+            assert!(q.min_angle_deg >= 25.0, "fan {fan}: {q:?}");
+        }
+    }
 
     fn euler_characteristic(m: &Mesh) -> i64 {
         let mut edges = std::collections::HashSet::new();

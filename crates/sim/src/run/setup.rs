@@ -42,7 +42,14 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
     let mut mesh = if sphere {
         Mesh::sphere_two_poles_sized(s.radius, size, m.ring_jitter)
     } else {
-        Mesh::cap_sized(s.radius, m.cap_angle, size, 0, m.ring_jitter)
+        Mesh::cap_with_pole_fan(
+            s.radius,
+            m.cap_angle,
+            size,
+            0,
+            m.ring_jitter,
+            m.pole_ring_nodes,
+        )
     };
     if sphere {
         // put a node of the ring next to the south pole at azimuth 0

@@ -1,0 +1,181 @@
+//! Can dynamic relaxation hop between wrinkle numbers (issue 10, item 4)? From the last
+//! state of a simulation (`DIR/checkpoint.json`), the same start as `seed_wrinkles` (the
+//! state made axisymmetric plus a seed of number M_SEED and amplitude A t on the wrinkled
+//! zone widened by a quarter on both sides), relaxed by damped fictitious dynamics
+//! ([`shellindent_sim::dynamic_relaxation`]) instead of Newton, then polished by Newton
+//! (which must end at a stable state). Prints the trajectory (energy relative to the loaded
+//! state, residual, dominant m) and the end state's m and energy.
+//!
+//! `cargo run -p shellindent-sim --release --example hop_wrinkles -- DIR M_SEED DAMPING
+//! [A_IN_T] [MAX_STEPS] [DT] [MASS]` with DAMPING `fire` or a damping ratio ζ (viscous),
+//! A = 3, MAX_STEPS = 3000, DT = 0.2 (fire) / 0.5 (viscous), MASS `hessian` (default) or
+//! `diagonal`.
+
+use shellindent_sim::dynamic_relaxation::{relax, Damping, FireParameters, RelaxOptions};
+use shellindent_sim::run::{build_model, Checkpoint, InflatedReference};
+use shellindent_sim::seeding::{axisymmetrize, seed};
+use shellindent_sim::shell_relaxation::{MassMatrix, ShellLandscape};
+use shellindent_sim::solver::{Newton, NewtonOptions};
+use shellindent_sim::wrinkles::measure;
+use std::io::Write;
+use std::time::Instant;
+
+fn fail(msg: String) -> ! {
+    eprintln!("hop_wrinkles: {msg}");
+    std::process::exit(1);
+}
+
+fn number<T: std::str::FromStr>(args: &[String], i: usize, default: T, what: &str) -> T {
+    match args.get(i) {
+        None => default,
+        Some(s) => s
+            .parse::<T>()
+            .unwrap_or_else(|_| fail(format!("{what} = {s}: not a number"))),
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() < 4 {
+        fail("usage: hop_wrinkles DIR M_SEED fire|ZETA [A_IN_T] [MAX_STEPS] [DT] [MASS]".into());
+    }
+    let dir = std::path::Path::new(&args[1]);
+    let m_seed: usize = number(&args, 2, 0, "M_SEED");
+    if !(2..=200).contains(&m_seed) {
+        fail(format!("M_SEED = {m_seed}: expected an integer in 2..=200"));
+    }
+    let fire = args[3] == "fire";
+    let damping = if fire {
+        Damping::Fire(FireParameters::default())
+    } else {
+        let z: f64 = number(&args, 3, 0.0, "ZETA");
+        if !(z.is_finite() && z > 0.0 && z <= 10.0) {
+            fail(format!(
+                "ZETA = {}: expected a number in (0, 10] or `fire`",
+                args[3]
+            ));
+        }
+        Damping::Viscous { ratio: z }
+    };
+    let amp_t: f64 = number(&args, 4, 3.0, "A_IN_T");
+    let max_steps: usize = number(&args, 5, 3000, "MAX_STEPS");
+    let dt: f64 = number(&args, 6, if fire { 0.2 } else { 0.5 }, "DT");
+    if !(amp_t > 0.0 && amp_t <= 100.0 && dt > 0.0 && dt <= 2.0 && max_steps > 0) {
+        fail("A_IN_T in (0, 100], DT in (0, 2], MAX_STEPS ≥ 1 expected".into());
+    }
+    let mass = match args.get(7).map(String::as_str) {
+        None | Some("hessian") => MassMatrix::Hessian,
+        Some("diagonal") => MassMatrix::Diagonal,
+        Some(s) => fail(format!("MASS = {s}: expected `hessian` or `diagonal`")),
+    };
+    let ck = Checkpoint::load(&dir.join("checkpoint.json"))
+        .unwrap_or_else(|e| fail(format!("{}: {e}", dir.join("checkpoint.json").display())));
+    let cfg = ck.config.clone();
+    let (mut model, pole, _) = build_model(&cfg).unwrap_or_else(|e| fail(e.to_string()));
+    if ck.x.len() != model.ndof() || cfg.indent.tip_radius != 0.0 {
+        fail("checkpoint does not match its model, or a tip indenter (point only)".into());
+    }
+    model.fixed[3 * pole + 2] = true;
+    let x = ck.x.clone();
+    let reference = InflatedReference::new(&cfg, ck.steps[0].volume);
+    let meas = |y: &[f64]| {
+        measure(
+            &model,
+            y,
+            reference.strain,
+            reference.lift,
+            reference.volume,
+        )
+        .0
+    };
+    let loaded = meas(&x);
+    let Some((li, lo)) = loaded.zone_envelope else {
+        fail("the last state is not wrinkled: no zone to seed".into());
+    };
+    let w = lo - li;
+    let zone = ((li - 0.25 * w).max(0.0), lo + 0.25 * w);
+    let s = &cfg.shell;
+    let opts = NewtonOptions {
+        force_scale: s.pressure * s.radius * s.radius,
+        rtol: cfg.solver.rtol,
+        moment_arm: cfg.mesh.h_min,
+        max_iter: 200,
+        stagnation_tol: cfg.solver.stagnation_rtol,
+        follow_saddle: false,
+    };
+    let e_loaded = model.energy(&x).0;
+    let mut y = seed(
+        &model,
+        &axisymmetrize(&model, &x),
+        m_seed,
+        amp_t * s.thickness,
+        zone,
+    );
+    println!(
+        "loaded state: m = {:?}, E = {e_loaded:.10e} J; start: seed m = {m_seed}, {amp_t} t on ({:.4}, {:.4}) m, E − E_loaded = {:+.4e} J; {damping:?}, dt {dt}, mass {mass:?}, {} nodes",
+        loaded.m,
+        zone.0,
+        zone.1,
+        model.energy(&y).0 - e_loaded,
+        model.n_nodes()
+    );
+    let t0 = Instant::now();
+    let mut land = ShellLandscape::new(&model, &y, mass, &opts).unwrap_or_else(|e| fail(e));
+    println!(
+        "mass built in {:.1} s (start Hessian positive definite: {}, shift {:.3e})",
+        t0.elapsed().as_secs_f64(),
+        land.start_stable,
+        land.shift
+    );
+    let ro = RelaxOptions {
+        damping,
+        dt,
+        dt_max: if fire { 1.0 } else { dt },
+        max_steps,
+        rtol: opts.stagnation_tol,
+    };
+    let t1 = Instant::now();
+    let every = (max_steps / 60).max(10);
+    let st = relax(&mut land, &mut y, &ro, |k, yk, e, r| {
+        if k % every == 0 {
+            let mk = meas(yk);
+            println!(
+                "step {k:6}: E − E_loaded = {:+.6e} J, residual {r:.2e}, m = {:?}, envelope {:.3e} m, {:.0} s",
+                e - e_loaded,
+                mk.m,
+                mk.amplitude,
+                t1.elapsed().as_secs_f64()
+            );
+            std::io::stdout().flush().ok();
+        }
+    });
+    let relaxed = meas(&y);
+    println!(
+        "relaxation: {:?} after {} steps ({} evaluations, {} resets, largest kinetic energy {:.3e} J), residual {:.2e}, E − E_loaded = {:+.6e} J, m = {:?}, {:.1} s",
+        st.status,
+        st.steps,
+        st.evaluations,
+        st.resets,
+        st.kinetic_max,
+        st.residual,
+        st.energy - e_loaded,
+        relaxed.m,
+        t1.elapsed().as_secs_f64()
+    );
+    let t2 = Instant::now();
+    let mut newton = Newton::new(&model).unwrap_or_else(|e| fail(e));
+    let ns = newton.solve(&model, &mut y, &opts);
+    let fin = meas(&y);
+    println!(
+        "Newton polish: {:?} after {} iterations (residual {:.2e}, {} shifts), stable {}: m = {:?}, E − E_loaded = {:+.6e} J, envelope {:.3e} m, {:.1} s",
+        ns.status,
+        ns.iterations,
+        ns.residual,
+        ns.shifts,
+        ns.stable,
+        fin.m,
+        model.energy(&y).0 - e_loaded,
+        fin.amplitude,
+        t2.elapsed().as_secs_f64()
+    );
+}
