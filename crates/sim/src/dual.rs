@@ -7,6 +7,9 @@
 //! over all 21 local DOFs of a face at once (18 stencil coordinates, 3 edge angles):
 //! ~21 flops per operation instead of the jets' ~21²/2.
 //!
+//! [`crate::midedge`] also evaluates its closed-form gradient with duals: the Jacobian of a
+//! gradient is the Hessian.
+//!
 //! Rules (standard calculus): `g(ab) = a g(b) + b g(a)`, `g(f(a)) = f'(a) g(a)`.
 
 use crate::jet::Real;

@@ -33,7 +33,8 @@
 //! round-off (symmetrized). Checked against the nested jets of [`crate::element`] and
 //! against finite differences in the tests there.
 
-use crate::jet::{v3, Dual, Real};
+use crate::dual::Dual;
+use crate::jet::{v3, Real};
 
 /// Variables of one mid-edge quantity: `[x0, x1, x2, w_k, θ_k]` (13).
 pub const NVAR: usize = 13;
@@ -128,9 +129,9 @@ pub fn z_derivatives(
 ) -> (f64, [f64; NVAR], [[f64; NVAR]; NVAR]) {
     type D = Dual<NVAR>;
     let xd: [[D; 3]; 3] =
-        std::array::from_fn(|a| std::array::from_fn(|c| D::var(x[a][c], 3 * a + c)));
-    let wd = w.map(|w| std::array::from_fn(|c| D::var(w[c], 9 + c)));
-    let (z, gd) = z_and_gradient(xd, k, wd, D::var(theta, 12));
+        std::array::from_fn(|a| std::array::from_fn(|c| D::var(x[a][c], 3 * a + c, 1.0)));
+    let wd = w.map(|w| std::array::from_fn(|c| D::var(w[c], 9 + c, 1.0)));
+    let (z, gd) = z_and_gradient(xd, k, wd, D::var(theta, 12, 1.0));
     let g: [f64; NVAR] = std::array::from_fn(|a| gd[a].v);
     let mut h = [[0.0; NVAR]; NVAR];
     for a in 0..NVAR {
