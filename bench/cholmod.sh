@@ -91,7 +91,7 @@ print()
 print("Numeric factorization, minimum over the bench's repeats (nnz = stored entries of L,"
       " supernodal padding included, as faer counts them):")
 print()
-print("| nodes | DOFs | faer (ND) factor s | faer nnz | CHOLMOD AMD s | nnz | CHOLMOD METIS s | nnz | ratio faer/CHOLMOD |")
+print("| nodes | DOFs | faer (METIS) factor s | faer nnz | CHOLMOD AMD s | nnz | CHOLMOD METIS s | nnz | ratio faer/CHOLMOD |")
 print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for nn, f, ch, _ in rows:
     a, m = ch.get("amd"), ch.get("metis")
@@ -102,9 +102,9 @@ for nn, f, ch, _ in rows:
 print()
 print("ratio = faer / the faster of CHOLMOD AMD and CHOLMOD METIS.")
 print()
-print("Same ordering (CHOLMOD given faer's nested dissection), exact nnz(L) (Common->lnz) and flops (Common->fl), analysis times:")
+print("Same ordering (CHOLMOD given the ordering faer used: METIS on the entity graph), exact nnz(L) (Common->lnz) and flops (Common->fl), analysis times:")
 print()
-print("| nodes | CHOLMOD ND-given s | stored nnz | ratio faer/CHOLMOD same ordering | exact nnz(L) ND / AMD / METIS | GFlop ND / AMD / METIS | faer symbolic s | CHOLMOD analyze s ND / AMD / METIS | supernodal faer / CHOLMOD | max err of solve (x=1) |")
+print("| nodes | CHOLMOD given-ordering s | stored nnz | ratio faer/CHOLMOD same ordering | exact nnz(L) given / AMD / METIS | GFlop given / AMD / METIS | faer symbolic s | CHOLMOD analyze s given / AMD / METIS | supernodal faer / CHOLMOD | max err of solve (x=1) |")
 print("|---:|---:|---:|---:|---|---|---:|---|---|---|")
 for nn, f, ch, _ in rows:
     g, a, m = ch.get("given"), ch.get("amd"), ch.get("metis")

@@ -463,6 +463,14 @@ mod tests {
                 hd[j][i] = h[p];
             }
         }
+        // the pattern's symmetric product against the dense matrix
+        let v: Vec<f64> = (0..n).map(|i| ((i as f64) * 0.71).cos()).collect();
+        let mut y = vec![0.0; n];
+        m.pattern.sym_matvec(&h, &v, &mut y);
+        for i in 0..n {
+            let yd: f64 = (0..n).map(|j| hd[i][j] * v[j]).sum();
+            assert!((y[i] - yd).abs() <= 1e-12 * (1.0 + yd.abs()), "row {i}");
+        }
         let dofs: Vec<usize> = (0..n).step_by(7).collect();
         let mut errs = vec![];
         for eps in [2e-4, 1e-4] {

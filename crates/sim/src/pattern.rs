@@ -116,6 +116,22 @@ impl Pattern {
         self.nbr_off[j][k] as usize
     }
 
+    /// `y = A x` for the symmetric matrix whose upper triangle has the values `hval`.
+    pub fn sym_matvec(&self, hval: &[f64], x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..self.n {
+            let mut acc = 0.0;
+            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[p];
+                acc += hval[p] * x[i];
+                if i != j {
+                    y[i] += hval[p] * x[j];
+                }
+            }
+            y[j] += acc;
+        }
+    }
+
     /// Position of the diagonal entry of DOF `d`.
     #[inline]
     pub fn diag(&self, d: usize) -> usize {

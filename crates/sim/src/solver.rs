@@ -276,26 +276,6 @@ impl Factorizer {
     }
 }
 
-/// `y = A x` for the symmetric matrix whose upper triangle `hval` is stored in `pattern`.
-pub fn sym_upper_matvec(pattern: &crate::model::Pattern, hval: &[f64], x: &[f64], y: &mut [f64]) {
-    y.iter_mut().for_each(|v| *v = 0.0);
-    for j in 0..pattern.n {
-        let xj = x[j];
-        let mut acc = 0.0;
-        for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
-            let i = pattern.row_idx[p];
-            let a = hval[p];
-            if i == j {
-                acc += a * xj;
-            } else {
-                acc += a * x[i];
-                y[i] += a * xj;
-            }
-        }
-        y[j] += acc;
-    }
-}
-
 /// Workspace reused across Newton solves of one model.
 pub struct Newton {
     /// the factorizer (symbolic analysis reused)
@@ -445,7 +425,7 @@ impl Newton {
             if trace {
                 // relative residual of the linear solve (H d + g), max norm
                 let mut hd = vec![0.0; n];
-                sym_upper_matvec(&model.pattern, &self.hval, &dir, &mut hd);
+                model.pattern.sym_matvec(&self.hval, &dir, &mut hd);
                 let (mut r, mut gm, mut dm, mut dhd, mut dd) = (0.0f64, 0.0f64, 0.0f64, 0.0, 0.0);
                 let mut worst = 0;
                 for d in 0..n {
