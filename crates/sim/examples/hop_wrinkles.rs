@@ -8,8 +8,10 @@
 //!
 //! `cargo run -p shellindent-sim --release --example hop_wrinkles -- DIR M_SEED DAMPING
 //! [A_IN_T] [MAX_STEPS] [DT] [MASS]` with DAMPING `fire` or a damping ratio ζ (viscous),
-//! A = 3, MAX_STEPS = 3000, DT = 0.2 (fire) / 0.5 (viscous), MASS `hessian` (default) or
-//! `diagonal`.
+//! A = 3, MAX_STEPS = 3000, DT = 0.2 (fire) / 0.5 (viscous), MASS `loaded` (default: the
+//! Hessian of the loaded state re-solved by Newton, a stable state of the same depth, so
+//! positive definite and unshifted), `start` (the Hessian of the seeded start, shifted to positive definite) or
+//! `diagonal` (of the start Hessian).
 
 use shellindent_sim::dynamic_relaxation::{relax, Damping, FireParameters, RelaxOptions};
 use shellindent_sim::run::{build_model, Checkpoint, InflatedReference};
@@ -63,10 +65,13 @@ fn main() {
     if !(amp_t > 0.0 && amp_t <= 100.0 && dt > 0.0 && dt <= 2.0 && max_steps > 0) {
         fail("A_IN_T in (0, 100], DT in (0, 2], MAX_STEPS ≥ 1 expected".into());
     }
-    let mass = match args.get(7).map(String::as_str) {
-        None | Some("hessian") => MassMatrix::Hessian,
-        Some("diagonal") => MassMatrix::Diagonal,
-        Some(s) => fail(format!("MASS = {s}: expected `hessian` or `diagonal`")),
+    let (mass, mass_at_loaded) = match args.get(7).map(String::as_str) {
+        None | Some("loaded") => (MassMatrix::Hessian, true),
+        Some("start") => (MassMatrix::Hessian, false),
+        Some("diagonal") => (MassMatrix::Diagonal, false),
+        Some(s) => fail(format!(
+            "MASS = {s}: expected `loaded`, `start` or `diagonal`"
+        )),
     };
     let ck = Checkpoint::load(&dir.join("checkpoint.json"))
         .unwrap_or_else(|e| fail(format!("{}: {e}", dir.join("checkpoint.json").display())));
@@ -103,6 +108,13 @@ fn main() {
         stagnation_tol: cfg.solver.stagnation_rtol,
         follow_saddle: false,
     };
+    let mut newton = Newton::new(&model).unwrap_or_else(|e| fail(e));
+    let mut xl = x.clone();
+    let ls = newton.solve(&model, &mut xl, &opts);
+    println!(
+        "the loaded state re-solved: {:?} after {} iterations (residual {:.2e}), positive definite Hessian: {}, E − E_loaded = {:+.3e} J",
+        ls.status, ls.iterations, ls.residual, ls.stable, model.energy(&xl).0 - model.energy(&x).0
+    );
     let e_loaded = model.energy(&x).0;
     let mut y = seed(
         &model,
@@ -120,9 +132,10 @@ fn main() {
         model.n_nodes()
     );
     let t0 = Instant::now();
-    let mut land = ShellLandscape::new(&model, &y, mass, &opts).unwrap_or_else(|e| fail(e));
+    let x_mass = if mass_at_loaded { &xl } else { &y };
+    let mut land = ShellLandscape::new(&model, x_mass, mass, &opts).unwrap_or_else(|e| fail(e));
     println!(
-        "mass built in {:.1} s (start Hessian positive definite: {}, shift {:.3e})",
+        "mass built in {:.1} s (at the loaded state: {mass_at_loaded}; Hessian positive definite: {}, shift {:.3e})",
         t0.elapsed().as_secs_f64(),
         land.start_stable,
         land.shift
@@ -163,7 +176,6 @@ fn main() {
         t1.elapsed().as_secs_f64()
     );
     let t2 = Instant::now();
-    let mut newton = Newton::new(&model).unwrap_or_else(|e| fail(e));
     let ns = newton.solve(&model, &mut y, &opts);
     let fin = meas(&y);
     println!(
