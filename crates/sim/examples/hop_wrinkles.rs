@@ -146,6 +146,7 @@ fn main() {
         dt_max: if fire { 1.0 } else { dt },
         max_steps,
         rtol: opts.stagnation_tol,
+        max_move: 0.1 * s.thickness,
     };
     let t1 = Instant::now();
     let every = (max_steps / 60).max(10);
@@ -164,12 +165,13 @@ fn main() {
     });
     let relaxed = meas(&y);
     println!(
-        "relaxation: {:?} after {} steps ({} evaluations, {} resets, largest kinetic energy {:.3e} J), residual {:.2e}, E − E_loaded = {:+.6e} J, m = {:?}, {:.1} s",
+        "relaxation: {:?} after {} steps ({} evaluations, {} resets, largest kinetic energy {:.3e} J, {} moves capped at 0.1 t), residual {:.2e}, E − E_loaded = {:+.6e} J, m = {:?}, {:.1} s",
         st.status,
         st.steps,
         st.evaluations,
         st.resets,
         st.kinetic_max,
+        st.limited,
         st.residual,
         st.energy - e_loaded,
         relaxed.m,

@@ -39,6 +39,10 @@ pub trait Landscape {
     fn mass_product(&mut self, v: &[f64], out: &mut [f64]);
     /// The convergence measure of a force vector (max norm, scaled).
     fn residual(&self, f: &[f64]) -> f64;
+    /// The size of a move `dx`, compared with `max_move` (default: max |dx_i|).
+    fn move_size(&self, dx: &[f64]) -> f64 {
+        dx.iter().fold(0.0f64, |m, w| m.max(w.abs()))
+    }
 }
 
 /// The damping rule of the fictitious dynamics (see the module doc).
@@ -96,6 +100,10 @@ pub struct RelaxOptions {
     pub max_steps: usize,
     /// tolerance on the force and momentum residuals
     pub rtol: f64,
+    /// largest move in one step ([`Landscape::move_size`]; ∞ = none): the usual FIRE safeguard
+    /// against the first steps from a far-from-equilibrium start; the velocity is scaled
+    /// down with the step
+    pub max_move: f64,
 }
 
 /// How a relaxation ended.
@@ -130,6 +138,8 @@ pub struct RelaxStats {
     pub kinetic_max: f64,
     /// FIRE's velocity resets (power ≤ 0)
     pub resets: usize,
+    /// steps whose move was capped by `max_move`
+    pub limited: usize,
     /// last time step
     pub dt: f64,
 }
@@ -160,6 +170,7 @@ pub fn relax<L: Landscape>(
         energy: e,
         kinetic_max: 0.0,
         resets: 0,
+        limited: 0,
         dt: opt.dt,
     };
     let forces = |g: &[f64], f: &mut [f64]| {
@@ -224,6 +235,12 @@ pub fn relax<L: Landscape>(
                     }
                 }
             }
+        }
+        let top = land.move_size(&v) * dt;
+        if top > opt.max_move {
+            let scale = opt.max_move / top;
+            v.iter_mut().for_each(|w| *w *= scale);
+            st.limited += 1;
         }
         for d in 0..n {
             x[d] += dt * v[d];
@@ -298,6 +315,7 @@ mod tests {
             dt_max: 10.0 * dt,
             max_steps: 200_000,
             rtol: 1e-10,
+            max_move: f64::INFINITY,
         }
     }
 

@@ -5,8 +5,9 @@
 //! Mass ([`MassMatrix`]): the shell's DOFs mix lengths and edge angles and its stiffnesses
 //! span many decades (membrane against bending, element size against the cap), so an
 //! identity mass would need a time step set by the stiffest element and millions of steps.
-//! * [`MassMatrix::Hessian`]: `M = H(x₀) + μ diag` with the smallest shift `μ` (a decade
-//!   ladder from 1e-8 of the mean diagonal, as Newton's) that makes it positive definite,
+//! * [`MassMatrix::Hessian`]: `M = H(x₀) + μ |diag H(x₀)|` with the smallest relative
+//!   shift `μ` of a decade ladder from 1e-4 that makes it positive definite (relative, so
+//!   that the soft edge-angle DOFs are not made heavy by the shift of the stiff coordinates),
 //!   factorized once (the fictitious dynamics is then a "heavy-ball" preconditioned by the
 //!   start Hessian: at `x₀` every mode has frequency 1 whatever its stiffness);
 //! * [`MassMatrix::Diagonal`]: `M = |diag H(x₀)|` (Jacobi; cheap, but the mass-normalized
@@ -39,7 +40,7 @@ pub struct ShellLandscape<'a> {
     diag: Vec<f64>,
     force_scale: f64,
     moment_arm: f64,
-    /// diagonal shift `μ` that made the start Hessian positive definite (0 if none needed)
+    /// relative diagonal shift `μ` that made the Hessian positive definite (0 if none needed)
     pub shift: f64,
     /// whether the start Hessian was positive definite unshifted
     pub start_stable: bool,
@@ -63,12 +64,13 @@ impl<'a> ShellLandscape<'a> {
         let mut shift = 0.0;
         if !start_stable && kind == MassMatrix::Hessian {
             let d0: Vec<f64> = (0..n).map(|d| hval[model.pattern.diag(d)]).collect();
-            let mut mu = 1e-8 * mean;
+            let mut mu = 1e-4;
             let mut ok = false;
-            for _ in 0..30 {
+            for _ in 0..12 {
                 for d in 0..n {
                     if !model.fixed[d] {
-                        hval[model.pattern.diag(d)] = d0[d] + mu;
+                        let a = d0[d].abs();
+                        hval[model.pattern.diag(d)] = d0[d] + mu * if a > 0.0 { a } else { mean };
                     }
                 }
                 if fact.factorize(model, &hval) {
@@ -79,7 +81,7 @@ impl<'a> ShellLandscape<'a> {
             }
             if !ok {
                 return Err(format!(
-                    "dynamic relaxation: no positive definite mass up to a shift {mu:.3e}"
+                    "dynamic relaxation: no positive definite mass up to a shift of {mu:.1e} of the diagonal"
                 ));
             }
             shift = mu;
@@ -160,6 +162,21 @@ impl Landscape for ShellLandscape<'_> {
             }
         }
     }
+    /// The largest nodal displacement, edge-angle changes counted times the moment arm.
+    fn move_size(&self, dx: &[f64]) -> f64 {
+        let mut r: f64 = 0.0;
+        for (d, v) in dx.iter().enumerate() {
+            if !self.model.fixed[d] {
+                let w = if self.model.is_angle(d) {
+                    v.abs() * self.moment_arm
+                } else {
+                    v.abs()
+                };
+                r = r.max(w);
+            }
+        }
+        r
+    }
     fn residual(&self, f: &[f64]) -> f64 {
         let mut r: f64 = 0.0;
         for (d, v) in f.iter().enumerate() {
@@ -226,6 +243,7 @@ mod tests {
                 dt_max: 1.0,
                 max_steps: 5000,
                 rtol: 1e-10,
+                max_move: f64::INFINITY,
             };
             let mut x = x0.clone();
             let rs = relax(&mut land, &mut x, &ro, |_, _, _, _| {});
