@@ -221,7 +221,9 @@ mod tests {
         model.point_loads.push((pole, [0.0, 0.0, -5e-7]));
         let opts = NewtonOptions::new(2e-5, 1e-10, 0.04);
         let mut xn = model.x_ref.clone();
-        let st = Newton::new(&model).unwrap().solve(&model, &mut xn, &opts);
+        let st = Newton::new(&model)
+            .expect("symbolic analysis")
+            .solve(&model, &mut xn, &opts);
         assert!(st.at_stable_equilibrium(), "{st:?}");
         let moved = xn
             .iter()
@@ -236,7 +238,7 @@ mod tests {
             ),
         ] {
             let x0 = model.x_ref.clone();
-            let mut land = ShellLandscape::new(&model, &x0, kind, &opts).unwrap();
+            let mut land = ShellLandscape::new(&model, &x0, kind, &opts).expect("mass");
             let ro = RelaxOptions {
                 damping,
                 dt,
