@@ -49,49 +49,93 @@ fn rejected(args: &[&str], what: &[&str]) {
     eprintln!("{args:?} rejected in {:?}: {}", t.elapsed(), err.trim());
 }
 
-/// The membrane model over its accepted range 0.05 ≤ Δ ≤ 10³ (a geometric sweep of 40
-/// depths, through mirror buckling; issue 11's Δ = 10⁴ is not reached, see
-/// `MEMBRANE_MAX_DEPTH`): every depth solved, F/Δ increasing towards the mirror-buckling
-/// limit π (the pressure on the inverted cap of radius √Δ), F at Δ = 1, 2, 4, 10, 20 within
-/// 1e-8 of the references (B), and at the depths of bench/ref_axisym_large.jsonl (Δ ≥ 100,
-/// an independent scipy computation in another formulation) within 1e-8.
-#[test]
-fn membrane_sweep_over_its_range() {
-    let v = json(&["axisym", "--sweep", "0.05:1000:40", "--log", "--json"]);
-    let f = forces(&v);
-    assert_eq!(f.len(), 40);
-    for w in f.windows(2) {
-        let (k0, k1) = (w[0].1 / w[0].0, w[1].1 / w[1].0);
-        assert!(k1 > k0, "F/Δ falls from {k0} to {k1} at Δ = {}", w[1].0);
-    }
-    let k_end = f[39].1 / f[39].0;
-    assert!(
-        k_end < std::f64::consts::PI && k_end > 2.9,
-        "F/Δ = {k_end} at Δ = 1000"
-    );
+/// One line of bench/ref_axisym_large.jsonl: Δ, F and the compressive annulus.
+struct LargeRef {
+    delta: f64,
+    force: f64,
+    zone: (f64, f64),
+}
+
+/// The independent scipy references at large depth (bench/ref_axisym_large.py: another
+/// formulation, t = ρ^{1/3} with unknowns Ψ, ρΨ', Z, its own continuation; F changes by
+/// ≤ 7e-12 from 10× its tolerance, and by ≤ 1.4e-12 between its two continuation paths).
+fn large_references() -> Vec<LargeRef> {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../bench/ref_axisym_large.jsonl"
     ))
     .expect("bench/ref_axisym_large.jsonl");
-    let refs: Vec<(f64, f64)> = text
-        .lines()
+    text.lines()
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
             let r: serde_json::Value = serde_json::from_str(l).expect("a JSON line");
-            (r["delta"].as_f64().expect("Δ"), r["F"].as_f64().expect("F"))
+            let z = r["compressive_zone"].as_array().expect("the annulus");
+            LargeRef {
+                delta: r["delta"].as_f64().expect("Δ"),
+                force: r["F"].as_f64().expect("F"),
+                zone: (
+                    z[0].as_f64().expect("ρ₁"),
+                    z[z.len() - 1].as_f64().expect("ρ₂"),
+                ),
+            }
         })
-        .filter(|&(d, _)| d <= 1e3)
-        .collect();
-    assert!(refs.len() >= 2, "references at Δ = 100 and 300 at least");
-    let list: Vec<String> = refs.iter().map(|(d, _)| d.to_string()).collect();
+        .collect()
+}
+
+/// The membrane model over its accepted range 0.05 ≤ Δ ≤ 10⁴ (issue 11, item 5), through
+/// mirror buckling, as a user runs it: a geometric sweep of 60 depths (about 0.4 s of CPU),
+/// every depth solved, F/Δ increasing towards the mirror-buckling limit π (the pressure on the
+/// inverted cap of radius √Δ; the paper's k = π); then the depths of
+/// bench/ref_axisym_large.jsonl (Δ = 100 … 10⁴) as one list, F within 1e-8 of the references
+/// (F is right to about tol/100 at the default tol 1e-6, the stated meaning of `--tol`; the
+/// references are good to ~1e-11; measured 3e-13 … 2e-12) and the ends of the compressive
+/// annulus within 1e-6 relative (about tol; measured ≤ 1e-9: the outer end is the ridge,
+/// at ρ = √(F/π)), and F at Δ = 1 … 20 within 1e-8 of (B).
+#[test]
+fn membrane_sweep_over_its_range() {
+    let v = json(&["axisym", "--sweep", "0.05:10000:60", "--log", "--json"]);
+    let f = forces(&v);
+    assert_eq!(f.len(), 60);
+    for w in f.windows(2) {
+        let (k0, k1) = (w[0].1 / w[0].0, w[1].1 / w[1].0);
+        assert!(k1 > k0, "F/Δ falls from {k0} to {k1} at Δ = {}", w[1].0);
+    }
+    let (d_end, f_end) = f[59];
+    assert!((d_end / 1e4 - 1.0).abs() < 1e-12, "last depth {d_end}");
+    let k_end = f_end / d_end;
+    assert!(
+        k_end < std::f64::consts::PI && k_end > 3.0,
+        "F/Δ = {k_end} at Δ = 10⁴"
+    );
+    let refs = large_references();
+    assert!(
+        refs.iter().any(|r| r.delta == 1e4),
+        "a reference at Δ = 10⁴"
+    );
+    let list: Vec<String> = refs.iter().map(|r| r.delta.to_string()).collect();
     let deep = json(&["axisym", "--delta", &list.join(","), "--json"]);
-    for ((d, fo), (_, r)) in forces(&deep).into_iter().zip(&refs) {
-        eprintln!(
-            "Δ = {d}: F = {fo}, reference {r}, rel. {:.1e}",
-            (fo / r - 1.0).abs()
+    let recs = deep.as_array().expect("records");
+    assert_eq!(recs.len(), refs.len());
+    for (rec, r) in recs.iter().zip(&refs) {
+        let fo = rec["force"].as_f64().expect("F");
+        let z = rec["compressive_zone"].as_array().expect("an annulus");
+        let (z1, z2) = (z[0].as_f64().expect("ρ₁"), z[1].as_f64().expect("ρ₂"));
+        let (e, e1, e2) = (
+            (fo / r.force - 1.0).abs(),
+            (z1 / r.zone.0 - 1.0).abs(),
+            (z2 / r.zone.1 - 1.0).abs(),
         );
-        assert!((fo / r - 1.0).abs() < 1e-8, "Δ = {d}: F = {fo} vs {r}");
+        eprintln!(
+            "Δ = {}: F = {fo} (rel. {e:.1e}), annulus [{z1}, {z2}] (rel. {e1:.1e}, {e2:.1e}), {} nodes",
+            r.delta, rec["solver"]["nodes"]
+        );
+        assert!(e < 1e-8, "Δ = {}: F = {fo} vs {}", r.delta, r.force);
+        assert!(
+            e1 < 1e-6 && e2 < 1e-6,
+            "Δ = {}: annulus [{z1}, {z2}] vs {:?}",
+            r.delta,
+            r.zone
+        );
     }
     // bench/REFERENCE.md (B), an independent scipy computation in another formulation.
     let list = json(&["axisym", "--delta", "1,2,4,10,20", "--json"]);
@@ -105,6 +149,29 @@ fn membrane_sweep_over_its_range() {
     for ((d, fo), r) in forces(&list).into_iter().zip(refs) {
         assert!((fo / r - 1.0).abs() < 1e-8, "Δ = {d}: F = {fo} vs {r}");
     }
+}
+
+/// The large-depth law past mirror buckling, Δ = F/π + I√F + O(1) with I = √(2/π) from the
+/// core problem where the inverted cap Ψ = F/(2πρ) − ρ/2 meets Föppl's point-load core
+/// (derivation and the independent scipy solution, I = 0.79788456080 = √(2/π) to 1e-12:
+/// bench/ref_mirror_core.py). The leading correction √(2F/π) is 44 at Δ = 10³ and 140 at
+/// 10⁴; the O(1) remainder must stay below 1 (the scipy references give 0.2304, 0.2283,
+/// 0.2279, 0.2277 at Δ = 100, 10³, 3·10³, 10⁴), and be the same to 0.005 at 3·10³ and 10⁴
+/// (it tends to a constant, its next term O(Δ^{-1/2}) ≈ 0.03/√Δ by those values, 3e-4
+/// here): a check of F to about 5e-7 relative at 10⁴ that needs neither collocation code.
+#[test]
+fn membrane_follows_the_mirror_buckling_law() {
+    let v = json(&["axisym", "--delta", "1000,3000,10000", "--json"]);
+    let rem: Vec<f64> = forces(&v)
+        .into_iter()
+        .map(|(d, f)| {
+            let r = d - f / std::f64::consts::PI - (2.0 * f / std::f64::consts::PI).sqrt();
+            eprintln!("Δ = {d}: F/Δ = {}, Δ − F/π − √(2F/π) = {r}", f / d);
+            r
+        })
+        .collect();
+    assert!(rem.iter().all(|r| r.abs() < 1.0), "remainders {rem:?}");
+    assert!((rem[2] - rem[1]).abs() < 0.005, "remainders {rem:?}");
 }
 
 /// τ = 10⁸: beyond the reach of the bending solver, the membrane model stands in and says
@@ -138,7 +205,11 @@ fn out_of_range_is_rejected_at_once() {
         &["ft", "--sweep", "3:1e6:5", "--log"],
         &["out of range", "1e4"],
     );
-    rejected(&["axisym", "--delta", "2e4"], &["2e4", "1e3"]);
+    rejected(&["axisym", "--delta", "2e4"], &["2e4", "1e4"]);
+    rejected(
+        &["axisym", "--sweep", "1:1e5:50", "--log"],
+        &["out of range", "1e4"],
+    );
     rejected(&["wrinkles", "--delta", "1e5"], &["1e5", "1e4"]);
     // τ beyond the bending solver's reach where bending still matters (τΔ < 260: the
     // membrane standing in would be off by more than 1 %).

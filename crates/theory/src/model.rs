@@ -78,14 +78,15 @@ pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<(), TheoryErr
 /// failing after a long continuation.
 pub const MAX_DEPTH: f64 = 1e4;
 
-/// The deepest indentation the axisymmetric membrane model accepts, Δ ≤ 10³. Its mesh follows
-/// the mirror-buckling ridge (near ρ = √Δ) only by refinement, from the previous depth's
-/// mesh: since Newton goes on instead of refining from unconverged iterates, a geometric sweep
-/// of 100 depths from 0.05 passes Δ = 10³ in about 40 s and reached Δ = 4 218 (stopped by a time
-/// limit there, each depth then taking 10–30 s with 3 000–8 000 nodes and 20–25 Newton
-/// iterations); a variant with capped meshes per step failed at Δ = 3 729. Δ ≤ 10³ keeps a
-/// margin; issue 11 asks for Δ = 10⁴: not met.
-pub const MEMBRANE_MAX_DEPTH: f64 = 1e3;
+/// The deepest indentation the axisymmetric membrane model accepts, Δ ≤ 10⁴ (issue 11). Past
+/// mirror buckling the shell is an inverted cap with a ridge at η = ρ² = F/π whose width
+/// is fixed in η (∝ Δ^{-1/2} in ρ); the continuation follows it with the similarity
+/// predictor of `membrane/guesses.rs`, which moves the ridge with F: `axisym --delta 10000`
+/// takes 0.5 s of CPU, F within 3e-13 of the scipy reference bench/ref_axisym_large.jsonl
+/// (before it, a 100-depth sweep reached 4 218 in 400 s). Beyond 10⁴ nothing is tested, and
+/// the shallow-shell depth δ ≪ R means Δ ≪ Et/(pR): 10⁴ needs pR/(Et) ≪ 10⁻⁴ (the paper's
+/// shells, pR/(Et) ≈ 5·10⁻³, leave the shallow-shell range near Δ ≈ 20; `curve` warns there).
+pub const MEMBRANE_MAX_DEPTH: f64 = 1e4;
 
 /// Check that a depth lies in (0, `max`] (`range` names it).
 pub(crate) fn check_depth(delta: f64, max: f64, range: &'static str) -> Result<(), TheoryError> {

@@ -16,7 +16,9 @@ use shellindent_theory::{Model, ModelSolution};
 /// All quantities are dimensionless as in the paper's SI: depth Δ = δR/ℓ_p², force
 /// F = f/(pℓ_p²), radii ρ = r/ℓ_p, stresses in units of pR, with ℓ_p = (pR³/Et)^{1/2} and
 /// τ = pR²/(Et·B)^{1/2}. Without --tau the membrane model (τ = ∞) is solved, in which the
-/// hoop stress may turn compressive (the "perfectly axisymmetric" shell).
+/// hoop stress may turn compressive (the "perfectly axisymmetric" shell); it accepts
+/// 0 < Δ ≤ 10⁴, through mirror buckling (F/Δ → π). The shallow-shell equations hold for
+/// δ ≪ R, i.e. Δ ≪ Et/(pR) (about 200 for the paper's shells: `shellindent curve` warns).
 #[derive(Args, Debug)]
 pub struct AxisymArgs {
     #[command(flatten)]

@@ -1,6 +1,8 @@
 //! Starting states of the membrane model and its continuation in depth: the cold guess (the
 //! linear membrane's decay with the Föppl core), the warm guess from a previous depth, the
-//! secant predictor through the last two, on meshes carried over from the previous solution.
+//! secant predictor through the last two, and, past mirror buckling, the similarity
+//! predictor that moves the ridge of the inverted cap with the depth; on meshes carried over
+//! from the previous solution.
 
 use super::{core, Control, MembraneShell, MembraneSolution};
 use crate::TheoryError;
@@ -29,6 +31,14 @@ pub(crate) fn extend_mesh(x: &[f64], end: f64) -> Vec<f64> {
     out.push(end);
     out
 }
+
+/// The depth from which a continuation step starts from the mirror-buckling similarity
+/// predictor ([`MembraneShell::similarity_guess`]; below, the inverted cap and its ridge
+/// have not formed and the other predictors are better). Measured (CPU, loaded 2-core
+/// machine): with 100, `axisym --delta 1000` 0.35 s and `--delta 10000` 0.52 s (0.48 s and
+/// 0.68 s from 30; 1.47 s and 16.8 s without the predictor), `--sweep 0.05:1000:40 --log`
+/// 0.16 s (0.21 s from 30), `--sweep 0.05:10000:60 --log` 0.42 s (0.41 s from 30).
+const SIMILARITY_FROM: f64 = 100.0;
 
 impl MembraneShell {
     /// A rough starting state at depth Δ: the linear membrane's decay and the Föppl core.
@@ -121,9 +131,80 @@ impl MembraneShell {
         )
     }
 
+    /// The mirror-buckling similarity predictor at depth Δ from the solution `prev` at Δ₀.
+    ///
+    /// Past mirror buckling the shell is, away from the indenter and the ridge, the inverted
+    /// cap `Φ = (F/π − η)/2`, `Z = η − F/π` inside `η = F/π` and the far field
+    /// `Φ = (η − F/π)/2`, `Z = 0` outside (both exact solutions of (2) of [`super`], with
+    /// `dZ/dη = 1` and `0`; `Φ = ρΨ`, `η = ρ²`). Both, and the first integral
+    /// `dZ/dη = 1/2 + (F/π − η)/(4Φ)` itself, are invariant under
+    ///
+    /// ```text
+    ///   η → κη,   Φ → κΦ,   Z → κZ,   F → κF,   κ = Δ/Δ₀,
+    /// ```
+    ///
+    /// and `Z(0) = −Δ` follows. Only compatibility, `Φ'' = (1/8)[1 − ((F/π − η)/(2Φ))²]`,
+    /// is off: its left side scales by 1/κ, so the mapped state misses it only where Φ''
+    /// is not small, in the core (η ≲ √Δ, where Φ ≈ aη^{2/3}) and across the ridge at
+    /// η = F/π. There Φ = O(1) ≪ Δ and `Φ'' ≈ (1/8)(1 − s²/(4Φ²))` (s = η − F/π), which is
+    /// free of Δ: the ridge has a fixed width in η (Φ' turns from −1/2 to 1/2 with
+    /// Φ'' ≤ 1/8: a width of about 8), that is ∝ Δ^{-1/2} in ρ and ∝ Δ^{-2/3} in t. The
+    /// mapped ridge sits where the new one is, with a width off by κ, which Newton corrects
+    /// in a few iterations; the unmapped predictors instead leave the ridge at the old place,
+    /// a distance (κ − 1)Δ in η, i.e. (κ − 1)Δ/8 widths away.
+    ///
+    /// In the unknowns of [`crate::point_load_core`] (t = η^{1/3}; `Φ = t²W`,
+    /// `W = χa + t²ω`, `U = t dΦ/dη = χN + t²(σ + 8ω)/3`): W and U scale by κ^{1/3}, so
+    /// `y(t) = (κZ, κ^{-1/3}ω, κ^{-1/3}σ)(κ^{-1/3}t)` (exact where χ = 1/(1 + t⁶) is
+    /// negligible; in the core the terms in χ take the new a(F) and N, which Newton corrects).
+    /// The mesh is the previous one scaled by κ^{1/3} (coarsened where its residual allows),
+    /// cut or extended at the new truncation radius; F is κF₀, or, with an `older` solution
+    /// at Δ₁, F/Δ extrapolated linearly in ln Δ.
+    pub(super) fn similarity_guess(
+        &self,
+        prev: &MembraneSolution,
+        older: Option<&MembraneSolution>,
+        delta: f64,
+        rho_inf: f64,
+    ) -> Guess {
+        let kappa = delta / prev.delta;
+        let c = kappa.cbrt();
+        let t_inf = rho_inf.powf(2.0 / 3.0);
+        let end = prev.bvp.x[prev.bvp.x.len() - 1];
+        let k0 = prev.force / prev.delta;
+        let k = match older {
+            Some(o) if o.delta != prev.delta => {
+                let r = (delta / prev.delta).ln() / (prev.delta / o.delta).ln();
+                let k1 = o.force / o.delta;
+                if r.is_finite() && r.abs() <= 2.0 {
+                    k0 + r * (k0 - k1)
+                } else {
+                    k0
+                }
+            }
+            _ => k0,
+        };
+        let x: Vec<f64> = prev
+            .bvp
+            .coarsened_mesh(self.tol)
+            .iter()
+            .map(|&t| t * c)
+            .collect();
+        Guess {
+            x: extend_mesh(&x, t_inf),
+            y: vec![],
+            p: vec![k * delta],
+        }
+        .filled(|t| {
+            let y = prev.bvp.eval((t / c).min(end));
+            vec![kappa * y[0], y[1] / c, y[2] / c]
+        })
+    }
+
     /// Continuation in depth from `prev` to Δ in steps of at most a factor 1.5, each from
-    /// the secant predictor through the last two states where there are two, else (or if
-    /// Newton fails from it) from [`Self::warm_guess`].
+    /// the similarity predictor (from Δ = [`SIMILARITY_FROM`] on), else, or if Newton fails
+    /// from it, the secant predictor through the last two states where there are two, else
+    /// [`Self::warm_guess`]; the attempts are capped in nodes ([`MembraneShell::solve_attempt`]).
     pub(super) fn march_depth(
         &self,
         prev: &MembraneSolution,
@@ -139,12 +220,17 @@ impl MembraneShell {
             |s, o, d| {
                 let c = Control::Depth(d);
                 let r = self.truncation(d);
-                if let Some(g) = o.and_then(|o| self.secant_guess(s, o, d, r)) {
-                    if let Ok(sol) = self.solve_with(c, r, g) {
+                if s.delta >= SIMILARITY_FROM {
+                    if let Ok(sol) = self.solve_attempt(c, r, self.similarity_guess(s, o, d, r)) {
                         return Ok(sol);
                     }
                 }
-                self.solve_with(c, r, self.warm_guess(s, c, r))
+                if let Some(g) = o.and_then(|o| self.secant_guess(s, o, d, r)) {
+                    if let Ok(sol) = self.solve_attempt(c, r, g) {
+                        return Ok(sol);
+                    }
+                }
+                self.solve_attempt(c, r, self.warm_guess(s, c, r))
             },
         )
     }
@@ -158,7 +244,7 @@ impl MembraneShell {
         let rho_inf = self.truncation(delta_est);
         if let Some(prev) = previous {
             let g = self.warm_guess(prev, control, rho_inf);
-            if let Ok(s) = self.solve_with(control, rho_inf, g) {
+            if let Ok(s) = self.solve_attempt(control, rho_inf, g) {
                 return Ok(s);
             }
         }
@@ -181,7 +267,13 @@ impl MembraneShell {
             |s, d| {
                 let c = Control::Depth(d);
                 let r = self.truncation(d);
-                self.solve_with(c, r, self.warm_guess(s, c, r))
+                if s.delta >= SIMILARITY_FROM {
+                    let g = self.similarity_guess(s, None, d, r);
+                    if let Ok(sol) = self.solve_attempt(c, r, g) {
+                        return Ok(sol);
+                    }
+                }
+                self.solve_attempt(c, r, self.warm_guess(s, c, r))
             },
         )?;
         match control {

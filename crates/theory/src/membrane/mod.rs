@@ -80,6 +80,10 @@ pub use solution::MembraneSolution;
 /// method): tests/axisymmetric_membrane.rs.
 const METHOD: shellindent_bvp::Method = shellindent_bvp::Method::Mirk6;
 
+/// The mesh growth allowed to a continuation attempt that has a fallback
+/// ([`MembraneShell::solve_attempt`]).
+const ATTEMPT_NODES: usize = 10;
+
 /// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, ω, σ)` of
 /// [`crate::point_load_core`], the one
 /// unknown parameter is F (under [`Control::Depth`]) or Δ (under [`Control::Force`]).
@@ -187,8 +191,37 @@ impl MembraneShell {
         rho_inf: f64,
         guess: Guess,
     ) -> Result<MembraneSolution, TheoryError> {
+        self.solve_capped(control, rho_inf, guess, None)
+    }
+
+    /// [`Self::solve_with`] for a predictor that has a fallback: the mesh may grow to
+    /// [`ATTEMPT_NODES`] times the guess's (at least 5 000 nodes) instead of the solver's
+    /// 100 000. A converged continuation step grows its mesh by less than 2× (measured on the
+    /// sweeps to Δ = 10⁴); a failing one refines by unconverged iterates and used to reach
+    /// 40 000–60 000 nodes, 10–100× the cost of a success, before giving up.
+    fn solve_attempt(
+        &self,
+        control: Control,
+        rho_inf: f64,
+        guess: Guess,
+    ) -> Result<MembraneSolution, TheoryError> {
+        let cap = (ATTEMPT_NODES * guess.x.len()).max(5000);
+        self.solve_capped(control, rho_inf, guess, Some(cap))
+    }
+
+    fn solve_capped(
+        &self,
+        control: Control,
+        rho_inf: f64,
+        guess: Guess,
+        max_nodes: Option<usize>,
+    ) -> Result<MembraneSolution, TheoryError> {
         let problem = MembraneProblem { control, rho_inf };
-        let sol = solve(&problem, guess, &solver_options(self.tol, METHOD))?;
+        let mut options = solver_options(self.tol, METHOD);
+        if let Some(m) = max_nodes {
+            options.max_nodes = m.min(options.max_nodes);
+        }
+        let sol = solve(&problem, guess, &options)?;
         let (force, delta) = problem.force_depth(&sol.p);
         if !sol.converged() {
             let at = match control {
@@ -244,7 +277,7 @@ impl Model for MembraneShell {
         control.check()?;
         check_poisson(self.nu)?;
         if let Control::Depth(d) = control {
-            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
+            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e4]")?;
         }
         let delta_est = match control {
             Control::Depth(d) => d,
@@ -265,7 +298,7 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let control = Control::Depth(delta);
         control.check()?;
-        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
+        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e4]")?;
         check_poisson(self.nu)?;
         self.march_depth(prev, older, delta)
             .or_else(|_| self.solve(control, Some(prev)))
