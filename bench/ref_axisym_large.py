@@ -23,7 +23,7 @@ gives the compressive annulus (the zeros of σ_θθ). The committed file:
     python3 bench/ref_axisym_large.py --tol 5e-8 --targets 10000
 
 (1e-8 fails at Δ = 10⁴: solve_bvp's mesh collapses; F changes by 8.6e-13 from tol 1e-7 to
-5e-8 there). About 1 min of CPU in all.
+5e-8 there). About 6 s of CPU in all (45 s wall at load 17).
 """
 import argparse
 import json
