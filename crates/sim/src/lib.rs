@@ -2,7 +2,8 @@
 //!
 //! * [`mesh`]: graded ring meshes of caps, spheres and zones, with quality report;
 //! * [`shell`]: per-element energy (membrane + bending) and the pressure potential;
-//! * [`element`]: their gradients and Hessians;
+//! * [`element`], [`midedge`]: their gradients and Hessians (closed form; nested jets as
+//!   the reference);
 //! * [`model`]: global DOFs, constraints, energy and its assembly;
 //! * [`pattern`]: the fixed sparse pattern of the Hessian and its fill-reducing ordering;
 //! * [`contact`]: the rigid indenter tip (penalty);
@@ -14,14 +15,19 @@
 //! * [`modes`], [`spectrum`], [`stability`]: the lowest Hessian eigenpairs, azimuthal
 //!   spectra, the onset of wrinkling and branch switching;
 //! * [`seeding`]: equilibria seeded with a chosen wrinkle number (energy against m);
-//! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles.
+//! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles;
+//! * [`dual`], [`dynamic_relaxation`], [`shell_relaxation`]: gradient-only evaluation and
+//!   damped fictitious dynamics (FIRE, under-damped) that can hop between metastable states.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 pub mod config;
 pub mod contact;
+pub mod dual;
+pub mod dynamic_relaxation;
 pub mod element;
 pub mod jet;
 pub mod mesh;
+pub mod midedge;
 pub mod model;
 pub mod modes;
 pub mod output;
@@ -29,6 +35,7 @@ pub mod pattern;
 pub mod run;
 pub mod seeding;
 pub mod shell;
+pub mod shell_relaxation;
 pub mod solver;
 pub mod spectrum;
 pub mod stability;
