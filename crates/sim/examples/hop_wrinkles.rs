@@ -10,8 +10,10 @@
 //! [A_IN_T] [MAX_STEPS] [DT] [MASS]` with DAMPING `fire` or a damping ratio ζ (viscous),
 //! A = 3, MAX_STEPS = 3000, DT = 0.2 (fire) / 0.5 (viscous), MASS `loaded` (default: the
 //! Hessian of the loaded state re-solved by Newton, a stable state of the same depth, so
-//! positive definite and unshifted), `start` (the Hessian of the seeded start, shifted to positive definite) or
-//! `diagonal` (of the start Hessian).
+//! positive definite and unshifted; uncapped it diverged from the seeds tried), `start` (the
+//! Hessian of the seeded start shifted by μ|diag| to positive definite), `start-uniform`
+//! (shifted by μI on Newton's ladder) or `diagonal` (of the start Hessian). Moves are capped
+//! at 0.1 t per step.
 
 use shellindent_sim::dynamic_relaxation::{relax, Damping, FireParameters, RelaxOptions};
 use shellindent_sim::run::{build_model, Checkpoint, InflatedReference};
@@ -68,9 +70,10 @@ fn main() {
     let (mass, mass_at_loaded) = match args.get(7).map(String::as_str) {
         None | Some("loaded") => (MassMatrix::Hessian, true),
         Some("start") => (MassMatrix::Hessian, false),
+        Some("start-uniform") => (MassMatrix::HessianUniformShift, false),
         Some("diagonal") => (MassMatrix::Diagonal, false),
         Some(s) => fail(format!(
-            "MASS = {s}: expected `loaded`, `start` or `diagonal`"
+            "MASS = {s}: expected `loaded`, `start`, `start-uniform` or `diagonal`"
         )),
     };
     let ck = Checkpoint::load(&dir.join("checkpoint.json"))

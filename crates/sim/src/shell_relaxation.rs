@@ -25,8 +25,11 @@ use crate::solver::{Factorizer, NewtonOptions};
 /// The mass of the fictitious dynamics (see the module doc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MassMatrix {
-    /// the (shifted) Hessian at the start, factorized
+    /// the Hessian at the given state, factorized; if indefinite, shifted by μ|diag H|
     Hessian,
+    /// the same, but shifted uniformly, `H + μ I` with `μ` on Newton's ladder (decades from
+    /// 1e-8 of the mean diagonal): the soft edge-angle DOFs become heavy
+    HessianUniformShift,
     /// the absolute Hessian diagonal at the start
     Diagonal,
 }
@@ -40,7 +43,8 @@ pub struct ShellLandscape<'a> {
     diag: Vec<f64>,
     force_scale: f64,
     moment_arm: f64,
-    /// relative diagonal shift `μ` that made the Hessian positive definite (0 if none needed)
+    /// shift `μ` that made the Hessian positive definite (0 if none needed; relative to the
+    /// diagonal for [`MassMatrix::Hessian`], absolute for the uniform shift)
     pub shift: f64,
     /// whether the start Hessian was positive definite unshifted
     pub start_stable: bool,
@@ -62,15 +66,23 @@ impl<'a> ShellLandscape<'a> {
         let mut fact = Factorizer::new(model)?;
         let start_stable = fact.factorize(model, &hval);
         let mut shift = 0.0;
-        if !start_stable && kind == MassMatrix::Hessian {
+        if !start_stable && kind != MassMatrix::Diagonal {
+            let uniform = kind == MassMatrix::HessianUniformShift;
             let d0: Vec<f64> = (0..n).map(|d| hval[model.pattern.diag(d)]).collect();
-            let mut mu = 1e-4;
+            let mut mu = if uniform { 1e-8 * mean } else { 1e-4 };
             let mut ok = false;
-            for _ in 0..12 {
+            for _ in 0..if uniform { 30 } else { 12 } {
                 for d in 0..n {
                     if !model.fixed[d] {
                         let a = d0[d].abs();
-                        hval[model.pattern.diag(d)] = d0[d] + mu * if a > 0.0 { a } else { mean };
+                        let scale = if uniform {
+                            1.0
+                        } else if a > 0.0 {
+                            a
+                        } else {
+                            mean
+                        };
+                        hval[model.pattern.diag(d)] = d0[d] + mu * scale;
                     }
                 }
                 if fact.factorize(model, &hval) {
@@ -81,7 +93,7 @@ impl<'a> ShellLandscape<'a> {
             }
             if !ok {
                 return Err(format!(
-                    "dynamic relaxation: no positive definite mass up to a shift of {mu:.1e} of the diagonal"
+                    "dynamic relaxation: no positive definite mass up to a shift {mu:.1e}"
                 ));
             }
             shift = mu;
@@ -122,7 +134,7 @@ impl Landscape for ShellLandscape<'_> {
     }
     fn inverse_mass(&mut self, f: &[f64], a: &mut [f64]) {
         match self.kind {
-            MassMatrix::Hessian => {
+            MassMatrix::Hessian | MassMatrix::HessianUniformShift => {
                 a.copy_from_slice(f);
                 for (d, ad) in a.iter_mut().enumerate() {
                     if self.model.fixed[d] {
@@ -149,7 +161,9 @@ impl Landscape for ShellLandscape<'_> {
     }
     fn mass_product(&mut self, v: &[f64], out: &mut [f64]) {
         match self.kind {
-            MassMatrix::Hessian => symmetric_product(self.model, &self.hval, v, out),
+            MassMatrix::Hessian | MassMatrix::HessianUniformShift => {
+                symmetric_product(self.model, &self.hval, v, out)
+            }
             MassMatrix::Diagonal => {
                 for d in 0..v.len() {
                     out[d] = self.diag[d] * v[d];
