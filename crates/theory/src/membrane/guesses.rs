@@ -148,10 +148,12 @@ impl MembraneShell {
     /// is not small, in the core (η ≲ √Δ, where Φ ≈ aη^{2/3}) and across the ridge at
     /// η = F/π. There Φ = O(1) ≪ Δ and `Φ'' ≈ (1/8)(1 − s²/(4Φ²))` (s = η − F/π), which is
     /// free of Δ: the ridge has a fixed width in η (Φ' turns from −1/2 to 1/2 with
-    /// Φ'' ≤ 1/8: a width of about 8), that is ∝ Δ^{-1/2} in ρ and ∝ Δ^{-2/3} in t. The
-    /// mapped ridge sits where the new one is, with a width off by κ, which Newton corrects
-    /// in a few iterations; the unmapped predictors instead leave the ridge at the old place,
-    /// a distance (κ − 1)Δ in η, i.e. (κ − 1)Δ/8 widths away.
+    /// Φ'' ≤ 1/8, so over at least 8; measured: σ_θθ = 2Φ' − Φ/η goes from −1/2 to 1/2 over
+    /// Δη ≈ 4.5 at Δ = 300 … 10⁴, i.e. 0.137 → 0.022 in ρ), ∝ Δ^{-1/2} in ρ and ∝ Δ^{-2/3}
+    /// in t. The mapped ridge sits where the new one is (up to the drift of F/Δ), with a
+    /// width off by κ, which Newton corrects (median 10 iterations per depth, all rounds, on
+    /// `--sweep 0.05:10000:60 --log`); the unmapped predictors leave the ridge at the old
+    /// place, (κ − 1)Δ away in η, hundreds of widths at Δ = 10³.
     ///
     /// In the unknowns of [`crate::point_load_core`] (t = η^{1/3}; `Φ = t²W`,
     /// `W = χa + t²ω`, `U = t dΦ/dη = χN + t²(σ + 8ω)/3`): W and U scale by κ^{1/3}, so
