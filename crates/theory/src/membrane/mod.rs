@@ -279,13 +279,33 @@ impl Model for MembraneShell {
         if let Control::Depth(d) = control {
             check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e4]")?;
         }
+        let max = crate::model::MEMBRANE_MAX_DEPTH;
+        if let Control::Force(force) = control {
+            // F/Δ rises towards π and stays below it (mirror buckling, Δ = F/π + √(2F/π) + O(1)
+            // at large depth; bench/REFERENCE.md B'): a force above π·Δ_max lies deeper.
+            if force > PI * max {
+                return Err(TheoryError::OutOfRange {
+                    name: "the indentation force F",
+                    value: force,
+                    range: "(0, π·1e4): F/Δ < π, so a larger force lies beyond Δ = 1e4",
+                });
+            }
+        }
         let delta_est = match control {
             Control::Depth(d) => d,
             Control::Force(force) => previous
                 .map(|p| p.delta * force / p.force)
                 .unwrap_or(force / 2.0),
         };
-        self.solve_control(control, delta_est, previous)
+        let solution = self.solve_control(control, delta_est, previous)?;
+        if solution.delta > max {
+            return Err(TheoryError::OutOfRange {
+                name: "the indentation depth Δ this force reaches",
+                value: solution.delta,
+                range: "(0, 1e4]",
+            });
+        }
+        Ok(solution)
     }
 
     /// Continuation from `prev` with the secant predictor through `prev` and `older`
@@ -308,6 +328,17 @@ impl Model for MembraneShell {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Force control keeps to the depth range: F/Δ < π (mirror buckling), so a force above
+    /// π·10⁴ is refused before any solve.
+    #[test]
+    fn force_beyond_the_depth_range_is_refused() {
+        let m = MembraneShell::default();
+        match m.solve_force(3.2e4, None) {
+            Err(TheoryError::OutOfRange { value, .. }) => assert_eq!(value, 3.2e4),
+            other => panic!("expected a range error, got {:?}", other.map(|s| s.delta)),
+        }
+    }
 
     #[test]
     fn compressive_zone_brackets_the_minimum_and_grows() {
