@@ -9,14 +9,15 @@
 //!
 //! # Assembly
 //! Into the fixed [`Pattern`] (see [`crate::pattern`]): element derivatives are computed in
-//! parallel (rayon, chunks of faces) and scattered serially.
+//! parallel (rayon, blocks of faces) and scattered serially, the scatter of one block
+//! overlapping the derivatives of the next.
 
 pub use crate::contact::Tip;
 use crate::element;
 use crate::mesh::Mesh;
 use crate::pattern::entity_dofs;
 pub use crate::pattern::Pattern;
-use crate::shell::{self, FaceRef, Material, Topology, NDOF, NONE};
+use crate::shell::{self, FaceRef, Material, Topology, NONE};
 use rayon::prelude::*;
 
 /// A shell problem: mesh, reference data, material, loads and constraints.
@@ -154,7 +155,8 @@ impl ShellModel {
         }
     }
 
-    fn stencil_state(&self, x: &[f64], f: usize) -> ([[f64; 3]; 6], [bool; 3], [f64; 3]) {
+    /// Stencil positions, which neighbours exist, and the signed edge angles of face `f`.
+    pub fn stencil_state(&self, x: &[f64], f: usize) -> ([[f64; 3]; 6], [bool; 3], [f64; 3]) {
         let st = &self.topo.stencils[f];
         let has = [st[3] != NONE, st[4] != NONE, st[5] != NONE];
         let p = std::array::from_fn(|k| {
@@ -265,6 +267,74 @@ impl ShellModel {
         (d, ent)
     }
 
+    /// [`Self::scatter`] of a block of elements; returns their energy.
+    fn scatter_block(
+        &self,
+        block: &[(element::ElementDerivs, [usize; 9])],
+        grad: &mut [f64],
+        hval: &mut [f64],
+    ) -> f64 {
+        let mut e = 0.0;
+        for (d, ent) in block {
+            e += d.e;
+            self.scatter(d, ent, grad, hval);
+        }
+        e
+    }
+
+    /// Adds one element's gradient and upper Hessian (free rows and columns only) into the
+    /// global arrays; the pattern position is looked up once per entity pair.
+    fn scatter(
+        &self,
+        d: &element::ElementDerivs,
+        ent: &[usize; 9],
+        grad: &mut [f64],
+        hval: &mut [f64],
+    ) {
+        let nn = self.n_nodes();
+        // local DOF of component c of stencil slot s (module doc of `shell`)
+        let loc = |s: usize, c: usize| if s < 6 { 3 * s + c } else { 18 + (s - 6) };
+        let col_ptr = &self.pattern.col_ptr;
+        for sa in 0..9 {
+            let ea = ent[sa];
+            if ea == NONE {
+                continue;
+            }
+            let (da, ka) = entity_dofs(ea, nn);
+            for ca in 0..ka {
+                grad[da + ca] += d.g[loc(sa, ca)];
+            }
+            for sb in 0..9 {
+                let eb = ent[sb];
+                if eb == NONE || eb < ea {
+                    continue;
+                }
+                let (db, kb) = entity_dofs(eb, nn);
+                // rows of ea inside the columns of eb; the own block keeps its upper triangle
+                let off = if eb == ea {
+                    None
+                } else {
+                    Some(self.pattern.block_offset(ea, eb))
+                };
+                for cb in 0..kb {
+                    if self.fixed[db + cb] {
+                        continue;
+                    }
+                    let lb = loc(sb, cb);
+                    let (base, top) = match off {
+                        Some(o) => (col_ptr[db + cb] + o, ka),
+                        None => (col_ptr[db + cb + 1] - (cb + 1), cb + 1),
+                    };
+                    for ca in 0..top {
+                        if !self.fixed[da + ca] {
+                            hval[base + ca] += d.h[loc(sa, ca)][lb];
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// Assembles energy, gradient (all DOFs, fixed included) and Hessian values in
     /// [`Pattern`] order (fixed rows/columns replaced by `diag_fixed` on the diagonal).
     /// Returns (energy, mean |diagonal| of the free DOFs).
@@ -274,54 +344,28 @@ impl ShellModel {
         let nn = self.n_nodes();
         let nf = self.topo.stencils.len();
         let mut energy = 0.0;
-        let loc = |a: usize| -> (usize, usize) {
-            // local dof a -> (entity slot, component)
-            if a < 18 {
-                (a / 3, a % 3)
-            } else {
-                (6 + (a - 18), 0)
-            }
-        };
-        let mut start = 0;
+        // blocks of faces: the serial scatter of one block overlaps the parallel element
+        // derivatives of the next
         let big = CHUNK * rayon::current_num_threads().max(1) * 4;
-        while start < nf {
-            let end = (start + big).min(nf);
-            let block: Vec<(element::ElementDerivs, [usize; 9])> = (start..end)
+        let compute = |start: usize| -> Vec<(element::ElementDerivs, [usize; 9])> {
+            (start..(start + big).min(nf))
                 .into_par_iter()
                 .with_min_len(64)
                 .map(|f| self.element(x, f))
-                .collect();
-            for (d, ent) in &block {
-                energy += d.e;
-                for a in 0..NDOF {
-                    let (sa, ca) = loc(a);
-                    let ea = ent[sa];
-                    if ea == NONE {
-                        continue;
-                    }
-                    let (da0, _) = entity_dofs(ea, nn);
-                    let ga = da0 + ca;
-                    grad[ga] += d.g[a];
-                    if self.fixed[ga] {
-                        continue;
-                    }
-                    for b in 0..NDOF {
-                        let (sb, cb) = loc(b);
-                        let eb = ent[sb];
-                        if eb == NONE {
-                            continue;
-                        }
-                        let gb = entity_dofs(eb, nn).0 + cb;
-                        // store (ga row, gb col) when ga <= gb
-                        if ga > gb || self.fixed[gb] {
-                            continue;
-                        }
-                        let pos = self.pattern.pos(nn, ea, ca, eb, cb);
-                        hval[pos] += d.h[a][b];
-                    }
-                }
+                .collect()
+        };
+        let mut block = compute(0);
+        let mut start = big;
+        loop {
+            if start >= nf {
+                energy += self.scatter_block(&block, grad, hval);
+                break;
             }
-            start = end;
+            let (e, next) =
+                rayon::join(|| self.scatter_block(&block, grad, hval), || compute(start));
+            energy += e;
+            block = next;
+            start += big;
         }
         for (i, f) in &self.point_loads {
             for c in 0..3 {
@@ -418,6 +462,14 @@ mod tests {
                 hd[i][j] = h[p];
                 hd[j][i] = h[p];
             }
+        }
+        // the pattern's symmetric product against the dense matrix
+        let v: Vec<f64> = (0..n).map(|i| ((i as f64) * 0.71).cos()).collect();
+        let mut y = vec![0.0; n];
+        m.pattern.sym_matvec(&h, &v, &mut y);
+        for i in 0..n {
+            let yd: f64 = (0..n).map(|j| hd[i][j] * v[j]).sum();
+            assert!((y[i] - yd).abs() <= 1e-12 * (1.0 + yd.abs()), "row {i}");
         }
         let dofs: Vec<usize> = (0..n).step_by(7).collect();
         let mut errs = vec![];

@@ -80,6 +80,10 @@ pub use solution::MembraneSolution;
 /// method): tests/axisymmetric_membrane.rs.
 const METHOD: shellindent_bvp::Method = shellindent_bvp::Method::Mirk6;
 
+/// The mesh growth allowed to a continuation attempt that has a fallback
+/// ([`MembraneShell::solve_attempt`]).
+const ATTEMPT_NODES: usize = 10;
+
 /// The collocation problem (3)–(4) in `t = ρ^{2/3}` on `[0, t_∞]`; `y = (Z, ω, σ)` of
 /// [`crate::point_load_core`], the one
 /// unknown parameter is F (under [`Control::Depth`]) or Δ (under [`Control::Force`]).
@@ -187,8 +191,37 @@ impl MembraneShell {
         rho_inf: f64,
         guess: Guess,
     ) -> Result<MembraneSolution, TheoryError> {
+        self.solve_capped(control, rho_inf, guess, None)
+    }
+
+    /// [`Self::solve_with`] for a predictor that has a fallback: the mesh may grow to
+    /// [`ATTEMPT_NODES`] times the guess's (at least 5 000 nodes) instead of the solver's
+    /// 100 000. A converged continuation step grows its mesh by less than 2× (measured on the
+    /// sweeps to Δ = 10⁴); a failing one refines by unconverged iterates and used to reach
+    /// 40 000–60 000 nodes, 10–100× the cost of a success, before giving up.
+    fn solve_attempt(
+        &self,
+        control: Control,
+        rho_inf: f64,
+        guess: Guess,
+    ) -> Result<MembraneSolution, TheoryError> {
+        let cap = (ATTEMPT_NODES * guess.x.len()).max(5000);
+        self.solve_capped(control, rho_inf, guess, Some(cap))
+    }
+
+    fn solve_capped(
+        &self,
+        control: Control,
+        rho_inf: f64,
+        guess: Guess,
+        max_nodes: Option<usize>,
+    ) -> Result<MembraneSolution, TheoryError> {
         let problem = MembraneProblem { control, rho_inf };
-        let sol = solve(&problem, guess, &solver_options(self.tol, METHOD))?;
+        let mut options = solver_options(self.tol, METHOD);
+        if let Some(m) = max_nodes {
+            options.max_nodes = m.min(options.max_nodes);
+        }
+        let sol = solve(&problem, guess, &options)?;
         let (force, delta) = problem.force_depth(&sol.p);
         if !sol.converged() {
             let at = match control {
@@ -244,7 +277,19 @@ impl Model for MembraneShell {
         control.check()?;
         check_poisson(self.nu)?;
         if let Control::Depth(d) = control {
-            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
+            check_depth(d, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e4]")?;
+        }
+        let max = crate::model::MEMBRANE_MAX_DEPTH;
+        if let Control::Force(force) = control {
+            // F/Δ rises towards π and stays below it (mirror buckling, Δ = F/π + √(2F/π) + O(1)
+            // at large depth; bench/REFERENCE.md B'): a force above π·Δ_max lies deeper.
+            if force > PI * max {
+                return Err(TheoryError::OutOfRange {
+                    name: "the indentation force F",
+                    value: force,
+                    range: "(0, π·1e4): F/Δ < π, so a larger force lies beyond Δ = 1e4",
+                });
+            }
         }
         let delta_est = match control {
             Control::Depth(d) => d,
@@ -252,7 +297,15 @@ impl Model for MembraneShell {
                 .map(|p| p.delta * force / p.force)
                 .unwrap_or(force / 2.0),
         };
-        self.solve_control(control, delta_est, previous)
+        let solution = self.solve_control(control, delta_est, previous)?;
+        if solution.delta > max {
+            return Err(TheoryError::OutOfRange {
+                name: "the indentation depth Δ this force reaches",
+                value: solution.delta,
+                range: "(0, 1e4]",
+            });
+        }
+        Ok(solution)
     }
 
     /// Continuation from `prev` with the secant predictor through `prev` and `older`
@@ -265,7 +318,7 @@ impl Model for MembraneShell {
     ) -> Result<MembraneSolution, TheoryError> {
         let control = Control::Depth(delta);
         control.check()?;
-        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e3]")?;
+        check_depth(delta, crate::model::MEMBRANE_MAX_DEPTH, "(0, 1e4]")?;
         check_poisson(self.nu)?;
         self.march_depth(prev, older, delta)
             .or_else(|_| self.solve(control, Some(prev)))
@@ -275,6 +328,17 @@ impl Model for MembraneShell {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Force control keeps to the depth range: F/Δ < π (mirror buckling), so a force above
+    /// π·10⁴ is refused before any solve.
+    #[test]
+    fn force_beyond_the_depth_range_is_refused() {
+        let m = MembraneShell::default();
+        match m.solve_force(3.2e4, None) {
+            Err(TheoryError::OutOfRange { value, .. }) => assert_eq!(value, 3.2e4),
+            other => panic!("expected a range error, got {:?}", other.map(|s| s.delta)),
+        }
+    }
 
     #[test]
     fn compressive_zone_brackets_the_minimum_and_grows() {
