@@ -195,6 +195,40 @@ fn bad_input_names_the_range() {
     }
 }
 
+/// The approach to the membrane limit up to τ = 10⁵ (item 4), against the scaling argument
+/// of the module documentation: a mode of wavenumber k = m/ρ held by the quadratic rise of
+/// the hoop tension beyond its compressive dip pays τ⁻²k² for bending and √(σ_rr q₂)/k for
+/// the confinement, so k ~ τ^{2/3} and the compression needed, Δ_c − Δ* ~ τ^{−2/3}; the
+/// hoop deficit Δ* − Δ_hoop of the axisymmetric state goes like 1/τ (bending boundary layer).
+/// The local exponents over 10³ → 10⁴ → 10⁵ must lie within 0.03 (the last decade) and
+/// 0.05 (the first) of −2/3, 2/3 and −1, and Δ_c must approach Δ* from above, the hoop
+/// onset from below. (The base states at τ ≥ 10⁴ needed the moment scaled by τ², and the
+/// mode window widened like τ^{1/4}: before, τ = 10⁴ failed.)
+#[test]
+fn membrane_limit_exponents_to_tau_1e5() {
+    let dstar = 2.5196073;
+    let o: Vec<stability::StabilityOnset> = [1e3, 1e4, 1e5]
+        .iter()
+        .map(|&t| stability::onset(t).expect("solves"))
+        .collect();
+    for w in o.windows(2) {
+        let lr = (w[1].tau / w[0].tau).ln();
+        let ex = ((w[1].delta_c_continuous - dstar) / (w[0].delta_c_continuous - dstar)).ln() / lr;
+        let em = (w[1].m_c_continuous / w[0].m_c_continuous).ln() / lr;
+        let eh = ((dstar - w[1].hoop_onset) / (dstar - w[0].hoop_onset)).ln() / lr;
+        let tol = if w[0].tau >= 1e4 { 0.03 } else { 0.05 };
+        assert!(
+            (ex + 2.0 / 3.0).abs() < tol && (em - 2.0 / 3.0).abs() < tol && (eh + 1.0).abs() < tol,
+            "tau {} -> {}: exponents {ex} {em} {eh}",
+            w[0].tau,
+            w[1].tau
+        );
+    }
+    for x in &o {
+        assert!(x.delta_c > dstar && x.hoop_onset < dstar, "{x:?}");
+    }
+}
+
 /// The approach to the membrane limit (item 4): over τ = 10³ … 10⁴, Δ_c decreases towards
 /// the membrane onset Δ* = 2.5196073 from above, the hoop-stress onset increases towards it
 /// from below, and m_c grows.
