@@ -15,7 +15,9 @@
 
 use rayon::prelude::*;
 use shellindent_sim::config::SimConfig;
-use shellindent_sim::element::{face_elastic_derivs, face_elastic_derivs_jet, ElementDerivs};
+use shellindent_sim::element::{
+    face_elastic_derivs, face_elastic_derivs_jet, face_elastic_gradient, ElementDerivs,
+};
 use shellindent_sim::model::stencil_positions;
 use shellindent_sim::modes::lumped_metric;
 use shellindent_sim::run::build_model;
@@ -137,6 +139,24 @@ fn main() {
             std::hint::black_box(e);
         })
     };
+    fn gradient_only(
+        x: &[[f64; 3]; 6],
+        has: [bool; 3],
+        th: [f64; 3],
+        sign: [f64; 3],
+        r: &FaceRef,
+        mat: &Material,
+    ) -> ElementDerivs {
+        let (e, g) = face_elastic_gradient(x, has, th, sign, r, mat);
+        let mut d = ElementDerivs {
+            e,
+            g: [0.0; 21],
+            h: [[0.0; 21]; 21],
+        };
+        d.g = g;
+        d
+    }
+    let t_gradient = derivs_time(gradient_only);
     let t_derivs = derivs_time(face_elastic_derivs);
     let t_jets = derivs_time(face_elastic_derivs_jet);
     let mut g = vec![0.0; x.len()];
@@ -173,6 +193,10 @@ fn main() {
     println!(
         "element derivatives, jets   {t_jets:10.4}   ({:.3} µs per face and core)",
         t_jets * 1e6 * rayon::current_num_threads() as f64 / nf as f64
+    );
+    println!(
+        "element gradient only       {t_gradient:10.4}   ({:.3} µs per face and core, incl. a zeroed Hessian)",
+        t_gradient * 1e6 * rayon::current_num_threads() as f64 / nf as f64
     );
     println!(
         "element derivatives (par.)  {t_derivs:10.4}   ({:.3} µs per face and core; {:.2}x faster than the jets)",

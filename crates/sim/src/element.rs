@@ -17,6 +17,7 @@
 //!   quantities `[a11, a12, a22, m_j·e_i]`, and the chain rule once per face. About 4–6×
 //!   slower (`step_phases` prints both).
 
+use crate::dual::Dual;
 use crate::jet::{v3, Jet, Real};
 use crate::midedge::{self, NVAR};
 use crate::shell::{
@@ -182,6 +183,58 @@ pub fn face_elastic_derivs(
         }
     }
     out
+}
+
+/// Energy and gradient of one face (no Hessian) by the closed-form route of
+/// [`face_elastic_derivs`], in plain `f64`: for force-only methods (dynamic relaxation).
+pub fn face_elastic_gradient(
+    x: &[[f64; 3]; 6],
+    has: [bool; 3],
+    theta: [f64; 3],
+    sign: [f64; 3],
+    r: &FaceRef,
+    mat: &Material,
+) -> (f64, [f64; NDOF]) {
+    let xf = [x[0], x[1], x[2]];
+    let e1 = v3::sub(x[0], x[2]);
+    let e2 = v3::sub(x[1], x[0]);
+    let a = [v3::dot(e2, e2), -v3::dot(e2, e1), v3::dot(e1, e1)];
+    let mut z = [0.0; 3];
+    let mut zg = [[0.0; NVAR]; 3];
+    for k in 0..3 {
+        let w = if has[k] { Some(x[3 + k]) } else { None };
+        (z[k], zg[k]) = midedge::z_and_gradient(xf, k, w, theta[k]);
+    }
+    let s = [
+        a[0],
+        a[1],
+        a[2],
+        2.0 * (z[0] + z[1]),
+        2.0 * z[0],
+        2.0 * (z[0] + z[2]),
+    ];
+    let sv: [Dual<6>; 6] = std::array::from_fn(|k| Dual::<6>::var(s[k], k, 1.0));
+    let (wm, wb) = face_energy_from_forms(sv, r, mat);
+    let w = wm + wb;
+    // W_q = Lᵀ W_s (module doc)
+    let ws = w.g;
+    let wz = [2.0 * (ws[3] + ws[4] + ws[5]), 2.0 * ws[3], 2.0 * ws[5]];
+    let mut g = [0.0; NDOF];
+    for d in 0..3 {
+        g[d] = -2.0 * e2[d] * ws[0] + (e1[d] - e2[d]) * ws[1] + 2.0 * e1[d] * ws[2];
+        g[3 + d] = 2.0 * e2[d] * ws[0] - e1[d] * ws[1];
+        g[6 + d] = e2[d] * ws[1] - 2.0 * e1[d] * ws[2];
+    }
+    for k in 0..3 {
+        for v in 0..9 {
+            g[v] += wz[k] * zg[k][v];
+        }
+        for c in 0..3 {
+            g[9 + 3 * k + c] += wz[k] * zg[k][9 + c];
+        }
+        g[18 + k] += wz[k] * zg[k][12] * sign[k];
+    }
+    (w.v, g)
 }
 
 /// The same derivatives as [`face_elastic_derivs`] by nested jets over the energy as written
@@ -475,7 +528,8 @@ mod tests {
         }
     }
 
-    /// The closed-form derivatives ([`face_elastic_derivs`]) against the nested jets of the
+    /// The closed-form derivatives ([`face_elastic_derivs`], and the gradient alone,
+    /// [`face_elastic_gradient`]) against the nested jets of the
     /// energy as written ([`face_elastic_derivs_jet`]): energy, gradient and Hessian agree to
     /// 1e-12 of their largest entry, on every face of a small cap (interior and boundary
     /// faces) at a perturbed state, and on a cap of the paper's shell (R = 1 m, t = 0.3 mm,
@@ -524,10 +578,15 @@ mod tests {
                 let sign = topo.face_edge_sign[f];
                 let d = face_elastic_derivs(&x, has, th, sign, &fr, &mat);
                 let j = face_elastic_derivs_jet(&x, has, th, sign, &fr, &mat);
+                let (eg_only, g_only) = face_elastic_gradient(&x, has, th, sign, &fr, &mat);
+                assert!((eg_only - j.e).abs() <= 1e-12 * j.e.abs());
                 let gs = j.g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
                 let hs = j.h.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
                 let ee = (d.e - j.e).abs() / j.e.abs();
-                let eg = (0..NDOF).fold(0.0f64, |a, k| a.max((d.g[k] - j.g[k]).abs())) / gs;
+                let eg = (0..NDOF).fold(0.0f64, |a, k| {
+                    a.max((d.g[k] - j.g[k]).abs())
+                        .max((g_only[k] - j.g[k]).abs())
+                }) / gs;
                 let eh = (0..NDOF * NDOF).fold(0.0f64, |a, k| {
                     a.max((d.h[k / NDOF][k % NDOF] - j.h[k / NDOF][k % NDOF]).abs())
                 }) / hs;
