@@ -271,6 +271,17 @@ fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
 }
 
 impl SimConfig {
+    /// Whether a run of `self` can continue one of `earlier`: the same configuration except
+    /// the final depth and the number of load steps (a deeper target, or a finer stepping
+    /// of what is left). The run itself checks that the next target lies beyond the last
+    /// recorded depth.
+    pub fn continues(&self, earlier: &SimConfig) -> bool {
+        let mut same = earlier.clone();
+        same.indent.depth = self.indent.depth;
+        same.indent.steps = self.indent.steps;
+        same == *self
+    }
+
     /// Parses TOML and validates.
     pub fn from_toml_str(s: &str) -> Result<Self, ConfigError> {
         let c: SimConfig = toml::from_str(s).map_err(|e| ConfigError::Parse(e.to_string()))?;

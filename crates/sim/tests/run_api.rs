@@ -55,9 +55,9 @@ fn checkpoint_resume_reproduces_run() {
     let dir = std::env::temp_dir().join(format!("shellindent-ck-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let path = dir.join("ck.json");
-    let mut ck = first.checkpoint.clone();
-    ck.config = cfg.clone();
-    ck.save(&path).expect("save");
+    // the checkpoint of the shallower run (half the depth in half the steps) continues to
+    // the full depth: only [indent] depth and steps differ
+    first.checkpoint.save(&path).expect("save");
     let ck = shellindent_sim::run::Checkpoint::load(&path).expect("load");
     let resumed = run(&cfg, Some(ck), &mut |_| {}).unwrap_or_else(|e| panic!("resume: {e}"));
     let _ = std::fs::remove_dir_all(&dir);
@@ -75,6 +75,14 @@ fn checkpoint_resume_reproduces_run() {
     let mut other = cfg.clone();
     other.shell.pressure *= 2.0;
     assert!(run(&other, Some(resumed.checkpoint.clone()), &mut |_| {}).is_err());
+    // and so is a continuation whose next target is not beyond the last recorded depth
+    // (the half run ended at δ/2 after step 2; 8 steps to δ would target δ/8·3 next)
+    let mut finer = cfg.clone();
+    finer.indent.steps = 8;
+    match run(&finer, Some(first.checkpoint.clone()), &mut |_| {}) {
+        Err(e) => assert!(e.to_string().contains("not beyond"), "{e}"),
+        Ok(_) => panic!("a continuation that does not go deeper is refused"),
+    }
 }
 
 /// Every geometry / edge condition runs through the protocol: the force is positive and

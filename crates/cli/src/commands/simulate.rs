@@ -22,7 +22,9 @@ use std::path::PathBuf;
 /// crest and trough sections ζ/δ, hoop stress; azimuthal amplitudes), summary.json
 /// (resolved configuration, version, onset of wrinkling Δ_c and m_c, solver statistics),
 /// step_NNNN.vtu with a simulation.pvd index for ParaView, and checkpoint.json, from which
-/// an interrupted run resumes at its last converged load step.
+/// an interrupted run resumes at its last converged load step. A finished run continues
+/// deeper from it when only [indent] depth and steps change (the next step's target must lie
+/// beyond the last recorded depth).
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// The configuration (TOML).
@@ -65,10 +67,16 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let resume = if !a.fresh && ck_path.exists() {
         let ck = Checkpoint::load(&ck_path)
             .with_context(|| format!("cannot read the checkpoint {}", ck_path.display()))?;
-        if ck.config != cfg {
+        if !cfg.continues(&ck.config) {
             bail!(
-                "{} holds a run of another configuration: pass --fresh to start again, or another --out",
+                "{} holds a run of another configuration (on resume only [indent] depth and steps may change): pass --fresh to start again, or another --out",
                 ck_path.display()
+            );
+        }
+        if ck.config != cfg {
+            eprintln!(
+                "continuing the run to δ = {} m in {} load steps (the checkpoint's: δ = {} m in {})",
+                cfg.indent.depth, cfg.indent.steps, ck.config.indent.depth, ck.config.indent.steps
             );
         }
         eprintln!(

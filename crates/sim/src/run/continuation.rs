@@ -87,8 +87,10 @@ pub fn run(
     let tip_radius = cfg.indent.tip_radius;
     let tip_stiffness = cfg.indent.tip_penalty * cfg.shell.young * cfg.shell.thickness;
     if let Some(ck) = resume {
-        if ck.config != *cfg {
-            return Err(RunError::Checkpoint("configuration differs".into()));
+        if !cfg.continues(&ck.config) {
+            return Err(RunError::Checkpoint(
+                "configuration differs (only [indent] depth and steps may change on resume)".into(),
+            ));
         }
         if ck.x.len() != x.len() {
             return Err(RunError::Checkpoint(format!(
@@ -164,6 +166,16 @@ pub fn run(
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
     let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
+    // a resumed run with another depth or step count: its next target must lie deeper
+    if let Some(last) = steps.last().filter(|s| s.step > 0) {
+        if first <= n_steps && target(first) <= last.depth {
+            return Err(RunError::Checkpoint(format!(
+                "the next load step ({first} of {n_steps}) targets δ = {:.6e} m, not beyond the last recorded δ = {:.6e} m: raise [indent] depth or lower steps",
+                target(first),
+                last.depth
+            )));
+        }
+    }
     let reference =
         InflatedReference::new(cfg, steps.first().map(|s| s.volume).unwrap_or(f64::NAN));
     let sc = &cfg.stability;
