@@ -16,7 +16,7 @@
 //! at 0.1 t per step.
 
 use shellindent_sim::dynamic_relaxation::{relax, Damping, FireParameters, RelaxOptions};
-use shellindent_sim::run::{build_model, Checkpoint, InflatedReference};
+use shellindent_sim::run::{loaded_state, newton_options, Checkpoint, InflatedReference};
 use shellindent_sim::seeding::{axisymmetrize, seed};
 use shellindent_sim::shell_relaxation::{MassMatrix, ShellLandscape};
 use shellindent_sim::solver::{Newton, NewtonOptions};
@@ -79,12 +79,7 @@ fn main() {
     let ck = Checkpoint::load(&dir.join("checkpoint.json"))
         .unwrap_or_else(|e| fail(format!("{}: {e}", dir.join("checkpoint.json").display())));
     let cfg = ck.config.clone();
-    let (mut model, pole, _) = build_model(&cfg).unwrap_or_else(|e| fail(e.to_string()));
-    if ck.x.len() != model.ndof() || cfg.indent.tip_radius != 0.0 {
-        fail("checkpoint does not match its model, or a tip indenter (point only)".into());
-    }
-    model.fixed[3 * pole + 2] = true;
-    let x = ck.x.clone();
+    let (model, x) = loaded_state(&ck).unwrap_or_else(|e| fail(e.to_string()));
     let reference = InflatedReference::new(&cfg, ck.steps[0].volume);
     let meas = |y: &[f64]| {
         measure(
@@ -104,12 +99,8 @@ fn main() {
     let zone = ((li - 0.25 * w).max(0.0), lo + 0.25 * w);
     let s = &cfg.shell;
     let opts = NewtonOptions {
-        force_scale: s.pressure * s.radius * s.radius,
-        rtol: cfg.solver.rtol,
-        moment_arm: cfg.mesh.h_min,
         max_iter: 200,
-        stagnation_tol: cfg.solver.stagnation_rtol,
-        follow_saddle: false,
+        ..newton_options(&cfg)
     };
     let mut newton = Newton::new(&model).unwrap_or_else(|e| fail(e));
     let mut xl = x.clone();

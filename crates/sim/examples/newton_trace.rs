@@ -7,7 +7,7 @@
 //!
 //! `cargo run -p shellindent-sim --release --example newton_trace -- DIR [MAX_ITER]`
 
-use shellindent_sim::run::{build_model, Checkpoint};
+use shellindent_sim::run::{loaded_state, newton_options, Checkpoint};
 use shellindent_sim::solver::{Newton, NewtonOptions};
 
 fn fail(msg: String) -> ! {
@@ -31,24 +31,12 @@ fn main() {
     let path = std::path::Path::new(dir).join("checkpoint.json");
     let ck = Checkpoint::load(&path).unwrap_or_else(|e| fail(format!("{}: {e}", path.display())));
     let cfg = ck.config.clone();
-    let (mut model, pole, _) = build_model(&cfg).unwrap_or_else(|e| fail(e.to_string()));
-    if ck.x.len() != model.ndof() {
-        fail("checkpoint state does not match the model of its configuration".into());
-    }
-    if cfg.indent.tip_radius != 0.0 {
-        fail("only the point indenter is supported (tip_radius = 0)".into());
-    }
-    model.fixed[3 * pole + 2] = true;
-    let mut x = ck.x.clone();
+    let (model, mut x) = loaded_state(&ck).unwrap_or_else(|e| fail(e.to_string()));
     let x_start = x.clone();
-    let s = &cfg.shell;
     let opts = NewtonOptions {
-        force_scale: s.pressure * s.radius * s.radius,
-        rtol: cfg.solver.rtol,
-        moment_arm: cfg.mesh.h_min,
         max_iter,
         stagnation_tol: 0.0,
-        follow_saddle: false,
+        ..newton_options(&cfg)
     };
     std::env::set_var("SHELLINDENT_NEWTON_TRACE", "1");
     let mut newton = Newton::new(&model).unwrap_or_else(|e| fail(e));

@@ -10,7 +10,7 @@
 //! The seed's annulus is the wrinkled zone of the loaded state (envelope definition),
 //! widened by a quarter of its width on both sides; its amplitude defaults to 2 t.
 
-use shellindent_sim::run::{build_model, Checkpoint, InflatedReference};
+use shellindent_sim::run::{loaded_state, newton_options, Checkpoint, InflatedReference};
 use shellindent_sim::seeding::seed_and_solve;
 use shellindent_sim::solver::{Newton, NewtonOptions};
 use shellindent_sim::wrinkles::measure;
@@ -49,15 +49,7 @@ fn main() {
     let ck = Checkpoint::load(&dir.join("checkpoint.json"))
         .unwrap_or_else(|e| fail(format!("{}: {e}", dir.join("checkpoint.json").display())));
     let cfg = ck.config.clone();
-    let (mut model, pole, _) = build_model(&cfg).unwrap_or_else(|e| fail(e.to_string()));
-    if ck.x.len() != model.ndof() {
-        fail("checkpoint state does not match the model of its configuration".into());
-    }
-    if cfg.indent.tip_radius != 0.0 {
-        fail("only the point indenter is supported (tip_radius = 0)".into());
-    }
-    model.fixed[3 * pole + 2] = true;
-    let x = ck.x.clone();
+    let (model, x) = loaded_state(&ck).unwrap_or_else(|e| fail(e.to_string()));
     let last = ck
         .steps
         .last()
@@ -80,12 +72,8 @@ fn main() {
     let zone = ((li - 0.25 * w).max(0.0), lo + 0.25 * w);
     let s = &cfg.shell;
     let opts = NewtonOptions {
-        force_scale: s.pressure * s.radius * s.radius,
-        rtol: cfg.solver.rtol,
-        moment_arm: cfg.mesh.h_min,
         max_iter: 200,
-        stagnation_tol: cfg.solver.stagnation_rtol,
-        follow_saddle: false,
+        ..newton_options(&cfg)
     };
     let mut newton = Newton::new(&model).unwrap_or_else(|e| fail(e));
     let e_loaded = model.energy(&x).0;

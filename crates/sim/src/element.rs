@@ -161,28 +161,39 @@ pub fn face_elastic_derivs(
         }
     }
     // Jᵀ W_qq J
-    let mut pj = [[0.0f64; NDOF]; 6];
-    for i in 0..6 {
-        for l in 0..6 {
-            let c = wqq[i][l];
+    add_jt_w_j(&mut out.h, &wqq, &jac);
+    out
+}
+
+/// `h += Jᵀ W J` for the Jacobian `J` (M × NDOF, mostly zeros) of M intermediate
+/// quantities and their Hessian `W` (M × M): the Gauss–Newton part of the chain rule of
+/// both derivations.
+fn add_jt_w_j<const M: usize>(
+    h: &mut [[f64; NDOF]; NDOF],
+    w: &[[f64; M]; M],
+    jac: &[[f64; NDOF]; M],
+) {
+    let mut wj = [[0.0f64; NDOF]; M];
+    for i in 0..M {
+        for l in 0..M {
+            let c = w[i][l];
             if c != 0.0 {
                 for b in 0..NDOF {
-                    pj[i][b] += c * jac[l][b];
+                    wj[i][b] += c * jac[l][b];
                 }
             }
         }
     }
-    for i in 0..6 {
+    for i in 0..M {
         for a in 0..NDOF {
             let ja = jac[i][a];
             if ja != 0.0 {
                 for b in 0..NDOF {
-                    out.h[a][b] += ja * pj[i][b];
+                    h[a][b] += ja * wj[i][b];
                 }
             }
         }
     }
-    out
 }
 
 /// Energy and gradient of one face (no Hessian) by the closed-form route of
@@ -338,27 +349,7 @@ pub fn face_elastic_derivs_jet(
             }
         }
     }
-    let mut wj = [[0.0f64; NDOF]; 9];
-    for k in 0..9 {
-        for l in 0..9 {
-            let c = w.h[k][l];
-            if c != 0.0 {
-                for a in 0..NDOF {
-                    wj[k][a] += c * jac[l][a];
-                }
-            }
-        }
-    }
-    for k in 0..9 {
-        for a in 0..NDOF {
-            let ja = jac[k][a];
-            if ja != 0.0 {
-                for b in 0..NDOF {
-                    out.h[a][b] += ja * wj[k][b];
-                }
-            }
-        }
-    }
+    add_jt_w_j(&mut out.h, &w.h, &jac);
     out
 }
 

@@ -3,7 +3,7 @@
 //! eigenpairs tracked, the onset bracket bisected and the branch switched along the critical
 //! mode (see [`crate::stability`]).
 
-use super::setup::{force_scale, step_result};
+use super::setup::{newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
 };
@@ -69,15 +69,7 @@ pub fn run(
         dofs: model.ndof(),
     });
     let mut newton = Newton::new(&model).map_err(RunError::Linear)?;
-    let moment_arm = cfg.mesh.h_min;
-    let opts = NewtonOptions {
-        force_scale: force_scale(cfg),
-        rtol: cfg.solver.rtol,
-        moment_arm,
-        max_iter: cfg.solver.max_iter,
-        stagnation_tol: cfg.solver.stagnation_rtol,
-        follow_saddle: false,
-    };
+    let opts = newton_options(cfg);
     let mut steps: Vec<StepResult>;
     let mut onset_found: Option<Onset> = None;
     let z0;

@@ -15,7 +15,9 @@ mod continuation;
 mod setup;
 
 pub use continuation::run;
-pub use setup::{build_model, inflation_radius_change, InflatedReference};
+pub use setup::{
+    build_model, inflation_radius_change, loaded_state, newton_options, InflatedReference,
+};
 
 use crate::config::{ConfigError, SimConfig};
 use crate::model::ShellModel;

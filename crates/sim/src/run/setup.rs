@@ -2,13 +2,12 @@
 //! imperfection, the membrane-theory initial guess, the inflated reference that deflections
 //! are measured from, and the record of one converged state.
 
-use super::RunError;
-use super::StepResult;
+use super::{Checkpoint, RunError, StepResult};
 use crate::config::{EdgeCondition, Geometry, ImperfectionConfig, SimConfig};
 use crate::mesh::{Mesh, Sizing};
 use crate::model::ShellModel;
 use crate::shell::Material;
-use crate::solver::NewtonStats;
+use crate::solver::{NewtonOptions, NewtonStats};
 use crate::wrinkles::measure;
 
 /// The uniform-inflation radius change of membrane theory, ΔR = pR²(1−ν)/(2Et)
@@ -106,13 +105,47 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
     Ok((model, pole, x))
 }
 
-pub(super) fn force_scale(cfg: &SimConfig) -> f64 {
+fn force_scale(cfg: &SimConfig) -> f64 {
     let s = &cfg.shell;
     if s.pressure > 0.0 {
         s.pressure * s.radius * s.radius
     } else {
         s.young * s.thickness * s.thickness
     }
+}
+
+/// The Newton controls of a run of `cfg`: its `[solver]` keys, residuals relative to the
+/// force scale pR² (Et³ without pressure), edge angles counted times the moment arm h_min.
+pub fn newton_options(cfg: &SimConfig) -> NewtonOptions {
+    NewtonOptions {
+        force_scale: force_scale(cfg),
+        rtol: cfg.solver.rtol,
+        moment_arm: cfg.mesh.h_min,
+        max_iter: cfg.solver.max_iter,
+        stagnation_tol: cfg.solver.stagnation_rtol,
+        follow_saddle: false,
+    }
+}
+
+/// The model of a checkpoint's configuration and its last converged state, with the pole
+/// held as the point indenter holds it: where the experiments that go on from a loaded
+/// state start (seeding, dynamic relaxation, Newton traces). Returns (model, x).
+pub fn loaded_state(ck: &Checkpoint) -> Result<(ShellModel, Vec<f64>), RunError> {
+    let (mut model, pole, _) = build_model(&ck.config)?;
+    if ck.x.len() != model.ndof() {
+        return Err(RunError::Checkpoint(format!(
+            "state has {} values, model {}",
+            ck.x.len(),
+            model.ndof()
+        )));
+    }
+    if ck.config.indent.tip_radius != 0.0 {
+        return Err(RunError::Checkpoint(
+            "only the point indenter is supported (tip_radius = 0)".into(),
+        ));
+    }
+    model.fixed[3 * pole + 2] = true;
+    Ok((model, ck.x.clone()))
 }
 
 /// The uniformly inflated sphere that deflections are measured from.
