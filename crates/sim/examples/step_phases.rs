@@ -100,6 +100,7 @@ fn main() {
         max_iter: cfg.solver.max_iter,
         stagnation_tol: cfg.solver.stagnation_rtol,
         follow_saddle: false,
+        cg_iterations: cfg.solver.cg_iterations,
     };
     let t = Instant::now();
     let st = newton.solve(&model, &mut x, &opts);

@@ -165,6 +165,10 @@ pub struct SolverConfig {
     /// a solve whose residual stops decreasing (round-off floor) is accepted if the residual
     /// is below this value (relative to the same force scale as `rtol`)
     pub stagnation_rtol: f64,
+    /// preconditioned CG iterations per Newton direction with the Cholesky factor of an
+    /// earlier iterate or load step as the preconditioner, before a new factorization is
+    /// made (0: a new factorization every Newton iteration; see `inexact_newton`)
+    pub cg_iterations: usize,
 }
 
 impl Default for SolverConfig {
@@ -174,6 +178,7 @@ impl Default for SolverConfig {
             max_iter: 50,
             max_halvings: 6,
             stagnation_rtol: 1e-6,
+            cg_iterations: 10,
         }
     }
 }
@@ -182,8 +187,14 @@ impl Default for SolverConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StabilityConfig {
-    /// compute the lowest eigenpairs of the Hessian at every converged step
+    /// track the stability along the path: the onset (lowest eigenpairs of the Hessian near
+    /// it), the branch switch, and every accepted state's certificate (the unshifted
+    /// Hessian's Cholesky factorization exists)
     pub track: bool,
+    /// compute the lowest eigenpairs at every converged step; by default (false) only near
+    /// the onset predicted by extrapolating λ₁(δ) of the axisymmetric branch, in the onset
+    /// bracket, and at unstable states; beyond the onset the Cholesky certificate alone
+    pub every_step: bool,
     /// how many eigenpairs
     pub eigenpairs: usize,
     /// at an unstable equilibrium, perturb along the lowest mode and solve again (branch
@@ -201,6 +212,7 @@ impl Default for StabilityConfig {
     fn default() -> Self {
         StabilityConfig {
             track: true,
+            every_step: false,
             eigenpairs: 4,
             switch_branch: true,
             switch_amplitude: 0.3,
@@ -434,6 +446,13 @@ impl SimConfig {
                 "solver.stagnation_rtol",
                 self.solver.stagnation_rtol,
                 "a number in [solver.rtol, 1)",
+            ));
+        }
+        if self.solver.cg_iterations > 1000 {
+            return Err(bad(
+                "solver.cg_iterations",
+                self.solver.cg_iterations,
+                "an integer in [0, 1000]",
             ));
         }
         if self.solver.max_iter == 0 {

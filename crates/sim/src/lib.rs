@@ -25,6 +25,7 @@ pub mod contact;
 pub mod dual;
 pub mod dynamic_relaxation;
 pub mod element;
+pub mod inexact_newton;
 pub mod jet;
 pub mod mesh;
 pub mod midedge;

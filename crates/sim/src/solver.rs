@@ -9,6 +9,7 @@
 //! At a converged state the unshifted Hessian is factorized once more if needed and
 //! `stable` says whether it is positive definite.
 
+use crate::inexact_newton::{preconditioned_cg, CgOutcome};
 use crate::model::ShellModel;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
@@ -63,6 +64,10 @@ pub struct NewtonStats {
     pub factorizations: usize,
     /// unshifted Hessian positive definite at the final state
     pub stable: bool,
+    /// preconditioned CG iterations (triangular solves with a held factor) for Newton
+    /// directions that needed no new factorization
+    #[serde(default)]
+    pub cg_iterations: usize,
 }
 
 impl NewtonStats {
@@ -97,6 +102,10 @@ pub struct NewtonOptions {
     /// of a shifted descent step: converges to the nearby equilibrium whatever its
     /// stability (used to follow the axisymmetric branch beyond its loss of stability)
     pub follow_saddle: bool,
+    /// preconditioned CG iterations allowed per Newton direction with the factor held
+    /// from an earlier iterate before a new factorization is made (0: factorize every
+    /// iteration)
+    pub cg_iterations: usize,
 }
 
 impl NewtonOptions {
@@ -109,6 +118,7 @@ impl NewtonOptions {
             max_iter: 50,
             stagnation_tol: 1e-5,
             follow_saddle: false,
+            cg_iterations: 0,
         }
     }
 }
@@ -136,6 +146,9 @@ pub struct Factorizer {
     par: Par,
     /// the current factor is LDLᵀ (indefinite) rather than LLᵀ
     ldlt: bool,
+    /// the values hold the LLᵀ factor of a positive definite matrix (a usable
+    /// preconditioner); false after a failed or an indefinite factorization
+    spd: bool,
 }
 
 impl Factorizer {
@@ -194,6 +207,7 @@ impl Factorizer {
             mem: MemBuffer::new(req),
             par,
             ldlt: false,
+            spd: false,
         })
     }
 
@@ -218,6 +232,7 @@ impl Factorizer {
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
         self.ldlt = true;
+        self.spd = false;
         self.symbolic
             .factorize_numeric_ldlt(
                 &mut self.l_values,
@@ -239,7 +254,8 @@ impl Factorizer {
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
         self.ldlt = false;
-        self.symbolic
+        self.spd = self
+            .symbolic
             .factorize_numeric_llt(
                 &mut self.l_values,
                 a,
@@ -249,7 +265,14 @@ impl Factorizer {
                 stack,
                 Default::default(),
             )
-            .is_ok()
+            .is_ok();
+        self.spd
+    }
+
+    /// Whether the factor held is the Cholesky factor of a positive definite matrix (the
+    /// last [`Factorizer::factorize`] succeeded and no indefinite one followed).
+    pub fn holds_spd_factor(&self) -> bool {
+        self.spd
     }
 
     /// Solves in place with the last successful factorization.
@@ -321,6 +344,15 @@ impl Newton {
     }
 
     /// Minimizes the energy over the free DOFs of `x` (fixed DOFs keep their values).
+    ///
+    /// The Newton direction comes from preconditioned CG on the held factor
+    /// ([`crate::inexact_newton`]) when `opt.cg_iterations > 0` and the factorizer holds a
+    /// positive definite factor (of an earlier iterate or solve); a new factorization is made
+    /// only where CG does not meet its forcing term in that many iterations, meets negative
+    /// curvature, or gives a direction the line search rejects. Whatever the route, the solve
+    /// ends with the factorization of the unshifted Hessian of the final state: `stable` is
+    /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
+    /// definite), and the factor held afterwards is that of the final state's Hessian.
     pub fn solve(&mut self, model: &ShellModel, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
         let mut st = NewtonStats {
             status: NewtonStatus::MaxIterations,
@@ -329,6 +361,7 @@ impl Newton {
             shifts: 0,
             factorizations: 0,
             stable: false,
+            cg_iterations: 0,
         };
         let n = x.len();
         let mut dir = vec![0.0; n];
@@ -337,260 +370,211 @@ impl Newton {
         let mut since_best = 0usize;
         let mut last_shift = 0.0f64;
         let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
-        loop {
+        'newton: loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
             st.residual = self.residual(model, opt);
             if !e0.is_finite() || !st.residual.is_finite() {
                 st.status = NewtonStatus::NonFinite;
                 return st;
             }
-            st.factorizations += 1;
-            let pd = self.fact.factorize(model, &self.hval);
-            if st.residual <= opt.rtol {
-                st.stable = pd;
-                st.status = NewtonStatus::Converged;
-                return st;
-            }
-            if st.residual < 0.5 * best {
-                best = st.residual;
-                since_best = 0;
+            let end = if st.residual <= opt.rtol {
+                Some(NewtonStatus::Converged)
             } else {
-                since_best += 1;
-            }
-            if since_best >= 3 && st.residual <= opt.stagnation_tol {
-                st.stable = pd;
-                st.status = NewtonStatus::Stagnated;
-                return st;
-            }
-            if st.iterations >= opt.max_iter {
-                st.stable = pd;
-                return st;
-            }
-            if !pd && opt.follow_saddle {
+                if st.residual < 0.5 * best {
+                    best = st.residual;
+                    since_best = 0;
+                } else {
+                    since_best += 1;
+                }
+                if since_best >= 3 && st.residual <= opt.stagnation_tol {
+                    Some(NewtonStatus::Stagnated)
+                } else if st.iterations >= opt.max_iter {
+                    Some(NewtonStatus::MaxIterations)
+                } else {
+                    None
+                }
+            };
+            if let Some(status) = end {
+                // the stability certificate: Cholesky of the unshifted Hessian
                 st.factorizations += 1;
-                if !self.fact.factorize_indefinite(model, &self.hval) {
-                    st.status = NewtonStatus::FactorizationFailed;
-                    return st;
+                st.stable = self.fact.factorize(model, &self.hval);
+                st.status = status;
+                return st;
+            }
+            let mut try_cg = opt.cg_iterations > 0 && self.fact.holds_spd_factor();
+            loop {
+                let mut from_cg = false;
+                let mut pd = true;
+                if try_cg {
+                    try_cg = false;
+                    let eta = st.residual.clamp(1e-12, 1e-2);
+                    let (out, its) = preconditioned_cg(
+                        model,
+                        &mut self.fact,
+                        &self.hval,
+                        &self.grad,
+                        eta,
+                        opt.cg_iterations,
+                        &mut dir,
+                    );
+                    st.cg_iterations += its;
+                    from_cg = out == CgOutcome::Converged;
                 }
-                for d in 0..n {
-                    dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+                if !from_cg {
+                    st.factorizations += 1;
+                    pd = self.fact.factorize(model, &self.hval);
+                    if !pd && opt.follow_saddle {
+                        st.factorizations += 1;
+                        if !self.fact.factorize_indefinite(model, &self.hval) {
+                            st.status = NewtonStatus::FactorizationFailed;
+                            return st;
+                        }
+                        for d in 0..n {
+                            dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+                        }
+                        self.fact.solve(&mut dir);
+                        for d in 0..n {
+                            trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+                        }
+                        st.iterations += 1;
+                        if !trial.iter().all(|v| v.is_finite()) {
+                            st.status = NewtonStatus::NonFinite;
+                            return st;
+                        }
+                        x.copy_from_slice(&trial);
+                        continue 'newton;
+                    }
+                    if !pd {
+                        // start a decade below the shift that worked last (the Hessian changes
+                        // little between iterations), never below 1e-8 of the mean diagonal
+                        let mut mu = (0.1 * last_shift).max(1e-8 * mean_diag);
+                        let mut ok = false;
+                        let diag: Vec<f64> =
+                            (0..n).map(|d| self.hval[model.pattern.diag(d)]).collect();
+                        for _ in 0..30 {
+                            for d in 0..n {
+                                if !model.fixed[d] {
+                                    self.hval[model.pattern.diag(d)] = diag[d] + mu;
+                                }
+                            }
+                            st.shifts += 1;
+                            st.factorizations += 1;
+                            if self.fact.factorize(model, &self.hval) {
+                                ok = true;
+                                last_shift = mu;
+                                break;
+                            }
+                            mu *= 10.0;
+                        }
+                        for d in 0..n {
+                            self.hval[model.pattern.diag(d)] = diag[d];
+                        }
+                        if !ok {
+                            st.status = NewtonStatus::FactorizationFailed;
+                            return st;
+                        }
+                    }
+                    for d in 0..n {
+                        dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+                    }
+                    self.fact.solve(&mut dir);
+                    for d in 0..n {
+                        if model.fixed[d] {
+                            dir[d] = 0.0;
+                        }
+                    }
                 }
-                self.fact.solve(&mut dir);
-                for d in 0..n {
-                    trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+                if trace {
+                    self.trace_direction(model, &dir, pd, if pd { 0.0 } else { last_shift }, &st);
+                }
+                let slope: f64 = (0..n)
+                    .filter(|&d| !model.fixed[d])
+                    .map(|d| self.grad[d] * dir[d])
+                    .sum();
+                if from_cg && !(slope < 0.0) {
+                    // not a descent direction: factorize after all
+                    continue;
+                }
+                let (e0, mag) = model.energy(x);
+                let slack = 1e-10 * mag;
+                let mut alpha = 1.0;
+                let mut accepted = false;
+                for _ in 0..40 {
+                    for d in 0..n {
+                        trial[d] = x[d] + alpha * dir[d];
+                    }
+                    let (e1, _) = model.energy(&trial);
+                    if e1.is_finite() && e1 <= e0 + 1e-4 * alpha * slope.min(0.0) + slack {
+                        if trace {
+                            eprintln!(
+                                "            alpha {alpha:.3e}, e1 - e0 {:.3e}, slope {slope:.3e}, slack {slack:.3e}{}",
+                                e1 - e0,
+                                if from_cg { ", from CG" } else { "" }
+                            );
+                        }
+                        accepted = true;
+                        break;
+                    }
+                    alpha *= 0.5;
+                }
+                if !accepted && from_cg {
+                    continue;
                 }
                 st.iterations += 1;
-                if !trial.iter().all(|v| v.is_finite()) {
-                    st.status = NewtonStatus::NonFinite;
+                if !accepted {
+                    st.status = NewtonStatus::LineSearchFailed;
                     return st;
                 }
                 x.copy_from_slice(&trial);
-                continue;
+                break;
             }
-            if !pd {
-                // start a decade below the shift that worked last (the Hessian changes
-                // little between iterations), never below 1e-8 of the mean diagonal
-                let mut mu = (0.1 * last_shift).max(1e-8 * mean_diag);
-                let mut ok = false;
-                let diag: Vec<f64> = (0..n).map(|d| self.hval[model.pattern.diag(d)]).collect();
-                for _ in 0..30 {
-                    for d in 0..n {
-                        if !model.fixed[d] {
-                            self.hval[model.pattern.diag(d)] = diag[d] + mu;
-                        }
-                    }
-                    st.shifts += 1;
-                    st.factorizations += 1;
-                    if self.fact.factorize(model, &self.hval) {
-                        ok = true;
-                        last_shift = mu;
-                        break;
-                    }
-                    mu *= 10.0;
-                }
-                if !ok {
-                    st.status = NewtonStatus::FactorizationFailed;
-                    return st;
-                }
-            }
-            for d in 0..n {
-                dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
-            }
-            self.fact.solve(&mut dir);
-            for d in 0..n {
-                if model.fixed[d] {
-                    dir[d] = 0.0;
-                }
-            }
-            if trace {
-                // relative residual of the linear solve (H d + g), max norm
-                let mut hd = vec![0.0; n];
-                model.pattern.sym_matvec(&self.hval, &dir, &mut hd);
-                let (mut r, mut gm, mut dm, mut dhd, mut dd) = (0.0f64, 0.0f64, 0.0f64, 0.0, 0.0);
-                let mut worst = 0;
-                for d in 0..n {
-                    if !model.fixed[d] {
-                        r = r.max((hd[d] + self.grad[d]).abs());
-                        if self.grad[d].abs() > gm {
-                            gm = self.grad[d].abs();
-                            worst = d;
-                        }
-                        if !model.is_angle(d) {
-                            dm = dm.max(dir[d].abs());
-                            dhd += dir[d] * hd[d];
-                            dd += dir[d] * dir[d];
-                        }
-                    }
-                }
-                let wn = if model.is_angle(worst) { 0 } else { worst / 3 };
-                let p = model.mesh.nodes[wn];
-                eprintln!(
-                    "newton {:3}: residual {:.3e}, pd {pd}, shift {:.2e}, linear solve {:.2e}, max |step| {dm:.2e} m, step stiffness {:.2e} N/m, worst dof {worst} (angle {}, r {:.4} m)",
-                    st.iterations,
-                    st.residual,
-                    if pd { 0.0 } else { last_shift },
-                    r / gm,
-                    dhd / dd,
-                    model.is_angle(worst),
-                    (p[0] * p[0] + p[1] * p[1]).sqrt()
-                );
-            }
-            let slope: f64 = (0..n)
-                .filter(|&d| !model.fixed[d])
-                .map(|d| self.grad[d] * dir[d])
-                .sum();
-            let (e0, mag) = model.energy(x);
-            let slack = 1e-10 * mag;
-            let mut alpha = 1.0;
-            let mut accepted = false;
-            for _ in 0..40 {
-                for d in 0..n {
-                    trial[d] = x[d] + alpha * dir[d];
-                }
-                let (e1, _) = model.energy(&trial);
-                if e1.is_finite() && e1 <= e0 + 1e-4 * alpha * slope.min(0.0) + slack {
-                    if trace {
-                        eprintln!(
-                            "            alpha {alpha:.3e}, e1 - e0 {:.3e}, slope {slope:.3e}, slack {slack:.3e}",
-                            e1 - e0
-                        );
-                    }
-                    accepted = true;
-                    break;
-                }
-                alpha *= 0.5;
-            }
-            st.iterations += 1;
-            if !accepted {
-                st.status = NewtonStatus::LineSearchFailed;
-                return st;
-            }
-            x.copy_from_slice(&trial);
         }
+    }
+
+    /// One line of the Newton trace (`SHELLINDENT_NEWTON_TRACE`): the relative residual of
+    /// the linear solve (H d + g, max norm), the step, its stiffness and the worst DOF.
+    fn trace_direction(
+        &self,
+        model: &ShellModel,
+        dir: &[f64],
+        pd: bool,
+        shift: f64,
+        st: &NewtonStats,
+    ) {
+        let n = dir.len();
+        let mut hd = vec![0.0; n];
+        model.pattern.sym_matvec(&self.hval, dir, &mut hd);
+        let (mut r, mut gm, mut dm, mut dhd, mut dd) = (0.0f64, 0.0f64, 0.0f64, 0.0, 0.0);
+        let mut worst = 0;
+        for d in 0..n {
+            if !model.fixed[d] {
+                r = r.max((hd[d] + self.grad[d]).abs());
+                if self.grad[d].abs() > gm {
+                    gm = self.grad[d].abs();
+                    worst = d;
+                }
+                if !model.is_angle(d) {
+                    dm = dm.max(dir[d].abs());
+                    dhd += dir[d] * hd[d];
+                    dd += dir[d] * dir[d];
+                }
+            }
+        }
+        let wn = if model.is_angle(worst) { 0 } else { worst / 3 };
+        let p = model.mesh.nodes[wn];
+        eprintln!(
+            "newton {:3}: residual {:.3e}, pd {pd}, shift {shift:.2e}, linear solve {:.2e}, max |step| {dm:.2e} m, step stiffness {:.2e} N/m, worst dof {worst} (angle {}, r {:.4} m), cg {}, factorizations {}",
+            st.iterations,
+            st.residual,
+            r / gm,
+            dhd / dd,
+            model.is_angle(worst),
+            (p[0] * p[0] + p[1] * p[1]).sqrt(),
+            st.cg_iterations,
+            st.factorizations
+        );
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::mesh::{Mesh, Sizing};
-    use crate::shell::Material;
-
-    fn crumpled() -> (ShellModel, Vec<f64>) {
-        let mesh = Mesh::cap(1.0, 0.6, &Sizing::uniform(0.08), 0);
-        let mat = Material {
-            young: 1.0,
-            poisson: 0.3,
-            thickness: 0.02,
-        };
-        let mut m = ShellModel::new(mesh, mat, 0.0);
-        let e = m.mesh.edge_ring();
-        m.clamp_ring(e);
-        let mut x = m.x_ref.clone();
-        for (d, v) in x.iter_mut().enumerate() {
-            if !m.fixed[d] {
-                *v += 0.03 * ((d as f64) * 1.37).sin();
-            }
-        }
-        (m, x)
-    }
-
-    /// From a crumpled state (indefinite Hessian) Newton with shifts and line search
-    /// returns to the stress-free reference, which is stable.
-    #[test]
-    fn recovers_reference_from_crumpled_state_with_shifts() {
-        let (m, mut x) = crumpled();
-        let mut nt = Newton::new(&m).expect("factorizer");
-        let st = nt.solve(&m, &mut x, &NewtonOptions::new(1e-4, 1e-10, 0.08));
-        assert!(st.status.is_success(), "{st:?}");
-        assert!(st.shifts > 0, "expected an indefinite start: {st:?}");
-        assert!(st.stable);
-        let err = x
-            .iter()
-            .zip(&m.x_ref)
-            .take(3 * m.n_nodes())
-            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
-        assert!(err < 1e-6, "max deviation {err}");
-    }
-
-    /// Nested dissection gives a permutation, and the same Newton step as AMD.
-    #[test]
-    fn nested_dissection_amd_and_metis_agree() {
-        let (m, x) = crumpled();
-        let fwd = m.nested_dissection_order();
-        let mut sorted = fwd.clone();
-        sorted.sort_unstable();
-        assert!(sorted.iter().enumerate().all(|(i, &v)| i == v));
-        let mut g = vec![0.0; m.ndof()];
-        let mut h = vec![0.0; m.pattern.nnz()];
-        m.assemble(&m.x_ref, &mut g, &mut h);
-        let _ = x;
-        let rhs: Vec<f64> = (0..m.ndof())
-            .map(|i| {
-                if m.fixed[i] {
-                    0.0
-                } else {
-                    (i as f64 * 0.1).cos()
-                }
-            })
-            .collect();
-        let mut sols = vec![];
-        let metis =
-            crate::pattern::metis_nested_dissection(&m.pattern.entity_adjacency(), m.n_nodes())
-                .expect("metis");
-        let mut sorted = metis.clone();
-        sorted.sort_unstable();
-        assert!(
-            sorted.iter().enumerate().all(|(i, &v)| i == v),
-            "a permutation"
-        );
-        for ord in [Ordering::NestedDissection, Ordering::Amd, Ordering::Metis] {
-            let mut f = Factorizer::with_ordering(&m, ord).expect("symbolic");
-            assert!(f.factorize(&m, &h));
-            let mut r = rhs.clone();
-            f.solve(&mut r);
-            sols.push(r);
-        }
-        let scale = sols[1].iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        for other in [&sols[0], &sols[2]] {
-            let diff = other
-                .iter()
-                .zip(&sols[1])
-                .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
-            assert!(diff <= 1e-8 * scale, "{diff} vs {scale}");
-        }
-    }
-
-    /// Running out of iterations is reported as a status, not a panic.
-    #[test]
-    fn iteration_limit_is_a_status() {
-        let (m, mut x) = crumpled();
-        let mut nt = Newton::new(&m).expect("factorizer");
-        let mut opt = NewtonOptions::new(1e-4, 1e-10, 0.08);
-        opt.max_iter = 1;
-        let st = nt.solve(&m, &mut x, &opt);
-        assert_eq!(st.status, NewtonStatus::MaxIterations);
-        assert_eq!(st.iterations, 1);
-        assert!(st.factorizations >= 2);
-    }
-}
+mod tests;

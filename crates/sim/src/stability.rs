@@ -148,9 +148,56 @@ pub fn crossing(a: (f64, f64), b: (f64, f64)) -> f64 {
     da + la * (db - da) / (la - lb)
 }
 
+/// Whether the lowest eigenpairs are worth computing at a stable state of the
+/// axisymmetric branch at depth `d` (load step `step`), given the `(δ, λ₁)` of the stable
+/// indented states analysed so far. The Cholesky certificate of every accepted state
+/// already says whether it is stable (a loss of stability is never missed); the
+/// eigenvalues serve to locate the onset (λ₁ at the last stable state before the crossing)
+/// and to name its mode. So: always with fewer than two analysed states; otherwise when the
+/// crossing extrapolated linearly from the last two (`crossing`) lies within two load
+/// steps of `d`, or `d` has gone half the way from the last analysed depth to that crossing
+/// (λ₁(δ) falls faster than linearly before the onset — measured: 3.45e6 Pa/m at Δ = 3.50,
+/// −4.8e7 at 3.63 on a 0.2 rad cap — so the prediction is refreshed geometrically), or three
+/// load steps have passed without a predicted crossing (λ₁ not decreasing).
+pub fn eigen_worthwhile(analysed: &[(f64, f64)], d: f64, step: f64) -> bool {
+    let n = analysed.len();
+    if n < 2 {
+        return true;
+    }
+    let (a, b) = (analysed[n - 2], analysed[n - 1]);
+    if b.1 <= 0.0 || b.0 <= a.0 {
+        return true;
+    }
+    if b.1 >= a.1 {
+        return d - b.0 >= 3.0 * step;
+    }
+    let dc = crossing(a, b);
+    d + 2.0 * step >= dc || d - b.0 >= 0.5 * (dc - b.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The eigen-solve is skipped far from the extrapolated crossing and done within two
+    /// steps of it, halfway to it, and where λ₁ does not fall.
+    #[test]
+    fn eigenpairs_near_the_predicted_onset_only() {
+        // λ = 10 (5 − δ): crossing at δ = 5, analysed at 1 and 1.5, steps of 0.25
+        let l = |d: f64| 10.0 * (5.0 - d);
+        let h = [(1.0, l(1.0)), (1.5, l(1.5))];
+        assert!(eigen_worthwhile(&h[..1], 1.75, 0.25));
+        assert!(!eigen_worthwhile(&h, 1.75, 0.25));
+        assert!(!eigen_worthwhile(&h, 3.0, 0.25));
+        // halfway from 1.5 to 5
+        assert!(eigen_worthwhile(&h, 3.25, 0.25));
+        // within two steps of the crossing (with big steps)
+        assert!(eigen_worthwhile(&h, 2.0, 1.5));
+        // λ₁ rising: every three steps
+        let up = [(1.0, 1.0), (1.5, 2.0)];
+        assert!(!eigen_worthwhile(&up, 2.0, 0.25));
+        assert!(eigen_worthwhile(&up, 2.25, 0.25));
+    }
 
     #[test]
     fn crossing_of_a_line_is_exact() {

@@ -113,11 +113,13 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             } => {
                 // one line per Newton solve: what a long run is doing
                 eprintln!(
-                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts){}{}",
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations, {} CG iterations){}{}",
                     stats.status,
                     stats.iterations,
                     stats.residual,
                     stats.shifts,
+                    stats.factorizations,
+                    stats.cg_iterations,
                     if stats.stable { ", stable" } else { ", not stable" },
                     lowest_eigenvalue
                         .map(|l| format!(", lowest eigenvalue {l:.3e} Pa/m"))

@@ -11,12 +11,14 @@ use crate::config::SimConfig;
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus};
-use crate::stability::{analyse, crossing, scaled_mode, Onset, Stability};
+use crate::stability::{analyse, crossing, eigen_worthwhile, scaled_mode, Onset, Stability};
 
 /// Newton iterations above which the next load increment is halved.
 const ADAPT_SLOW: usize = 10;
 /// Newton iterations at or below which the next load increment is doubled.
 const ADAPT_FAST: usize = 4;
+/// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
+const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
 /// `dx/dδ` at the converged state `x` with the pole prescribed: `H_ff t_f = −∂g_f/∂δ`, the
 /// right-hand side by a forward difference of the gradient (a predictor only).
@@ -175,7 +177,7 @@ pub fn run(
     let thickness = cfg.shell.thickness;
     let switch_amplitude = sc.switch_amplitude * thickness;
     // stability of the last state (for a fresh run: the inflated state)
-    if sc.track {
+    if sc.track && sc.every_step {
         if let Some(last) = steps.last_mut() {
             if last.stability.is_none() {
                 let mut g = vec![0.0; x.len()];
@@ -317,6 +319,7 @@ pub fn run(
             if accepted || !sc.track || !near_equilibrium {
                 report("step", st, None);
             }
+            let step_len = d_goal - target(k - 1);
             if !accepted && sc.track && near_equilibrium {
                 // is this (beside) an unstable equilibrium? its lowest mode says where to go
                 let mut g = vec![0.0; xt.len()];
@@ -337,6 +340,11 @@ pub fn run(
                         matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated);
                     if lowest < 0.0 && on_branch && settled {
                         beyond = Some((d_try, lowest));
+                        // the bracket's lower end needs its λ₁ (skipped far from the
+                        // predicted onset): the last accepted state is `x`
+                        if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
+                            last.stability = stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
+                        }
                     }
                     let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
                     if lowest < 0.0 && on_branch && !narrow && bisections < 40 {
@@ -345,21 +353,37 @@ pub fn run(
                         continue;
                     }
                     if lowest < 0.0 && sc.switch_branch {
-                        let v = scaled_mode(&model, &ep.vectors[0], switch_amplitude);
-                        let mut xs = xt.clone();
-                        for d in 0..xs.len() {
-                            if !model.fixed[d] {
-                                xs[d] += v[d];
+                        // along the critical mode, both signs, then three times as far
+                        let mut last_switch = None;
+                        for factor in SWITCH_FACTORS {
+                            let v = scaled_mode(&model, &ep.vectors[0], factor * switch_amplitude);
+                            let mut xs = xt.clone();
+                            for d in 0..xs.len() {
+                                if !model.fixed[d] {
+                                    xs[d] += v[d];
+                                }
+                            }
+                            let st2 = newton.solve(&model, &mut xs, &opts);
+                            solves += 1;
+                            report("switch", st2, None);
+                            last_switch = Some(st2);
+                            if st2.at_stable_equilibrium() {
+                                xt = xs;
+                                st = st2;
+                                accepted = true;
+                                switched = true;
+                                break;
                             }
                         }
-                        let st2 = newton.solve(&model, &mut xs, &opts);
-                        solves += 1;
-                        report("switch", st2, None);
-                        if st2.at_stable_equilibrium() {
-                            xt = xs;
-                            st = st2;
-                            accepted = true;
-                            switched = true;
+                        if let (false, true, Some(st2)) = (accepted, on_branch && narrow, last_switch) {
+                            // the same depth would be retried with the same outcome
+                            return Err(RunError::BranchSwitch {
+                                step: k,
+                                depth: d_try,
+                                lowest_eigenvalue: lowest,
+                                tries: SWITCH_FACTORS.len(),
+                                stats: st2,
+                            });
                         }
                     }
                     if !accepted {
@@ -368,7 +392,22 @@ pub fn run(
                 }
             }
             if accepted {
-                if sc.track {
+                // the eigenpairs where they serve: near the predicted onset and in its
+                // bracket (or at every step if asked); elsewhere the solve's Cholesky
+                // certificate says that the state is stable
+                let analysed: Vec<(f64, f64)> = steps
+                    .iter()
+                    .filter(|s| s.step > 0)
+                    .filter_map(|s| s.stability.as_ref().map(|st| (s.depth, st.lowest())))
+                    .filter(|(_, l)| *l > 0.0)
+                    .collect();
+                let eigen = sc.every_step
+                    || (onset_found.is_none()
+                        && !switched
+                        && (bracket.is_some()
+                            || jump_top.is_some()
+                            || eigen_worthwhile(&analysed, d_try, step_len)));
+                if sc.track && eigen {
                     // the solve ended at a stable state: its last factor is that of H
                     let h = newton.hessian().to_vec();
                     if let Ok((stab, _)) =
@@ -400,6 +439,10 @@ pub fn run(
                     && bisections < 40
                 {
                     // jumped off the branch: narrow the interval below before accepting
+                    if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
+                        last.stability =
+                            stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
+                    }
                     if jumped.as_ref().is_none_or(|j| d_try < j.0) {
                         jumped = Some((d_try, xt, Box::new(r)));
                     }
@@ -410,7 +453,6 @@ pub fn run(
                 let used = d_try - d_done;
                 // a sub-step of the rounding residue left below a step's target says nothing
                 // about the Newton count (a run fell into 2e-18 m increments after one)
-                let step_len = d_goal - target(k - 1);
                 let least = step_len / f64::powi(2.0, cfg.solver.max_halvings as i32);
                 if used > 1e-6 * step_len && bracket.is_none() && jump_top.is_none() {
                     let n = r.stats.iterations;
@@ -463,6 +505,22 @@ pub fn run(
         checkpoint,
         onset: onset_found,
     })
+}
+
+/// The lowest eigenpairs' summary at the state `x` (assembled and factorized anew).
+fn stability_at(
+    model: &ShellModel,
+    newton: &mut Newton,
+    x: &[f64],
+    metric: &[f64],
+    count: usize,
+) -> Option<Stability> {
+    let mut g = vec![0.0; x.len()];
+    let mut h = vec![0.0; model.pattern.nnz()];
+    model.assemble(x, &mut g, &mut h);
+    analyse(model, &mut newton.fact, &h, metric, count, false)
+        .ok()
+        .map(|(s, _)| s)
 }
 
 /// The run so far, as a checkpoint to resume from.

@@ -148,6 +148,21 @@ pub enum RunError {
         /// lowest eigenvalue at the last state tried, if computed
         lowest_eigenvalue: Option<f64>,
     },
+    /// at the narrowed onset bracket no perturbation along the critical mode reached a
+    /// stable state
+    #[error("branch switch failed at step {step} (depth {depth:e} m, lowest Hessian eigenvalue {lowest_eigenvalue:e} Pa/m): no stable state from {tries} perturbations along the critical mode (±1, ±3 × stability.switch_amplitude); last solve {:?} after {} iterations, residual {:.2e}, {} shifts", stats.status, stats.iterations, stats.residual, stats.shifts)]
+    BranchSwitch {
+        /// step
+        step: usize,
+        /// depth of the unstable state \[m\]
+        depth: f64,
+        /// its lowest eigenvalue \[Pa/m\]
+        lowest_eigenvalue: f64,
+        /// perturbations tried
+        tries: usize,
+        /// the last switch solve
+        stats: NewtonStats,
+    },
     /// factorization set-up failed
     #[error("linear algebra: {0}")]
     Linear(String),
@@ -222,6 +237,7 @@ mod tests {
                 shifts: 0,
                 factorizations: 3,
                 stable: true,
+                cg_iterations: 0,
             },
             solves: 1,
             stability: None,

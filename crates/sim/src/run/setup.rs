@@ -124,6 +124,7 @@ pub fn newton_options(cfg: &SimConfig) -> NewtonOptions {
         max_iter: cfg.solver.max_iter,
         stagnation_tol: cfg.solver.stagnation_rtol,
         follow_saddle: false,
+        cg_iterations: cfg.solver.cg_iterations,
     }
 }
 
