@@ -178,7 +178,7 @@ impl Default for SolverConfig {
             max_iter: 50,
             max_halvings: 6,
             stagnation_rtol: 1e-6,
-            cg_iterations: 10,
+            cg_iterations: 20,
         }
     }
 }

@@ -7,8 +7,10 @@
 //!
 //! Inexact Newton (Dembo, Eisenstat & Steihaug, SIAM J. Numer. Anal. 19, 1982): with the
 //! forcing term `‖H_k d + g_k‖ ≤ η_k ‖g_k‖`, `η_k → 0` like `‖g_k‖`, the convergence stays
-//! quadratic. Here `η_k` is the relative force residual of the iterate itself (clamped to
-//! `[1e-12, 1e-2]`), measured in the preconditioner's norm `rᵀP⁻¹r`. PCG is the
+//! quadratic, and with `η_k ~ ‖g_k‖^{1/2}` of order 3/2. Here `η_k` is the square root of
+//! the relative force residual of the iterate (clamped to `[1e-6, 1e-2]`: each Newton
+//! iteration gains at least two decades while far from the solution), measured in the
+//! preconditioner's norm `rᵀP⁻¹r`. PCG is the
 //! classical algorithm (Saad, *Iterative Methods for Sparse Linear Systems*, 2nd ed.,
 //! Alg. 9.1); a direction of non-positive curvature `pᵀH_k p ≤ 0` ends it (the Hessian is
 //! not positive definite there: the caller factorizes, shifts or follows the saddle, as it
@@ -110,7 +112,7 @@ mod tests {
     use crate::mesh::{Mesh, Sizing};
     use crate::shell::Material;
 
-    /// A pressurized clamped cap, deformed: PCG preconditioned by the factor of the Hessian
+    /// A clamped cap, deformed: PCG preconditioned by the factor of the Hessian
     /// of another state solves the Hessian system of this one to the forcing term, checked
     /// against the direct solve with this state's own factor; with its own factor as the
     /// preconditioner it converges in one iteration (P⁻¹H = I).
@@ -122,7 +124,7 @@ mod tests {
             poisson: 0.3,
             thickness: 0.02,
         };
-        let mut m = ShellModel::new(mesh, mat, 1e-3);
+        let mut m = ShellModel::new(mesh, mat, 0.0);
         let e = m.mesh.edge_ring();
         m.clamp_ring(e);
         let bump = |s: f64| {
@@ -134,7 +136,7 @@ mod tests {
             }
             x
         };
-        let (xa, xb) = (bump(1e-3), bump(1.2e-3));
+        let (xa, xb) = (bump(0.0), bump(3e-4));
         let n = m.ndof();
         let (mut ga, mut ha) = (vec![0.0; n], vec![0.0; m.pattern.nnz()]);
         let (mut gb, mut hb) = (vec![0.0; n], vec![0.0; m.pattern.nnz()]);

@@ -407,7 +407,7 @@ impl Newton {
                 let mut pd = true;
                 if try_cg {
                     try_cg = false;
-                    let eta = st.residual.clamp(1e-12, 1e-2);
+                    let eta = st.residual.sqrt().clamp(1e-6, 1e-2);
                     let (out, its) = preconditioned_cg(
                         model,
                         &mut self.fact,
@@ -494,6 +494,21 @@ impl Newton {
                 if from_cg && !(slope < 0.0) {
                     // not a descent direction: factorize after all
                     continue;
+                }
+                if from_cg && opt.follow_saddle {
+                    // following a branch: the full Newton step, as with the LDLᵀ factor (a
+                    // line search on the energy would leave an unstable branch whose
+                    // Hessian CG did not see to be indefinite)
+                    for d in 0..n {
+                        trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+                    }
+                    st.iterations += 1;
+                    if !trial.iter().all(|v| v.is_finite()) {
+                        st.status = NewtonStatus::NonFinite;
+                        return st;
+                    }
+                    x.copy_from_slice(&trial);
+                    break;
                 }
                 let (e0, mag) = model.energy(x);
                 let slack = 1e-10 * mag;

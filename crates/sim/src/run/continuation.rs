@@ -17,6 +17,12 @@ use crate::stability::{analyse, crossing, eigen_worthwhile, scaled_mode, Onset, 
 const ADAPT_SLOW: usize = 10;
 /// Newton iterations at or below which the next load increment is doubled.
 const ADAPT_FAST: usize = 4;
+/// A solve of at most this many Newton iterations that needed at most
+/// `ADAPT_CHEAP_FACTORIZATIONS` numeric factorizations (the directions came from CG on the
+/// held factor, see [`crate::inexact_newton`]) is cheap as well: the next increment doubles.
+const ADAPT_CHEAP_ITERATIONS: usize = 8;
+/// See `ADAPT_CHEAP_ITERATIONS`: the certificate and at most one refactorization.
+const ADAPT_CHEAP_FACTORIZATIONS: usize = 2;
 /// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
@@ -199,7 +205,7 @@ pub fn run(
     let mut jumped: Option<(f64, Vec<f64>, Box<StepResult>)> = None;
     // load stepping that adapts to the Newton count: the increment the next solve starts
     // with, halved after a solve of more than ADAPT_SLOW iterations, doubled after one of at
-    // most ADAPT_FAST (never above a load step)
+    // most ADAPT_FAST or a cheap one (ADAPT_CHEAP_*) (never above a load step)
     let mut inc_hint = f64::INFINITY;
     for k in first..=n_steps {
         let d_goal = target(k);
@@ -456,9 +462,12 @@ pub fn run(
                 let least = step_len / f64::powi(2.0, cfg.solver.max_halvings as i32);
                 if used > 1e-6 * step_len && bracket.is_none() && jump_top.is_none() {
                     let n = r.stats.iterations;
+                    let cheap = n <= ADAPT_CHEAP_ITERATIONS
+                        && r.stats.factorizations <= ADAPT_CHEAP_FACTORIZATIONS
+                        && r.stats.shifts == 0;
                     inc_hint = if n > ADAPT_SLOW {
                         0.5 * used
-                    } else if n <= ADAPT_FAST {
+                    } else if n <= ADAPT_FAST || cheap {
                         2.0 * used
                     } else {
                         used
