@@ -61,7 +61,7 @@ pub fn preconditioned_cg(
     free(&mut z);
     let mut rz = dot(&r, &z);
     let rz0 = rz;
-    if !(rz0 > 0.0) {
+    if rz0.is_nan() || rz0 <= 0.0 {
         // zero gradient (nothing to solve) or a preconditioner that is not positive definite
         return (
             if rz0 == 0.0 {
@@ -78,7 +78,7 @@ pub fn preconditioned_cg(
         model.pattern.sym_matvec(hval, &p, &mut hp);
         free(&mut hp);
         let php = dot(&p, &hp);
-        if !(php > 0.0) {
+        if php.is_nan() || php <= 0.0 {
             return (CgOutcome::NegativeCurvature, it);
         }
         let alpha = rz / php;

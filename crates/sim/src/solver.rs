@@ -349,7 +349,8 @@ impl Newton {
     /// ([`crate::inexact_newton`]) when `opt.cg_iterations > 0` and the factorizer holds a
     /// positive definite factor (of an earlier iterate or solve); a new factorization is made
     /// only where CG does not meet its forcing term in that many iterations, meets negative
-    /// curvature, or gives a direction the line search rejects. Whatever the route, the solve
+    /// curvature, or gives a direction the line search rejects, and at the iterate after a
+    /// CG solve that needed at least half the limit (the held factor has gone stale). Whatever the route, the solve
     /// ends with the factorization of the unshifted Hessian of the final state: `stable` is
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
@@ -369,6 +370,7 @@ impl Newton {
         let mut best = f64::INFINITY;
         let mut since_best = 0usize;
         let mut last_shift = 0.0f64;
+        let mut stale = false;
         let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
         'newton: loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
@@ -401,7 +403,10 @@ impl Newton {
                 st.status = status;
                 return st;
             }
-            let mut try_cg = opt.cg_iterations > 0 && self.fact.holds_spd_factor();
+            // a CG solve that needed half its limit says the held factor has gone stale:
+            // this iterate's Hessian is factorized (the new factor serves the next ones)
+            let mut try_cg = opt.cg_iterations > 0 && self.fact.holds_spd_factor() && !stale;
+            stale = false;
             loop {
                 let mut from_cg = false;
                 let mut pd = true;
@@ -419,6 +424,7 @@ impl Newton {
                     );
                     st.cg_iterations += its;
                     from_cg = out == CgOutcome::Converged;
+                    stale = 2 * its >= opt.cg_iterations.max(4);
                 }
                 if !from_cg {
                     st.factorizations += 1;
@@ -491,7 +497,7 @@ impl Newton {
                     .filter(|&d| !model.fixed[d])
                     .map(|d| self.grad[d] * dir[d])
                     .sum();
-                if from_cg && !(slope < 0.0) {
+                if from_cg && (slope.is_nan() || slope >= 0.0) {
                     // not a descent direction: factorize after all
                     continue;
                 }

@@ -181,3 +181,41 @@ fn small_cap_wrinkles_near_the_linear_stability_onset() {
         "{last:?}"
     );
 }
+
+/// The branch switch at a narrowed bracket that first fails (issue 10, session-4 bug): τ =
+/// 26.2 (p = 0.05 MPa) on a 0.21 rad cap, h = 3.5 mm to r = 0.10 m, 8 load steps to Δ = 5.6,
+/// switch amplitude 1 t. The bracket narrows to (10.924, 11.028) mm with an unstable branch
+/// state at 11.028 mm (λ₁ = −1.99e6 Pa/m, measured); the perturbation +1 t along the critical
+/// mode stagnates beside an unstable equilibrium. Before the fix the run retried that same
+/// depth with the same outcome until the halvings ran out; now the switch also tries −1 t
+/// and ±3 t, and the −1 t one lands on a stable wrinkled state (measured: 66 s CPU, Δ_c =
+/// 4.613, m_c = 7). Independent reference: the theory's linear-stability m_c = 7 at τ = 26.2
+/// (`shellindent stability --tau 26.2`: Δ_c = 4.804); the small clamped cap lowers Δ_c (the
+/// far field is cut off, see the tests above), so only the side of the hoop onset and 20 %
+/// are asked of Δ_c. Ignored: about a minute of CPU.
+/// `cargo test -p shellindent-sim --release --test onset -- --ignored switch_retries`
+#[test]
+#[ignore]
+fn switch_retries_the_other_sign_instead_of_the_same_depth() {
+    let mut cfg = SimConfig::default();
+    cfg.shell.pressure = 5e4;
+    cfg.mesh.cap_angle = 0.21;
+    cfg.mesh.h_min = 3.5e-3;
+    cfg.mesh.h_max = 1.5e-2;
+    cfg.mesh.r_fine = 0.10;
+    cfg.mesh.growth = 0.2;
+    cfg.indent.depth = 1.3317e-2;
+    cfg.indent.steps = 8;
+    cfg.stability.switch_amplitude = 1.0;
+    let sc = scales(&cfg);
+    let res = run(&cfg, None, &mut |_| {}).unwrap_or_else(|e| panic!("run: {e}"));
+    let theory = shellindent_theory::stability::onset(sc.tau).expect("theory onset");
+    let onset = res.onset.clone().expect("the path crosses the onset");
+    assert!(onset.switched, "{onset:?}");
+    assert_eq!(onset.m, Some(theory.m_c as usize), "{onset:?}");
+    let dc = sc.depth_to_dimensionless(onset.depth);
+    assert!(dc > theory.hoop_onset && (dc / theory.delta_c - 1.0).abs() < 0.2, "Δ_c = {dc}");
+    for s in &res.steps {
+        assert!(s.stats.stable, "{s:?}");
+    }
+}

@@ -349,7 +349,8 @@ pub fn run(
                         // the bracket's lower end needs its λ₁ (skipped far from the
                         // predicted onset): the last accepted state is `x`
                         if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
-                            last.stability = stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
+                            last.stability =
+                                stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
                         }
                     }
                     let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
@@ -381,7 +382,9 @@ pub fn run(
                                 break;
                             }
                         }
-                        if let (false, true, Some(st2)) = (accepted, on_branch && narrow, last_switch) {
+                        if let (false, true, Some(st2)) =
+                            (accepted, on_branch && narrow, last_switch)
+                        {
                             // the same depth would be retried with the same outcome
                             return Err(RunError::BranchSwitch {
                                 step: k,

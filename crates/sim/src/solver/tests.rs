@@ -63,9 +63,8 @@ fn nested_dissection_amd_and_metis_agree() {
         })
         .collect();
     let mut sols = vec![];
-    let metis =
-        crate::pattern::metis_nested_dissection(&m.pattern.entity_adjacency(), m.n_nodes())
-            .expect("metis");
+    let metis = crate::pattern::metis_nested_dissection(&m.pattern.entity_adjacency(), m.n_nodes())
+        .expect("metis");
     let mut sorted = metis.clone();
     sorted.sort_unstable();
     assert!(
