@@ -371,6 +371,7 @@ impl Newton {
         let mut since_best = 0usize;
         let mut last_shift = 0.0f64;
         let mut stale = false;
+        let mut indefinite_seen = false;
         let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
         'newton: loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
@@ -427,9 +428,15 @@ impl Newton {
                     stale = 2 * its >= opt.cg_iterations.max(4);
                 }
                 if !from_cg {
-                    st.factorizations += 1;
-                    pd = self.fact.factorize(model, &self.hval);
+                    // following a branch whose Hessian was indefinite at an earlier iterate
+                    // of this solve: straight to LDLᵀ (which also gives the Newton step of a
+                    // positive definite Hessian; the final certificate decides stability)
+                    pd = !(opt.follow_saddle && indefinite_seen) && {
+                        st.factorizations += 1;
+                        self.fact.factorize(model, &self.hval)
+                    };
                     if !pd && opt.follow_saddle {
+                        indefinite_seen = true;
                         st.factorizations += 1;
                         if !self.fact.factorize_indefinite(model, &self.hval) {
                             st.status = NewtonStatus::FactorizationFailed;

@@ -214,7 +214,10 @@ fn switch_retries_the_other_sign_instead_of_the_same_depth() {
     assert!(onset.switched, "{onset:?}");
     assert_eq!(onset.m, Some(theory.m_c as usize), "{onset:?}");
     let dc = sc.depth_to_dimensionless(onset.depth);
-    assert!(dc > theory.hoop_onset && (dc / theory.delta_c - 1.0).abs() < 0.2, "Δ_c = {dc}");
+    assert!(
+        dc > theory.hoop_onset && (dc / theory.delta_c - 1.0).abs() < 0.2,
+        "Δ_c = {dc}"
+    );
     for s in &res.steps {
         assert!(s.stats.stable, "{s:?}");
     }

@@ -15,6 +15,9 @@ use crate::stability::{analyse, crossing, eigen_worthwhile, scaled_mode, Onset, 
 
 /// Newton iterations above which the next load increment is halved.
 const ADAPT_SLOW: usize = 10;
+/// Numeric factorizations a solve of more than `ADAPT_SLOW` iterations must also have needed
+/// for the next increment to be halved.
+const ADAPT_SLOW_FACTORIZATIONS: usize = 3;
 /// Newton iterations at or below which the next load increment is doubled.
 const ADAPT_FAST: usize = 4;
 /// A solve of at most this many Newton iterations that needed at most
@@ -204,7 +207,8 @@ pub fn run(
     // state and record; the interval below it is bisected as the bracket above is
     let mut jumped: Option<(f64, Vec<f64>, Box<StepResult>)> = None;
     // load stepping that adapts to the Newton count: the increment the next solve starts
-    // with, halved after a solve of more than ADAPT_SLOW iterations, doubled after one of at
+    // with, halved after a solve of more than ADAPT_SLOW iterations (and more than
+    // ADAPT_SLOW_FACTORIZATIONS factorizations), doubled after one of at
     // most ADAPT_FAST or a cheap one (ADAPT_CHEAP_*) (never above a load step)
     let mut inc_hint = f64::INFINITY;
     for k in first..=n_steps {
@@ -468,7 +472,10 @@ pub fn run(
                     let cheap = n <= ADAPT_CHEAP_ITERATIONS
                         && r.stats.factorizations <= ADAPT_CHEAP_FACTORIZATIONS
                         && r.stats.shifts == 0;
-                    inc_hint = if n > ADAPT_SLOW {
+                    // slow: many iterations that also cost factorizations (CG iterations on the
+                    // held factor are cheap beside a factorization of the wrinkle mesh)
+                    let slow = n > ADAPT_SLOW && r.stats.factorizations > ADAPT_SLOW_FACTORIZATIONS;
+                    inc_hint = if slow {
                         0.5 * used
                     } else if n <= ADAPT_FAST || cheap {
                         2.0 * used
