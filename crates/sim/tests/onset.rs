@@ -49,6 +49,8 @@ fn paper_shell_loses_stability_after_the_hoop_stress_onset() {
     cfg.indent.depth = sc.depth_to_si(4.4);
     cfg.indent.steps = 2;
     cfg.stability.onset_resolution = 0.05;
+    // the eigenpairs at every state, the wrinkled ones included (checked below)
+    cfg.stability.every_step = true;
     let res = run(&cfg, None, &mut |_| {}).unwrap_or_else(|e| panic!("run: {e}"));
     for s in &res.steps {
         println!(

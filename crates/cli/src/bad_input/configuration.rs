@@ -31,7 +31,13 @@ const KEYS: &[(&str, &[&str])] = &[
     ("indent", &["depth", "steps", "tip_radius", "tip_penalty"]),
     (
         "solver",
-        &["rtol", "max_iter", "max_halvings", "stagnation_rtol"],
+        &[
+            "rtol",
+            "max_iter",
+            "max_halvings",
+            "stagnation_rtol",
+            "cg_iterations",
+        ],
     ),
 ];
 
