@@ -24,8 +24,11 @@ const ADAPT_FAST: usize = 4;
 /// `ADAPT_CHEAP_FACTORIZATIONS` numeric factorizations (the directions came from CG on the
 /// held factor, see [`crate::inexact_newton`]) is cheap as well: the next increment doubles.
 const ADAPT_CHEAP_ITERATIONS: usize = 8;
-/// See `ADAPT_CHEAP_ITERATIONS`: the certificate and at most one refactorization.
-const ADAPT_CHEAP_FACTORIZATIONS: usize = 2;
+/// See `ADAPT_CHEAP_ITERATIONS`: the certificate and at most three refactorizations
+/// (measured on the 66.5k-node wrinkle mesh at τ = 52.5: wrinkled solves of 6–9 iterations
+/// with 3–4 factorizations and ~50 CG iterations, ~55 CPU-s each; with a limit of 2 they
+/// never doubled, and the load steps after the onset bisection were taken in 3/8 pieces).
+const ADAPT_CHEAP_FACTORIZATIONS: usize = 4;
 /// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
