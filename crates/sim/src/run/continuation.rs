@@ -3,6 +3,7 @@
 //! eigenpairs tracked, the onset bracket bisected and the branch switched along the critical
 //! mode (see [`crate::stability`]).
 
+use super::onset::{locate_onset, stability_at};
 use super::setup::{newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
@@ -11,7 +12,7 @@ use crate::config::SimConfig;
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus};
-use crate::stability::{analyse, crossing, eigen_worthwhile, scaled_mode, Onset, Stability};
+use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability};
 
 /// Newton iterations above which the next load increment is halved.
 const ADAPT_SLOW: usize = 10;
@@ -529,22 +530,6 @@ pub fn run(
     })
 }
 
-/// The lowest eigenpairs' summary at the state `x` (assembled and factorized anew).
-fn stability_at(
-    model: &ShellModel,
-    newton: &mut Newton,
-    x: &[f64],
-    metric: &[f64],
-    count: usize,
-) -> Option<Stability> {
-    let mut g = vec![0.0; x.len()];
-    let mut h = vec![0.0; model.pattern.nnz()];
-    model.assemble(x, &mut g, &mut h);
-    analyse(model, &mut newton.fact, &h, metric, count, false)
-        .ok()
-        .map(|(s, _)| s)
-}
-
 /// The run so far, as a checkpoint to resume from.
 fn checkpoint(
     cfg: &SimConfig,
@@ -571,46 +556,4 @@ fn report_step(observer: &mut dyn FnMut(Progress<'_>), model: &ShellModel, ck: &
         model,
         checkpoint: ck,
     });
-}
-
-/// The onset from the stable steps before the first wrinkled state `r` (see
-/// [`crate::stability`]): interpolated if an unstable state of the branch was solved beyond
-/// the last stable one; otherwise extrapolated from the last two stable states if the lowest
-/// mode of both has the azimuthal number of `r` (the same eigenvalue branch: the lowest
-/// eigenvalue further from the onset may belong to a long-wave membrane mode, and a line
-/// through eigenvalues of two different modes means nothing); else the midpoint between the
-/// last stable state and `r`.
-fn locate_onset(steps: &[StepResult], beyond: Option<(f64, f64)>, r: &StepResult) -> Onset {
-    let stable: Vec<(f64, f64, Option<usize>)> = steps
-        .iter()
-        .filter(|s| s.step > 0)
-        .filter_map(|s| {
-            s.stability
-                .as_ref()
-                .map(|st| (s.depth, st.lowest(), st.mode_m))
-        })
-        .filter(|(_, l, _)| *l > 0.0)
-        .collect();
-    let last = stable.last().copied().unwrap_or((0.0, 0.0, None));
-    let m = r.wrinkle_m;
-    let n = stable.len();
-    let same_mode = n >= 2 && m.is_some() && stable[n - 2].2 == m && last.2 == m;
-    let (depth, method) = match beyond {
-        Some(b) if b.0 > last.0 => (crossing((last.0, last.1), b), "interpolated"),
-        _ if same_mode => (
-            crossing((stable[n - 2].0, stable[n - 2].1), (last.0, last.1)).min(r.depth),
-            "extrapolated",
-        ),
-        _ => (0.5 * (last.0 + r.depth), "midpoint"),
-    };
-    Onset {
-        depth,
-        stable_depth: last.0,
-        stable_eigenvalue: (last.0 > 0.0).then_some(last.1),
-        beyond_depth: beyond.map(|b| b.0).unwrap_or(r.depth),
-        beyond_eigenvalue: beyond.map(|b| b.1),
-        m,
-        method: method.into(),
-        switched: r.switched,
-    }
 }

@@ -12,6 +12,7 @@
 //!   switching.
 
 mod continuation;
+mod onset;
 mod setup;
 
 pub use continuation::run;
