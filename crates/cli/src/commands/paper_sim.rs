@@ -1,19 +1,84 @@
 //! `shellindent paper --sim DIR`: the simulated points of figs. 2–4 read from the outputs of
-//! `shellindent simulate` (a run folder, or a folder of run folders).
+//! `shellindent simulate`.
+//!
+//! `DIR` is one run folder (it holds `wrinkles.csv`), or a folder whose sub-folders are run
+//! folders (one level down, e.g. `runs/tau26`, `runs/tau52`, `runs/tau177`, `runs/tau378`,
+//! as the README's "Reproducing the paper's series" writes them). Each run is identified by
+//! the τ and t/R of its `summary.json`; the paper's four series (τ = 26.2, 52.5 with
+//! t/R = 3·10⁻⁴; 177 with 2·10⁻³; 378 with 10⁻³) get the paper's marker shapes, any other
+//! run the next shape in turn. A paper series with no run is named in a note.
 //!
 //! * fig. 2: `L_I/ℓ_p` and `L_O/ℓ_p` against Δ at every wrinkled load step, from the
-//!   amplitude envelope (`A ≥ 0.1 max A`) and from the sign of the azimuthally averaged hoop
-//!   stress (`σ̄_θθ < 0`), as `wrinkles.csv` defines them;
+//!   amplitude envelope (`A ≥ 0.1 max A`, coloured) and from the sign of the azimuthally
+//!   averaged hoop stress (`σ̄_θθ < 0`, grey, the same shape), as `wrinkles.csv` defines them;
 //! * fig. 3: `F/(pℓ_p²)` against Δ at every load step;
-//! * fig. 4: the sections `ζ/δ` against `r/(δR)^{1/2}` of the last load step, through a
-//!   trough (drawn at r < 0) and a crest (r > 0), as the paper draws them.
+//! * fig. 4: the sections `ζ/δ` against `r/(δR)^{1/2}` through a trough (drawn at r < 0)
+//!   and a crest (r > 0), as the paper draws them, at the wrinkled steps nearest the paper's
+//!   depths (Δ = 6.1 and 15 at τ = 52.5, 90.3 at τ = 26.2; within 3 %), and at the last
+//!   wrinkled step of a run that has none of them.
 //!
-//! A run that never wrinkled gives its force points and a note saying so (with the largest
-//! Δ it reached and the onset of the axisymmetric model with bending at its τ).
+//! A run that never wrinkled gives its force points and a note saying so, with the largest
+//! Δ it reached and the onset of the linear stability theory at its τ.
 
 use super::paper::overlay::SimPoint;
 use anyhow::{bail, Context, Result};
+use shellindent_figure::{Colour, MarkerShape};
 use std::path::{Path, PathBuf};
+
+/// One of the paper's simulated series (figs. 2 and 3 captions).
+struct PaperSeries {
+    tau: f64,
+    t_over_r: f64,
+    shape: MarkerShape,
+    colour: Colour,
+    /// the example configuration that reproduces it
+    example: &'static str,
+    /// the depths of its fig. 4 sections
+    sections: &'static [f64],
+}
+
+/// The paper's four series, with the shapes and colours of its fig. 2.
+const PAPER_SERIES: [PaperSeries; 4] = [
+    PaperSeries {
+        tau: 26.2,
+        t_over_r: 3e-4,
+        shape: MarkerShape::Triangle,
+        colour: Colour::VERMILLION,
+        example: "examples/paper_tau26.toml",
+        sections: &[90.3],
+    },
+    PaperSeries {
+        tau: 52.5,
+        t_over_r: 3e-4,
+        shape: MarkerShape::Square,
+        colour: Colour::GREEN,
+        example: "examples/paper_tau52.toml",
+        sections: &[6.1, 15.0],
+    },
+    PaperSeries {
+        tau: 177.0,
+        t_over_r: 2e-3,
+        shape: MarkerShape::Circle,
+        colour: Colour::BLUE,
+        example: "examples/paper_tau177.toml",
+        sections: &[],
+    },
+    PaperSeries {
+        tau: 378.0,
+        t_over_r: 1e-3,
+        shape: MarkerShape::Diamond,
+        colour: Colour::PURPLE,
+        example: "examples/paper_tau378.toml",
+        sections: &[],
+    },
+];
+
+/// The paper series of (τ, t/R), if any (τ within 1 %, t/R within 5 %: the paper rounds).
+fn paper_series(tau: f64, t_over_r: f64) -> Option<usize> {
+    PAPER_SERIES.iter().position(|s| {
+        (tau / s.tau - 1.0).abs() < 0.01 && (t_over_r / s.t_over_r - 1.0).abs() < 0.05
+    })
+}
 
 /// The run folders under `dir` (itself, or its sub-folders holding `wrinkles.csv`).
 fn run_folders(dir: &Path) -> Result<Vec<PathBuf>> {
@@ -28,7 +93,7 @@ fn run_folders(dir: &Path) -> Result<Vec<PathBuf>> {
     out.sort();
     if out.is_empty() {
         bail!(
-            "{}: no simulation run here (a run folder of `shellindent simulate` holds wrinkles.csv)",
+            "{}: no simulation run here or in its sub-folders (a run folder of `shellindent simulate` holds wrinkles.csv)",
             dir.display()
         );
     }
@@ -70,16 +135,18 @@ impl Table {
     }
 }
 
-/// The simulated points of all runs under `dir`.
-pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
-    let mut out = vec![];
-    for run in run_folders(dir)? {
-        out.extend(run_points(&run)?);
-    }
-    Ok(out)
+/// What a run's `summary.json` says about it.
+struct RunInfo {
+    tau: f64,
+    radius: f64,
+    t_over_r: f64,
+    /// a whole sphere on a point support (its δ is the approach of the two poles)
+    sphere: bool,
+    /// stability tracking was on (a run without it cannot find the onset)
+    tracked: bool,
 }
 
-fn run_points(run: &Path) -> Result<Vec<SimPoint>> {
+fn run_info(run: &Path) -> Result<RunInfo> {
     let summary_path = run.join("summary.json");
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(&summary_path)
@@ -87,23 +154,101 @@ fn run_points(run: &Path) -> Result<Vec<SimPoint>> {
     )
     .with_context(|| format!("{} is not JSON", summary_path.display()))?;
     let tau = summary["scales"]["tau"].as_f64();
-    let radius = summary["config"]["shell"]["radius"].as_f64();
-    let (Some(tau), Some(radius)) = (tau, radius) else {
+    let shell = &summary["config"]["shell"];
+    let (Some(tau), Some(radius), Some(thickness)) =
+        (tau, shell["radius"].as_f64(), shell["thickness"].as_f64())
+    else {
         bail!(
-            "{}: no scales (τ) or shell radius: not a summary of a pressurized run",
+            "{}: no scales (τ) or shell radius and thickness: not a summary of a pressurized run",
             summary_path.display()
         );
     };
-    let label = format!("τ = {tau:.1}");
+    let mesh = &summary["config"]["mesh"];
+    let sphere = mesh["geometry"].as_str() == Some("sphere")
+        || mesh["cap_angle"]
+            .as_f64()
+            .is_some_and(|a| a >= std::f64::consts::PI - 1e-9);
+    Ok(RunInfo {
+        tau,
+        radius,
+        t_over_r: thickness / radius,
+        sphere,
+        tracked: summary["config"]["stability"]["track"]
+            .as_bool()
+            .unwrap_or(true),
+    })
+}
+
+/// The simulated points of all runs under `dir`, with a note on stderr for each of the
+/// paper's series that has no run there.
+pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
+    let mut out = vec![];
+    let mut found = [false; PAPER_SERIES.len()];
+    let mut others = 0;
+    for run in run_folders(dir)? {
+        let info = run_info(&run)?;
+        let series = paper_series(info.tau, info.t_over_r);
+        let (look, sections): ((MarkerShape, Colour), &[f64]) = match series {
+            Some(k) => {
+                found[k] = true;
+                let s = &PAPER_SERIES[k];
+                ((s.shape, s.colour), s.sections)
+            }
+            None => {
+                others += 1;
+                let shapes = [
+                    MarkerShape::Circle,
+                    MarkerShape::Square,
+                    MarkerShape::Triangle,
+                    MarkerShape::Diamond,
+                ];
+                ((shapes[others % 4], Colour::palette(3 + others)), &[])
+            }
+        };
+        if info.sphere {
+            eprintln!(
+                "note: the run {} is a whole sphere on a point support: its δ is the approach of the two poles, each of which is indented by about half of it (mirror symmetry), so its points lie at about twice the Δ of one indentation; the paper's examples use a hemisphere clamped at the equator",
+                run.display()
+            );
+        }
+        out.extend(run_points(&run, &info, look, sections)?);
+    }
+    for (s, _) in PAPER_SERIES.iter().zip(found).filter(|(_, f)| !f) {
+        eprintln!(
+            "note: no run of the paper's series τ = {}, t/R = {:e} under {} (`shellindent simulate {}` makes one): the figures have no simulated points for it",
+            s.tau,
+            s.t_over_r,
+            dir.display(),
+            s.example
+        );
+    }
+    Ok(out)
+}
+
+fn run_points(
+    run: &Path,
+    info: &RunInfo,
+    look: (MarkerShape, Colour),
+    paper_sections: &[f64],
+) -> Result<Vec<SimPoint>> {
+    let tau = info.tau;
+    let name = run
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let label = format!("τ = {tau:.1}, t/R = {:.0e} ({name})", info.t_over_r);
     let w = Table::read(&run.join("wrinkles.csv"))?;
     let mut pts = vec![];
-    let point = |figure: &str, label: String, x: f64, y: f64| SimPoint {
+    let point = |figure: &str, label: String, x: f64, y: f64, look| SimPoint {
         figure: figure.into(),
         label,
         x,
         y,
+        look: Some(look),
     };
-    let mut last_wrinkled = None;
+    let hoop_look = (look.0, Colour::GREY);
+    // the wrinkled rows: (row, Δ)
+    let mut wrinkled: Vec<(usize, f64)> = vec![];
     let mut delta_max: f64 = 0.0;
     for i in 0..w.rows.len() {
         let Some(d) = w.get(i, "Delta") else { continue };
@@ -112,54 +257,101 @@ fn run_points(run: &Path) -> Result<Vec<SimPoint>> {
             continue;
         }
         if let Some(f) = w.get(i, "F") {
-            pts.push(point("fig3", label.clone(), d, f));
+            pts.push(point("fig3", label.clone(), d, f, look));
         }
         let env = (w.get(i, "L_I envelope/l_p"), w.get(i, "L_O envelope/l_p"));
         if let (Some(li), Some(lo)) = env {
-            pts.push(point("fig2", format!("{label}, envelope"), d, li));
-            pts.push(point("fig2", format!("{label}, envelope"), d, lo));
-            last_wrinkled = Some(i);
+            let l = format!("{label}: envelope");
+            pts.push(point("fig2", l.clone(), d, li, look));
+            pts.push(point("fig2", l, d, lo, look));
+            wrinkled.push((i, d));
         }
         if let (Some(li), Some(lo)) = (w.get(i, "L_I hoop/l_p"), w.get(i, "L_O hoop/l_p")) {
             if env.0.is_some() {
-                pts.push(point("fig2", format!("{label}, σ̄_θθ < 0"), d, li));
-                pts.push(point("fig2", format!("{label}, σ̄_θθ < 0"), d, lo));
+                let l = format!("{label}: σ_{{θθ}} < 0");
+                pts.push(point("fig2", l.clone(), d, li, hoop_look));
+                pts.push(point("fig2", l, d, lo, hoop_look));
             }
         }
     }
-    let Some(i) = last_wrinkled else {
-        let onset = shellindent_theory::bending::BendingShell::new(tau, 0.3)
-            .ok()
-            .and_then(|m| m.onset(1e-8).ok())
-            .map(|s| {
-                format!(
-                    "; the hoop stress of the axisymmetric model turns compressive at Δ = {:.3}",
-                    s.delta_c
-                )
-            })
-            .unwrap_or_default();
+    let Some(&(last, _)) = wrinkled.last() else {
+        let onset = match shellindent_theory::stability::onset(tau) {
+            Ok(o) if delta_max < o.delta_c => format!(
+                ", below the onset Δ_c = {:.3} (m_c = {}) of the linear stability theory at its τ",
+                o.delta_c, o.m_c
+            ),
+            Ok(o) => format!(
+                ", past the onset Δ_c = {:.3} (m_c = {}) of the linear stability theory at its τ{}",
+                o.delta_c,
+                o.m_c,
+                if info.tracked {
+                    ": a mesh too coarse for m_c wrinkles, or an onset delayed by the cap's edge"
+                } else {
+                    ": stability tracking was off ([stability] track = false), so the onset was not sought"
+                }
+            ),
+            Err(_) => String::new(),
+        };
         eprintln!(
-            "note: the run {} never wrinkled (no loss of stability up to Δ = {delta_max:.3}{onset}): its force points only",
+            "note: the run {} (τ = {tau:.1}) never wrinkled: axisymmetric up to Δ = {delta_max:.3}{onset}; its force points only",
             run.display()
         );
         return Ok(pts);
     };
-    let step = w.get(i, "step").unwrap_or(0.0) as usize;
-    let depth = w.get(i, "depth (m)").unwrap_or(0.0);
-    let delta = w.get(i, "Delta").unwrap_or(0.0);
-    let prof = Table::read(&run.join(format!("profile_{step:04}.csv")))?;
-    let scale = (depth * radius).sqrt();
-    let sec = format!("{label}, Δ = {delta:.1}");
-    for k in 0..prof.rows.len() {
-        let (Some(r), Some(c), Some(t)) = (
-            prof.get(k, "r (m)"),
-            prof.get(k, "crest zeta/delta"),
-            prof.get(k, "trough zeta/delta"),
-        ) else {
-            continue;
-        };
-        pts.push(point("fig4", format!("{sec}, crest"), r / scale, c));
-        pts.push(point("fig4", format!("{sec}, trough"), -r / scale, t));
+    // fig. 4: the steps nearest the paper's depths, else the last wrinkled one. A step's
+    // sub-steps (bisection, halved increments) have rows of the same step number; its
+    // profile file holds the last of them.
+    let step_of = |i: usize| w.get(i, "step");
+    let ends_step = |i: usize| i + 1 == w.rows.len() || step_of(i + 1) != step_of(i);
+    let mut chosen: Vec<usize> = paper_sections
+        .iter()
+        .filter_map(|&target| {
+            wrinkled
+                .iter()
+                .filter(|&&(i, _)| ends_step(i))
+                .map(|&(i, d)| (i, (d / target - 1.0).abs()))
+                .filter(|&(_, e)| e < 0.03)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| i)
+        })
+        .collect();
+    chosen.dedup();
+    if chosen.is_empty() {
+        chosen.push(last);
+    }
+    // the paper's fig. 4 markers at its depths; another depth the series' shape in turn
+    let paper_look = |d: f64| {
+        [
+            (6.1, MarkerShape::Circle, Colour::VERMILLION),
+            (15.0, MarkerShape::Square, Colour::GREEN),
+            (90.3, MarkerShape::Triangle, Colour::BLUE),
+        ]
+        .into_iter()
+        .find(|&(t, _, _)| paper_sections.contains(&t) && (d / t - 1.0).abs() < 0.03)
+        .map(|(_, shape, colour)| (shape, colour))
+    };
+    let others = [Colour::ORANGE, Colour::SKY, Colour::BLACK, Colour::PURPLE];
+    for (k, &i) in chosen.iter().enumerate() {
+        let step = w.get(i, "step").unwrap_or(0.0) as usize;
+        let depth = w.get(i, "depth (m)").unwrap_or(0.0);
+        let delta = w.get(i, "Delta").unwrap_or(0.0);
+        let prof = Table::read(&run.join(format!("profile_{step:04}.csv")))?;
+        let scale = (depth * info.radius).sqrt();
+        let sec_look = paper_look(delta).unwrap_or((look.0, others[k % others.len()]));
+        let sec = format!("τ = {tau:.1}, Δ = {delta:.1} ({name})");
+        let mut troughs = vec![];
+        for k in 0..prof.rows.len() {
+            let (Some(r), Some(c), Some(t)) = (
+                prof.get(k, "r (m)"),
+                prof.get(k, "crest zeta/delta"),
+                prof.get(k, "trough zeta/delta"),
+            ) else {
+                continue;
+            };
+            troughs.push(point("fig4", sec.clone(), -r / scale, t, sec_look));
+            pts.push(point("fig4", sec.clone(), r / scale, c, sec_look));
+        }
+        pts.extend(troughs.into_iter().rev());
     }
     Ok(pts)
 }

@@ -28,9 +28,14 @@ pub fn figure(t: &Theory, sim: &[SimPoint]) -> Result<Figure> {
             .map(|&(x, y)| (-x, y));
         left.chain(pts.iter().copied()).collect()
     };
+    let x_label = if both {
+        "r/(δR)^{1/2} (simulation: trough r < 0, crest r > 0)"
+    } else {
+        "r/(δR)^{1/2}"
+    };
     let mut fig4 = Figure::new(
         "Fig. 4: approach to the wrinkly isometry",
-        Axis::linear("r/(δR)^{1/2}").range(x_min, 1.6),
+        Axis::linear(x_label).range(x_min, 1.6),
         Axis::linear("ζ/δ").range(-1.05, 0.25),
     );
     let mut prev = ft.iter().find(|s| s.delta > 6.0).cloned();

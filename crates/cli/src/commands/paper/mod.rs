@@ -34,9 +34,16 @@ pub struct PaperArgs {
     #[arg(long, default_value = "out/paper")]
     pub out: PathBuf,
     /// Simulation points to overlay: a CSV with the header `figure,label,x,y`, where figure
-    /// is fig2, fig3 or fig4 and x, y are in the figure's units; or the output folder of
-    /// `shellindent simulate` (or a folder of such folders): L_I, L_O, F and the sections
-    /// of its last wrinkled step are read from wrinkles.csv and profile_NNNN.csv.
+    /// is fig2, fig3 or fig4 and x, y are in the figure's units; or a run folder of
+    /// `shellindent simulate` (it holds wrinkles.csv), or a folder whose sub-folders are run
+    /// folders (one level down, e.g. runs/tau26, runs/tau52, runs/tau177, runs/tau378 from
+    /// examples/paper_tau*.toml). Each run is known by the τ and t/R in its summary.json;
+    /// the paper's four series (τ = 26.2, 52.5 at t/R = 3e-4, 177 at 2e-3, 378 at 1e-3) get
+    /// the paper's markers, and a note names each of them that has no run. Drawn: L_I, L_O
+    /// (envelope A ≥ 0.1 max A, coloured; σ̄_θθ < 0, grey) at every wrinkled step (fig2), F
+    /// at every step (fig3), and the trough (r < 0) and crest (r > 0) sections ζ/δ at the
+    /// steps nearest the paper's Δ = 6.1, 15 (τ = 52.5) and 90.3 (τ = 26.2), else at a run's
+    /// last wrinkled step (fig4). A run that never wrinkled gives its F points and a note.
     #[arg(long, value_name = "FILE|DIR")]
     pub sim: Option<PathBuf>,
     /// Also draw our figure of the neutral curves Δ_n(m) of the linear stability with bending

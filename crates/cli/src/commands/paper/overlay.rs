@@ -1,7 +1,7 @@
 //! The simulation points overlaid on the figures: read from the `--sim` CSV.
 
 use anyhow::{bail, Context, Result};
-use shellindent_figure::{Figure, MarkerShape, Series};
+use shellindent_figure::{Colour, Figure, MarkerShape, Series};
 use std::path::Path;
 
 /// A simulation point from `--sim`.
@@ -13,6 +13,9 @@ pub struct SimPoint {
     /// In the figure's units.
     pub x: f64,
     pub y: f64,
+    /// The marker and colour of its series (the first point of a label decides); None:
+    /// the next shape in turn and the palette's next colour.
+    pub look: Option<(MarkerShape, Colour)>,
 }
 
 /// Reads the `--sim` CSV: the header `figure,label,x,y`, then one point a line.
@@ -40,6 +43,7 @@ pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
                 label: f[1].to_string(),
                 x,
                 y,
+                look: None,
             }),
             _ => bail!(
                 "{} line {}: expected figure (fig2|fig3|fig4),label,x,y with finite numbers, found {line:?}",
@@ -51,12 +55,13 @@ pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
     Ok(out)
 }
 
-/// Add the simulation series of one figure, one marker shape per label.
+/// Add the simulation series of one figure, one series per label (its look from its first
+/// point, else one marker shape per label in turn).
 pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
-    let mut labels: Vec<&str> = vec![];
+    let mut labels: Vec<(&str, Option<(MarkerShape, Colour)>)> = vec![];
     for p in sim.iter().filter(|p| p.figure == figure) {
-        if !labels.contains(&p.label.as_str()) {
-            labels.push(&p.label);
+        if !labels.iter().any(|(l, _)| *l == p.label) {
+            labels.push((&p.label, p.look));
         }
     }
     let shapes = [
@@ -65,17 +70,19 @@ pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
         MarkerShape::Circle,
         MarkerShape::Diamond,
     ];
-    for (i, l) in labels.iter().enumerate() {
+    for (i, (l, look)) in labels.iter().enumerate() {
         let pts: Vec<(f64, f64)> = sim
             .iter()
             .filter(|p| p.figure == figure && p.label == *l)
             .map(|p| (p.x, p.y))
             .collect();
-        fig = fig.with_series(Series::markers(
-            format!("simulation {l}"),
-            pts,
-            shapes[i % 4],
-        ));
+        let series = match look {
+            Some((shape, colour)) => {
+                Series::markers(format!("simulation {l}"), pts, *shape).colour(*colour)
+            }
+            None => Series::markers(format!("simulation {l}"), pts, shapes[i % 4]),
+        };
+        fig = fig.with_series(series);
     }
     fig
 }
