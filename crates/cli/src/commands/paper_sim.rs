@@ -232,10 +232,17 @@ fn run_points(
     paper_sections: &[f64],
 ) -> Result<Vec<SimPoint>> {
     let tau = info.tau;
-    let name = run
+    // the folder's name in a label: the figure markup's characters escaped
+    let name: String = run
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+        .unwrap_or_default()
+        .chars()
+        .flat_map(|c| match c {
+            '\\' | '^' | '_' | '{' | '}' => vec!['\\', c],
+            c => vec![c],
+        })
+        .collect();
     let label = format!("τ = {tau:.1}, t/R = {:.0e} ({name})", info.t_over_r);
     let w = Table::read(&run.join("wrinkles.csv"))?;
     let mut pts = vec![];
