@@ -11,8 +11,10 @@
 //!   faces whose centroid lies between the ring and the next one).
 //!
 //! Definitions of the wrinkled zone `L_I < r < L_O` (both reported):
-//! * **envelope**: where `A(r) ≥ 0.1 max A` (the first and last crossings of that level,
-//!   linear interpolation between rings);
+//! * **envelope**: the band about the ring of the largest envelope where `A(r) ≥ 0.1 max A`
+//!   (the crossings of that level next to it on either side, linear interpolation between
+//!   rings; a far ring above the level that this band does not reach, such as the ~0.1 max A
+//!   that coarse rings near a hemisphere's clamped edge carry at τ = 177, is not wrinkle);
 //! * **hoop stress**: where `σ̄_θθ(r) < 0` (the first and last zero crossings); the tension
 //!   field theory's wrinkled annulus is where the hoop stress has collapsed
 //!   (`σ_θθ = 0` to leading order, slightly compressive at finite bendability).
@@ -141,6 +143,36 @@ fn zone(samples: &[(f64, f64)], inside: impl Fn(f64) -> f64) -> Option<(f64, f64
     Some((lo, hi))
 }
 
+/// As [`zone`], the run of consecutive samples about `k` (which must be inside) only.
+fn zone_about(samples: &[(f64, f64)], inside: impl Fn(f64) -> f64, k: usize) -> Option<(f64, f64)> {
+    let ok = |i: usize| inside(samples[i].1) > 0.0;
+    if k >= samples.len() || !ok(k) {
+        return None;
+    }
+    let first = (0..=k).rev().take_while(|&i| ok(i)).last().unwrap_or(k);
+    let last = (k..samples.len())
+        .take_while(|&i| ok(i))
+        .last()
+        .unwrap_or(k);
+    let lo = first.saturating_sub(1);
+    let hi = (last + 1).min(samples.len() - 1);
+    zone(&samples[lo..=hi], inside)
+}
+
+/// The wrinkled zone `(L_I, L_O)` by the envelope (module doc) of the samples `(r, A(r))`
+/// ordered by r; None without a positive envelope.
+pub fn envelope_zone(env: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let (k, top) = env
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |b, (i, p)| if p.1 > b.1 { (i, p.1) } else { b });
+    if top > 0.0 {
+        zone_about(env, |v| v - ENVELOPE_LEVEL * top, k)
+    } else {
+        None
+    }
+}
+
 /// Measurements and per-ring profile of state `x`; `inflated_volume` is the volume after
 /// inflation, `inflation_strain` and `lift` describe the uniformly inflated reference (the
 /// lift is the rigid translation of a whole sphere resting on its south pole).
@@ -221,11 +253,7 @@ pub fn measure(
         });
     }
     let env: Vec<(f64, f64)> = profile.iter().map(|p| (p.r, p.envelope)).collect();
-    let zone_envelope = if top > 0.0 {
-        zone(&env, |v| v - ENVELOPE_LEVEL * top)
-    } else {
-        None
-    };
+    let zone_envelope = envelope_zone(&env);
     // the hoop stress is read inside the shell, not in the last band at a held edge
     let hoop: Vec<(f64, f64)> = profile
         .iter()
@@ -264,5 +292,29 @@ mod tests {
         // exact up to the chord error of the parabola between samples (≤ h²/8 · 2 / slope)
         assert!((a - 1.5).abs() < 5e-3 && (b - 2.5).abs() < 5e-3, "{a} {b}");
         assert!(zone(&s, |v| v - 2.0).is_none());
+    }
+
+    #[test]
+    fn envelope_zone_is_the_band_about_its_maximum() {
+        // a band 1 − (r − 2)² on (1, 3) and a far bump of 0.3 at r = 3.5: above 0.25 the band
+        // is (1.134, 2.866); the bump, separate from it, belongs to it only in `zone`
+        let s: Vec<(f64, f64)> = (0..=40)
+            .map(|i| {
+                let r = i as f64 * 0.1;
+                let band = (1.0 - (r - 2.0).powi(2)).max(0.0);
+                (r, band + 0.3 * (-((r - 3.5) / 0.1).powi(2)).exp())
+            })
+            .collect();
+        let lvl = |v: f64| v - 0.25;
+        let (a, b) = zone_about(&s, lvl, 20).expect("zone");
+        let edge = 0.75f64.sqrt();
+        assert!(
+            (a - (2.0 - edge)).abs() < 5e-3 && (b - (2.0 + edge)).abs() < 5e-3,
+            "{a} {b}"
+        );
+        assert!(zone(&s, lvl).expect("zone").1 > 3.5);
+        // the same on a band that reaches the ends of the samples, and outside it none
+        assert_eq!(zone_about(&s[10..30], lvl, 10), zone(&s[10..30], lvl));
+        assert!(zone_about(&s, lvl, 0).is_none());
     }
 }

@@ -9,7 +9,9 @@
 //! run the next shape in turn. A paper series with no run is named in a note.
 //!
 //! * fig. 2: `L_I/ℓ_p` and `L_O/ℓ_p` against Δ at every wrinkled load step, from the
-//!   amplitude envelope (`A ≥ 0.1 max A`, coloured) and from the sign of the azimuthally
+//!   amplitude envelope (the band about its maximum where `A ≥ 0.1 max A`, coloured;
+//!   recomputed from each step's `profile_NNNN.csv` by `shellindent_sim::wrinkles`, so runs
+//!   of older binaries are drawn by today's definition) and from the sign of the azimuthally
 //!   averaged hoop stress (`σ̄_θθ < 0`, grey, the same shape), as `wrinkles.csv` defines them;
 //! * fig. 3: `F/(pℓ_p²)` against Δ at every load step;
 //! * fig. 4: the sections `ζ/δ` against `r/(δR)^{1/2}` through a trough (drawn at r < 0)
@@ -138,6 +140,8 @@ impl Table {
 /// What a run's `summary.json` says about it.
 struct RunInfo {
     tau: f64,
+    /// ℓ_p \[m\]
+    l_p: f64,
     radius: f64,
     t_over_r: f64,
     /// a whole sphere on a point support (its δ is the approach of the two poles)
@@ -146,36 +150,71 @@ struct RunInfo {
     tracked: bool,
 }
 
+/// The run's configuration, from `summary.json` (a finished run) or else `checkpoint.json`
+/// (a run in progress or interrupted: its rows so far are drawn), with τ from its shell.
 fn run_info(run: &Path) -> Result<RunInfo> {
     let summary_path = run.join("summary.json");
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(&summary_path)
-            .with_context(|| format!("cannot read {}", summary_path.display()))?,
+    let path = if summary_path.is_file() {
+        summary_path
+    } else {
+        let ck = run.join("checkpoint.json");
+        if !ck.is_file() {
+            bail!(
+                "{}: neither summary.json nor checkpoint.json: not the folder of a `shellindent simulate` run",
+                run.display()
+            );
+        }
+        eprintln!(
+            "note: {} has no summary.json (a run in progress or interrupted): its configuration is read from checkpoint.json, its load steps so far are drawn",
+            run.display()
+        );
+        ck
+    };
+    let doc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?,
     )
-    .with_context(|| format!("{} is not JSON", summary_path.display()))?;
-    let tau = summary["scales"]["tau"].as_f64();
-    let shell = &summary["config"]["shell"];
-    let (Some(tau), Some(radius), Some(thickness)) =
-        (tau, shell["radius"].as_f64(), shell["thickness"].as_f64())
-    else {
+    .with_context(|| format!("{} is not JSON", path.display()))?;
+    let cfg = &doc["config"];
+    let shell = &cfg["shell"];
+    let value = |key: &str| shell[key].as_f64();
+    let (Some(young), Some(poisson), Some(thickness), Some(radius), Some(pressure)) = (
+        value("young"),
+        value("poisson"),
+        value("thickness"),
+        value("radius"),
+        value("pressure"),
+    ) else {
         bail!(
-            "{}: no scales (τ) or shell radius and thickness: not a summary of a pressurized run",
-            summary_path.display()
+            "{}: no [shell] young, poisson, thickness, radius and pressure in its configuration",
+            path.display()
         );
     };
-    let mesh = &summary["config"]["mesh"];
+    let scales = shellindent_theory::Scales::new(shellindent_theory::Shell {
+        young,
+        thickness,
+        radius,
+        poisson,
+        pressure,
+    })
+    .map_err(|e| {
+        anyhow::anyhow!(
+            "{}: not a pressurized shell the figures can scale ({e})",
+            path.display()
+        )
+    })?;
+    let mesh = &cfg["mesh"];
     let sphere = mesh["geometry"].as_str() == Some("sphere")
         || mesh["cap_angle"]
             .as_f64()
             .is_some_and(|a| a >= std::f64::consts::PI - 1e-9);
     Ok(RunInfo {
-        tau,
+        tau: scales.tau,
+        l_p: scales.l_p,
         radius,
         t_over_r: thickness / radius,
         sphere,
-        tracked: summary["config"]["stability"]["track"]
-            .as_bool()
-            .unwrap_or(true),
+        tracked: cfg["stability"]["track"].as_bool().unwrap_or(true),
     })
 }
 
@@ -225,6 +264,21 @@ pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
     Ok(out)
 }
 
+/// The envelope's wrinkled zone (L_I, L_O) \[m\] of step `step` from its profile CSV, if
+/// the file is there.
+fn profile_envelope_zone(run: &Path, step: Option<f64>) -> Result<Option<(f64, f64)>> {
+    let Some(step) = step else { return Ok(None) };
+    let path = run.join(format!("profile_{:04}.csv", step as usize));
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let prof = Table::read(&path)?;
+    let env: Vec<(f64, f64)> = (0..prof.rows.len())
+        .filter_map(|k| Some((prof.get(k, "r (m)")?, prof.get(k, "envelope (m)")?)))
+        .collect();
+    Ok(shellindent_sim::wrinkles::envelope_zone(&env))
+}
+
 fn run_points(
     run: &Path,
     info: &RunInfo,
@@ -254,6 +308,10 @@ fn run_points(
         look: Some(look),
     };
     let hoop_look = (look.0, Colour::GREY);
+    // A step's sub-steps (bisection, halved increments) have rows of the same step number;
+    // its profile file holds the last of them.
+    let step_of = |i: usize| w.get(i, "step");
+    let ends_step = |i: usize| i + 1 == w.rows.len() || step_of(i + 1) != step_of(i);
     // the wrinkled rows: (row, Δ)
     let mut wrinkled: Vec<(usize, f64)> = vec![];
     let mut delta_max: f64 = 0.0;
@@ -266,7 +324,14 @@ fn run_points(
         if let Some(f) = w.get(i, "F") {
             pts.push(point("fig3", label.clone(), d, f, look));
         }
-        let env = (w.get(i, "L_I envelope/l_p"), w.get(i, "L_O envelope/l_p"));
+        let mut env = (w.get(i, "L_I envelope/l_p"), w.get(i, "L_O envelope/l_p"));
+        if env.0.is_some() && ends_step(i) {
+            // the step's own profile, by the simulator's definition of today (a run of an
+            // older binary took the outermost crossing of the level, not the band)
+            if let Some(z) = profile_envelope_zone(run, step_of(i))? {
+                env = (Some(z.0 / info.l_p), Some(z.1 / info.l_p));
+            }
+        }
         if let (Some(li), Some(lo)) = env {
             let l = format!("{label}: envelope");
             pts.push(point("fig2", l.clone(), d, li, look));
@@ -305,11 +370,7 @@ fn run_points(
         );
         return Ok(pts);
     };
-    // fig. 4: the steps nearest the paper's depths, else the last wrinkled one. A step's
-    // sub-steps (bisection, halved increments) have rows of the same step number; its
-    // profile file holds the last of them.
-    let step_of = |i: usize| w.get(i, "step");
-    let ends_step = |i: usize| i + 1 == w.rows.len() || step_of(i + 1) != step_of(i);
+    // fig. 4: the steps nearest the paper's depths, else the last wrinkled one
     let mut chosen: Vec<usize> = paper_sections
         .iter()
         .filter_map(|&target| {
