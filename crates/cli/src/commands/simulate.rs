@@ -79,9 +79,10 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 cfg.indent.depth, cfg.indent.steps, ck.config.indent.depth, ck.config.indent.steps
             );
         }
+        // the last row's step number: a step reached in sub-steps has several rows
         eprintln!(
             "resuming after load step {} of {}",
-            ck.steps.len().saturating_sub(1),
+            ck.steps.last().map(|s| s.step).unwrap_or(0),
             cfg.indent.steps
         );
         Some(ck)
