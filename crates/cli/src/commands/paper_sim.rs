@@ -9,7 +9,8 @@
 //! run the next shape in turn. A paper series with no run is named in a note.
 //!
 //! * fig. 2: `L_I/ℓ_p` and `L_O/ℓ_p` against Δ at every wrinkled load step, from the
-//!   amplitude envelope (the band about its maximum where `A ≥ 0.1 max A`, coloured;
+//!   amplitude envelope (the band about its maximum where `A ≥ 0.1 max A`, coloured; only
+//!   where the largest envelope exceeds twice that of the inflated state, the mesh's imprint;
 //!   recomputed from each step's `profile_NNNN.csv` by `shellindent_sim::wrinkles`, so runs
 //!   of older binaries are drawn by today's definition) and from the sign of the azimuthally
 //!   averaged hoop stress (`σ̄_θθ < 0`, grey, the same shape), as `wrinkles.csv` defines them;
@@ -312,6 +313,12 @@ fn run_points(
     // its profile file holds the last of them.
     let step_of = |i: usize| w.get(i, "step");
     let ends_step = |i: usize| i + 1 == w.rows.len() || step_of(i + 1) != step_of(i);
+    // the mesh's imprint: the largest envelope of the inflated, unindented state; a state
+    // past the onset whose envelope has not outgrown it twice has no wrinkled zone to draw
+    let imprint = (0..w.rows.len())
+        .find(|&i| w.get(i, "Delta") == Some(0.0))
+        .and_then(|i| w.get(i, "amplitude (m)"))
+        .unwrap_or(0.0);
     // the wrinkled rows: (row, Δ)
     let mut wrinkled: Vec<(usize, f64)> = vec![];
     let mut delta_max: f64 = 0.0;
@@ -325,6 +332,11 @@ fn run_points(
             pts.push(point("fig3", label.clone(), d, f, look));
         }
         let mut env = (w.get(i, "L_I envelope/l_p"), w.get(i, "L_O envelope/l_p"));
+        if w.get(i, "amplitude (m)")
+            .is_some_and(|a| a <= 2.0 * imprint)
+        {
+            env = (None, None);
+        }
         if env.0.is_some() && ends_step(i) {
             // the step's own profile, by the simulator's definition of today (a run of an
             // older binary took the outermost crossing of the level, not the band)
