@@ -3,7 +3,7 @@
 //! drawn over the theory; its points are checked against the tension-field theory, computed
 //! by the program's own `ft` (an independent model: a 1D boundary-value problem).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn run(args: &[&str]) -> Output {
@@ -13,34 +13,21 @@ fn run(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
-/// The (x, y) rows of a figure's CSV.
-fn rows(path: &Path) -> Vec<(f64, f64)> {
-    std::fs::read_to_string(path)
+/// The points of `sim_points.csv` (`figure,label,x,y`) of `figure` whose label contains
+/// `needle` and not `not`.
+fn points(dir: &Path, figure: &str, needle: &str, not: &str) -> Vec<(f64, f64)> {
+    let path = dir.join("sim_points.csv");
+    std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .lines()
         .skip(1)
-        .map(|l| {
-            let v: Vec<f64> = l
-                .split(',')
-                .map(|s| s.trim().parse().expect("number"))
-                .collect();
-            (v[0], v[1])
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let keep =
+                f[0] == figure && f[1].contains(needle) && (not.is_empty() || !f[1].contains(not));
+            keep.then(|| (f[2].parse().expect("x"), f[3].parse().expect("y")))
         })
         .collect()
-}
-
-/// The one CSV of `dir` whose name starts with `prefix` and contains `needle`, not `not`.
-fn csv(dir: &Path, prefix: &str, needle: &str, not: &str) -> PathBuf {
-    let found: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("listing")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| {
-            let n = p.file_name().unwrap_or_default().to_string_lossy();
-            n.starts_with(prefix) && n.contains(needle) && (not.is_empty() || !n.contains(not))
-        })
-        .collect();
-    assert_eq!(found.len(), 1, "{prefix}*{needle}*: {found:?}");
-    found[0].clone()
 }
 
 #[test]
@@ -82,8 +69,8 @@ fn a_small_wrinkling_run_is_drawn_over_the_theory() {
     // fig. 2: L_I < L_O at every wrinkled step, all past the onset of the hoop compression;
     // at the last step the hoop-stress L_O within 10 % of the tension field's (the issue's
     // target; measured +2.5 % on this cap, the envelope's +8.3 %)
-    let hoop = rows(&csv(&fig, "fig2_simulation", "small-wrinkling", "envelope"));
-    let env = rows(&csv(&fig, "fig2_simulation", "envelope", ""));
+    let hoop = points(&fig, "fig2", "σ_{θθ} < 0", "");
+    let env = points(&fig, "fig2", "τ = 52.5", "σ_{θθ}");
     assert!(hoop.len() >= 4 && hoop.len() % 2 == 0, "{hoop:?}");
     assert_eq!(env.len(), hoop.len(), "one envelope pair per hoop pair");
     for p in hoop.chunks(2) {
@@ -103,7 +90,7 @@ fn a_small_wrinkling_run_is_drawn_over_the_theory() {
     // fig. 3: a force point per state, F rising with Δ; at the last within 15 % of the
     // tension field (measured +10.4 %: the clamped 0.15 rad cap and the point load on 5 mm
     // elements stiffen it; the axisymmetric model with bending is +3.8 %)
-    let f = rows(&csv(&fig, "fig3_simulation", "small-wrinkling", ""));
+    let f = points(&fig, "fig3", "τ = 52.5", "");
     assert!(f.len() >= hoop.len() / 2 + 3, "{f:?}");
     assert!(
         f.windows(2).all(|w| w[1].0 > w[0].0 && w[1].1 > w[0].1),
@@ -119,10 +106,12 @@ fn a_small_wrinkling_run_is_drawn_over_the_theory() {
 
     // fig. 4: the last step's trough at r < 0 and crest at r > 0, meeting at the pole at
     // ζ = −δ, the trough below the crest at the same |r| in the wrinkled zone
-    let sec = rows(&csv(&fig, "fig4_simulation", "small-wrinkling", ""));
+    let sec = points(&fig, "fig4", "Δ = 4.4", "");
     let crest: Vec<(f64, f64)> = sec.iter().copied().filter(|p| p.0 > 0.0).collect();
     let trough: Vec<(f64, f64)> = sec.iter().copied().filter(|p| p.0 < 0.0).collect();
     assert!(crest.len() > 10 && crest.len() == trough.len(), "{sec:?}");
+    // and the same series in the figure's own CSV
+    assert!(fig.join("fig4_simulation-52-5-4-4.csv").is_file());
     let pole: Vec<f64> = sec.iter().filter(|p| p.0 == 0.0).map(|p| p.1).collect();
     assert!(
         !pole.is_empty() && pole.iter().all(|z| (z + 1.0).abs() < 1e-3),
@@ -140,10 +129,5 @@ fn a_small_wrinkling_run_is_drawn_over_the_theory() {
             .expect("a trough point at -r");
         assert!(t.1 <= c.1 + 1e-12, "trough {t:?} above crest {c:?}");
     }
-    let svg = std::fs::read_to_string(fig.join("fig4.svg")).expect("svg");
-    assert!(
-        svg.contains("small\\_wrinkling"),
-        "the run named in the legend (the markup's _ escaped)"
-    );
     let _ = std::fs::remove_dir_all(&base);
 }

@@ -225,8 +225,15 @@ pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
     let mut out = vec![];
     let mut found = [false; PAPER_SERIES.len()];
     let mut others = 0;
-    for run in run_folders(dir)? {
-        let info = run_info(&run)?;
+    let runs: Vec<(PathBuf, RunInfo)> = run_folders(dir)?
+        .into_iter()
+        .map(|r| run_info(&r).map(|i| (r, i)))
+        .collect::<Result<_>>()?;
+    // the same series twice: the legend names the folders
+    let key = |i: &RunInfo| (format!("{:.1}", i.tau), format!("{:.0e}", i.t_over_r));
+    for (run, info) in runs.iter() {
+        let show_name = runs.iter().filter(|(_, j)| key(j) == key(info)).count() > 1;
+        let (run, info) = (run.clone(), info);
         let series = paper_series(info.tau, info.t_over_r);
         let (look, sections): ((MarkerShape, Colour), &[f64]) = match series {
             Some(k) => {
@@ -251,7 +258,7 @@ pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
                 run.display()
             );
         }
-        out.extend(run_points(&run, &info, look, sections)?);
+        out.extend(run_points(&run, show_name, info, look, sections)?);
     }
     for (s, _) in PAPER_SERIES.iter().zip(found).filter(|(_, f)| !f) {
         eprintln!(
@@ -282,6 +289,7 @@ fn profile_envelope_zone(run: &Path, step: Option<f64>) -> Result<Option<(f64, f
 
 fn run_points(
     run: &Path,
+    show_name: bool,
     info: &RunInfo,
     look: (MarkerShape, Colour),
     paper_sections: &[f64],
@@ -298,7 +306,11 @@ fn run_points(
             c => vec![c],
         })
         .collect();
-    let label = format!("τ = {tau:.1}, t/R = {:.0e} ({name})", info.t_over_r);
+    let label = if show_name {
+        format!("τ = {tau:.1}, t/R = {:.0e} ({name})", info.t_over_r)
+    } else {
+        format!("τ = {tau:.1}, t/R = {:.0e}", info.t_over_r)
+    };
     let w = Table::read(&run.join("wrinkles.csv"))?;
     let mut pts = vec![];
     let point = |figure: &str, label: String, x: f64, y: f64, look| SimPoint {
@@ -307,6 +319,7 @@ fn run_points(
         x,
         y,
         look: Some(look),
+        in_legend: true,
     };
     let hoop_look = (look.0, Colour::GREY);
     // A step's sub-steps (bisection, halved increments) have rows of the same step number;
@@ -345,7 +358,7 @@ fn run_points(
             }
         }
         if let (Some(li), Some(lo)) = env {
-            let l = format!("{label}: envelope");
+            let l = label.clone();
             pts.push(point("fig2", l.clone(), d, li, look));
             pts.push(point("fig2", l, d, lo, look));
             wrinkled.push((i, d));
@@ -353,8 +366,12 @@ fn run_points(
         if let (Some(li), Some(lo)) = (w.get(i, "L_I hoop/l_p"), w.get(i, "L_O hoop/l_p")) {
             if env.0.is_some() {
                 let l = format!("{label}: σ_{{θθ}} < 0");
-                pts.push(point("fig2", l.clone(), d, li, hoop_look));
-                pts.push(point("fig2", l, d, lo, hoop_look));
+                for y in [li, lo] {
+                    pts.push(SimPoint {
+                        in_legend: false,
+                        ..point("fig2", l.clone(), d, y, hoop_look)
+                    });
+                }
             }
         }
     }
@@ -417,9 +434,19 @@ fn run_points(
         let delta = w.get(i, "Delta").unwrap_or(0.0);
         let prof = Table::read(&run.join(format!("profile_{step:04}.csv")))?;
         let scale = (depth * info.radius).sqrt();
-        let sec_look = paper_look(delta).unwrap_or((look.0, others[k % others.len()]));
-        let sec = format!("τ = {tau:.1}, Δ = {delta:.1} ({name})");
+        let sec_look = paper_look(delta).unwrap_or(if k == 0 {
+            look
+        } else {
+            (look.0, others[k % others.len()])
+        });
+        let sec = if show_name {
+            format!("τ = {tau:.1}, Δ = {delta:.1} ({name})")
+        } else {
+            format!("τ = {tau:.1}, Δ = {delta:.1}")
+        };
         let mut troughs = vec![];
+        // about 45 markers a side over the axis (|x| ≤ 1.6), as the paper draws them
+        let mut last_x = f64::NEG_INFINITY;
         for k in 0..prof.rows.len() {
             let (Some(r), Some(c), Some(t)) = (
                 prof.get(k, "r (m)"),
@@ -428,6 +455,10 @@ fn run_points(
             ) else {
                 continue;
             };
+            if r / scale - last_x < 0.035 && k + 1 < prof.rows.len() {
+                continue;
+            }
+            last_x = r / scale;
             troughs.push(point("fig4", sec.clone(), -r / scale, t, sec_look));
             pts.push(point("fig4", sec.clone(), r / scale, c, sec_look));
         }

@@ -14,7 +14,11 @@ pub fn figure(t: &Theory, sim: &[SimPoint]) -> Figure {
         .collect();
     let fig2 = Figure::new(
         "Fig. 2: the wrinkled zone",
-        Axis::log10("Δ = δR/ℓ_p^2"),
+        Axis::log10(if sim.iter().any(|p| p.figure == "fig2" && !p.in_legend) {
+            "Δ = δR/ℓ_p^2 (simulation: coloured A ≥ 0.1 max A, grey σ_{θθ} < 0)"
+        } else {
+            "Δ = δR/ℓ_p^2"
+        }),
         Axis::log10("L_I/ℓ_p, L_O/ℓ_p").range(1e-2, 1e4),
     )
     .with_series(Series::line(

@@ -85,7 +85,8 @@ fn write_figure(dir: &Path, name: &str, fig: &Figure, xh: &str, yh: &str) -> Res
     if let Some(inset) = &fig.inset {
         all.extend(inset.figure.series.iter());
     }
-    for s in all {
+    // a series without a legend entry is written with the others in sim_points.csv
+    for s in all.into_iter().filter(|s| !s.label.is_empty()) {
         let path = dir.join(format!("{name}_{}.csv", slug(&s.label)));
         let rows: Vec<[f64; 2]> = s
             .points
@@ -194,6 +195,11 @@ pub fn run(a: PaperArgs) -> Result<()> {
         "zeta/delta",
     )?);
     written.extend(table::write(&theory, &a.out)?);
+    if !sim.is_empty() {
+        let path = a.out.join("sim_points.csv");
+        overlay::write_sim(&path, &sim)?;
+        written.push(path);
+    }
     progress.tick(6);
     if a.stability {
         let curves = neutral::curves()?;

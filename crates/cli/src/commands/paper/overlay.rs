@@ -16,6 +16,9 @@ pub struct SimPoint {
     /// The marker and colour of its series (the first point of a label decides); None:
     /// the next shape in turn and the palette's next colour.
     pub look: Option<(MarkerShape, Colour)>,
+    /// Whether its series has a legend entry (the grey hoop-stress points of `--sim DIR`
+    /// are explained in the axis label instead, to keep the legend short).
+    pub in_legend: bool,
 }
 
 /// Reads the `--sim` CSV: the header `figure,label,x,y`, then one point a line.
@@ -44,6 +47,7 @@ pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
                 x,
                 y,
                 look: None,
+                in_legend: true,
             }),
             _ => bail!(
                 "{} line {}: expected figure (fig2|fig3|fig4),label,x,y with finite numbers, found {line:?}",
@@ -58,10 +62,10 @@ pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
 /// Add the simulation series of one figure, one series per label (its look from its first
 /// point, else one marker shape per label in turn).
 pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
-    let mut labels: Vec<(&str, Option<(MarkerShape, Colour)>)> = vec![];
+    let mut labels: Vec<(&str, Option<(MarkerShape, Colour)>, bool)> = vec![];
     for p in sim.iter().filter(|p| p.figure == figure) {
-        if !labels.iter().any(|(l, _)| *l == p.label) {
-            labels.push((&p.label, p.look));
+        if !labels.iter().any(|(l, _, _)| *l == p.label) {
+            labels.push((&p.label, p.look, p.in_legend));
         }
     }
     let shapes = [
@@ -70,19 +74,33 @@ pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
         MarkerShape::Circle,
         MarkerShape::Diamond,
     ];
-    for (i, (l, look)) in labels.iter().enumerate() {
+    for (i, (l, look, in_legend)) in labels.iter().enumerate() {
         let pts: Vec<(f64, f64)> = sim
             .iter()
             .filter(|p| p.figure == figure && p.label == *l)
             .map(|p| (p.x, p.y))
             .collect();
+        let name = if *in_legend {
+            format!("simulation {l}")
+        } else {
+            String::new()
+        };
         let series = match look {
-            Some((shape, colour)) => {
-                Series::markers(format!("simulation {l}"), pts, *shape).colour(*colour)
-            }
-            None => Series::markers(format!("simulation {l}"), pts, shapes[i % 4]),
+            Some((shape, colour)) => Series::markers(name, pts, *shape).colour(*colour),
+            None => Series::markers(name, pts, shapes[i % 4]),
         };
         fig = fig.with_series(series);
     }
     fig
+}
+
+/// All the simulation points in the format `read_sim` reads (`figure,label,x,y`).
+pub fn write_sim(path: &Path, sim: &[SimPoint]) -> Result<()> {
+    let mut text = String::from("figure,label,x,y\n");
+    for p in sim {
+        let label = p.label.replace(',', ";");
+        text.push_str(&format!("{},{label},{:e},{:e}\n", p.figure, p.x, p.y));
+    }
+    shellindent_files::write_atomic(path, text.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))
 }
