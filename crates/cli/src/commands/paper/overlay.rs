@@ -4,6 +4,9 @@ use anyhow::{bail, Context, Result};
 use shellindent_figure::{Colour, Figure, MarkerShape, Series};
 use std::path::Path;
 
+/// The marker shape and colour of a simulation series.
+pub type Look = (MarkerShape, Colour);
+
 /// A simulation point from `--sim`.
 pub struct SimPoint {
     /// `fig2`, `fig3` or `fig4`.
@@ -15,7 +18,7 @@ pub struct SimPoint {
     pub y: f64,
     /// The marker and colour of its series (the first point of a label decides); None:
     /// the next shape in turn and the palette's next colour.
-    pub look: Option<(MarkerShape, Colour)>,
+    pub look: Option<Look>,
     /// Whether its series has a legend entry (the grey hoop-stress points of `--sim DIR`
     /// are explained in the axis label instead, to keep the legend short).
     pub in_legend: bool,
@@ -62,7 +65,7 @@ pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
 /// Add the simulation series of one figure, one series per label (its look from its first
 /// point, else one marker shape per label in turn).
 pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
-    let mut labels: Vec<(&str, Option<(MarkerShape, Colour)>, bool)> = vec![];
+    let mut labels: Vec<(&str, Option<Look>, bool)> = vec![];
     for p in sim.iter().filter(|p| p.figure == figure) {
         if !labels.iter().any(|(l, _, _)| *l == p.label) {
             labels.push((&p.label, p.look, p.in_legend));
