@@ -37,13 +37,15 @@ pub struct PaperArgs {
     /// is fig2, fig3 or fig4 and x, y are in the figure's units; or a run folder of
     /// `shellindent simulate` (it holds wrinkles.csv), or a folder whose sub-folders are run
     /// folders (one level down, e.g. runs/tau26, runs/tau52, runs/tau177, runs/tau378 from
-    /// examples/paper_tau*.toml). Each run is known by the τ and t/R in its summary.json;
+    /// examples/paper_tau*.toml). Each run is known by the τ and t/R of its configuration;
     /// the paper's four series (τ = 26.2, 52.5 at t/R = 3e-4, 177 at 2e-3, 378 at 1e-3) get
     /// the paper's markers, and a note names each of them that has no run. Drawn: L_I, L_O
-    /// (envelope A ≥ 0.1 max A, coloured; σ̄_θθ < 0, grey) at every wrinkled step (fig2), F
+    /// (the band of envelope A ≥ 0.1 max A about its maximum, coloured; σ̄_θθ < 0, grey) at every wrinkled step (fig2), F
     /// at every step (fig3), and the trough (r < 0) and crest (r > 0) sections ζ/δ at the
     /// steps nearest the paper's Δ = 6.1, 15 (τ = 52.5) and 90.3 (τ = 26.2), else at a run's
-    /// last wrinkled step (fig4). A run that never wrinkled gives its F points and a note.
+    /// last wrinkled step (fig4). A run that never wrinkled gives its F points and a note;
+    /// a run without summary.json (still going, or interrupted) is drawn from
+    /// checkpoint.json as far as it got. All simulated points also go to sim_points.csv.
     #[arg(long, value_name = "FILE|DIR")]
     pub sim: Option<PathBuf>,
     /// Also draw our figure of the neutral curves Δ_n(m) of the linear stability with bending
