@@ -63,7 +63,7 @@ pub mod window_elimination;
 
 pub use interpolant::Interpolant;
 pub use problem::BvpProblem;
-pub use solver::{solve, Guess, Method, Options, Solution, Stats, Status};
+pub use solver::{rms_residuals, solve, Guess, Method, Options, Solution, Stats, Status};
 
 /// Bad input to [`solve`]: the problem was not attempted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

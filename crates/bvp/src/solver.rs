@@ -549,8 +549,11 @@ pub fn solve<P: BvpProblem + ?Sized>(
     })
 }
 
-/// RMS relative residual of the cubic on each interval, by 5-point Lobatto quadrature.
-fn rms_residuals<P: BvpProblem + ?Sized>(
+/// RMS relative residual of the cubic on each interval, by 5-point Lobatto quadrature (the
+/// measure of step 2 of [`solve`], for callers that solve the collocation equations of
+/// [`crate::collocation`] themselves; `col` holds the residuals at the nodal values of
+/// `spline`).
+pub fn rms_residuals<P: BvpProblem + ?Sized>(
     rhs: &Rhs<'_, P>,
     spline: &Interpolant,
     x: &[f64],

@@ -50,7 +50,7 @@ fn main() {
     for o in &onsets {
         solves += o.eigen_solves;
         println!(
-            "tau {:.4} delta_c {:.8} m_c {} m_cont {:.4} delta_cont {:.8} hoop {:.8} [{} eig, {} base]",
+            "tau {} delta_c {} m_c {} m_cont {} delta_cont {} hoop {} [{} eig, {} base]",
             o.tau,
             o.delta_c,
             o.m_c,

@@ -260,14 +260,19 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
     fixed_from_guess(prev, delta, guess)
 }
 
+/// The tolerance of Newton's method on a fixed mesh at τ: Newton's test on the residual
+/// scaled like τ² stalls at round-off above τ ~ 10³ at the tolerance of the adaptive solves,
+/// so it is relaxed in proportion to τ there.
+pub(crate) fn fixed_tol(tau: f64) -> f64 {
+    super::continuation::BASE_TOL * (tau / 1e3).max(1.0)
+}
+
 /// The state at Δ on `prev`'s mesh from `guess` (Newton's method without refinement).
 fn fixed_from_guess(prev: &BaseState, delta: f64, guess: Guess) -> Option<BaseState> {
     let (s0, sb) = prev.sol.interpolant.domain();
 
-    // Newton's test on the residual scaled like τ² stalls at round-off above τ ~ 10³ at
-    // the tolerance of the adaptive solves: relax it in proportion to τ there.
     let opt = Options {
-        tol: super::continuation::BASE_TOL * (prev.tau / 1e3).max(1.0),
+        tol: fixed_tol(prev.tau),
         fixed_mesh: true,
         method: prev.sol.method,
         ..Default::default()

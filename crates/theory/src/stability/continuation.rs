@@ -14,7 +14,8 @@
 //! Every secant iteration stops when the step falls below 1e-9 Δ relative (the discretization error of Δ_n is ~3e-9 relative, [`banded::STEP`]).
 
 use super::banded::{self, ModeGrid};
-use super::base::{self, BaseState};
+use super::base::{self, BaseState, IM, ITH, IZ};
+use super::fixed_mesh::FixedMesh;
 use crate::TheoryError;
 
 /// Residual tolerance of the adaptive base-state solves (Δ_n at τ = 52.5, m = 10 agrees with
@@ -33,12 +34,15 @@ pub(crate) struct Chain {
     modes: Vec<(usize, f64, banded::BandedEigen)>,
     pub eigen_solves: usize,
     pub base_solves: usize,
+    /// The chord solver of the states on the reference's mesh.
+    fixed: FixedMesh,
 }
 
 impl Chain {
     pub fn new(reference: BaseState) -> Self {
         Chain {
             grid: ModeGrid::new(&reference),
+            fixed: FixedMesh::new(&reference, base::fixed_tol(reference.tau)),
             states: vec![(reference, vec![])],
             modes: vec![],
             eigen_solves: 0,
@@ -52,6 +56,48 @@ impl Chain {
 
     pub fn state(&self, j: usize) -> &BaseState {
         &self.states[j].0
+    }
+
+    /// State j as a state to start other solves from (with its residuals measured, see
+    /// [`FixedMesh::with_residuals`]).
+    pub fn exported(&mut self, j: usize) -> BaseState {
+        self.fixed.with_residuals(&self.states[j].0)
+    }
+
+    /// The chord solve at Δ from the secant through the two states `order[..2]` on the
+    /// chain's mesh, or from the nearest one scaled by the ratio of depths.
+    fn chord(&mut self, order: &[usize], delta: f64) -> Option<BaseState> {
+        let on: Vec<&BaseState> = order
+            .iter()
+            .take(2)
+            .map(|&i| &self.states[i].0)
+            .take_while(|s| self.fixed.holds(s))
+            .collect();
+        let (y, force) = match on[..] {
+            [b, a] if a.delta != b.delta => {
+                let w = (delta - a.delta) / (b.delta - a.delta);
+                let y = a
+                    .sol
+                    .y
+                    .iter()
+                    .zip(&b.sol.y)
+                    .map(|(p, q)| p + w * (q - p))
+                    .collect();
+                (y, a.force + w * (b.force - a.force))
+            }
+            [b, ..] => {
+                let ratio = delta / b.delta;
+                let mut y = b.sol.y.clone();
+                for c in y.chunks_mut(5) {
+                    c[IZ] *= ratio;
+                    c[ITH] *= ratio;
+                    c[IM] *= ratio;
+                }
+                (y, b.force * ratio)
+            }
+            [] => return None,
+        };
+        self.fixed.solve(delta, y, force)
     }
 
     /// The index of the state at depth Δ: solved on the shared mesh from the nearest state;
@@ -82,10 +128,13 @@ impl Chain {
                 .abs()
                 .total_cmp(&(self.states[b].0.delta - delta).abs())
         });
-        let mut b = match order[..] {
-            [i, j, ..] => base::solve_fixed_secant(&self.states[j].0, &self.states[i].0, delta),
-            _ => None,
-        };
+        let mut b = self.chord(&order, delta);
+        if b.is_none() {
+            b = match order[..] {
+                [i, j, ..] => base::solve_fixed_secant(&self.states[j].0, &self.states[i].0, delta),
+                _ => None,
+            };
+        }
         let mut from = near.clone();
         for _ in 0..6 {
             if b.is_some() {
@@ -291,6 +340,7 @@ pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usiz
     let d0 = start.delta;
     let mut chain = Chain {
         grid: ModeGrid::new(&start),
+        fixed: FixedMesh::new(&start, base::fixed_tol(start.tau)),
         states: vec![(start, vec![])],
         modes: vec![],
         eigen_solves: 0,
@@ -304,5 +354,5 @@ pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usiz
         d0 * 0.999
     };
     let (d, j) = chain.secant(d0, d1, |c, j| Ok(least_hoop(c.state(j))))?;
-    Ok((d, chain.state(j).clone(), chain.base_solves))
+    Ok((d, chain.exported(j), chain.base_solves))
 }

@@ -106,6 +106,7 @@ pub mod banded;
 pub mod base;
 pub mod chebyshev;
 pub mod continuation;
+mod fixed_mesh;
 pub mod mode;
 pub mod search;
 
@@ -317,7 +318,7 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
     let (dhi, _) = chain.neutral_near(hi, dcc)?;
     let (m_c, delta_c) = if dlo <= dhi { (lo, dlo) } else { (hi, dhi) };
     let jc = chain.at(delta_c)?;
-    let base = chain.state(jc).clone();
+    let base = chain.exported(jc);
     let trend = match prev {
         Some(p) if (tau / p.tau - 1.0).abs() > 1e-3 => {
             let lr = (tau / p.tau).ln();
@@ -425,7 +426,7 @@ pub fn neutral_curve(on: &StabilityOnset, ms: &[u32]) -> Result<Vec<(u32, f64)>,
         let (dn, j) = chain.neutral(m as f64, d)?;
         d = dn;
         if (d / chain.grid.reference().delta - 1.0).abs() > 0.02 {
-            let b = base::solve_from(chain.state(j), on.tau, d, continuation::BASE_TOL)
+            let b = base::solve_from(&chain.exported(j), on.tau, d, continuation::BASE_TOL)
                 .ok_or_else(|| {
                     TheoryError::NotApplicable(format!(
                         "no axisymmetric base state at tau = {}, Delta = {d}",
