@@ -36,8 +36,9 @@ pub struct StabilityArgs {
     /// The largest m of --neutral (≥ 2).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub m_max: Option<i64>,
-    /// Threads for a τ range (default: the available cores); each takes every N-th value and
-    /// continues it from its own previous one. The output keeps the order of the range.
+    /// Threads for a τ range (default: the available cores); each takes one of N contiguous
+    /// blocks of the range and continues each value from the one before it. The output keeps
+    /// the order of the range.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub threads: Option<i64>,
     #[command(flatten)]

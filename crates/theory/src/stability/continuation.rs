@@ -246,18 +246,40 @@ impl Chain {
         )))
     }
 
-    /// The zero in Δ of `g(chain, state)` by the secant method from the depths d0, d1.
-    fn secant<G>(&mut self, d0: f64, d1: f64, mut g: G) -> Result<(f64, usize), TheoryError>
+    /// The zero in Δ of `g(chain, state)` by the secant method from the depth d0 and the
+    /// second point `second`. Returns the zero, its state and the slope of the last secant.
+    fn secant<G>(
+        &mut self,
+        d0: f64,
+        second: Second,
+        mut g: G,
+    ) -> Result<(f64, usize, f64), TheoryError>
     where
         G: FnMut(&mut Chain, usize) -> Result<f64, TheoryError>,
     {
         let mut j0 = self.at(d0)?;
         let mut g0 = g(self, j0)?;
+        let d1 = match second {
+            Second::Depth(d1) => d1,
+            Second::Slope(slope) => {
+                // A Newton step with the predicted slope, within the old second point's
+                // distance (0.2 %) and at least 1e-7 relative (a secant slope to ~1e-6).
+                let step = -g0 / slope;
+                let step = if step.is_finite() { step } else { 2e-3 * d0 };
+                let step = step.clamp(-2e-3 * d0, 2e-3 * d0);
+                d0 + if step.abs() < 1e-7 * d0 {
+                    1e-7 * d0 * step.signum()
+                } else {
+                    step
+                }
+            }
+        };
         let mut j1 = self.at(d1)?;
         let mut g1 = g(self, j1)?;
         for _ in 0..60 {
             let (x0, x1) = (self.state(j0).delta, self.state(j1).delta);
-            let mut x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
+            let slope = (g1 - g0) / (x1 - x0);
+            let mut x2 = x1 - g1 / slope;
             if !x2.is_finite() {
                 break;
             }
@@ -265,13 +287,13 @@ impl Chain {
             let lim = (3.0 * (x1 - x0).abs()).max(1e-3 * x1).min(0.15 * x1);
             x2 = x2.clamp(x1 - lim, x1 + lim);
             if (x2 - x1).abs() <= DELTA_TOL * x1 {
-                return Ok((x1, j1));
+                return Ok((x1, j1, slope));
             }
             let j2 = self.at(x2)?;
             let g2 = g(self, j2)?;
             (j0, g0, j1, g1) = (j1, g1, j2, g2);
             if g2 == 0.0 {
-                return Ok((x2, j2));
+                return Ok((x2, j2, slope));
             }
         }
         Err(TheoryError::NotApplicable(format!(
@@ -285,7 +307,8 @@ impl Chain {
 
     /// Δ_n(m) by the secant method from d0 (and 1.002 d0).
     pub fn neutral(&mut self, m: f64, d0: f64) -> Result<(f64, usize), TheoryError> {
-        self.secant(d0, d0 * 1.002, |c, j| c.lambda(j, m))
+        let (d, j, _) = self.secant(d0, Second::Depth(d0 * 1.002), |c, j| c.lambda(j, m))?;
+        Ok((d, j))
     }
 
     /// Δ_n(m) by the secant method from the two states nearest d0 (no new state to start).
@@ -295,24 +318,41 @@ impl Chain {
         if d.len() < 2 {
             return self.neutral(m, d0);
         }
-        self.secant(d[1], d[0], |c, j| c.lambda(j, m))
+        let (d, j, _) = self.secant(d[1], Second::Depth(d[0]), |c, j| c.lambda(j, m))?;
+        Ok((d, j))
     }
 
     /// Δ_c,cont and m_c,cont by the secant method on Λ(Δ) from d0, the minimizer sought
-    /// from m0.
-    pub fn continuous_minimum(&mut self, d0: f64, m0: f64) -> Result<(f64, f64), TheoryError> {
+    /// from m0, and dΛ/dΔ there (the last secant's slope). With `slope` (a prediction of
+    /// dΛ/dΔ, from the previous τ of a continuation) the second depth is a Newton step from
+    /// d0 and the minimizer is sought with the narrow spacing from the start (m0 is then a
+    /// prediction to a fraction of it); without it the second depth is 1.002 d0 and the first
+    /// spacing 4 times wider.
+    pub fn continuous_minimum(
+        &mut self,
+        d0: f64,
+        m0: f64,
+        slope: Option<f64>,
+    ) -> Result<(f64, f64, f64), TheoryError> {
         let mut mstar = m0;
-        let mut first = true;
-        let (d, j) = self.secant(d0, d0 * 1.002, |c, j| {
+        let mut first = slope.is_none();
+        let second = slope.map_or(Second::Depth(d0 * 1.002), Second::Slope);
+        let (d, _, slope) = self.secant(d0, second, |c, j| {
             let h = if first { 0.08 * mstar } else { 0.02 * mstar };
             first = false;
             let (m, v) = c.min_over_m(j, mstar, h.max(0.02))?;
             mstar = m;
             Ok(v)
         })?;
-        let _ = j;
-        Ok((d, mstar))
+        Ok((d, mstar, slope))
     }
+}
+
+/// The second point of a secant iteration: a depth, or a predicted slope for a Newton step.
+#[derive(Debug, Clone, Copy)]
+enum Second {
+    Depth(f64),
+    Slope(f64),
 }
 
 /// The least σ_θθ of a state (nodal minimum refined on the interpolant between its
@@ -353,6 +393,7 @@ pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usiz
     } else {
         d0 * 0.999
     };
-    let (d, j) = chain.secant(d0, d1, |c, j| Ok(least_hoop(c.state(j))))?;
-    Ok((d, chain.exported(j), chain.base_solves))
+    let (d, j, _) = chain.secant(d0, Second::Depth(d1), |c, j| Ok(least_hoop(c.state(j))))?;
+    let r = chain.exported(j);
+    Ok((d, r, chain.base_solves))
 }

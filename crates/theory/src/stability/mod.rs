@@ -139,6 +139,9 @@ pub struct StabilityOnset {
     /// The base state at the hoop-stress onset.
     pub hoop_base: BaseState,
     trend: Trend,
+    /// dΛ/dΔ at Δ_c,cont, Λ = min over real m of the eigenvalue of [`banded`] (the
+    /// continuation's prediction of the slope at the next τ).
+    lambda_slope: f64,
 }
 
 /// Chebyshev points of the production dense solve (at τ = 52.5, m = 10, Δ_n moves by
@@ -311,7 +314,8 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
     let _ = (d_pred, h_pred);
     let (hoop, hoop_base, hoop_solves) = continuation::hoop_onset_chain(hoop_start)?;
     let mut chain = continuation::Chain::new(reference);
-    let (dcc, mc) = chain.continuous_minimum(d_pred, m_pred)?;
+    let slope_pred = prev.map(|p| p.lambda_slope);
+    let (dcc, mc, lambda_slope) = chain.continuous_minimum(d_pred, m_pred, slope_pred)?;
     let lo = mc.floor().max(2.0);
     let hi = lo + 1.0;
     let (dlo, _) = chain.neutral_near(lo, dcc)?;
@@ -353,15 +357,19 @@ pub fn onset_from(tau: f64, prev: Option<&StabilityOnset>) -> Result<StabilityOn
         base,
         hoop_base,
         trend,
+        lambda_slope,
     })
 }
 
 /// The onsets at the values `taus` (in their order, e.g. a range), on `threads` threads:
-/// thread k takes every `threads`-th value from the k-th and continues each from its previous
-/// one ([`onset_from`]; the first from nothing), so the threads share the work evenly over a
-/// range and a value's neighbour in the chain is `threads` steps away in the range.
-/// `progress(done)` is called after each onset (from the worker threads). The first failure
-/// in the order of `taus` is returned.
+/// thread k takes the k-th of `threads` contiguous blocks of the values and continues each
+/// value from the one before it ([`onset_from`]; the first of a block from nothing), so a
+/// value's neighbour in a chain is its neighbour in the range, and the predictions of the
+/// continuation are those of a sequential run (interleaved chains, with steps `threads`
+/// times longer, took 3 more eigenvalue solves per τ over 26.2…378 on 2 threads). A cold
+/// start costs most at small τ (0.84 s CPU at τ = 26.2, 0.29 s at 90, against ~0.15 s for
+/// a continued value). `progress(done)` is called after each onset (from the worker
+/// threads). The first failure in the order of `taus` is returned.
 pub fn onset_sweep<P: Fn(usize) + Sync>(
     taus: &[f64],
     threads: usize,
@@ -370,10 +378,11 @@ pub fn onset_sweep<P: Fn(usize) + Sync>(
     use std::sync::atomic::{AtomicUsize, Ordering};
     let threads = threads.clamp(1, taus.len().max(1));
     let done = AtomicUsize::new(0);
+    let n = taus.len();
     let chain = |k: usize| -> Vec<(usize, Result<StabilityOnset, TheoryError>)> {
         let mut out = Vec::new();
         let mut prev: Option<StabilityOnset> = None;
-        for i in (k..taus.len()).step_by(threads) {
+        for i in k * n / threads..(k + 1) * n / threads {
             let r = onset_from(taus[i], prev.as_ref());
             progress(done.fetch_add(1, Ordering::Relaxed) + 1);
             let failed = r.is_err();
