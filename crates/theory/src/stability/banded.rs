@@ -40,7 +40,7 @@
 //! τ and does not change with Δ, so λ(Δ) is smooth in Δ at fixed m.
 
 use super::base::{self, BaseState};
-use super::mode::{coefficients, far_conditions, mode_rhs, pole_conditions};
+use super::mode::{coefficients, far_conditions, mode_matrix, pole_conditions};
 use shellindent_bvp::almost_block_diagonal::{BlockJacobian, Factorization};
 
 const NM: usize = 8;
@@ -134,16 +134,19 @@ impl ModeGrid {
         let (sa, sb) = self.window(m);
         let ns = 4000;
         let ds = (sb - sa) / ns as f64;
-        let dens = |s: f64| {
+        let pts: Vec<f64> = (0..=ns).map(|k| sa + k as f64 * ds).collect();
+        let ys = b.y_many(&pts);
+        let dens = |k: usize| {
+            let (s, y) = (pts[k], &ys[k * 5..(k + 1) * 5]);
             let r = s.exp();
-            let (p, q) = base::stresses(b.force, r, &b.y(s));
+            let (p, q) = base::stresses(b.force, r, y);
             (m + tau * r * p.abs().sqrt() + (tau * r * m * q.abs().sqrt()).sqrt() + tau.sqrt() * r)
                 / self.step
         };
         let mut cum = vec![0.0; ns + 1];
-        let mut prev = dens(sa);
+        let mut prev = dens(0);
         for k in 1..=ns {
-            let d = dens(sa + k as f64 * ds);
+            let d = dens(k);
             cum[k] = cum[k - 1] + 0.5 * (prev + d) * ds;
             prev = d;
         }
@@ -175,20 +178,9 @@ pub struct BandedEigen {
     pub iterations: usize,
 }
 
-/// `M(s)` (row-major 8×8) of the mode equations at the base state `b`, by probing the
-/// (linear) right-hand side of [`super::mode`] with unit vectors.
-fn mode_matrix(b: &BaseState, tau: f64, m: f64, s: f64, out: &mut [f64; 64]) {
-    let c = coefficients(b.force, s, &b.y(s));
-    let mut e = [0.0; NM];
-    let mut col = [0.0; NM];
-    for j in 0..NM {
-        e[j] = 1.0;
-        mode_rhs(tau, m, s, &c, &e, &mut col);
-        for i in 0..NM {
-            out[i * NM + j] = col[i];
-        }
-        e[j] = 0.0;
-    }
+/// `M(s)` (row-major 8×8) of the mode equations at s, the base values `y` there.
+fn mode_matrix_at(force: f64, tau: f64, m: f64, s: f64, y: &[f64], out: &mut [f64; 64]) {
+    mode_matrix(tau, m, s, &coefficients(force, s, y), out);
 }
 
 fn mul(a: &[f64; 64], b: &[f64; 64]) -> [f64; 64] {
@@ -225,8 +217,20 @@ fn assemble(grid: &ModeGrid, b: &BaseState, m: f64, s: &[f64], shift: f64) -> Op
     let mut j = BlockJacobian::zeros(NM, 0, nn);
     let mut da = Vec::with_capacity(nn - 1);
     let mut dc = Vec::with_capacity(nn - 1);
+    // The base values at the nodes and midpoints, in increasing order (s_0, s_½, s_1, …).
+    let pts: Vec<f64> = (0..2 * nn - 1)
+        .map(|k| {
+            if k % 2 == 0 {
+                s[k / 2]
+            } else {
+                0.5 * (s[k / 2] + s[k / 2 + 1])
+            }
+        })
+        .collect();
+    let ys = b.y_many(&pts);
+    let at = |k: usize| &ys[k * 5..(k + 1) * 5];
     let mut mi = [0.0; 64];
-    mode_matrix(b, tau, m, s[0], &mut mi);
+    mode_matrix_at(b.force, tau, m, s[0], at(0), &mut mi);
     let mut mnext = [0.0; 64];
     let mut mmid = [0.0; 64];
     let mut eye = [0.0; 64];
@@ -242,8 +246,8 @@ fn assemble(grid: &ModeGrid, b: &BaseState, m: f64, s: &[f64], shift: f64) -> Op
     for i in 0..nn - 1 {
         let h = s[i + 1] - s[i];
         let sm = 0.5 * (s[i] + s[i + 1]);
-        mode_matrix(b, tau, m, s[i + 1], &mut mnext);
-        mode_matrix(b, tau, m, sm, &mut mmid);
+        mode_matrix_at(b.force, tau, m, s[i + 1], at(2 * i + 2), &mut mnext);
+        mode_matrix_at(b.force, tau, m, sm, at(2 * i + 1), &mut mmid);
         let mut pa = [0.0; 64];
         let mut pc = [0.0; 64];
         for k in 0..64 {

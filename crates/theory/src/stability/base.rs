@@ -92,6 +92,13 @@ impl BaseState {
         let (a, b) = self.sol.interpolant.domain();
         self.sol.eval(s.clamp(a, b))
     }
+    /// `(Z, θ, M, p̃, d̃)` at the increasing points `ts` (each clamped to the domain),
+    /// node-major: the values of [`BaseState::y`] at each, by one walk along the mesh.
+    pub(crate) fn y_many(&self, ts: &[f64]) -> Vec<f64> {
+        let (a, b) = self.sol.interpolant.domain();
+        let t: Vec<f64> = ts.iter().map(|s| s.clamp(a, b)).collect();
+        self.sol.interpolant.eval_many(&t)
+    }
     /// The minimum of σ_θθ over the mesh nodes and its radius.
     pub fn min_hoop(&self) -> (f64, f64) {
         let n = 5;

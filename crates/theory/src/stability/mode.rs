@@ -62,6 +62,33 @@ pub(crate) fn mode_rhs(tau: f64, m: f64, s: f64, c: &Coefficients, y: &[f64], ou
     out[7] = lin(f) + r2 * m * kw;
 }
 
+/// The matrix `M` (row-major 8×8) of the linear map [`mode_rhs`], `out = M y`, written out
+/// entry by entry with the floating-point operations that [`mode_rhs`] applies to a unit
+/// vector (so it equals the matrix found by probing [`mode_rhs`] with the 8 unit vectors,
+/// which a test checks, at an eighth of the cost).
+pub(crate) fn mode_matrix(tau: f64, m: f64, s: f64, c: &Coefficients, out: &mut [f64; 64]) {
+    let r2 = (2.0 * s).exp();
+    let t2r2 = tau * tau * r2;
+    // lin(e_k): 4v₃ − (4 − 2m²)/m v₂ − 4v₁ − (m² − 4)/m v₀.
+    let lin = [-((m * m - 4.0) / m), -4.0, -((4.0 - 2.0 * m * m) / m), 4.0];
+    // S_w e_k, K e_k (the same form with P, Q or κ_θ, κ_r): a(v₂ − v₁/m) + b(v₁/m − v₀).
+    let op = |a: f64, b: f64| [-b, a * -(1.0 / m) + b * (1.0 / m), a, 0.0];
+    let sw = op(c.p, c.q);
+    let k = op(c.kt, c.kr);
+    let (a3, b3, a7) = (t2r2 / m, t2r2 / (m * m * m), r2 * m);
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..3 {
+        out[j * 8 + j + 1] = m;
+        out[(4 + j) * 8 + 4 + j + 1] = m;
+    }
+    for j in 0..4 {
+        out[3 * 8 + j] = lin[j] + a3 * sw[j];
+        out[3 * 8 + 4 + j] = -(b3 * k[j]);
+        out[7 * 8 + j] = a7 * k[j];
+        out[7 * 8 + 4 + j] = lin[j];
+    }
+}
+
 /// The four regularity conditions at the pole for one field (scaled derivatives v):
 /// the field lies in the span of ρ^m, ρ^{m+2}, i.e. (D − m)(D − m − 2)v = 0 and its D.
 pub(crate) fn pole_conditions(m: f64, v: &[f64]) -> [f64; 2] {
@@ -210,4 +237,40 @@ pub(crate) fn residual_in_rho(sol: &Solution, tau: f64, m: f64, force: f64) -> f
         }
     }
     worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The written-out matrix equals the matrix of `mode_rhs` found by probing it with the
+    /// unit vectors, entry by entry and exactly, at several radii, wavenumbers and sets of
+    /// coefficients of both signs.
+    #[test]
+    fn mode_matrix_is_the_matrix_of_mode_rhs() {
+        let cases = [
+            (52.5, 10.0, -0.3, [0.41, -0.02, 0.93, 1.7]),
+            (26.2, 2.0, 0.7, [0.05, 0.3, -0.2, 0.6]),
+            (1e4, 208.6, 0.1, [1.3, -1e-3, 0.5, -2.1]),
+        ];
+        for (tau, m, s, [p, q, kt, kr]) in cases {
+            let c = Coefficients { p, q, kt, kr };
+            let mut direct = [0.0; 64];
+            mode_matrix(tau, m, s, &c, &mut direct);
+            let mut e = [0.0; 8];
+            let mut col = [0.0; 8];
+            for j in 0..8 {
+                e[j] = 1.0;
+                mode_rhs(tau, m, s, &c, &e, &mut col);
+                e[j] = 0.0;
+                for i in 0..8 {
+                    assert_eq!(
+                        direct[i * 8 + j],
+                        col[i],
+                        "entry ({i}, {j}) at tau {tau}, m {m}"
+                    );
+                }
+            }
+        }
+    }
 }
