@@ -201,19 +201,33 @@ fn mul(a: &[f64; 64], b: &[f64; 64]) -> [f64; 64] {
 /// The assembled pencil: J₀ factorized and the blocks of J₁.
 struct Pencil {
     f: Factorization,
-    /// ∂A_i, ∂C_i (row-major 8×8 each).
-    da: Vec<[f64; 64]>,
-    dc: Vec<[f64; 64]>,
+    /// ∂A_i, ∂C_i: their only non-zero entries, row 3 and column 0 (M₁ = μ e₃e₀ᵀ enters as
+    /// M₁, M₁P and M_½M₁), as (row 3, column 0) of each interval.
+    da: Vec<([f64; NM], [f64; NM])>,
+    dc: Vec<([f64; NM], [f64; NM])>,
     nodes: usize,
+}
+
+/// Row 3 and column 0 of a row-major 8×8 block.
+fn row3_col0(a: &[f64; 64]) -> ([f64; NM], [f64; NM]) {
+    let mut row = [0.0; NM];
+    let mut col = [0.0; NM];
+    for k in 0..NM {
+        row[k] = a[3 * NM + k];
+        col[k] = a[k * NM];
+    }
+    (row, col)
 }
 
 fn assemble(grid: &ModeGrid, b: &BaseState, m: f64, s: &[f64], shift: f64) -> Option<Pencil> {
     let tau = b.tau;
     let nn = s.len();
+    // The weight μ = τ²ρ²ρ_r²/m³ of M₁ = μ e₃e₀ᵀ.
     let mu = |sv: f64| {
         let r2 = (2.0 * sv).exp();
         tau * tau * r2 * grid.rho_r * grid.rho_r / (m * m * m)
     };
+    let mut mu_i = mu(s[0]);
     let mut j = BlockJacobian::zeros(NM, 0, nn);
     let mut da = Vec::with_capacity(nn - 1);
     let mut dc = Vec::with_capacity(nn - 1);
@@ -256,11 +270,16 @@ fn assemble(grid: &ModeGrid, b: &BaseState, m: f64, s: &[f64], shift: f64) -> Op
         }
         let qa = mul(&mmid, &pa);
         let qc = mul(&mmid, &pc);
-        let (m1i, m1n, m1m) = (m1(mu(s[i])), m1(mu(s[i + 1])), m1(mu(sm)));
-        let ra = mul(&m1m, &pa);
-        let rc = mul(&m1m, &pc);
-        let ta = mul(&mmid, &m1i);
-        let tc = mul(&mmid, &m1n);
+        let (mu_n, mu_m) = (mu(s[i + 1]), mu(sm));
+        let (m1i, m1n) = (m1(mu_i), m1(mu_n));
+        // M₁_½ P = μ_½ e₃ (row 0 of P), M_½ M₁ = μ (column 3 of M_½) e₀ᵀ.
+        let (mut ra, mut rc, mut ta, mut tc) = ([0.0; 64], [0.0; 64], [0.0; 64], [0.0; 64]);
+        for k in 0..NM {
+            ra[3 * NM + k] = mu_m * pa[k];
+            rc[3 * NM + k] = mu_m * pc[k];
+            ta[k * NM] = mmid[k * NM + 3] * mu_i;
+            tc[k * NM] = mmid[k * NM + 3] * mu_n;
+        }
         let mut dai = [0.0; 64];
         let mut dci = [0.0; 64];
         for k in 0..64 {
@@ -269,9 +288,10 @@ fn assemble(grid: &ModeGrid, b: &BaseState, m: f64, s: &[f64], shift: f64) -> Op
             j.a[i * 64 + k] = -eye[k] - h / 6.0 * mi[k] - 2.0 * h / 3.0 * qa[k] + shift * dai[k];
             j.c[i * 64 + k] = eye[k] - h / 6.0 * mnext[k] - 2.0 * h / 3.0 * qc[k] + shift * dci[k];
         }
-        da.push(dai);
-        dc.push(dci);
+        da.push(row3_col0(&dai));
+        dc.push(row3_col0(&dci));
         mi = mnext;
+        mu_i = mu_n;
     }
     // Boundary rows: pole conditions on w and f at s_a, far-field conditions at s_b.
     let mut e = [0.0; 4];
@@ -314,14 +334,16 @@ impl Pencil {
     fn apply_j1(&self, y: &[f64], out: &mut [f64]) {
         out.iter_mut().for_each(|v| *v = 0.0);
         for i in 0..self.nodes - 1 {
-            let (a, c) = (&self.da[i], &self.dc[i]);
+            let ((ar, ac), (cr, cc)) = (&self.da[i], &self.dc[i]);
+            let (yi, yn) = (&y[i * NM..(i + 1) * NM], &y[(i + 1) * NM..(i + 2) * NM]);
             for r in 0..NM {
-                let mut acc = 0.0;
-                for k in 0..NM {
-                    acc += a[r * NM + k] * y[i * NM + k] + c[r * NM + k] * y[(i + 1) * NM + k];
-                }
-                out[i * NM + r] = -acc;
+                out[i * NM + r] = -(ac[r] * yi[0] + cc[r] * yn[0]);
             }
+            let mut acc = 0.0;
+            for k in 0..NM {
+                acc += ar[k] * yi[k] + cr[k] * yn[k];
+            }
+            out[i * NM + 3] = -acc;
         }
     }
 }
@@ -336,7 +358,10 @@ pub struct Start<'a> {
 
 /// The eigenvalue of the pencil nearest `start.shift` (0 without a start) at the base state
 /// `b` for wavenumber m, on the grid of its τ, by inverse iteration with the factorized
-/// `J₀ + σJ₁` (to 1e-13 relative), started from the given mode (interpolated onto the new
+/// `J₀ + σJ₁` (until λ = σ + 1/μ changes by less than 1e-11 |λ| + 1e-15 and the mode, with
+/// max |w| = 1, by less than 1e-9 in a step: a test on λ itself, not on μ = 1/(λ − σ), whose
+/// relative change grows as the shift nears the eigenvalue; 1e-15 in λ is ~1e-17 in Δ_n at
+/// the slopes dλ/dΔ ≳ 6 of τ ≥ 26), started from the given mode (interpolated onto the new
 /// nodes) or from a bump over the band. Following a branch from a neighbouring point this
 /// way keeps to the lowest eigenvalue (the neutral one) past its zero, where another
 /// eigenvalue may lie nearer zero. `None` when the matrix is singular or the iteration does
@@ -396,7 +421,7 @@ pub fn eigen(grid: &ModeGrid, b: &BaseState, m: f64, start: Option<Start>) -> Op
     let mut rhs = vec![0.0; dim];
     let mut z = vec![0.0; dim];
     let mut work = Vec::new();
-    let mut mu_prev = f64::NAN;
+    let mut lambda_prev = f64::NAN;
     for it in 1..=300 {
         p.apply_j1(&y, &mut rhs);
         p.f.solve_into(&rhs, &mut z, &mut work);
@@ -417,7 +442,8 @@ pub fn eigen(grid: &ModeGrid, b: &BaseState, m: f64, start: Option<Start>) -> Op
             diff = diff.max((v - y[k]).abs());
             y[k] = v;
         }
-        if (mu - mu_prev).abs() <= 1e-13 * mu.abs() && diff < 1e-9 {
+        let lambda = shift + 1.0 / mu;
+        if (lambda - lambda_prev).abs() <= 1e-11 * lambda.abs() + 1e-15 && diff < 1e-9 {
             return Some(BandedEigen {
                 lambda: shift + 1.0 / mu,
                 s,
@@ -425,7 +451,7 @@ pub fn eigen(grid: &ModeGrid, b: &BaseState, m: f64, start: Option<Start>) -> Op
                 iterations: it,
             });
         }
-        mu_prev = mu;
+        lambda_prev = lambda;
     }
     None
 }

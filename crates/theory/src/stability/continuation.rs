@@ -184,10 +184,11 @@ impl Chain {
             };
             dist(a).total_cmp(&dist(b))
         });
+        let shift = self.predicted_lambda(j, m);
         let start = near.map(|p| banded::Start {
             s: &p.2.s,
             y: &p.2.y,
-            shift: p.2.lambda,
+            shift: shift.unwrap_or(p.2.lambda),
         });
         let e = banded::eigen(&self.grid, &self.states[j].0, m, start);
         let e = e.ok_or_else(|| {
@@ -206,6 +207,43 @@ impl Chain {
         let l = e.lambda;
         self.modes.push((j, m, e));
         Ok(l)
+    }
+
+    /// A prediction of λ(Δ_j, m), the shift of the inverse iteration (a shift nearer the
+    /// eigenvalue takes fewer steps): extrapolated linearly in Δ from the two computed points
+    /// of that m (to 1e-3 relative) at the depths nearest Δ_j; else interpolated in m through
+    /// the (up to three) points of state j nearest m; `None` with fewer than two such points.
+    fn predicted_lambda(&self, j: usize, m: f64) -> Option<f64> {
+        let delta = self.states[j].0.delta;
+        let mut same: Vec<(f64, f64)> = self
+            .modes
+            .iter()
+            .filter(|p| (p.1 / m - 1.0).abs() <= 1e-3)
+            .map(|p| (self.states[p.0].0.delta, p.2.lambda))
+            .collect();
+        same.sort_by(|a, b| (a.0 - delta).abs().total_cmp(&(b.0 - delta).abs()));
+        let v = match (same.first(), same.iter().find(|q| q.0 != same[0].0)) {
+            (Some(a), Some(b)) => a.1 + (b.1 - a.1) / (b.0 - a.0) * (delta - a.0),
+            _ => {
+                let mut here = self.states[j].1.clone();
+                here.sort_by(|a, b| (a.0 - m).abs().total_cmp(&(b.0 - m).abs()));
+                here.truncate(3);
+                if here.len() < 2 {
+                    return None;
+                }
+                // Lagrange's form through the points (m_k, λ_k).
+                (0..here.len())
+                    .map(|k| {
+                        let w: f64 = (0..here.len())
+                            .filter(|&q| q != k)
+                            .map(|q| (m - here[q].0) / (here[k].0 - here[q].0))
+                            .product();
+                        w * here[k].1
+                    })
+                    .sum()
+            }
+        };
+        v.is_finite().then_some(v)
     }
 
     /// min over real m ≥ 2 of λ(Δ_j, m), from m0 with the initial spacing h: three points,
