@@ -267,19 +267,16 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
     fixed_from_guess(prev, delta, guess)
 }
 
-/// The tolerance of Newton's method on a fixed mesh at τ: Newton's test on the residual
-/// scaled like τ² stalls at round-off above τ ~ 10³ at the tolerance of the adaptive solves,
-/// so it is relaxed in proportion to τ there.
-pub(crate) fn fixed_tol(tau: f64) -> f64 {
-    super::continuation::BASE_TOL * (tau / 1e3).max(1.0)
-}
-
 /// The state at Δ on `prev`'s mesh from `guess` (Newton's method without refinement).
 fn fixed_from_guess(prev: &BaseState, delta: f64, guess: Guess) -> Option<BaseState> {
     let (s0, sb) = prev.sol.interpolant.domain();
 
+    // The adaptive solves' tolerance at every τ. (Session 3 relaxed it ∝ τ above 10³, where
+    // Newton's test on the residual scaled like τ² stalled at round-off; with the moment
+    // scaled by τ² (`equations::moment_scale`) it no longer does: without the relaxation
+    // Δ_c at τ = 10⁴ and 10⁵ moved by 4e-16 and 8e-15, the hoop onset at 10⁵ by 2e-14.)
     let opt = Options {
-        tol: fixed_tol(prev.tau),
+        tol: super::continuation::BASE_TOL,
         fixed_mesh: true,
         method: prev.sol.method,
         ..Default::default()

@@ -42,7 +42,7 @@ impl Chain {
     pub fn new(reference: BaseState) -> Self {
         Chain {
             grid: ModeGrid::new(&reference),
-            fixed: FixedMesh::new(&reference, base::fixed_tol(reference.tau)),
+            fixed: FixedMesh::new(&reference, BASE_TOL),
             states: vec![(reference, vec![])],
             modes: vec![],
             eigen_solves: 0,
@@ -418,7 +418,7 @@ pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usiz
     let d0 = start.delta;
     let mut chain = Chain {
         grid: ModeGrid::new(&start),
-        fixed: FixedMesh::new(&start, base::fixed_tol(start.tau)),
+        fixed: FixedMesh::new(&start, BASE_TOL),
         states: vec![(start, vec![])],
         modes: vec![],
         eigen_solves: 0,
