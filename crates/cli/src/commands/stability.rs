@@ -19,8 +19,9 @@ use shellindent_theory::stability::{self, StabilityOnset};
 /// inverse iteration for the eigenvalue that crosses zero, found in Δ by the secant method
 /// (Δ_n to ~1e-7 relative); a range of τ continues each from the previous one. Checked
 /// against a dense Chebyshev eigenvalue method and the coupled boundary-value problem in the
-/// tests. About 0.3 s of CPU per τ at τ ≲ 400 (about 1 s for the first of a range), 2 s at
-/// τ = 10⁴, 11 s at 10⁵; a range runs on --threads threads.
+/// tests. About 0.12 s of CPU per τ of a range at τ ≲ 400 (0.3–0.9 s for a single τ or the
+/// first of a range), 1.6 s at τ = 10⁴, 8 s at 10⁵; a range runs on --threads threads
+/// (--tau 26.2:378:50 --log: 7–7.5 s of CPU in all on 2 threads; bench/stability.sh).
 #[derive(Args, Debug)]
 pub struct StabilityArgs {
     /// τ = pR²/(Et·B)^{1/2} (> 4): one value, or start:stop:count (see --log).

@@ -1,11 +1,13 @@
 //! The onset at one τ with the banded method ([`super::banded`]): the base states of one τ
 //! share one mesh (solved without refinement from a reference state, so that λ(Δ, m) is
-//! smooth in Δ), and
+//! smooth in Δ, by the chord method of [`super::fixed_mesh`] from the secant through the two
+//! nearest states), and
 //!
 //! 1. the continuous minimum: Λ(Δ) = min over real m of λ(Δ, m) (successive parabolic
 //!    interpolation in m, restarted at each Δ from the previous minimizer) vanishes at
 //!    Δ_c,cont, where ∂λ/∂m = 0 too, i.e. at the minimum of Δ_n(m) (Δ_n is defined by
-//!    λ(Δ_n(m), m) = 0 and dΔ_n/dm = −λ_m/λ_Δ); the zero of Λ by the secant method;
+//!    λ(Δ_n(m), m) = 0 and dΔ_n/dm = −λ_m/λ_Δ); the zero of Λ by the secant method, its
+//!    second point a Newton step with the slope dΛ/dΔ of the previous τ when continuing;
 //! 2. Δ_n at the two integers around m_c,cont by the secant method on λ(·, m), from the
 //!    states of step 1;
 //! 3. the hoop-stress onset, the zero of the least σ_θθ, by the secant method on its own

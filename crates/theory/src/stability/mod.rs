@@ -382,8 +382,9 @@ pub fn onset_sweep<P: Fn(usize) + Sync>(
     let chain = |k: usize| -> Vec<(usize, Result<StabilityOnset, TheoryError>)> {
         let mut out = Vec::new();
         let mut prev: Option<StabilityOnset> = None;
-        for i in k * n / threads..(k + 1) * n / threads {
-            let r = onset_from(taus[i], prev.as_ref());
+        let block = k * n / threads..(k + 1) * n / threads;
+        for (i, &tau) in taus.iter().enumerate().take(block.end).skip(block.start) {
+            let r = onset_from(tau, prev.as_ref());
             progress(done.fetch_add(1, Ordering::Relaxed) + 1);
             let failed = r.is_err();
             prev = r.as_ref().ok().cloned();
