@@ -19,8 +19,9 @@ use shellindent_theory::stability::{self, StabilityOnset};
 /// inverse iteration for the eigenvalue that crosses zero, found in Δ by the secant method
 /// (Δ_n to ~1e-7 relative); a range of τ continues each from the previous one. Checked
 /// against a dense Chebyshev eigenvalue method and the coupled boundary-value problem in the
-/// tests. About 0.3 s of CPU per τ at τ ≲ 400 (about 1 s for the first of a range), 2 s at
-/// τ = 10⁴, 11 s at 10⁵; a range runs on --threads threads.
+/// tests. About 0.12 s of CPU per τ of a range at τ ≲ 400 (0.3–0.9 s for a single τ or the
+/// first of a range), 1.6 s at τ = 10⁴, 8 s at 10⁵; a range runs on --threads threads
+/// (--tau 26.2:378:50 --log: 7–7.5 s of CPU in all on 2 threads; bench/stability.sh).
 #[derive(Args, Debug)]
 pub struct StabilityArgs {
     /// τ = pR²/(Et·B)^{1/2} (> 4): one value, or start:stop:count (see --log).
@@ -36,8 +37,9 @@ pub struct StabilityArgs {
     /// The largest m of --neutral (≥ 2).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub m_max: Option<i64>,
-    /// Threads for a τ range (default: the available cores); each takes every N-th value and
-    /// continues it from its own previous one. The output keeps the order of the range.
+    /// Threads for a τ range (default: the available cores); each takes one of N contiguous
+    /// blocks of the range and continues each value from the one before it. The output keeps
+    /// the order of the range.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub threads: Option<i64>,
     #[command(flatten)]

@@ -1,11 +1,13 @@
 //! The onset at one τ with the banded method ([`super::banded`]): the base states of one τ
 //! share one mesh (solved without refinement from a reference state, so that λ(Δ, m) is
-//! smooth in Δ), and
+//! smooth in Δ, by the chord method of [`super::fixed_mesh`] from the secant through the two
+//! nearest states), and
 //!
 //! 1. the continuous minimum: Λ(Δ) = min over real m of λ(Δ, m) (successive parabolic
 //!    interpolation in m, restarted at each Δ from the previous minimizer) vanishes at
 //!    Δ_c,cont, where ∂λ/∂m = 0 too, i.e. at the minimum of Δ_n(m) (Δ_n is defined by
-//!    λ(Δ_n(m), m) = 0 and dΔ_n/dm = −λ_m/λ_Δ); the zero of Λ by the secant method;
+//!    λ(Δ_n(m), m) = 0 and dΔ_n/dm = −λ_m/λ_Δ); the zero of Λ by the secant method, its
+//!    second point a Newton step with the slope dΛ/dΔ of the previous τ when continuing;
 //! 2. Δ_n at the two integers around m_c,cont by the secant method on λ(·, m), from the
 //!    states of step 1;
 //! 3. the hoop-stress onset, the zero of the least σ_θθ, by the secant method on its own
@@ -14,7 +16,8 @@
 //! Every secant iteration stops when the step falls below 1e-9 Δ relative (the discretization error of Δ_n is ~3e-9 relative, [`banded::STEP`]).
 
 use super::banded::{self, ModeGrid};
-use super::base::{self, BaseState};
+use super::base::{self, BaseState, IM, ITH, IZ};
+use super::fixed_mesh::FixedMesh;
 use crate::TheoryError;
 
 /// Residual tolerance of the adaptive base-state solves (Δ_n at τ = 52.5, m = 10 agrees with
@@ -33,12 +36,15 @@ pub(crate) struct Chain {
     modes: Vec<(usize, f64, banded::BandedEigen)>,
     pub eigen_solves: usize,
     pub base_solves: usize,
+    /// The chord solver of the states on the reference's mesh.
+    fixed: FixedMesh,
 }
 
 impl Chain {
     pub fn new(reference: BaseState) -> Self {
         Chain {
             grid: ModeGrid::new(&reference),
+            fixed: FixedMesh::new(&reference, BASE_TOL),
             states: vec![(reference, vec![])],
             modes: vec![],
             eigen_solves: 0,
@@ -52,6 +58,48 @@ impl Chain {
 
     pub fn state(&self, j: usize) -> &BaseState {
         &self.states[j].0
+    }
+
+    /// State j as a state to start other solves from (with its residuals measured, see
+    /// [`FixedMesh::with_residuals`]).
+    pub fn exported(&mut self, j: usize) -> BaseState {
+        self.fixed.with_residuals(&self.states[j].0)
+    }
+
+    /// The chord solve at Δ from the secant through the two states `order[..2]` on the
+    /// chain's mesh, or from the nearest one scaled by the ratio of depths.
+    fn chord(&mut self, order: &[usize], delta: f64) -> Option<BaseState> {
+        let on: Vec<&BaseState> = order
+            .iter()
+            .take(2)
+            .map(|&i| &self.states[i].0)
+            .take_while(|s| self.fixed.holds(s))
+            .collect();
+        let (y, force) = match on[..] {
+            [b, a] if a.delta != b.delta => {
+                let w = (delta - a.delta) / (b.delta - a.delta);
+                let y = a
+                    .sol
+                    .y
+                    .iter()
+                    .zip(&b.sol.y)
+                    .map(|(p, q)| p + w * (q - p))
+                    .collect();
+                (y, a.force + w * (b.force - a.force))
+            }
+            [b, ..] => {
+                let ratio = delta / b.delta;
+                let mut y = b.sol.y.clone();
+                for c in y.chunks_mut(5) {
+                    c[IZ] *= ratio;
+                    c[ITH] *= ratio;
+                    c[IM] *= ratio;
+                }
+                (y, b.force * ratio)
+            }
+            [] => return None,
+        };
+        self.fixed.solve(delta, y, force)
     }
 
     /// The index of the state at depth Δ: solved on the shared mesh from the nearest state;
@@ -82,10 +130,13 @@ impl Chain {
                 .abs()
                 .total_cmp(&(self.states[b].0.delta - delta).abs())
         });
-        let mut b = match order[..] {
-            [i, j, ..] => base::solve_fixed_secant(&self.states[j].0, &self.states[i].0, delta),
-            _ => None,
-        };
+        let mut b = self.chord(&order, delta);
+        if b.is_none() {
+            b = match order[..] {
+                [i, j, ..] => base::solve_fixed_secant(&self.states[j].0, &self.states[i].0, delta),
+                _ => None,
+            };
+        }
         let mut from = near.clone();
         for _ in 0..6 {
             if b.is_some() {
@@ -135,10 +186,11 @@ impl Chain {
             };
             dist(a).total_cmp(&dist(b))
         });
+        let shift = self.predicted_lambda(j, m);
         let start = near.map(|p| banded::Start {
             s: &p.2.s,
             y: &p.2.y,
-            shift: p.2.lambda,
+            shift: shift.unwrap_or(p.2.lambda),
         });
         let e = banded::eigen(&self.grid, &self.states[j].0, m, start);
         let e = e.ok_or_else(|| {
@@ -157,6 +209,43 @@ impl Chain {
         let l = e.lambda;
         self.modes.push((j, m, e));
         Ok(l)
+    }
+
+    /// A prediction of λ(Δ_j, m), the shift of the inverse iteration (a shift nearer the
+    /// eigenvalue takes fewer steps): extrapolated linearly in Δ from the two computed points
+    /// of that m (to 1e-3 relative) at the depths nearest Δ_j; else interpolated in m through
+    /// the (up to three) points of state j nearest m; `None` with fewer than two such points.
+    fn predicted_lambda(&self, j: usize, m: f64) -> Option<f64> {
+        let delta = self.states[j].0.delta;
+        let mut same: Vec<(f64, f64)> = self
+            .modes
+            .iter()
+            .filter(|p| (p.1 / m - 1.0).abs() <= 1e-3)
+            .map(|p| (self.states[p.0].0.delta, p.2.lambda))
+            .collect();
+        same.sort_by(|a, b| (a.0 - delta).abs().total_cmp(&(b.0 - delta).abs()));
+        let v = match (same.first(), same.iter().find(|q| q.0 != same[0].0)) {
+            (Some(a), Some(b)) => a.1 + (b.1 - a.1) / (b.0 - a.0) * (delta - a.0),
+            _ => {
+                let mut here = self.states[j].1.clone();
+                here.sort_by(|a, b| (a.0 - m).abs().total_cmp(&(b.0 - m).abs()));
+                here.truncate(3);
+                if here.len() < 2 {
+                    return None;
+                }
+                // Lagrange's form through the points (m_k, λ_k).
+                (0..here.len())
+                    .map(|k| {
+                        let w: f64 = (0..here.len())
+                            .filter(|&q| q != k)
+                            .map(|q| (m - here[q].0) / (here[k].0 - here[q].0))
+                            .product();
+                        w * here[k].1
+                    })
+                    .sum()
+            }
+        };
+        v.is_finite().then_some(v)
     }
 
     /// min over real m ≥ 2 of λ(Δ_j, m), from m0 with the initial spacing h: three points,
@@ -197,18 +286,40 @@ impl Chain {
         )))
     }
 
-    /// The zero in Δ of `g(chain, state)` by the secant method from the depths d0, d1.
-    fn secant<G>(&mut self, d0: f64, d1: f64, mut g: G) -> Result<(f64, usize), TheoryError>
+    /// The zero in Δ of `g(chain, state)` by the secant method from the depth d0 and the
+    /// second point `second`. Returns the zero, its state and the slope of the last secant.
+    fn secant<G>(
+        &mut self,
+        d0: f64,
+        second: Second,
+        mut g: G,
+    ) -> Result<(f64, usize, f64), TheoryError>
     where
         G: FnMut(&mut Chain, usize) -> Result<f64, TheoryError>,
     {
         let mut j0 = self.at(d0)?;
         let mut g0 = g(self, j0)?;
+        let d1 = match second {
+            Second::Depth(d1) => d1,
+            Second::Slope(slope) => {
+                // A Newton step with the predicted slope, within the old second point's
+                // distance (0.2 %) and at least 1e-7 relative (a secant slope to ~1e-6).
+                let step = -g0 / slope;
+                let step = if step.is_finite() { step } else { 2e-3 * d0 };
+                let step = step.clamp(-2e-3 * d0, 2e-3 * d0);
+                d0 + if step.abs() < 1e-7 * d0 {
+                    1e-7 * d0 * step.signum()
+                } else {
+                    step
+                }
+            }
+        };
         let mut j1 = self.at(d1)?;
         let mut g1 = g(self, j1)?;
         for _ in 0..60 {
             let (x0, x1) = (self.state(j0).delta, self.state(j1).delta);
-            let mut x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
+            let slope = (g1 - g0) / (x1 - x0);
+            let mut x2 = x1 - g1 / slope;
             if !x2.is_finite() {
                 break;
             }
@@ -216,13 +327,13 @@ impl Chain {
             let lim = (3.0 * (x1 - x0).abs()).max(1e-3 * x1).min(0.15 * x1);
             x2 = x2.clamp(x1 - lim, x1 + lim);
             if (x2 - x1).abs() <= DELTA_TOL * x1 {
-                return Ok((x1, j1));
+                return Ok((x1, j1, slope));
             }
             let j2 = self.at(x2)?;
             let g2 = g(self, j2)?;
             (j0, g0, j1, g1) = (j1, g1, j2, g2);
             if g2 == 0.0 {
-                return Ok((x2, j2));
+                return Ok((x2, j2, slope));
             }
         }
         Err(TheoryError::NotApplicable(format!(
@@ -236,7 +347,8 @@ impl Chain {
 
     /// Δ_n(m) by the secant method from d0 (and 1.002 d0).
     pub fn neutral(&mut self, m: f64, d0: f64) -> Result<(f64, usize), TheoryError> {
-        self.secant(d0, d0 * 1.002, |c, j| c.lambda(j, m))
+        let (d, j, _) = self.secant(d0, Second::Depth(d0 * 1.002), |c, j| c.lambda(j, m))?;
+        Ok((d, j))
     }
 
     /// Δ_n(m) by the secant method from the two states nearest d0 (no new state to start).
@@ -246,24 +358,41 @@ impl Chain {
         if d.len() < 2 {
             return self.neutral(m, d0);
         }
-        self.secant(d[1], d[0], |c, j| c.lambda(j, m))
+        let (d, j, _) = self.secant(d[1], Second::Depth(d[0]), |c, j| c.lambda(j, m))?;
+        Ok((d, j))
     }
 
     /// Δ_c,cont and m_c,cont by the secant method on Λ(Δ) from d0, the minimizer sought
-    /// from m0.
-    pub fn continuous_minimum(&mut self, d0: f64, m0: f64) -> Result<(f64, f64), TheoryError> {
+    /// from m0, and dΛ/dΔ there (the last secant's slope). With `slope` (a prediction of
+    /// dΛ/dΔ, from the previous τ of a continuation) the second depth is a Newton step from
+    /// d0 and the minimizer is sought with the narrow spacing from the start (m0 is then a
+    /// prediction to a fraction of it); without it the second depth is 1.002 d0 and the first
+    /// spacing 4 times wider.
+    pub fn continuous_minimum(
+        &mut self,
+        d0: f64,
+        m0: f64,
+        slope: Option<f64>,
+    ) -> Result<(f64, f64, f64), TheoryError> {
         let mut mstar = m0;
-        let mut first = true;
-        let (d, j) = self.secant(d0, d0 * 1.002, |c, j| {
+        let mut first = slope.is_none();
+        let second = slope.map_or(Second::Depth(d0 * 1.002), Second::Slope);
+        let (d, _, slope) = self.secant(d0, second, |c, j| {
             let h = if first { 0.08 * mstar } else { 0.02 * mstar };
             first = false;
             let (m, v) = c.min_over_m(j, mstar, h.max(0.02))?;
             mstar = m;
             Ok(v)
         })?;
-        let _ = j;
-        Ok((d, mstar))
+        Ok((d, mstar, slope))
     }
+}
+
+/// The second point of a secant iteration: a depth, or a predicted slope for a Newton step.
+#[derive(Debug, Clone, Copy)]
+enum Second {
+    Depth(f64),
+    Slope(f64),
 }
 
 /// The least σ_θθ of a state (nodal minimum refined on the interpolant between its
@@ -291,6 +420,7 @@ pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usiz
     let d0 = start.delta;
     let mut chain = Chain {
         grid: ModeGrid::new(&start),
+        fixed: FixedMesh::new(&start, BASE_TOL),
         states: vec![(start, vec![])],
         modes: vec![],
         eigen_solves: 0,
@@ -303,6 +433,7 @@ pub(crate) fn hoop_onset_chain(start: BaseState) -> Result<(f64, BaseState, usiz
     } else {
         d0 * 0.999
     };
-    let (d, j) = chain.secant(d0, d1, |c, j| Ok(least_hoop(c.state(j))))?;
-    Ok((d, chain.state(j).clone(), chain.base_solves))
+    let (d, j, _) = chain.secant(d0, Second::Depth(d1), |c, j| Ok(least_hoop(c.state(j))))?;
+    let r = chain.exported(j);
+    Ok((d, r, chain.base_solves))
 }
