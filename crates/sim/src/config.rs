@@ -47,6 +47,17 @@ pub enum EdgeCondition {
     Free,
 }
 
+/// How `mesh.wavelength_elements` sizes the wrinkled zone ([`crate::wrinkle_mesh`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WavelengthSizing {
+    /// h = h_min + 2πs/(n m*) in the zone
+    Affine,
+    /// h = max(h_min, 2πs/(n m*)) in the zone: n elements per wavelength wherever
+    /// 2πs/(n m*) ≥ h_min
+    Proportional,
+}
+
 /// Shell and load.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -101,6 +112,14 @@ pub struct MeshConfig {
     /// 2πs/(n m*), …) with m* the tension-field wrinkle number, up to L_O, then graded by
     /// `growth` to h_max; `r_fine` is ignored.
     pub wavelength_elements: f64,
+    /// the law of the wrinkle sizing: affine (default) or proportional
+    pub wavelength_sizing: WavelengthSizing,
+    /// the wrinkle sizing's zone ends at this multiple of the tension-field L_O, in [1, 3]
+    pub wavelength_zone: f64,
+    /// ring spacing in units of √3/2 h, in [1, 4]: 1 = nearly equilateral triangles, a > 1
+    /// triangles stretched along the meridian (aspect ≈ a), a times fewer nodes; for
+    /// radial wrinkles, which vary slowly along the meridian
+    pub radial_stretch: f64,
     /// ring phases jittered by up to ± half this many node spacings (0 = the regular
     /// half-spacing offset): a differently built mesh of the same shell
     pub ring_jitter: f64,
@@ -121,6 +140,9 @@ impl Default for MeshConfig {
             r_fine: 1e-2,
             growth: 0.2,
             wavelength_elements: 0.0,
+            wavelength_sizing: WavelengthSizing::Affine,
+            wavelength_zone: 1.0,
+            radial_stretch: 1.0,
             ring_jitter: 0.0,
             pole_ring_nodes: 0,
         }
@@ -344,6 +366,20 @@ impl SimConfig {
                 "mesh.wavelength_elements",
                 n,
                 "0 (off) or a number in [4, 100]",
+            ));
+        }
+        if !(m.wavelength_zone.is_finite() && (1.0..=3.0).contains(&m.wavelength_zone)) {
+            return Err(bad(
+                "mesh.wavelength_zone",
+                m.wavelength_zone,
+                "a multiple of L_O in [1, 3]",
+            ));
+        }
+        if !(m.radial_stretch.is_finite() && (1.0..=4.0).contains(&m.radial_stretch)) {
+            return Err(bad(
+                "mesh.radial_stretch",
+                m.radial_stretch,
+                "a ratio in [1, 4] (1 = nearly equilateral triangles)",
             ));
         }
         if !(m.ring_jitter.is_finite() && (0.0..=1.0).contains(&m.ring_jitter)) {

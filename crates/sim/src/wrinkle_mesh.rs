@@ -6,8 +6,18 @@
 //! `L_I, L_O` (`shellindent ft`), its energies give `m*` (`shellindent wrinkles`). The size
 //! function of the geodesic distance s is
 //! `h(s) = min(h_min + 2πs/(n m*), h_O) ` for `s ≤ L_O` with `h_O = 2π L_O/(n m*)`, then
-//! `h_O + growth (s − L_O)` up to `h_max`. Below the onset (no wrinkles expected) the
+//! `h_O + growth (s − L_O)` up to `h_max` (the *affine* law, the default). The
+//! *proportional* law `h(s) = max(h_min, min(2πs/(n m*), h_O))` gives exactly `n` elements
+//! per wavelength `2πs/m*` from `s = n m* h_min/(2π)` out to the zone's end (choose
+//! `h_min = 2π L_I/(n m*)` for the whole zone from L_I on) and a uniform disk inside.
+//! `mesh.wavelength_zone` moves the zone's end to that multiple of L_O (the simulated
+//! zone reaches beyond the tension field's). Below the onset (no wrinkles expected) the
 //! configured sizing is used unchanged.
+//!
+//! Node count: with rings spaced √3/2·a·h (`mesh.radial_stretch = a`) the zone holds about
+//! `n m* · ln(L_O/L_I) · n m*/(√3/2 · 2π a)` nodes: 12 elements per wavelength at
+//! m = 1.6 m* over L_I..1.15 L_O at Δ = 15, τ = 52.5 give ≈ 87k nodes for a = 1 and
+//! ≈ 29k for a = 3 (radial wrinkles vary slowly along the meridian).
 
 use crate::config::SimConfig;
 use crate::mesh::SizeFunction;
@@ -67,12 +77,16 @@ pub struct WrinkleSizing {
     pub growth: f64,
     /// largest size \[m\]
     pub h_max: f64,
+    /// the proportional law of the module doc (false: the affine law)
+    pub proportional: bool,
 }
 
 impl SizeFunction for WrinkleSizing {
     fn h(&self, s: f64) -> f64 {
         let h_o = self.slope * self.s_outer;
-        let h = if s <= self.s_outer {
+        let h = if s <= self.s_outer && self.proportional {
+            (self.slope * s).min(h_o).max(self.h_min)
+        } else if s <= self.s_outer {
             (self.h_min + self.slope * s).min(h_o.max(self.h_min))
         } else {
             h_o.max(self.h_min) + self.growth * (s - self.s_outer)
@@ -94,9 +108,10 @@ pub fn wrinkle_sizing(cfg: &SimConfig) -> Option<(WrinkleSizing, Expected)> {
             h_min: cfg.mesh.h_min,
             slope: 2.0 * std::f64::consts::PI / (n * e.m),
             // the zone widens with depth: the final L_O bounds it on the whole path
-            s_outer: e.l_outer,
+            s_outer: cfg.mesh.wavelength_zone * e.l_outer,
             growth: cfg.mesh.growth,
             h_max: cfg.mesh.h_max,
+            proportional: cfg.mesh.wavelength_sizing == crate::config::WavelengthSizing::Proportional,
         },
         e,
     ))
