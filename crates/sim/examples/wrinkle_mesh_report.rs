@@ -49,7 +49,9 @@ fn main() {
         "expected at Δ = {:.4}: L_I = {:.4e} m, L_O = {:.4e} m, m* = {:.3}; M_MAX = {m_max:.2}",
         e.delta, e.l_inner, e.l_outer, e.m
     );
-    println!("s (m)  s/L_O  nodes_on_ring  per_wavelength(m*)  per_wavelength(M_MAX)  ring_spacing (m)");
+    println!(
+        "s (m)  s/L_O  nodes_on_ring  per_wavelength(m*)  per_wavelength(M_MAX)  ring_spacing (m)"
+    );
     let mut worst = f64::INFINITY;
     for k in 1..mesh.rings.len() - 1 {
         let s = mesh.ring_s[k];

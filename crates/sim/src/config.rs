@@ -116,10 +116,6 @@ pub struct MeshConfig {
     pub wavelength_sizing: WavelengthSizing,
     /// the wrinkle sizing's zone ends at this multiple of the tension-field L_O, in [1, 3]
     pub wavelength_zone: f64,
-    /// ring spacing in units of √3/2 h, in [1, 4]: 1 = nearly equilateral triangles, a > 1
-    /// triangles stretched along the meridian (aspect ≈ a), a times fewer nodes; for
-    /// radial wrinkles, which vary slowly along the meridian
-    pub radial_stretch: f64,
     /// ring phases jittered by up to ± half this many node spacings (0 = the regular
     /// half-spacing offset): a differently built mesh of the same shell
     pub ring_jitter: f64,
@@ -142,7 +138,6 @@ impl Default for MeshConfig {
             wavelength_elements: 0.0,
             wavelength_sizing: WavelengthSizing::Affine,
             wavelength_zone: 1.0,
-            radial_stretch: 1.0,
             ring_jitter: 0.0,
             pole_ring_nodes: 0,
         }
@@ -375,13 +370,6 @@ impl SimConfig {
                 "a multiple of L_O in [1, 3]",
             ));
         }
-        if !(m.radial_stretch.is_finite() && (1.0..=4.0).contains(&m.radial_stretch)) {
-            return Err(bad(
-                "mesh.radial_stretch",
-                m.radial_stretch,
-                "a ratio in [1, 4] (1 = nearly equilateral triangles)",
-            ));
-        }
         if !(m.ring_jitter.is_finite() && (0.0..=1.0).contains(&m.ring_jitter)) {
             return Err(bad("mesh.ring_jitter", m.ring_jitter, "a number in [0, 1]"));
         }
@@ -585,6 +573,9 @@ mod tests {
             ("[imperfection]\ncentre = 2.0\n", "imperfection.centre"),
             ("[stability]\neigenpairs = 0\n", "stability.eigenpairs"),
             ("[mesh]\npole_ring_nodes = 2\n", "mesh.pole_ring_nodes"),
+            ("[mesh]\nwavelength_zone = 0.9\n", "mesh.wavelength_zone"),
+            ("[mesh]\nwavelength_zone = inf\n", "mesh.wavelength_zone"),
+            ("[mesh]\nring_jitter = 1.5\n", "mesh.ring_jitter"),
             (
                 "[mesh]\ngeometry = \"sphere\"\npole_ring_nodes = 7\n",
                 "mesh.pole_ring_nodes",

@@ -3,8 +3,7 @@
 //! # Generator and why
 //! We use a structured *ring* construction of our own rather than Delaunay refinement:
 //! nodes lie on circles of latitude (rings) about the pole, the rings are spaced by
-//! `√3/2·h(s)` (times an optional radial stretch, [`SizeFunction::radial_stretch`]) in
-//! geodesic distance `s` from the pole and ring `k` carries
+//! `√3/2·h(s)` in geodesic distance `s` from the pole and ring `k` carries
 //! `n_k = round(2π R sin(s_k/R) / h(s_k))` equally spaced nodes, offset by half a spacing
 //! from the previous ring; neighbouring rings are stitched by the classical "zipper"
 //! (advance on the ring whose new diagonal is shorter). Reasons:
@@ -56,32 +55,8 @@ impl Sizing {
 
 /// A mesh-size function `h(s)` of the geodesic distance from the pole.
 pub trait SizeFunction {
-    /// the element size at `s` \[m\]: the node spacing along a ring
+    /// the element size at `s` \[m\]
     fn h(&self, s: f64) -> f64;
-    /// the ring spacing at `s` in units of `√3/2 h(s)` (1 = nearly equilateral triangles;
-    /// a > 1 gives triangles stretched along the meridian, aspect ≈ a, for patterns that
-    /// vary much faster along the circles than across them, such as radial wrinkles)
-    fn radial_stretch(&self, _s: f64) -> f64 {
-        1.0
-    }
-}
-
-/// A size function with its rings spaced `factor` times wider (see
-/// [`SizeFunction::radial_stretch`]).
-pub struct RadiallyStretched<'a> {
-    /// the sizing along the rings
-    pub inner: &'a dyn SizeFunction,
-    /// ring spacing in units of `√3/2 h`, ≥ 1
-    pub factor: f64,
-}
-
-impl SizeFunction for RadiallyStretched<'_> {
-    fn h(&self, s: f64) -> f64 {
-        self.inner.h(s)
-    }
-    fn radial_stretch(&self, s: f64) -> f64 {
-        self.factor * self.inner.radial_stretch(s)
-    }
 }
 
 impl SizeFunction for Sizing {
@@ -131,17 +106,10 @@ struct RingSpec {
 
 impl RingSpec {
     fn h(&self, sizing: &dyn SizeFunction, s: f64) -> f64 {
-        sizing.h(self.from_nearer_pole(s))
-    }
-    fn ring_spacing(&self, sizing: &dyn SizeFunction, s: f64) -> f64 {
-        let s = self.from_nearer_pole(s);
-        0.5 * 3f64.sqrt() * sizing.h(s) * sizing.radial_stretch(s)
-    }
-    fn from_nearer_pole(&self, s: f64) -> f64 {
         if self.mirror {
-            s.min(std::f64::consts::PI * self.radius - s)
+            sizing.h(s.min(std::f64::consts::PI * self.radius - s))
         } else {
-            s
+            sizing.h(s)
         }
     }
 }
@@ -358,8 +326,7 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// Ring positions s_0 < ... < s_K from s_start to s_end, spacing ≈ √3/2 h(s) times the
-/// radial stretch.
+/// Ring positions s_0 < ... < s_K from s_start to s_end, spacing ≈ √3/2 h(s).
 fn ring_positions(spec: &RingSpec, sizing: &dyn SizeFunction) -> Vec<f64> {
     let m = 20_000usize;
     let (a, b) = (spec.s_start, spec.s_end);
@@ -367,7 +334,7 @@ fn ring_positions(spec: &RingSpec, sizing: &dyn SizeFunction) -> Vec<f64> {
     let mut cum = vec![0.0; m + 1];
     for i in 0..m {
         let s = a + (i as f64 + 0.5) * ds;
-        cum[i + 1] = cum[i] + ds / spec.ring_spacing(sizing, s);
+        cum[i + 1] = cum[i] + ds / (0.5 * 3f64.sqrt() * spec.h(sizing, s));
     }
     let total = cum[m];
     let k = (total.round() as usize).max(1);

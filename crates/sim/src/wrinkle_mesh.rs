@@ -14,10 +14,12 @@
 //! zone reaches beyond the tension field's). Below the onset (no wrinkles expected) the
 //! configured sizing is used unchanged.
 //!
-//! Node count: with rings spaced √3/2·a·h (`mesh.radial_stretch = a`) the zone holds about
-//! `n m* · ln(L_O/L_I) · n m*/(√3/2 · 2π a)` nodes: 12 elements per wavelength at
-//! m = 1.6 m* over L_I..1.15 L_O at Δ = 15, τ = 52.5 give ≈ 87k nodes for a = 1 and
-//! ≈ 29k for a = 3 (radial wrinkles vary slowly along the meridian).
+//! Node count: the proportional zone holds about `(n m*)² ln(s_end/s_start)/(√3/2·2π)`
+//! nodes (`n m*` per ring): 12 elements per wavelength at m = 1.6 m* ≈ 30 over
+//! L_I..1.15 L_O at Δ = 15, τ = 52.5 take ~90k nodes, 10 per m* wavelength 26.4k
+//! (`wrinkle_mesh_report`). Rings spread wider than equilateral to save nodes (tried in
+//! commit 6175a1c) stiffen the shell: +4.2 % in the axisymmetric force at aspect 3, not
+//! falling with h.
 
 use crate::config::SimConfig;
 use crate::mesh::SizeFunction;
@@ -111,8 +113,54 @@ pub fn wrinkle_sizing(cfg: &SimConfig) -> Option<(WrinkleSizing, Expected)> {
             s_outer: cfg.mesh.wavelength_zone * e.l_outer,
             growth: cfg.mesh.growth,
             h_max: cfg.mesh.h_max,
-            proportional: cfg.mesh.wavelength_sizing == crate::config::WavelengthSizing::Proportional,
+            proportional: cfg.mesh.wavelength_sizing
+                == crate::config::WavelengthSizing::Proportional,
         },
         e,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The proportional law: n elements per wavelength 2πs/m* across the zone (the ring
+    /// node counts of a built mesh, n_k = round(2πR sin(s/R)/h)), a uniform disk inside,
+    /// the growth beyond the zone's end at `wavelength_zone · L_O`.
+    #[test]
+    fn proportional_sizing_holds_n_per_wavelength_across_the_zone() {
+        let mut cfg = SimConfig::default();
+        cfg.indent.depth = 0.0714295; // Δ = 15 at τ = 52.5
+        cfg.mesh.cap_angle = 0.5;
+        cfg.mesh.wavelength_elements = 6.0;
+        cfg.mesh.wavelength_sizing = crate::config::WavelengthSizing::Proportional;
+        cfg.mesh.wavelength_zone = 1.15;
+        cfg.mesh.h_min = 1e-3;
+        cfg.mesh.h_max = 2e-2;
+        cfg.mesh.growth = 0.1;
+        let (w, e) = wrinkle_sizing(&cfg).expect("wrinkles expected at Δ = 15");
+        // tension field at Δ = 15 (`shellindent ft --delta 15`, `wrinkles --delta 15`):
+        // L_O = 3.691 ℓ_p with ℓ_p = 69.0 mm, m* = 18.88
+        assert!(
+            (e.l_outer - 0.2547).abs() < 2e-3 && (e.m - 18.88).abs() < 0.05,
+            "{e:?}"
+        );
+        let s_in = 6.0 * e.m * 1e-3 / (2.0 * std::f64::consts::PI);
+        assert_eq!(w.h(0.5 * s_in), 1e-3);
+        let end = 1.15 * e.l_outer;
+        for s in [s_in * 1.01, 0.1, 0.2, 0.99 * end] {
+            let per = 2.0 * std::f64::consts::PI * s / (e.m * w.h(s));
+            assert!((per - 6.0).abs() < 1e-9, "s = {s}: {per} per wavelength");
+        }
+        let h_end = w.h(end);
+        assert!((w.h(end + 0.01) - h_end - 0.1 * 0.01).abs() < 1e-12);
+        let mesh = crate::mesh::Mesh::cap_sized(1.0, 0.5, &w, 0, 0.0);
+        for (k, ring) in mesh.rings.iter().enumerate() {
+            let s = mesh.ring_s[k];
+            if s > 1.05 * s_in && s < 0.95 * end {
+                let per = ring.len() as f64 / e.m * s / s.sin();
+                assert!((per - 6.0).abs() < 0.1, "ring at s = {s}: {per}");
+            }
+        }
+    }
 }

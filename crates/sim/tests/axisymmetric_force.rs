@@ -86,27 +86,15 @@ fn force_is_unchanged_on_a_jittered_mesh_with_another_pole_fan() {
         c.mesh.ring_jitter = 1.0;
         c.mesh.pole_ring_nodes = 7;
     });
-    assert!(worst < 0.01, "jittered: largest relative difference {worst}");
+    assert!(
+        worst < 0.01,
+        "jittered: largest relative difference {worst}"
+    );
     for (a, b) in regular.iter().zip(&jittered).skip(1) {
         // the discretisation error against the theory is ~0.5 %
-        assert!((b / a - 1.0).abs() < 2.5e-3, "regular {a} N, jittered {b} N");
-    }
-}
-
-
-/// Stretched rings (`mesh.radial_stretch`): the error against the theory at aspect a, and at
-/// a = 3 with 3 times finer rings (same ring spacing, measures convergence). Measured
-/// (00:08, load 9): a = 3: 4.23 %, a = 3 with h/3: 4.39 %, a = 2: 1.77 %, a = 1.5: 0.99 %
-/// (a = 1: 0.47 %): the stretched triangles stiffen the shell and the error does not fall
-/// with h, so the option is not kept.
-#[test]
-#[ignore]
-fn radial_stretch_probe() {
-    for (a, f) in [(3.0, 3.0), (2.0, 1.0), (1.5, 1.0)] {
-        let (worst, _) = worst_force_difference(|c| {
-            c.mesh.radial_stretch = a;
-            c.mesh.h_min /= f;
-        });
-        println!("stretch {a} h_min/{f}: worst {worst}");
+        assert!(
+            (b / a - 1.0).abs() < 2.5e-3,
+            "regular {a} N, jittered {b} N"
+        );
     }
 }

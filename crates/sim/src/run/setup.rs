@@ -34,15 +34,10 @@ pub fn build_model(cfg: &SimConfig) -> Result<(ShellModel, usize, Vec<f64>), Run
     };
     let sphere = m.geometry == Geometry::Sphere || m.cap_angle >= std::f64::consts::PI - 1e-9;
     let wrinkle = crate::wrinkle_mesh::wrinkle_sizing(cfg);
-    let base: &dyn crate::mesh::SizeFunction = match &wrinkle {
+    let size: &dyn crate::mesh::SizeFunction = match &wrinkle {
         Some((w, _)) => w,
         None => &sizing,
     };
-    let stretched = crate::mesh::RadiallyStretched {
-        inner: base,
-        factor: m.radial_stretch,
-    };
-    let size: &dyn crate::mesh::SizeFunction = &stretched;
     let mut mesh = if sphere {
         Mesh::sphere_two_poles_sized(s.radius, size, m.ring_jitter)
     } else {
