@@ -14,6 +14,13 @@
 //! Hessian of the seeded start shifted by μ|diag| to positive definite), `start-uniform`
 //! (shifted by μI on Newton's ladder) or `diagonal` (of the start Hessian). Moves are capped
 //! at 0.1 t per step.
+//!
+//! A hop out of a converged state: with `[START.json]` (a converged, stable state of the same
+//! mesh and depth, written by `seed_wrinkles … STATES_DIR`) the start is that state plus a
+//! *kick*, the seed pattern of number M_SEED and amplitude A t on the state's own wrinkled
+//! zone (widened by a quarter), released from rest; MASS `loaded` then means the Hessian of
+//! START (positive definite). As a control, Newton alone is first run from the same kicked
+//! start: if it already ends at the new number the kick, not the dynamics, made the hop.
 
 use shellindent_sim::dynamic_relaxation::{relax, Damping, FireParameters, RelaxOptions};
 use shellindent_sim::run::{loaded_state, newton_options, Checkpoint, InflatedReference};
@@ -41,7 +48,10 @@ fn number<T: std::str::FromStr>(args: &[String], i: usize, default: T, what: &st
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.len() < 4 {
-        fail("usage: hop_wrinkles DIR M_SEED fire|ZETA [A_IN_T] [MAX_STEPS] [DT] [MASS]".into());
+        fail(
+            "usage: hop_wrinkles DIR M_SEED fire|ZETA [A_IN_T] [MAX_STEPS] [DT] [MASS] [START.json]"
+                .into(),
+        );
     }
     let dir = std::path::Path::new(&args[1]);
     let m_seed: usize = number(&args, 2, 0, "M_SEED");
@@ -91,9 +101,30 @@ fn main() {
         )
         .0
     };
-    let loaded = meas(&x);
+    let start_state: Option<Vec<f64>> = args.get(8).map(|p| {
+        let text = std::fs::read_to_string(p).unwrap_or_else(|e| fail(format!("{p}: {e}")));
+        let v: Vec<f64> = serde_json::from_str(&text).unwrap_or_else(|e| fail(format!("{p}: {e}")));
+        if v.len() != x.len() {
+            fail(format!(
+                "{p}: {} values, the mesh of {} has {} DOFs",
+                v.len(),
+                dir.display(),
+                x.len()
+            ));
+        }
+        v
+    });
+    if start_state.is_none() {
+        if let Some(why) = ck.not_wrinkled() {
+            fail(format!(
+                "{}: {why}; no wrinkled zone to seed",
+                dir.display()
+            ));
+        }
+    }
+    let loaded = meas(start_state.as_deref().unwrap_or(&x));
     let Some((li, lo)) = loaded.zone_envelope else {
-        fail("the last state is not wrinkled: no zone to seed".into());
+        fail("the start state is not wrinkled: no zone to seed".into());
     };
     let w = lo - li;
     let zone = ((li - 0.25 * w).max(0.0), lo + 0.25 * w);
@@ -110,13 +141,41 @@ fn main() {
         ls.status, ls.iterations, ls.residual, ls.stable, model.energy(&xl).0 - model.energy(&x).0
     );
     let e_loaded = model.energy(&x).0;
-    let mut y = seed(
-        &model,
-        &axisymmetrize(&model, &x),
-        m_seed,
-        amp_t * s.thickness,
-        zone,
-    );
+    let mut y = match &start_state {
+        None => seed(
+            &model,
+            &axisymmetrize(&model, &x),
+            m_seed,
+            amp_t * s.thickness,
+            zone,
+        ),
+        Some(z) => {
+            println!(
+                "start: the state of {} (m = {:?}, E − E_loaded = {:+.6e} J), kicked by m = {m_seed} of {amp_t} t",
+                args[8],
+                loaded.m,
+                model.energy(z).0 - e_loaded
+            );
+            seed(&model, z, m_seed, amp_t * s.thickness, zone)
+        }
+    };
+    if start_state.is_some() {
+        let t = Instant::now();
+        let mut c = y.clone();
+        let cs = newton.solve(&model, &mut c, &opts);
+        let cm = meas(&c);
+        println!(
+            "control, Newton alone from the kicked start: {:?} after {} iterations ({} shifts, residual {:.2e}), stable {}: m = {:?}, E − E_loaded = {:+.6e} J, {:.1} s",
+            cs.status,
+            cs.iterations,
+            cs.shifts,
+            cs.residual,
+            cs.stable,
+            cm.m,
+            model.energy(&c).0 - e_loaded,
+            t.elapsed().as_secs_f64()
+        );
+    }
     println!(
         "loaded state: m = {:?}, E = {e_loaded:.10e} J; start: seed m = {m_seed}, {amp_t} t on ({:.4}, {:.4}) m, E − E_loaded = {:+.4e} J; {damping:?}, dt {dt}, mass {mass:?}, {} nodes",
         loaded.m,
@@ -126,7 +185,11 @@ fn main() {
         model.n_nodes()
     );
     let t0 = Instant::now();
-    let x_mass = if mass_at_loaded { &xl } else { &y };
+    let x_mass = match (&start_state, mass_at_loaded) {
+        (Some(z), true) => z,
+        (None, true) => &xl,
+        (_, false) => &y,
+    };
     let mut land = ShellLandscape::new(&model, x_mass, mass, &opts).unwrap_or_else(|e| fail(e));
     println!(
         "mass built in {:.1} s (at the loaded state: {mass_at_loaded}; Hessian positive definite: {}, shift {:.3e})",

@@ -5,21 +5,55 @@
 //! with the minimizer, beside the state the loading reached.
 //!
 //! `cargo run -p shellindent-sim --release --example seed_wrinkles -- DIR M_MIN M_MAX
-//! [AMPLITUDE_IN_T] [OUT.csv]`
+//! [AMPLITUDE_IN_T] [OUT.csv] [ZONE] [STATES_DIR]`
 //!
-//! The seed's annulus is the wrinkled zone of the loaded state (envelope definition),
-//! widened by a quarter of its width on both sides; its amplitude defaults to 2 t.
+//! ZONE is the seed's annulus: `loaded` (default), the wrinkled zone of the loaded state
+//! (envelope definition) widened by a quarter of its width on both sides; `ft`, the
+//! tension field's L_I..L_O at the state's depth (`shellindent ft`; also for a loaded state
+//! that never wrinkled); or `S0:S1`, geodesic distances in m. The amplitude defaults to 2 t.
+//! Each end state is also described on six circles across the annulus (the dominant m ≥ 1
+//! of the ring's spectrum and its share of the non-axisymmetric amplitude), which shows a
+//! mixed pattern; with STATES_DIR each converged state is written to
+//! `STATES_DIR/seed_mM.json` (the DOF vector, for `hop_wrinkles`).
 
 use shellindent_sim::run::{loaded_state, newton_options, Checkpoint, InflatedReference};
 use shellindent_sim::seeding::seed_and_solve;
 use shellindent_sim::solver::{Newton, NewtonOptions};
-use shellindent_sim::wrinkles::measure;
+use shellindent_sim::wrinkle_mesh::expected;
+use shellindent_sim::wrinkles::{measure, RingProfile};
 use std::io::Write;
 use std::time::Instant;
 
 fn fail(msg: String) -> ! {
     eprintln!("seed_wrinkles: {msg}");
     std::process::exit(1);
+}
+
+/// The dominant m ≥ 1 on six circles across `zone`, with its share of Σ_{m≥1} a_m.
+fn circles(profiles: &[RingProfile], zone: (f64, f64)) -> String {
+    let inside: Vec<&RingProfile> = profiles
+        .iter()
+        .filter(|p| p.r > zone.0 && p.r < zone.1 && p.spectrum.len() > 2)
+        .collect();
+    if inside.is_empty() {
+        return "no ring in the annulus".into();
+    }
+    (0..6)
+        .map(|j| {
+            let p = inside[(j * (inside.len() - 1)) / 5];
+            let (m, a) = p.spectrum[1..]
+                .iter()
+                .enumerate()
+                .fold((0, 0.0), |b, (i, &v)| if v > b.1 { (i + 1, v) } else { b });
+            let total: f64 = p.spectrum[1..].iter().sum();
+            format!(
+                "r {:.1} mm: m {m} ({:.0} %)",
+                1e3 * p.r,
+                100.0 * a / total.max(1e-300)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn main() {
@@ -62,14 +96,51 @@ fn main() {
         reference.lift,
         reference.volume,
     );
-    let Some((li, lo)) = m_loaded.zone_envelope else {
-        fail(format!(
-            "the last state (δ = {} m) is not wrinkled: no envelope zone to seed (Δ below the onset?)",
-            last.depth
-        ));
+    let zone = match args.get(6).map(String::as_str) {
+        None | Some("loaded") => {
+            if let Some(why) = ck.not_wrinkled() {
+                fail(format!(
+                    "{}: {why}; no wrinkled zone to seed (ZONE = ft or S0:S1 seeds one anyway)",
+                    dir.display()
+                ));
+            }
+            let Some((li, lo)) = m_loaded.zone_envelope else {
+                fail(format!(
+                    "the last state (δ = {} m) is not wrinkled: no envelope zone to seed (Δ below the onset?); ZONE = ft seeds the tension field's zone",
+                    last.depth
+                ));
+            };
+            let w = lo - li;
+            ((li - 0.25 * w).max(0.0), lo + 0.25 * w)
+        }
+        Some("ft") => {
+            let mut c = cfg.clone();
+            c.indent.depth = last.depth;
+            let Some(e) = expected(&c) else {
+                fail(format!(
+                    "ZONE = ft: the tension field has no wrinkled zone at δ = {} m (below its onset)",
+                    last.depth
+                ));
+            };
+            (e.l_inner, e.l_outer)
+        }
+        Some(z) => {
+            let v: Vec<f64> = z.split(':').filter_map(|t| t.parse().ok()).collect();
+            let cap = cfg.mesh.cap_angle * cfg.shell.radius;
+            if v.len() != 2 || !(v[0] >= 0.0 && v[0] < v[1] && v[1] <= cap) {
+                fail(format!(
+                    "ZONE = {z}: expected `loaded`, `ft` or S0:S1 with 0 <= S0 < S1 <= {cap} m"
+                ));
+            }
+            (v[0], v[1])
+        }
     };
-    let w = lo - li;
-    let zone = ((li - 0.25 * w).max(0.0), lo + 0.25 * w);
+    let states_dir = args.get(7).map(std::path::PathBuf::from);
+    if let Some(d) = &states_dir {
+        if !d.is_dir() {
+            fail(format!("STATES_DIR = {}: not a folder", d.display()));
+        }
+    }
     let s = &cfg.shell;
     let opts = NewtonOptions {
         max_iter: 200,
@@ -79,8 +150,8 @@ fn main() {
     let e_loaded = model.energy(&x).0;
     let amplitude = amp_t * s.thickness;
     println!(
-        "state of the loading: δ = {:.6e} m, m = {:?}, envelope {:.3e} m, zone ({li:.4}, {lo:.4}) m, E = {e_loaded:.10e} J",
-        last.depth, m_loaded.m, m_loaded.amplitude
+        "state of the loading: δ = {:.6e} m, m = {:?}, envelope {:.3e} m, zone envelope {:?} hoop {:?} m, E = {e_loaded:.10e} J",
+        last.depth, m_loaded.m, m_loaded.amplitude, m_loaded.zone_envelope, m_loaded.zone_hoop
     );
     println!(
         "seeds: m = {m0}..={m1}, amplitude {amp_t} t on s in ({:.4}, {:.4}) m; nodes {}",
@@ -109,13 +180,39 @@ fn main() {
             Ok(sd) => {
                 let mm = sd.measures.m.map(|v| v.to_string()).unwrap_or("-".into());
                 println!(
-                    "m_seed {m:3}: m = {mm:>3}, E − E_loaded = {:+.6e} J, A = {:.3e} m, {:?} after {} iterations ({} shifts), {secs:.1} s",
+                    "m_seed {m:3}: m = {mm:>3} ({:.0} % of the power), E − E_loaded = {:+.6e} J, A = {:.3e} m at r = {:.4} m, {:?} after {} iterations ({} shifts, residual {:.2e}), {secs:.1} s",
+                    100.0 * sd.measures.m_fraction,
                     sd.energy - e_loaded,
                     sd.measures.amplitude,
+                    sd.measures.amplitude_radius,
                     sd.stats.status,
                     sd.stats.iterations,
-                    sd.stats.shifts
+                    sd.stats.shifts,
+                    sd.stats.residual
                 );
+                let (_, profiles) = measure(
+                    &model,
+                    &sd.x,
+                    reference.strain,
+                    reference.lift,
+                    reference.volume,
+                );
+                println!("  circles: {}", circles(&profiles, zone));
+                println!(
+                    "  energies: stretching {:.9e}, bending {:.9e}, gas work {:.9e} J; zone envelope {:?}, hoop {:?} m",
+                    sd.measures.stretching,
+                    sd.measures.bending,
+                    sd.measures.gas,
+                    sd.measures.zone_envelope,
+                    sd.measures.zone_hoop
+                );
+                if let Some(d) = &states_dir {
+                    let path = d.join(format!("seed_m{m}.json"));
+                    let text = serde_json::to_string(&sd.x).unwrap_or_else(|e| fail(e.to_string()));
+                    if let Err(e) = shellindent_files::write_atomic(&path, text.as_bytes()) {
+                        fail(format!("{}: {e}", path.display()));
+                    }
+                }
                 rows.push(format!(
                     "{m},{mm},{:.12e},{:.6e},{:.6e},{},{},{:?},{secs:.2}",
                     sd.energy,

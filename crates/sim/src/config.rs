@@ -498,7 +498,7 @@ impl SimConfig {
                 "imperfection.amplitude",
                 im.amplitude,
                 &format!(
-                    "a length in [0, 10 * shell.thickness = {}] m",
+                    "a length in [0, 10 * shell.thickness = {:.6e}] m",
                     10.0 * s.thickness
                 ),
             ));

@@ -119,6 +119,12 @@ pub struct WrinkleRow {
     pub switched: bool,
 }
 
+/// Whether the state at `depth` is wrinkled: the run found an onset and `depth` is at or
+/// beyond the first depth off the axisymmetric branch.
+pub fn wrinkled_at(onset: Option<&Onset>, depth: f64) -> bool {
+    onset.is_some_and(|o| depth >= o.beyond_depth)
+}
+
 /// The rows of `wrinkles.csv`: one per step that carries measurements.
 pub fn wrinkle_rows(
     cfg: &SimConfig,
@@ -131,7 +137,7 @@ pub fn wrinkle_rows(
         .iter()
         .filter_map(|s| {
             let me = s.measures.as_ref()?;
-            let wrinkled = onset.is_some_and(|o| s.depth >= o.beyond_depth);
+            let wrinkled = wrinkled_at(onset, s.depth);
             Some(WrinkleRow {
                 step: s.step,
                 depth: s.depth,

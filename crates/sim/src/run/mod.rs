@@ -185,6 +185,32 @@ impl Checkpoint {
         let s = std::fs::read_to_string(path)?;
         serde_json::from_str(&s).map_err(std::io::Error::other)
     }
+    /// Why the last state is not a wrinkled one, if it is not: the run found no onset, or
+    /// stopped before the depth where it left the axisymmetric branch (the rule of
+    /// `wrinkles.csv`, [`crate::tables::wrinkled_at`]). The mesh imprint alone (an m = 5, 10
+    /// pattern of ~0.05 t from the pole fan) gives an envelope "zone" at any depth, so the
+    /// envelope is no evidence of wrinkles.
+    pub fn not_wrinkled(&self) -> Option<String> {
+        let last = self.steps.last()?;
+        if crate::tables::wrinkled_at(self.onset.as_ref(), last.depth) {
+            return None;
+        }
+        let delta = crate::tables::scales(&self.config)
+            .map(|c| format!("Δ = {:.3}", c.depth_to_dimensionless(last.depth)))
+            .unwrap_or_else(|| format!("δ = {:.4e} m", last.depth));
+        Some(match &self.onset {
+            None if self.config.stability.track => format!(
+                "the run never wrinkled: no loss of stability up to its last state at {delta} (below the onset)"
+            ),
+            None => format!(
+                "the run found no onset up to its last state at {delta}: stability tracking was off ([stability] track = false), so it cannot tell whether it wrinkled"
+            ),
+            Some(o) => format!(
+                "the last state ({delta}) lies before the depth {:.4e} m where the run left the axisymmetric branch",
+                o.beyond_depth
+            ),
+        })
+    }
 }
 
 /// Result of a run.
@@ -248,5 +274,43 @@ mod tests {
         assert!(!state(d(3.5298), 10, a).left_branch(&state(d(3.4986), 10, 3.02e-5), t));
         // below 1e-3 t nothing counts
         assert!(!state(d(3.5298), 10, 2e-7).left_branch(&state(d(3.4986), 10, 1e-8), t));
+    }
+
+    /// Analysis of a run that never wrinkled says so and why (issue 10, "Bad input"): no
+    /// onset with tracking on (Δ below the onset), no onset with tracking off (unknown),
+    /// a last state before the depth where the run left the branch; a wrinkled one passes.
+    #[test]
+    fn not_wrinkled_says_why() {
+        let d = |delta: f64| delta * 4.7619e-3; // ℓ_p²/R of the paper's shell, m
+        let mut ck = Checkpoint {
+            config: SimConfig::default(),
+            steps: vec![state(0.0, 5, 1e-6), state(d(0.84), 5, 1.5e-5)],
+            z_inflated: 1.0,
+            x: vec![],
+            x_prev: None,
+            onset: None,
+        };
+        let why = ck.not_wrinkled().expect("not wrinkled");
+        assert!(
+            why.contains("never wrinkled") && why.contains("Δ = 0.840"),
+            "{why}"
+        );
+        ck.config.stability.track = false;
+        let why = ck.not_wrinkled().expect("not wrinkled");
+        assert!(why.contains("track = false"), "{why}");
+        ck.onset = Some(Onset {
+            depth: d(3.8),
+            stable_depth: d(3.75),
+            stable_eigenvalue: Some(1e6),
+            beyond_depth: d(3.81),
+            beyond_eigenvalue: Some(-1e7),
+            m: Some(10),
+            method: "interpolated".into(),
+            switched: true,
+        });
+        let why = ck.not_wrinkled().expect("before the branch was left");
+        assert!(why.contains("left the axisymmetric branch"), "{why}");
+        ck.steps.push(state(d(4.0), 10, 1e-3));
+        assert_eq!(ck.not_wrinkled(), None);
     }
 }
