@@ -75,6 +75,7 @@ pub const WRINKLES_HEADER: &[&str] = &[
     "lowest mode m",
     "stable",
     "switched branch",
+    "step end",
 ];
 
 /// One row of `wrinkles.csv`: the measurements of a converged load step, SI units, with
@@ -117,6 +118,10 @@ pub struct WrinkleRow {
     pub stable: bool,
     /// Reached by switching branch along the lowest mode.
     pub switched: bool,
+    /// The state at the load step's target depth (false: a converged sub-step of a halved
+    /// or adapted increment, which carries the same step number; `profile_NNNN.csv` is the
+    /// step end's).
+    pub step_end: bool,
 }
 
 /// Whether the state at `depth` is wrinkled: the run found an onset and `depth` is at or
@@ -135,7 +140,8 @@ pub fn wrinkle_rows(
     let t = cfg.shell.thickness;
     steps
         .iter()
-        .filter_map(|s| {
+        .enumerate()
+        .filter_map(|(i, s)| {
             let me = s.measures.as_ref()?;
             let wrinkled = wrinkled_at(onset, s.depth);
             Some(WrinkleRow {
@@ -160,6 +166,7 @@ pub fn wrinkle_rows(
                 lowest_mode_m: s.stability.as_ref().and_then(|st| st.mode_m),
                 stable: s.stats.stable,
                 switched: s.switched,
+                step_end: steps.get(i + 1).is_none_or(|n| n.step != s.step),
             })
         })
         .collect()
@@ -206,6 +213,7 @@ pub fn wrinkles_csv(rows: &[WrinkleRow]) -> String {
             int(r.lowest_mode_m),
             r.stable.to_string(),
             r.switched.to_string(),
+            r.step_end.to_string(),
         ];
         out.push_str(&row.join(","));
         out.push('\n');
@@ -307,4 +315,69 @@ pub fn write_profiles(
         dir.join(format!("spectrum_{:04}.csv", step.step)),
         sp.as_bytes(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::{NewtonStats, NewtonStatus};
+    use crate::wrinkles::Measures;
+
+    fn state(step: usize, depth: f64) -> StepResult {
+        StepResult {
+            step,
+            depth,
+            force: 1.0,
+            membrane_energy: 0.0,
+            bending_energy: 0.0,
+            volume: 0.0,
+            stats: NewtonStats {
+                status: NewtonStatus::Converged,
+                iterations: 3,
+                residual: 1e-10,
+                shifts: 0,
+                factorizations: 3,
+                stable: true,
+            },
+            solves: 1,
+            stability: None,
+            wrinkle_m: None,
+            wrinkle_amplitude: 0.0,
+            switched: false,
+            measures: Some(Measures {
+                m: None,
+                m_fraction: 0.0,
+                amplitude: 0.0,
+                amplitude_radius: 0.0,
+                zone_envelope: None,
+                zone_hoop: None,
+                stretching: 0.0,
+                bending: 0.0,
+                gas: 0.0,
+            }),
+        }
+    }
+
+    /// A step reached in three sub-steps (a halved increment) gives three rows with its
+    /// number, the last marked as the step's end; the column is the last of the header.
+    #[test]
+    fn sub_steps_share_the_step_number_and_the_end_is_marked() {
+        let steps = [
+            state(0, 0.0),
+            state(1, 1e-3),
+            state(2, 1.5e-3),
+            state(2, 1.75e-3),
+            state(2, 2e-3),
+        ];
+        let rows = wrinkle_rows(&SimConfig::default(), &steps, None);
+        let ends: Vec<(usize, bool)> = rows.iter().map(|r| (r.step, r.step_end)).collect();
+        assert_eq!(
+            ends,
+            [(0, true), (1, true), (2, false), (2, false), (2, true)]
+        );
+        let csv = wrinkles_csv(&rows);
+        let mut lines = csv.lines();
+        assert!(lines.next().is_some_and(|h| h.ends_with(",step end")));
+        assert!(lines.nth(2).is_some_and(|l| l.ends_with(",false")));
+    }
 }
