@@ -47,6 +47,17 @@ pub enum EdgeCondition {
     Free,
 }
 
+/// How `mesh.wavelength_elements` sizes the wrinkled zone ([`crate::wrinkle_mesh`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WavelengthSizing {
+    /// h = h_min + 2πs/(n m*) in the zone
+    Affine,
+    /// h = max(h_min, 2πs/(n m*)) in the zone: n elements per wavelength wherever
+    /// 2πs/(n m*) ≥ h_min
+    Proportional,
+}
+
 /// Shell and load.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -101,6 +112,10 @@ pub struct MeshConfig {
     /// 2πs/(n m*), …) with m* the tension-field wrinkle number, up to L_O, then graded by
     /// `growth` to h_max; `r_fine` is ignored.
     pub wavelength_elements: f64,
+    /// the law of the wrinkle sizing: affine (default) or proportional
+    pub wavelength_sizing: WavelengthSizing,
+    /// the wrinkle sizing's zone ends at this multiple of the tension-field L_O, in [1, 3]
+    pub wavelength_zone: f64,
     /// ring phases jittered by up to ± half this many node spacings (0 = the regular
     /// half-spacing offset): a differently built mesh of the same shell
     pub ring_jitter: f64,
@@ -121,6 +136,8 @@ impl Default for MeshConfig {
             r_fine: 1e-2,
             growth: 0.2,
             wavelength_elements: 0.0,
+            wavelength_sizing: WavelengthSizing::Affine,
+            wavelength_zone: 1.0,
             ring_jitter: 0.0,
             pole_ring_nodes: 0,
         }
@@ -346,6 +363,13 @@ impl SimConfig {
                 "0 (off) or a number in [4, 100]",
             ));
         }
+        if !(m.wavelength_zone.is_finite() && (1.0..=3.0).contains(&m.wavelength_zone)) {
+            return Err(bad(
+                "mesh.wavelength_zone",
+                m.wavelength_zone,
+                "a multiple of L_O in [1, 3]",
+            ));
+        }
         if !(m.ring_jitter.is_finite() && (0.0..=1.0).contains(&m.ring_jitter)) {
             return Err(bad("mesh.ring_jitter", m.ring_jitter, "a number in [0, 1]"));
         }
@@ -474,7 +498,7 @@ impl SimConfig {
                 "imperfection.amplitude",
                 im.amplitude,
                 &format!(
-                    "a length in [0, 10 * shell.thickness = {}] m",
+                    "a length in [0, 10 * shell.thickness = {:.6e}] m",
                     10.0 * s.thickness
                 ),
             ));
@@ -549,6 +573,9 @@ mod tests {
             ("[imperfection]\ncentre = 2.0\n", "imperfection.centre"),
             ("[stability]\neigenpairs = 0\n", "stability.eigenpairs"),
             ("[mesh]\npole_ring_nodes = 2\n", "mesh.pole_ring_nodes"),
+            ("[mesh]\nwavelength_zone = 0.9\n", "mesh.wavelength_zone"),
+            ("[mesh]\nwavelength_zone = inf\n", "mesh.wavelength_zone"),
+            ("[mesh]\nring_jitter = 1.5\n", "mesh.ring_jitter"),
             (
                 "[mesh]\ngeometry = \"sphere\"\npole_ring_nodes = 7\n",
                 "mesh.pole_ring_nodes",
