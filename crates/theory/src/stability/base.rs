@@ -92,6 +92,13 @@ impl BaseState {
         let (a, b) = self.sol.interpolant.domain();
         self.sol.eval(s.clamp(a, b))
     }
+    /// `(Z, θ, M, p̃, d̃)` at the increasing points `ts` (each clamped to the domain),
+    /// node-major: the values of [`BaseState::y`] at each, by one walk along the mesh.
+    pub(crate) fn y_many(&self, ts: &[f64]) -> Vec<f64> {
+        let (a, b) = self.sol.interpolant.domain();
+        let t: Vec<f64> = ts.iter().map(|s| s.clamp(a, b)).collect();
+        self.sol.interpolant.eval_many(&t)
+    }
     /// The minimum of σ_θθ over the mesh nodes and its radius.
     pub fn min_hoop(&self) -> (f64, f64) {
         let n = 5;
@@ -264,10 +271,12 @@ pub fn solve_fixed(prev: &BaseState, delta: f64) -> Option<BaseState> {
 fn fixed_from_guess(prev: &BaseState, delta: f64, guess: Guess) -> Option<BaseState> {
     let (s0, sb) = prev.sol.interpolant.domain();
 
-    // Newton's test on the residual scaled like τ² stalls at round-off above τ ~ 10³ at
-    // the tolerance of the adaptive solves: relax it in proportion to τ there.
+    // The adaptive solves' tolerance at every τ. (Session 3 relaxed it ∝ τ above 10³, where
+    // Newton's test on the residual scaled like τ² stalled at round-off; with the moment
+    // scaled by τ² (`equations::moment_scale`) it no longer does: without the relaxation
+    // Δ_c at τ = 10⁴ and 10⁵ moved by 4e-16 and 8e-15, the hoop onset at 10⁵ by 2e-14.)
     let opt = Options {
-        tol: super::continuation::BASE_TOL * (prev.tau / 1e3).max(1.0),
+        tol: super::continuation::BASE_TOL,
         fixed_mesh: true,
         method: prev.sol.method,
         ..Default::default()

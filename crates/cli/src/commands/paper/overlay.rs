@@ -1,8 +1,11 @@
 //! The simulation points overlaid on the figures: read from the `--sim` CSV.
 
 use anyhow::{bail, Context, Result};
-use shellindent_figure::{Figure, MarkerShape, Series};
+use shellindent_figure::{Colour, Figure, MarkerShape, Series};
 use std::path::Path;
+
+/// The marker shape and colour of a simulation series.
+pub type Look = (MarkerShape, Colour);
 
 /// A simulation point from `--sim`.
 pub struct SimPoint {
@@ -13,6 +16,12 @@ pub struct SimPoint {
     /// In the figure's units.
     pub x: f64,
     pub y: f64,
+    /// The marker and colour of its series (the first point of a label decides); None:
+    /// the next shape in turn and the palette's next colour.
+    pub look: Option<Look>,
+    /// Whether its series has a legend entry (the grey hoop-stress points of `--sim DIR`
+    /// are explained in the axis label instead, to keep the legend short).
+    pub in_legend: bool,
 }
 
 /// Reads the `--sim` CSV: the header `figure,label,x,y`, then one point a line.
@@ -40,6 +49,8 @@ pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
                 label: f[1].to_string(),
                 x,
                 y,
+                look: None,
+                in_legend: true,
             }),
             _ => bail!(
                 "{} line {}: expected figure (fig2|fig3|fig4),label,x,y with finite numbers, found {line:?}",
@@ -51,12 +62,13 @@ pub fn read_sim(path: &Path) -> Result<Vec<SimPoint>> {
     Ok(out)
 }
 
-/// Add the simulation series of one figure, one marker shape per label.
+/// Add the simulation series of one figure, one series per label (its look from its first
+/// point, else one marker shape per label in turn).
 pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
-    let mut labels: Vec<&str> = vec![];
+    let mut labels: Vec<(&str, Option<Look>, bool)> = vec![];
     for p in sim.iter().filter(|p| p.figure == figure) {
-        if !labels.contains(&p.label.as_str()) {
-            labels.push(&p.label);
+        if !labels.iter().any(|(l, _, _)| *l == p.label) {
+            labels.push((&p.label, p.look, p.in_legend));
         }
     }
     let shapes = [
@@ -65,17 +77,33 @@ pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
         MarkerShape::Circle,
         MarkerShape::Diamond,
     ];
-    for (i, l) in labels.iter().enumerate() {
+    for (i, (l, look, in_legend)) in labels.iter().enumerate() {
         let pts: Vec<(f64, f64)> = sim
             .iter()
             .filter(|p| p.figure == figure && p.label == *l)
             .map(|p| (p.x, p.y))
             .collect();
-        fig = fig.with_series(Series::markers(
-            format!("simulation {l}"),
-            pts,
-            shapes[i % 4],
-        ));
+        let name = if *in_legend {
+            format!("simulation {l}")
+        } else {
+            String::new()
+        };
+        let series = match look {
+            Some((shape, colour)) => Series::markers(name, pts, *shape).colour(*colour),
+            None => Series::markers(name, pts, shapes[i % 4]),
+        };
+        fig = fig.with_series(series);
     }
     fig
+}
+
+/// All the simulation points in the format `read_sim` reads (`figure,label,x,y`).
+pub fn write_sim(path: &Path, sim: &[SimPoint]) -> Result<()> {
+    let mut text = String::from("figure,label,x,y\n");
+    for p in sim {
+        let label = p.label.replace(',', ";");
+        text.push_str(&format!("{},{label},{:e},{:e}\n", p.figure, p.x, p.y));
+    }
+    shellindent_files::write_atomic(path, text.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))
 }
