@@ -338,6 +338,7 @@ mod tests {
                 shifts: 0,
                 factorizations: 3,
                 stable: true,
+                cg_iterations: 0,
             },
             solves: 1,
             stability: None,
