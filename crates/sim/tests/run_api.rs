@@ -40,8 +40,14 @@ fn checkpoint_resume_reproduces_run() {
     assert_eq!(seen, 5);
     // resuming from the checkpoint handed to the observer after step 2 gives the same run
     let from_observer = run(&cfg, after_two, &mut |_| {}).expect("resume from observer checkpoint");
+    // Forces agree to 1e-6 relative. The inflated state (step 0, δ = 0) carries a force of
+    // round-off size (~1e-10 N: the contact reaction at zero depth), so the comparison floor
+    // is 1e-6 of the run's largest force rather than an absolute 1e-9 N, which asked for
+    // agreement to 1e-15 N (bit level; parallel sums differ in their last digits).
+    let scale = full.steps.iter().map(|s| s.force.abs()).fold(0.0, f64::max);
+    let agree = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1e-6 * scale);
     for (a, b) in from_observer.steps.iter().zip(&full.steps) {
-        assert!((a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9));
+        assert!(agree(a.force, b.force), "{} vs {}", a.force, b.force);
     }
     assert_eq!(full.steps.len(), 5);
     for w in full.steps.windows(2) {
@@ -64,12 +70,7 @@ fn checkpoint_resume_reproduces_run() {
     assert_eq!(resumed.steps.len(), 5);
     for (a, b) in resumed.steps.iter().zip(&full.steps) {
         assert!((a.depth - b.depth).abs() < 1e-15);
-        assert!(
-            (a.force - b.force).abs() <= 1e-6 * b.force.abs().max(1e-9),
-            "{} vs {}",
-            a.force,
-            b.force
-        );
+        assert!(agree(a.force, b.force), "{} vs {}", a.force, b.force);
     }
     // a checkpoint of another configuration is refused
     let mut other = cfg.clone();
