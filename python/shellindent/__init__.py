@@ -441,9 +441,11 @@ class Simulation:
     gas_work: np.ndarray
     """Gas work p(V_infl − V) (J)."""
     lowest_eigenvalue: np.ndarray
-    """Lowest eigenvalue of the Hessian (Pa/m; NaN without stability tracking)."""
+    """Lowest eigenvalue of the Hessian (Pa/m; NaN where it was not computed: without stability
+    tracking, and at the states the tracking skips — far below the predicted onset and past
+    it, unless ``stability.every_step`` — whose stability is then the ``stable`` column)."""
     lowest_mode_m: np.ndarray
-    """Azimuthal number of its mode (NaN without stability tracking)."""
+    """Azimuthal number of its mode (NaN where the eigenvalue is)."""
     stable: np.ndarray
     """Whether the unshifted Hessian is positive definite at the state."""
     switched: np.ndarray

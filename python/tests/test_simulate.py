@@ -162,7 +162,11 @@ def test_wrinkle_measurements_below_the_onset(small):
     run, _, _ = small
     assert np.isnan(run.l_inner_hoop).all() and np.isnan(run.l_outer_hoop).all()
     assert run.onset is None and not run.switched.any()
-    assert (run.lowest_eigenvalue > 0).all()
+    # every state is stable (the Cholesky certificate of each solve); the eigenvalues the
+    # tracking computed (it skips states far below the predicted onset) are all positive
+    assert run.stable.all()
+    lam = run.lowest_eigenvalue[~np.isnan(run.lowest_eigenvalue)]
+    assert lam.size >= 1 and (lam > 0).all(), run.lowest_eigenvalue
     assert (run.amplitude < 0.1 * 0.3e-3).all()
 
 
