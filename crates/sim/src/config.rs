@@ -186,6 +186,11 @@ pub struct SolverConfig {
     /// earlier iterate or load step as the preconditioner, before a new factorization is
     /// made (0: a new factorization every Newton iteration; see `inexact_newton`)
     pub cg_iterations: usize,
+    /// on the wrinkled branch (after the onset, once a state carries a pattern of more than
+    /// 0.1 t), hold the pattern's azimuthal phase in every Newton solve
+    /// ([`crate::solver::phase_pinning`]): removes the near-zero mode of its rotation
+    /// relative to the mesh, along which unpinned Newton steps drift
+    pub phase_pinning: bool,
 }
 
 impl Default for SolverConfig {
@@ -196,6 +201,7 @@ impl Default for SolverConfig {
             max_halvings: 6,
             stagnation_rtol: 1e-6,
             cg_iterations: 20,
+            phase_pinning: true,
         }
     }
 }

@@ -16,6 +16,14 @@
 //! not positive definite there: the caller factorizes, shifts or follows the saddle, as it
 //! did before), as does reaching the iteration limit (the preconditioner is stale: the
 //! caller refactorizes).
+//!
+//! With the phase pinned (`constraint = Some(T₀)`, [`crate::solver::phase_pinning`]) the
+//! solve is projected PCG with the constraint preconditioner [P T₀; T₀ᵀ 0] (Gould, Hribar &
+//! Nocedal, SIAM J. Sci. Comput. 23, 2001): each preconditioned residual P⁻¹r is projected
+//! onto T₀⊥ in the P-metric (`z − w ⟨T₀, z⟩/⟨T₀, w⟩`, `w = P⁻¹T₀`, one more triangular
+//! solve per call), so every iterate satisfies ⟨T₀, d⟩ = 0 and CG minimizes the quadratic
+//! model on T₀⊥; its curvature test then sees the Hessian on T₀⊥ only (the pinned rotation's
+//! near-zero eigenvalue is out of the Krylov space).
 
 use crate::model::ShellModel;
 use crate::solver::Factorizer;
@@ -32,9 +40,11 @@ pub enum CgOutcome {
 }
 
 /// Solves `H d = −g` over the free DOFs by PCG with the factor held by `fact` as the
-/// preconditioner, to `sqrt(rᵀP⁻¹r / r₀ᵀP⁻¹r₀) ≤ eta`. `d` is zero at fixed DOFs.
-/// Returns the outcome and the iterations (each one triangular solve pair and one
-/// product with `H`).
+/// preconditioner, to `sqrt(rᵀz / r₀ᵀz₀) ≤ eta` (z the preconditioned residual). `d` is
+/// zero at fixed DOFs. With `constraint = Some(T₀)` the minimizer of the quadratic model on
+/// ⟨T₀, d⟩ = 0 (module doc). Returns the outcome and the iterations (each one triangular
+/// solve pair and one product with `H`).
+#[allow(clippy::too_many_arguments)] // the solver's state, passed apart
 pub fn preconditioned_cg(
     model: &ShellModel,
     fact: &mut Factorizer,
@@ -42,6 +52,7 @@ pub fn preconditioned_cg(
     grad: &[f64],
     eta: f64,
     max_iter: usize,
+    constraint: Option<&[f64]>,
     d: &mut [f64],
 ) -> (CgOutcome, usize) {
     let n = grad.len();
@@ -52,6 +63,29 @@ pub fn preconditioned_cg(
             }
         }
     };
+    // P⁻¹T₀ and ⟨T₀, P⁻¹T₀⟩ for the projection
+    let projector = match constraint {
+        Some(t) => {
+            let mut w = t.to_vec();
+            fact.solve(&mut w);
+            free(&mut w);
+            let tw = dot(t, &w);
+            if tw.is_nan() || tw <= 0.0 {
+                // P is not positive definite: as a non-positive rᵀz below
+                return (CgOutcome::NegativeCurvature, 0);
+            }
+            Some((t, w, tw))
+        }
+        None => None,
+    };
+    let project = |z: &mut [f64]| {
+        if let Some((t, w, tw)) = &projector {
+            let a = dot(t, z) / tw;
+            for (zk, wk) in z.iter_mut().zip(w) {
+                *zk -= a * wk;
+            }
+        }
+    };
     d.iter_mut().for_each(|v| *v = 0.0);
     let mut r: Vec<f64> = (0..n)
         .map(|k| if model.fixed[k] { 0.0 } else { -grad[k] })
@@ -59,6 +93,7 @@ pub fn preconditioned_cg(
     let mut z = r.clone();
     fact.solve(&mut z);
     free(&mut z);
+    project(&mut z);
     let mut rz = dot(&r, &z);
     let rz0 = rz;
     if rz0.is_nan() || rz0 <= 0.0 {
@@ -89,6 +124,7 @@ pub fn preconditioned_cg(
         z.copy_from_slice(&r);
         fact.solve(&mut z);
         free(&mut z);
+        project(&mut z);
         let rz_new = dot(&r, &z);
         if rz_new.sqrt() <= eta * rz0.sqrt() {
             return (CgOutcome::Converged, it);
@@ -149,10 +185,10 @@ mod tests {
             .collect();
         fact.solve(&mut direct);
         let mut d = vec![0.0; n];
-        let (out, its) = preconditioned_cg(&m, &mut fact, &hb, &gb, 1e-10, 5, &mut d);
+        let (out, its) = preconditioned_cg(&m, &mut fact, &hb, &gb, 1e-10, 5, None, &mut d);
         assert_eq!((out, its), (CgOutcome::Converged, 1));
         assert!(fact.factorize(&m, &ha));
-        let (out, its) = preconditioned_cg(&m, &mut fact, &hb, &gb, 1e-10, 200, &mut d);
+        let (out, its) = preconditioned_cg(&m, &mut fact, &hb, &gb, 1e-10, 200, None, &mut d);
         assert_eq!(out, CgOutcome::Converged);
         assert!(its > 1, "a stale factor is not exact: {its}");
         let scale = direct.iter().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -169,7 +205,7 @@ mod tests {
                 hneg[m.pattern.diag(k)] -= 10.0 * hb[m.pattern.diag(k)].abs();
             }
         }
-        let (out, _) = preconditioned_cg(&m, &mut fact, &hneg, &gb, 1e-10, 50, &mut d);
+        let (out, _) = preconditioned_cg(&m, &mut fact, &hneg, &gb, 1e-10, 50, None, &mut d);
         assert_eq!(out, CgOutcome::NegativeCurvature);
     }
 }

@@ -20,6 +20,7 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
+pub use phase_pinning::PhasePin;
 use serde::{Deserialize, Serialize};
 
 /// Why Newton stopped.
@@ -68,6 +69,16 @@ pub struct NewtonStats {
     /// directions that needed no new factorization
     #[serde(default)]
     pub cg_iterations: usize,
+    /// a phase-pinned solve ([`Newton::solve_pinned`]): max |λ T₀| over the free DOFs at
+    /// the final state relative to the force scale, the part of the unconstrained residual
+    /// that the pin holds (the multiplier's force; 0 when not pinned)
+    #[serde(default)]
+    pub pin_force: f64,
+    /// a phase-pinned solve whose unshifted Hessian is indefinite along the pinned rotation
+    /// only: `stable` is then the certificate on the constraint's tangent space T₀⊥
+    /// (module [`phase_pinning`]: one negative LDLᵀ pivot and ⟨T₀, H⁻¹T₀⟩ < 0)
+    #[serde(default)]
+    pub stable_only_pinned: bool,
 }
 
 impl NewtonStats {
@@ -269,6 +280,42 @@ impl Factorizer {
         self.spd
     }
 
+    /// The number of negative pivots of the LDLᵀ factor held (after a successful
+    /// [`Factorizer::factorize_indefinite`]): by Sylvester's law of inertia, the number of
+    /// negative eigenvalues of the matrix. D is the diagonal of each supernode's diagonal
+    /// block (supernodal) or the first entry of each column (simplicial).
+    pub fn negative_pivots(&self) -> Option<usize> {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
+        if !self.ldlt {
+            return None;
+        }
+        let mut neg = 0;
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Supernodal(sn) => {
+                let vp = sn.col_ptr_for_val();
+                let rp = sn.col_ptr_for_row_idx();
+                for s in 0..sn.n_supernodes() {
+                    let ncols = sn.supernode_end()[s] - sn.supernode_begin()[s];
+                    let nrows = ncols + (rp[s + 1] - rp[s]);
+                    for k in 0..ncols {
+                        if self.l_values[vp[s] + k * nrows + k] < 0.0 {
+                            neg += 1;
+                        }
+                    }
+                }
+            }
+            SymbolicCholeskyRaw::Simplicial(sp) => {
+                let cp = sp.col_ptr();
+                for j in 0..sp.nrows() {
+                    if self.l_values[cp[j]] < 0.0 {
+                        neg += 1;
+                    }
+                }
+            }
+        }
+        Some(neg)
+    }
+
     /// Whether the factor held is the Cholesky factor of a positive definite matrix (the
     /// last [`Factorizer::factorize`] succeeded and no indefinite one followed).
     pub fn holds_spd_factor(&self) -> bool {
@@ -327,9 +374,9 @@ impl Newton {
         &self.hval
     }
 
-    fn residual(&self, model: &ShellModel, opt: &NewtonOptions) -> f64 {
+    fn residual(model: &ShellModel, opt: &NewtonOptions, grad: &[f64]) -> f64 {
         let mut r: f64 = 0.0;
-        for (d, g) in self.grad.iter().enumerate() {
+        for (d, g) in grad.iter().enumerate() {
             if model.fixed[d] {
                 continue;
             }
@@ -355,6 +402,20 @@ impl Newton {
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
     pub fn solve(&mut self, model: &ShellModel, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
+        self.solve_pinned(model, x, opt, None)
+    }
+
+    /// [`Newton::solve`] with the pattern's azimuthal phase held by `pin` (module
+    /// [`phase_pinning`]): every direction is the bordered (constrained) Newton step, the
+    /// residual is that of `g − λ T₀`, and the stability certificate is that of the Hessian
+    /// on T₀⊥. `pin_force` reports the multiplier's force at the final state.
+    pub fn solve_pinned(
+        &mut self,
+        model: &ShellModel,
+        x: &mut [f64],
+        opt: &NewtonOptions,
+        pin: Option<&PhasePin>,
+    ) -> NewtonStats {
         let mut st = NewtonStats {
             status: NewtonStatus::MaxIterations,
             iterations: 0,
@@ -363,9 +424,14 @@ impl Newton {
             factorizations: 0,
             stable: false,
             cg_iterations: 0,
+            pin_force: 0.0,
+            stable_only_pinned: false,
         };
         let n = x.len();
         let mut dir = vec![0.0; n];
+        // with a pin: the projected gradient g − λ T₀ and P⁻¹T₀ for the factor held
+        let mut pgrad = vec![0.0; if pin.is_some() { n } else { 0 }];
+        let mut w = vec![0.0; pgrad.len()];
         let mut trial = vec![0.0; n];
         let mut best = f64::INFINITY;
         let mut since_best = 0usize;
@@ -375,7 +441,18 @@ impl Newton {
         let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
         'newton: loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
-            st.residual = self.residual(model, opt);
+            st.residual = match pin {
+                Some(p) => {
+                    let lambda = p.projected_gradient(&self.grad, &mut pgrad);
+                    st.pin_force = p
+                        .generator()
+                        .iter()
+                        .fold(0.0f64, |a, t| a.max((lambda * t).abs()))
+                        / opt.force_scale;
+                    Self::residual(model, opt, &pgrad)
+                }
+                None => Self::residual(model, opt, &self.grad),
+            };
             if !e0.is_finite() || !st.residual.is_finite() {
                 st.status = NewtonStatus::NonFinite;
                 return st;
@@ -401,6 +478,11 @@ impl Newton {
                 // the stability certificate: Cholesky of the unshifted Hessian
                 st.factorizations += 1;
                 st.stable = self.fact.factorize(model, &self.hval);
+                if let (false, Some(p)) = (st.stable, pin) {
+                    st.factorizations += 1;
+                    st.stable_only_pinned = self.stable_on_pinned_subspace(model, p, &mut w);
+                    st.stable = st.stable_only_pinned;
+                }
                 st.status = status;
                 return st;
             }
@@ -421,6 +503,7 @@ impl Newton {
                         &self.grad,
                         eta,
                         opt.cg_iterations,
+                        pin.map(|p| p.generator()),
                         &mut dir,
                     );
                     st.cg_iterations += its;
@@ -442,19 +525,13 @@ impl Newton {
                             st.status = NewtonStatus::FactorizationFailed;
                             return st;
                         }
-                        for d in 0..n {
-                            dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
-                        }
-                        self.fact.solve(&mut dir);
-                        for d in 0..n {
-                            trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
-                        }
-                        st.iterations += 1;
-                        if !trial.iter().all(|v| v.is_finite()) {
-                            st.status = NewtonStatus::NonFinite;
+                        if !self.bordered_direction(model, x, pin, &mut w, &mut dir) {
+                            st.status = NewtonStatus::FactorizationFailed;
                             return st;
                         }
-                        x.copy_from_slice(&trial);
+                        if !take_full_step(model, x, &dir, &mut trial, &mut st) {
+                            return st;
+                        }
                         continue 'newton;
                     }
                     if !pd {
@@ -487,14 +564,9 @@ impl Newton {
                             return st;
                         }
                     }
-                    for d in 0..n {
-                        dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
-                    }
-                    self.fact.solve(&mut dir);
-                    for d in 0..n {
-                        if model.fixed[d] {
-                            dir[d] = 0.0;
-                        }
+                    if !self.bordered_direction(model, x, pin, &mut w, &mut dir) {
+                        st.status = NewtonStatus::FactorizationFailed;
+                        return st;
                     }
                 }
                 if trace {
@@ -512,15 +584,9 @@ impl Newton {
                     // following a branch: the full Newton step, as with the LDLᵀ factor (a
                     // line search on the energy would leave an unstable branch whose
                     // Hessian CG did not see to be indefinite)
-                    for d in 0..n {
-                        trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
-                    }
-                    st.iterations += 1;
-                    if !trial.iter().all(|v| v.is_finite()) {
-                        st.status = NewtonStatus::NonFinite;
+                    if !take_full_step(model, x, &dir, &mut trial, &mut st) {
                         return st;
                     }
-                    x.copy_from_slice(&trial);
                     break;
                 }
                 let (e0, mag) = model.energy(x);
@@ -558,8 +624,92 @@ impl Newton {
             }
         }
     }
+
+    /// The Newton direction with the factor held: `−P⁻¹g` over the free DOFs, and with a
+    /// pin the bordered step ([`PhasePin::project`], one more solve for `w = P⁻¹T₀`). False
+    /// where the pin's Schur complement ⟨T₀, w⟩ is zero or not finite.
+    fn bordered_direction(
+        &mut self,
+        model: &ShellModel,
+        x: &[f64],
+        pin: Option<&PhasePin>,
+        w: &mut [f64],
+        dir: &mut [f64],
+    ) -> bool {
+        for d in 0..dir.len() {
+            dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+        }
+        self.fact.solve(dir);
+        free_only(model, dir);
+        let Some(p) = pin else {
+            return true;
+        };
+        w.copy_from_slice(p.generator());
+        self.fact.solve(w);
+        free_only(model, w);
+        p.project(w, p.violation(x), dir).is_some()
+    }
+
+    /// The certificate of a pinned state whose Hessian (held in `hval`) is not positive
+    /// definite: positive definite on T₀⊥ iff exactly one LDLᵀ pivot is negative and
+    /// ⟨T₀, H⁻¹T₀⟩ < 0 (module [`phase_pinning`], the inertia of the bordered matrix).
+    fn stable_on_pinned_subspace(
+        &mut self,
+        model: &ShellModel,
+        pin: &PhasePin,
+        w: &mut [f64],
+    ) -> bool {
+        if !self.fact.factorize_indefinite(model, &self.hval) {
+            return false;
+        }
+        if self.fact.negative_pivots() != Some(1) {
+            return false;
+        }
+        w.copy_from_slice(pin.generator());
+        self.fact.solve(w);
+        free_only(model, w);
+        let tw: f64 = pin
+            .generator()
+            .iter()
+            .zip(w.iter())
+            .map(|(a, b)| a * b)
+            .sum();
+        tw < 0.0
+    }
 }
 
+/// Zeroes the fixed DOFs of `v`.
+fn free_only(model: &ShellModel, v: &mut [f64]) {
+    for (d, x) in v.iter_mut().enumerate() {
+        if model.fixed[d] {
+            *x = 0.0;
+        }
+    }
+}
+
+/// The full Newton step `x ← x + dir` over the free DOFs (following a branch, without a
+/// line search), counted in `st`; false (and `st.status` = `NonFinite`, `x` unchanged)
+/// where the new state is not finite.
+fn take_full_step(
+    model: &ShellModel,
+    x: &mut [f64],
+    dir: &[f64],
+    trial: &mut [f64],
+    st: &mut NewtonStats,
+) -> bool {
+    for d in 0..x.len() {
+        trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+    }
+    st.iterations += 1;
+    if !trial.iter().all(|v| v.is_finite()) {
+        st.status = NewtonStatus::NonFinite;
+        return false;
+    }
+    x.copy_from_slice(trial);
+    true
+}
+
+pub mod phase_pinning;
 #[cfg(test)]
 mod tests;
 mod trace;

@@ -114,14 +114,23 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             } => {
                 // one line per Newton solve: what a long run is doing
                 eprintln!(
-                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations, {} CG iterations){}{}",
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations, {} CG iterations){}{}{}",
                     stats.status,
                     stats.iterations,
                     stats.residual,
                     stats.shifts,
                     stats.factorizations,
                     stats.cg_iterations,
-                    if stats.stable { ", stable" } else { ", not stable" },
+                    if stats.pin_force > 0.0 {
+                        format!(", phase pinned (multiplier force {:.2e})", stats.pin_force)
+                    } else {
+                        String::new()
+                    },
+                    match (stats.stable, stats.stable_only_pinned) {
+                        (true, false) => ", stable",
+                        (true, true) => ", stable with the phase pinned (indefinite along the rotation only)",
+                        _ => ", not stable",
+                    },
                     lowest_eigenvalue
                         .map(|l| format!(", lowest eigenvalue {l:.3e} Pa/m"))
                         .unwrap_or_default()

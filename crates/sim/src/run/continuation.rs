@@ -11,7 +11,7 @@ use super::{
 use crate::config::SimConfig;
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
-use crate::solver::{Newton, NewtonOptions, NewtonStatus};
+use crate::solver::{Newton, NewtonOptions, NewtonStatus, PhasePin};
 use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability};
 
 /// Newton iterations above which the next load increment is halved.
@@ -30,6 +30,10 @@ const ADAPT_CHEAP_ITERATIONS: usize = 8;
 /// with 3–4 factorizations and ~50 CG iterations, ~55 CPU-s each; with a limit of 2 they
 /// never doubled, and the load steps after the onset bisection were taken in 3/8 pieces).
 const ADAPT_CHEAP_FACTORIZATIONS: usize = 4;
+/// Wrinkle envelope (in units of the thickness) of the last accepted state above which the
+/// next solves hold the pattern's phase (with `solver.phase_pinning`, after the onset): the
+/// switch's near-axisymmetric states carry only the mesh's imprint, no phase to hold.
+const PIN_AMPLITUDE: f64 = 0.1;
 /// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
@@ -306,7 +310,15 @@ pub fn run(
                 ..opts
             };
             let predictor = follow.follow_saddle.then(|| xt.clone());
-            let mut st = newton.solve(&model, &mut xt, &follow);
+            // on the wrinkled branch: the pattern's phase held at the predictor's
+            let pin = (cfg.solver.phase_pinning
+                && onset_found.is_some()
+                && steps.last().is_some_and(|s| {
+                    s.wrinkle_m.is_some() && s.wrinkle_amplitude > PIN_AMPLITUDE * thickness
+                }))
+            .then(|| PhasePin::at(&model, &xt))
+            .flatten();
+            let mut st = newton.solve_pinned(&model, &mut xt, &follow, pin.as_ref());
             solves += 1;
             if let (false, Some(p)) = (st.status.is_success(), predictor) {
                 // the pure Newton steps diverged (far from any equilibrium): descend instead

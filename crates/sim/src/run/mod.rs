@@ -265,6 +265,8 @@ mod tests {
                 factorizations: 3,
                 stable: true,
                 cg_iterations: 0,
+                pin_force: 0.0,
+                stable_only_pinned: false,
             },
             solves: 1,
             stability: None,

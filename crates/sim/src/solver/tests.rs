@@ -100,3 +100,39 @@ fn iteration_limit_is_a_status() {
     assert_eq!(st.iterations, 1);
     assert!(st.factorizations >= 2);
 }
+
+/// The LDLᵀ pivot count is the inertia: on a diagonal matrix in the model's pattern (the
+/// ordering permutes it, the count is invariant) the negative pivots are the negative
+/// entries, for the small cap (simplicial factor) and a larger one (supernodal).
+#[test]
+fn negative_pivots_count_the_negative_eigenvalues() {
+    for h in [0.08, 0.02] {
+        let mesh = Mesh::cap(1.0, 0.6, &Sizing::uniform(h), 0);
+        let mat = Material {
+            young: 1.0,
+            poisson: 0.3,
+            thickness: 0.02,
+        };
+        let m = ShellModel::new(mesh, mat, 0.0);
+        let mut fact = Factorizer::new(&m).expect("factorizer");
+        let n = m.ndof();
+        let mut hval = vec![0.0; m.pattern.nnz()];
+        let negative = [3, n / 2, n - 1];
+        for d in 0..n {
+            hval[m.pattern.diag(d)] = if negative.contains(&d) {
+                -2.0
+            } else {
+                1.0 + d as f64
+            };
+        }
+        assert_eq!(fact.negative_pivots(), None, "no LDLᵀ factor held yet");
+        assert!(fact.factorize_indefinite(&m, &hval));
+        assert_eq!(
+            fact.negative_pivots(),
+            Some(3),
+            "supernodal {}",
+            fact.is_supernodal()
+        );
+        assert!(!fact.factorize(&m, &hval));
+    }
+}
