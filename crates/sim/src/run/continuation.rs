@@ -3,6 +3,7 @@
 //! eigenpairs tracked, the onset bracket bisected and the branch switched along the critical
 //! mode (see [`crate::stability`]).
 
+use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
 use super::setup::{newton_options, step_result};
 use super::{
@@ -384,12 +385,18 @@ pub fn run(
                         let mut last_switch = None;
                         for factor in SWITCH_FACTORS {
                             let v = scaled_mode(&model, &ep.vectors[0], factor * switch_amplitude);
-                            let mut xs = xt.clone();
-                            for d in 0..xs.len() {
-                                if !model.fixed[d] {
-                                    xs[d] += v[d];
+                            let mut xs = if on_branch {
+                                let mut xs = xt.clone();
+                                for d in 0..xs.len() {
+                                    if !model.fixed[d] {
+                                        xs[d] += v[d];
+                                    }
                                 }
-                            }
+                                xs
+                            } else {
+                                // a secondary instability: as far as the energy falls
+                                lowest_along_mode(&model, &xt, &v).0
+                            };
                             let st2 = newton.solve(&model, &mut xs, &opts);
                             solves += 1;
                             report("switch", st2, None);

@@ -9,9 +9,11 @@
 //!
 //! * `setup`: mesh, model, boundary conditions, imperfection and initial guess;
 //! * `continuation`: the inflation and the load steps, with onset detection and branch
-//!   switching.
+//!   switching;
+//! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes.
 
 mod continuation;
+mod mode_descent;
 mod onset;
 mod setup;
 
