@@ -11,15 +11,8 @@
 
 use crate::inexact_newton::{preconditioned_cg, CgOutcome};
 use crate::model::ShellModel;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
-use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky,
-    SymmetricOrdering,
-};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+pub use factorizer::{Factorizer, Ordering};
+pub use phase_pinning::PhasePin;
 use serde::{Deserialize, Serialize};
 
 /// Why Newton stopped.
@@ -68,6 +61,16 @@ pub struct NewtonStats {
     /// directions that needed no new factorization
     #[serde(default)]
     pub cg_iterations: usize,
+    /// a phase-pinned solve ([`Newton::solve_pinned`]): max |λ T₀| over the free DOFs at
+    /// the final state relative to the force scale, the part of the unconstrained residual
+    /// that the pin holds (the multiplier's force; 0 when not pinned)
+    #[serde(default)]
+    pub pin_force: f64,
+    /// a phase-pinned solve whose unshifted Hessian is indefinite along the pinned rotation
+    /// only: `stable` is then the certificate on the constraint's tangent space T₀⊥
+    /// (module [`phase_pinning`]: one negative LDLᵀ pivot and ⟨T₀, H⁻¹T₀⟩ < 0)
+    #[serde(default)]
+    pub stable_only_pinned: bool,
 }
 
 impl NewtonStats {
@@ -123,182 +126,6 @@ impl NewtonOptions {
     }
 }
 
-/// Fill-reducing ordering of the sparse Cholesky factorization.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Ordering {
-    /// geometric nested dissection of nodes and edges ([`ShellModel::nested_dissection_order`])
-    NestedDissection,
-    /// faer's approximate minimum degree on the DOF graph
-    Amd,
-    /// METIS's multilevel nested dissection of the entity graph
-    /// ([`crate::pattern::metis_nested_dissection`]); the default: on a 20.3k-node graded
-    /// cap it gives 0.58 times the factor entries of the geometric dissection and 0.70 times
-    /// its numeric factorization time (`step_phases` example)
-    #[default]
-    Metis,
-}
-
-/// Sparse Cholesky with the symbolic analysis done once for the model's pattern.
-pub struct Factorizer {
-    symbolic: SymbolicCholesky<usize>,
-    l_values: Vec<f64>,
-    mem: MemBuffer,
-    par: Par,
-    /// the current factor is LDLᵀ (indefinite) rather than LLᵀ
-    ldlt: bool,
-    /// the values hold the LLᵀ factor of a positive definite matrix (a usable
-    /// preconditioner); false after a failed or an indefinite factorization
-    spd: bool,
-}
-
-impl Factorizer {
-    /// Symbolic analysis of the model's Hessian pattern with the default ordering.
-    pub fn new(model: &ShellModel) -> Result<Self, String> {
-        Self::with_ordering(model, Ordering::default())
-    }
-
-    /// Symbolic analysis with the given fill-reducing ordering.
-    pub fn with_ordering(model: &ShellModel, ordering: Ordering) -> Result<Self, String> {
-        let p = &model.pattern;
-        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let symbolic = match ordering {
-            Ordering::Amd => factorize_symbolic_cholesky(
-                sym,
-                Side::Upper,
-                SymmetricOrdering::Amd,
-                CholeskySymbolicParams::default(),
-            ),
-            Ordering::NestedDissection | Ordering::Metis => {
-                let fwd = if ordering == Ordering::Metis {
-                    crate::pattern::metis_nested_dissection(
-                        &model.pattern.entity_adjacency(),
-                        model.n_nodes(),
-                    )?
-                } else {
-                    model.nested_dissection_order()
-                };
-                let mut inv = vec![0usize; fwd.len()];
-                for (new, &old) in fwd.iter().enumerate() {
-                    inv[old] = new;
-                }
-                let perm = faer::perm::PermRef::new_checked(&fwd, &inv, fwd.len());
-                factorize_symbolic_cholesky(
-                    sym,
-                    Side::Upper,
-                    SymmetricOrdering::Custom(perm),
-                    CholeskySymbolicParams::default(),
-                )
-            }
-        }
-        .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
-        let par = if rayon::current_num_threads() > 1 {
-            Par::rayon(0)
-        } else {
-            Par::Seq
-        };
-        let req = symbolic
-            .factorize_numeric_llt_scratch::<f64>(par, Default::default())
-            .or(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()))
-            .or(symbolic.solve_in_place_scratch::<f64>(1, par));
-        let l_values = vec![0.0; symbolic.len_val()];
-        Ok(Factorizer {
-            symbolic,
-            l_values,
-            mem: MemBuffer::new(req),
-            par,
-            ldlt: false,
-            spd: false,
-        })
-    }
-
-    /// Entries of the Cholesky factor.
-    pub fn factor_nnz(&self) -> usize {
-        self.symbolic.len_val()
-    }
-
-    /// Whether faer chose the supernodal (rather than simplicial) factorization.
-    pub fn is_supernodal(&self) -> bool {
-        matches!(
-            self.symbolic.raw(),
-            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
-        )
-    }
-
-    /// Numeric LDLᵀ without pivoting of a symmetric (possibly indefinite) matrix; false on a
-    /// zero pivot. Used for the pure Newton step towards an unstable equilibrium.
-    pub fn factorize_indefinite(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
-        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let a = SparseColMatRef::new(sym, hval);
-        let stack = MemStack::new(&mut self.mem);
-        self.ldlt = true;
-        self.spd = false;
-        self.symbolic
-            .factorize_numeric_ldlt(
-                &mut self.l_values,
-                a,
-                Side::Upper,
-                LdltRegularization::default(),
-                self.par,
-                stack,
-                Default::default(),
-            )
-            .is_ok()
-            && self.l_values.iter().all(|v| v.is_finite())
-    }
-
-    /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
-    pub fn factorize(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
-        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let a = SparseColMatRef::new(sym, hval);
-        let stack = MemStack::new(&mut self.mem);
-        self.ldlt = false;
-        self.spd = self
-            .symbolic
-            .factorize_numeric_llt(
-                &mut self.l_values,
-                a,
-                Side::Upper,
-                LltRegularization::default(),
-                self.par,
-                stack,
-                Default::default(),
-            )
-            .is_ok();
-        self.spd
-    }
-
-    /// Whether the factor held is the Cholesky factor of a positive definite matrix (the
-    /// last [`Factorizer::factorize`] succeeded and no indefinite one followed).
-    pub fn holds_spd_factor(&self) -> bool {
-        self.spd
-    }
-
-    /// Solves in place with the last successful factorization.
-    pub fn solve(&mut self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        let stack = MemStack::new(&mut self.mem);
-        if self.ldlt {
-            let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
-            ldlt.solve_in_place_with_conj(
-                Conj::No,
-                MatMut::from_column_major_slice_mut(rhs, n, 1),
-                self.par,
-                stack,
-            );
-            return;
-        }
-        let llt = LltRef::new(&self.symbolic, &self.l_values);
-        llt.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            self.par,
-            stack,
-        );
-    }
-}
-
 /// Workspace reused across Newton solves of one model.
 pub struct Newton {
     /// the factorizer (symbolic analysis reused)
@@ -327,9 +154,9 @@ impl Newton {
         &self.hval
     }
 
-    fn residual(&self, model: &ShellModel, opt: &NewtonOptions) -> f64 {
+    fn residual(model: &ShellModel, opt: &NewtonOptions, grad: &[f64]) -> f64 {
         let mut r: f64 = 0.0;
-        for (d, g) in self.grad.iter().enumerate() {
+        for (d, g) in grad.iter().enumerate() {
             if model.fixed[d] {
                 continue;
             }
@@ -355,6 +182,20 @@ impl Newton {
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
     pub fn solve(&mut self, model: &ShellModel, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
+        self.solve_pinned(model, x, opt, None)
+    }
+
+    /// [`Newton::solve`] with the pattern's azimuthal phase held by `pin` (module
+    /// [`phase_pinning`]): every direction is the bordered (constrained) Newton step, the
+    /// residual is that of `g − λ T₀`, and the stability certificate is that of the Hessian
+    /// on T₀⊥. `pin_force` reports the multiplier's force at the final state.
+    pub fn solve_pinned(
+        &mut self,
+        model: &ShellModel,
+        x: &mut [f64],
+        opt: &NewtonOptions,
+        pin: Option<&PhasePin>,
+    ) -> NewtonStats {
         let mut st = NewtonStats {
             status: NewtonStatus::MaxIterations,
             iterations: 0,
@@ -363,9 +204,14 @@ impl Newton {
             factorizations: 0,
             stable: false,
             cg_iterations: 0,
+            pin_force: 0.0,
+            stable_only_pinned: false,
         };
         let n = x.len();
         let mut dir = vec![0.0; n];
+        // with a pin: the projected gradient g − λ T₀ and P⁻¹T₀ for the factor held
+        let mut pgrad = vec![0.0; if pin.is_some() { n } else { 0 }];
+        let mut w = vec![0.0; pgrad.len()];
         let mut trial = vec![0.0; n];
         let mut best = f64::INFINITY;
         let mut since_best = 0usize;
@@ -375,7 +221,18 @@ impl Newton {
         let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
         'newton: loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
-            st.residual = self.residual(model, opt);
+            st.residual = match pin {
+                Some(p) => {
+                    let lambda = p.projected_gradient(&self.grad, &mut pgrad);
+                    st.pin_force = p
+                        .generator()
+                        .iter()
+                        .fold(0.0f64, |a, t| a.max((lambda * t).abs()))
+                        / opt.force_scale;
+                    Self::residual(model, opt, &pgrad)
+                }
+                None => Self::residual(model, opt, &self.grad),
+            };
             if !e0.is_finite() || !st.residual.is_finite() {
                 st.status = NewtonStatus::NonFinite;
                 return st;
@@ -401,6 +258,11 @@ impl Newton {
                 // the stability certificate: Cholesky of the unshifted Hessian
                 st.factorizations += 1;
                 st.stable = self.fact.factorize(model, &self.hval);
+                if let (false, Some(p)) = (st.stable, pin) {
+                    st.factorizations += 1;
+                    st.stable_only_pinned = self.stable_on_pinned_subspace(model, p, &mut w);
+                    st.stable = st.stable_only_pinned;
+                }
                 st.status = status;
                 return st;
             }
@@ -421,6 +283,7 @@ impl Newton {
                         &self.grad,
                         eta,
                         opt.cg_iterations,
+                        pin.map(|p| p.generator()),
                         &mut dir,
                     );
                     st.cg_iterations += its;
@@ -442,19 +305,13 @@ impl Newton {
                             st.status = NewtonStatus::FactorizationFailed;
                             return st;
                         }
-                        for d in 0..n {
-                            dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
-                        }
-                        self.fact.solve(&mut dir);
-                        for d in 0..n {
-                            trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
-                        }
-                        st.iterations += 1;
-                        if !trial.iter().all(|v| v.is_finite()) {
-                            st.status = NewtonStatus::NonFinite;
+                        if !self.bordered_direction(model, x, pin, &mut w, &mut dir) {
+                            st.status = NewtonStatus::FactorizationFailed;
                             return st;
                         }
-                        x.copy_from_slice(&trial);
+                        if !take_full_step(model, x, &dir, &mut trial, &mut st) {
+                            return st;
+                        }
                         continue 'newton;
                     }
                     if !pd {
@@ -487,14 +344,9 @@ impl Newton {
                             return st;
                         }
                     }
-                    for d in 0..n {
-                        dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
-                    }
-                    self.fact.solve(&mut dir);
-                    for d in 0..n {
-                        if model.fixed[d] {
-                            dir[d] = 0.0;
-                        }
+                    if !self.bordered_direction(model, x, pin, &mut w, &mut dir) {
+                        st.status = NewtonStatus::FactorizationFailed;
+                        return st;
                     }
                 }
                 if trace {
@@ -512,15 +364,9 @@ impl Newton {
                     // following a branch: the full Newton step, as with the LDLᵀ factor (a
                     // line search on the energy would leave an unstable branch whose
                     // Hessian CG did not see to be indefinite)
-                    for d in 0..n {
-                        trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
-                    }
-                    st.iterations += 1;
-                    if !trial.iter().all(|v| v.is_finite()) {
-                        st.status = NewtonStatus::NonFinite;
+                    if !take_full_step(model, x, &dir, &mut trial, &mut st) {
                         return st;
                     }
-                    x.copy_from_slice(&trial);
                     break;
                 }
                 let (e0, mag) = model.energy(x);
@@ -558,8 +404,93 @@ impl Newton {
             }
         }
     }
+
+    /// The Newton direction with the factor held: `−P⁻¹g` over the free DOFs, and with a
+    /// pin the bordered step ([`PhasePin::project`], one more solve for `w = P⁻¹T₀`). False
+    /// where the pin's Schur complement ⟨T₀, w⟩ is zero or not finite.
+    fn bordered_direction(
+        &mut self,
+        model: &ShellModel,
+        x: &[f64],
+        pin: Option<&PhasePin>,
+        w: &mut [f64],
+        dir: &mut [f64],
+    ) -> bool {
+        for d in 0..dir.len() {
+            dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+        }
+        self.fact.solve(dir);
+        free_only(model, dir);
+        let Some(p) = pin else {
+            return true;
+        };
+        w.copy_from_slice(p.generator());
+        self.fact.solve(w);
+        free_only(model, w);
+        p.project(w, p.violation(x), dir).is_some()
+    }
+
+    /// The certificate of a pinned state whose Hessian (held in `hval`) is not positive
+    /// definite: positive definite on T₀⊥ iff exactly one LDLᵀ pivot is negative and
+    /// ⟨T₀, H⁻¹T₀⟩ < 0 (module [`phase_pinning`], the inertia of the bordered matrix).
+    fn stable_on_pinned_subspace(
+        &mut self,
+        model: &ShellModel,
+        pin: &PhasePin,
+        w: &mut [f64],
+    ) -> bool {
+        if !self.fact.factorize_indefinite(model, &self.hval) {
+            return false;
+        }
+        if self.fact.negative_pivots() != Some(1) {
+            return false;
+        }
+        w.copy_from_slice(pin.generator());
+        self.fact.solve(w);
+        free_only(model, w);
+        let tw: f64 = pin
+            .generator()
+            .iter()
+            .zip(w.iter())
+            .map(|(a, b)| a * b)
+            .sum();
+        tw < 0.0
+    }
 }
 
+/// Zeroes the fixed DOFs of `v`.
+fn free_only(model: &ShellModel, v: &mut [f64]) {
+    for (d, x) in v.iter_mut().enumerate() {
+        if model.fixed[d] {
+            *x = 0.0;
+        }
+    }
+}
+
+/// The full Newton step `x ← x + dir` over the free DOFs (following a branch, without a
+/// line search), counted in `st`; false (and `st.status` = `NonFinite`, `x` unchanged)
+/// where the new state is not finite.
+fn take_full_step(
+    model: &ShellModel,
+    x: &mut [f64],
+    dir: &[f64],
+    trial: &mut [f64],
+    st: &mut NewtonStats,
+) -> bool {
+    for d in 0..x.len() {
+        trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+    }
+    st.iterations += 1;
+    if !trial.iter().all(|v| v.is_finite()) {
+        st.status = NewtonStatus::NonFinite;
+        return false;
+    }
+    x.copy_from_slice(trial);
+    true
+}
+
+mod factorizer;
+pub mod phase_pinning;
 #[cfg(test)]
 mod tests;
 mod trace;
