@@ -3,6 +3,7 @@
 //! eigenpairs tracked, the onset bracket bisected and the branch switched along the critical
 //! mode (see [`crate::stability`]).
 
+use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
 use super::setup::{newton_options, step_result};
@@ -15,22 +16,6 @@ use crate::modes::lumped_metric;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus, PhasePin};
 use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability};
 
-/// Newton iterations above which the next load increment is halved.
-const ADAPT_SLOW: usize = 10;
-/// Numeric factorizations a solve of more than `ADAPT_SLOW` iterations must also have needed
-/// for the next increment to be halved.
-const ADAPT_SLOW_FACTORIZATIONS: usize = 3;
-/// Newton iterations at or below which the next load increment is doubled.
-const ADAPT_FAST: usize = 4;
-/// A solve of at most this many Newton iterations that needed at most
-/// `ADAPT_CHEAP_FACTORIZATIONS` numeric factorizations (the directions came from CG on the
-/// held factor, see [`crate::inexact_newton`]) is cheap as well: the next increment doubles.
-const ADAPT_CHEAP_ITERATIONS: usize = 8;
-/// See `ADAPT_CHEAP_ITERATIONS`: the certificate and at most three refactorizations
-/// (measured on the 66.5k-node wrinkle mesh at τ = 52.5: wrinkled solves of 6–9 iterations
-/// with 3–4 factorizations and ~50 CG iterations, ~55 CPU-s each; with a limit of 2 they
-/// never doubled, and the load steps after the onset bisection were taken in 3/8 pieces).
-const ADAPT_CHEAP_FACTORIZATIONS: usize = 4;
 /// Wrinkle envelope (in units of the thickness) of the last accepted state above which the
 /// next solves hold the pattern's phase (with `solver.phase_pinning`, after the onset): the
 /// switch's near-axisymmetric states carry only the mesh's imprint, no phase to hold.
@@ -215,10 +200,8 @@ pub fn run(
     // unstable state of the branch (the solver jumped onto the wrinkled branch): its depth,
     // state and record; the interval below it is bisected as the bracket above is
     let mut jumped: Option<(f64, Vec<f64>, Box<StepResult>)> = None;
-    // load stepping that adapts to the Newton count: the increment the next solve starts
-    // with, halved after a solve of more than ADAPT_SLOW iterations (and more than
-    // ADAPT_SLOW_FACTORIZATIONS factorizations), doubled after one of at
-    // most ADAPT_FAST or a cheap one (ADAPT_CHEAP_*) (never above a load step)
+    // load stepping that adapts to the Newton count (module `load_stepping`)
+    let mut stepping = LoadStepping::default();
     let mut inc_hint = f64::INFINITY;
     for k in first..=n_steps {
         let d_goal = target(k);
@@ -491,21 +474,7 @@ pub fn run(
                 // about the Newton count (a run fell into 2e-18 m increments after one)
                 let least = step_len / f64::powi(2.0, cfg.solver.max_halvings as i32);
                 if used > 1e-6 * step_len && bracket.is_none() && jump_top.is_none() {
-                    let n = r.stats.iterations;
-                    let cheap = n <= ADAPT_CHEAP_ITERATIONS
-                        && r.stats.factorizations <= ADAPT_CHEAP_FACTORIZATIONS
-                        && r.stats.shifts == 0;
-                    // slow: many iterations that also cost factorizations (CG iterations on the
-                    // held factor are cheap beside a factorization of the wrinkle mesh)
-                    let slow = n > ADAPT_SLOW && r.stats.factorizations > ADAPT_SLOW_FACTORIZATIONS;
-                    inc_hint = if slow {
-                        0.5 * used
-                    } else if n <= ADAPT_FAST || cheap {
-                        2.0 * used
-                    } else {
-                        used
-                    }
-                    .max(least);
+                    inc_hint = stepping.next_increment(&r.stats, used, step_len).max(least);
                     inc = inc_hint;
                 }
                 d_done = d_try;
@@ -528,6 +497,7 @@ pub fn run(
             } else {
                 halvings += 1;
                 inc *= 0.5;
+                stepping.failed();
                 if halvings > cfg.solver.max_halvings {
                     return Err(RunError::Solver {
                         step: k,

@@ -13,6 +13,7 @@
 //! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes.
 
 mod continuation;
+mod load_stepping;
 mod mode_descent;
 mod onset;
 mod setup;
