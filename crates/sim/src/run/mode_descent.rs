@@ -39,3 +39,44 @@ pub(super) fn lowest_along_mode(model: &ShellModel, x: &[f64], v: &[f64]) -> (Ve
     }
     (at(best_s), best_s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{Mesh, Sizing};
+    use crate::shell::Material;
+
+    /// From the stress-free cap displaced by −8 v, the energy along v is lowest at the
+    /// multiple 8 (the reference, a minimum): it is found among 1, 2, 4, … 64; from the
+    /// reference itself the energy only rises and the multiple stays 1.
+    #[test]
+    fn the_multiple_of_lowest_energy_along_the_mode() {
+        let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.1), 0);
+        let mat = Material {
+            young: 1.0,
+            poisson: 0.3,
+            thickness: 0.02,
+        };
+        let mut m = ShellModel::new(mesh, mat, 0.0);
+        let e = m.mesh.edge_ring();
+        m.clamp_ring(e);
+        let v: Vec<f64> = (0..m.ndof())
+            .map(|d| {
+                if m.fixed[d] {
+                    0.0
+                } else {
+                    1e-4 * ((d as f64) * 0.37).sin()
+                }
+            })
+            .collect();
+        let start: Vec<f64> = m.x_ref.iter().zip(&v).map(|(x, w)| x - 8.0 * w).collect();
+        let (x, s) = lowest_along_mode(&m, &start, &v);
+        assert_eq!(s, 8.0);
+        let back = x
+            .iter()
+            .zip(&m.x_ref)
+            .fold(0.0f64, |a, (u, w)| a.max((u - w).abs()));
+        assert!(back < 1e-15, "{back}");
+        assert_eq!(lowest_along_mode(&m, &m.x_ref, &v).1, 1.0);
+    }
+}
