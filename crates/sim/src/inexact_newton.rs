@@ -19,6 +19,102 @@
 
 use crate::model::ShellModel;
 use crate::solver::Factorizer;
+use serde::{Deserialize, Serialize};
+
+/// Why the numeric factorizations of one Newton solve were made, one counter per cause
+/// (their sum is [`crate::solver::NewtonStats::factorizations`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FactorizationCauses {
+    /// the unshifted Hessian of the final state (the stability certificate)
+    pub certificate: usize,
+    /// no positive definite factor held to precondition CG (first solve, after a failed
+    /// or an indefinite factorization), or CG disabled (`cg_iterations = 0`)
+    pub no_factor: usize,
+    /// the held factor judged stale by the refactorization policy
+    pub stale: usize,
+    /// CG reached its iteration limit
+    pub cg_limit: usize,
+    /// CG met a direction of non-positive curvature
+    pub negative_curvature: usize,
+    /// the CG direction was no descent direction, or the line search rejected it
+    pub rejected: usize,
+    /// shifted Hessians (one per shift tried)
+    pub shift: usize,
+    /// LDLᵀ of an indefinite Hessian (following a branch beyond its loss of stability)
+    pub indefinite: usize,
+}
+
+/// One cause of a numeric factorization (a counter of [`FactorizationCauses`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FactorizationCause {
+    /// see [`FactorizationCauses::certificate`]
+    Certificate,
+    /// see [`FactorizationCauses::no_factor`]
+    NoFactor,
+    /// see [`FactorizationCauses::stale`]
+    Stale,
+    /// see [`FactorizationCauses::cg_limit`]
+    CgLimit,
+    /// see [`FactorizationCauses::negative_curvature`]
+    NegativeCurvature,
+    /// see [`FactorizationCauses::rejected`]
+    Rejected,
+    /// see [`FactorizationCauses::shift`]
+    Shift,
+    /// see [`FactorizationCauses::indefinite`]
+    Indefinite,
+}
+
+impl FactorizationCauses {
+    /// Counts one factorization made for `cause`.
+    pub fn add(&mut self, cause: FactorizationCause) {
+        use FactorizationCause as C;
+        *match cause {
+            C::Certificate => &mut self.certificate,
+            C::NoFactor => &mut self.no_factor,
+            C::Stale => &mut self.stale,
+            C::CgLimit => &mut self.cg_limit,
+            C::NegativeCurvature => &mut self.negative_curvature,
+            C::Rejected => &mut self.rejected,
+            C::Shift => &mut self.shift,
+            C::Indefinite => &mut self.indefinite,
+        } += 1;
+    }
+
+    /// All factorizations counted.
+    pub fn total(&self) -> usize {
+        self.certificate
+            + self.no_factor
+            + self.stale
+            + self.cg_limit
+            + self.negative_curvature
+            + self.rejected
+            + self.shift
+            + self.indefinite
+    }
+}
+
+impl std::fmt::Display for FactorizationCauses {
+    /// The non-zero counters, e.g. `certificate 1, cg limit 2`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let parts = [
+            ("certificate", self.certificate),
+            ("no factor", self.no_factor),
+            ("stale", self.stale),
+            ("cg limit", self.cg_limit),
+            ("negative curvature", self.negative_curvature),
+            ("rejected", self.rejected),
+            ("shift", self.shift),
+            ("indefinite", self.indefinite),
+        ];
+        let mut first = true;
+        for (name, k) in parts.iter().filter(|(_, k)| *k > 0) {
+            write!(f, "{}{name} {k}", if first { "" } else { ", " })?;
+            first = false;
+        }
+        Ok(())
+    }
+}
 
 /// How a preconditioned CG solve ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -9,7 +9,9 @@
 //! At a converged state the unshifted Hessian is factorized once more if needed and
 //! `stable` says whether it is positive definite.
 
-use crate::inexact_newton::{preconditioned_cg, CgOutcome};
+use crate::inexact_newton::{
+    preconditioned_cg, CgOutcome, FactorizationCause as Cause, FactorizationCauses,
+};
 use crate::model::ShellModel;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
@@ -68,6 +70,9 @@ pub struct NewtonStats {
     /// directions that needed no new factorization
     #[serde(default)]
     pub cg_iterations: usize,
+    /// why each numeric factorization was made
+    #[serde(default)]
+    pub causes: FactorizationCauses,
 }
 
 impl NewtonStats {
@@ -363,6 +368,7 @@ impl Newton {
             factorizations: 0,
             stable: false,
             cg_iterations: 0,
+            causes: FactorizationCauses::default(),
         };
         let n = x.len();
         let mut dir = vec![0.0; n];
@@ -400,6 +406,7 @@ impl Newton {
             if let Some(status) = end {
                 // the stability certificate: Cholesky of the unshifted Hessian
                 st.factorizations += 1;
+                st.causes.add(Cause::Certificate);
                 st.stable = self.fact.factorize(model, &self.hval);
                 st.status = status;
                 return st;
@@ -407,6 +414,12 @@ impl Newton {
             // a CG solve that needed half its limit says the held factor has gone stale:
             // this iterate's Hessian is factorized (the new factor serves the next ones)
             let mut try_cg = opt.cg_iterations > 0 && self.fact.holds_spd_factor() && !stale;
+            // the cause of a factorization at this iterate, if one is made
+            let mut cause = if stale && self.fact.holds_spd_factor() {
+                Cause::Stale
+            } else {
+                Cause::NoFactor
+            };
             stale = false;
             loop {
                 let mut from_cg = false;
@@ -414,6 +427,7 @@ impl Newton {
                 if try_cg {
                     try_cg = false;
                     let eta = st.residual.sqrt().clamp(1e-6, 1e-2);
+                    let t0 = std::time::Instant::now();
                     let (out, its) = preconditioned_cg(
                         model,
                         &mut self.fact,
@@ -424,7 +438,15 @@ impl Newton {
                         &mut dir,
                     );
                     st.cg_iterations += its;
+                    if trace {
+                        let t = t0.elapsed().as_secs_f64();
+                        eprintln!("            cg: {out:?} after {its} iterations, {t:.3} s");
+                    }
                     from_cg = out == CgOutcome::Converged;
+                    cause = match out {
+                        CgOutcome::IterationLimit => Cause::CgLimit,
+                        _ => Cause::NegativeCurvature,
+                    };
                     stale = 2 * its >= opt.cg_iterations.max(4);
                 }
                 if !from_cg {
@@ -433,11 +455,19 @@ impl Newton {
                     // positive definite Hessian; the final certificate decides stability)
                     pd = !(opt.follow_saddle && indefinite_seen) && {
                         st.factorizations += 1;
-                        self.fact.factorize(model, &self.hval)
+                        st.causes.add(cause);
+                        let t0 = std::time::Instant::now();
+                        let ok = self.fact.factorize(model, &self.hval);
+                        if trace {
+                            let t = t0.elapsed().as_secs_f64();
+                            eprintln!("            factorization ({cause:?}): spd {ok}, {t:.3} s");
+                        }
+                        ok
                     };
                     if !pd && opt.follow_saddle {
                         indefinite_seen = true;
                         st.factorizations += 1;
+                        st.causes.add(Cause::Indefinite);
                         if !self.fact.factorize_indefinite(model, &self.hval) {
                             st.status = NewtonStatus::FactorizationFailed;
                             return st;
@@ -472,6 +502,7 @@ impl Newton {
                             }
                             st.shifts += 1;
                             st.factorizations += 1;
+                            st.causes.add(Cause::Shift);
                             if self.fact.factorize(model, &self.hval) {
                                 ok = true;
                                 last_shift = mu;
@@ -506,6 +537,7 @@ impl Newton {
                     .sum();
                 if from_cg && (slope.is_nan() || slope >= 0.0) {
                     // not a descent direction: factorize after all
+                    cause = Cause::Rejected;
                     continue;
                 }
                 if from_cg && opt.follow_saddle {
@@ -546,6 +578,7 @@ impl Newton {
                     alpha *= 0.5;
                 }
                 if !accepted && from_cg {
+                    cause = Cause::Rejected;
                     continue;
                 }
                 st.iterations += 1;

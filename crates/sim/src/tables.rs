@@ -339,6 +339,7 @@ mod tests {
                 factorizations: 3,
                 stable: true,
                 cg_iterations: 0,
+                causes: Default::default(),
             },
             solves: 1,
             stability: None,

@@ -114,12 +114,13 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             } => {
                 // one line per Newton solve: what a long run is doing
                 eprintln!(
-                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations, {} CG iterations){}{}",
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations: {}, {} CG iterations){}{}",
                     stats.status,
                     stats.iterations,
                     stats.residual,
                     stats.shifts,
                     stats.factorizations,
+                    stats.causes,
                     stats.cg_iterations,
                     if stats.stable { ", stable" } else { ", not stable" },
                     lowest_eigenvalue

@@ -33,6 +33,13 @@ fn recovers_reference_from_crumpled_state_with_shifts() {
     assert!(st.status.is_success(), "{st:?}");
     assert!(st.shifts > 0, "expected an indefinite start: {st:?}");
     assert!(st.stable);
+    // every factorization has its cause: the shifts, the failed unshifted attempt before
+    // them (no factor held at the start), the final certificate
+    let c = st.causes;
+    assert_eq!(c.total(), st.factorizations, "{c:?}");
+    assert_eq!(c.shift, st.shifts, "{c:?}");
+    assert_eq!(c.certificate, 1, "{c:?}");
+    assert!(c.no_factor >= 1, "{c:?}");
     let err = x
         .iter()
         .zip(&m.x_ref)
