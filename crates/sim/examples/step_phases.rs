@@ -101,6 +101,7 @@ fn main() {
         stagnation_tol: cfg.solver.stagnation_rtol,
         follow_saddle: false,
         cg_iterations: cfg.solver.cg_iterations,
+        refactorization: Default::default(),
     };
     let t = Instant::now();
     let st = newton.solve(&model, &mut x, &opts);

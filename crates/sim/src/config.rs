@@ -184,7 +184,9 @@ pub struct SolverConfig {
     pub stagnation_rtol: f64,
     /// preconditioned CG iterations per Newton direction with the Cholesky factor of an
     /// earlier iterate or load step as the preconditioner, before a new factorization is
-    /// made (0: a new factorization every Newton iteration; see `inexact_newton`)
+    /// made (0: a new factorization every Newton iteration; see `inexact_newton`); raised to
+    /// the price of a factorization in PCG iterations where that is more (estimated from
+    /// the factor's flops: about 15 on an 18.7k-node wrinkle mesh, 32 on 66.5k nodes)
     pub cg_iterations: usize,
 }
 

@@ -22,26 +22,27 @@ use crate::solver::Factorizer;
 use serde::{Deserialize, Serialize};
 
 /// Why the numeric factorizations of one Newton solve were made, one counter per cause
-/// (their sum is [`crate::solver::NewtonStats::factorizations`]).
+/// (their sum is [`crate::solver::NewtonStats::factorizations`]; 32-bit counters keep the
+/// statistics, which the run's errors carry, small).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct FactorizationCauses {
     /// the unshifted Hessian of the final state (the stability certificate)
-    pub certificate: usize,
+    pub certificate: u32,
     /// no positive definite factor held to precondition CG (first solve, after a failed
     /// or an indefinite factorization), or CG disabled (`cg_iterations = 0`)
-    pub no_factor: usize,
+    pub no_factor: u32,
     /// the held factor judged stale by the refactorization policy
-    pub stale: usize,
+    pub stale: u32,
     /// CG reached its iteration limit
-    pub cg_limit: usize,
+    pub cg_limit: u32,
     /// CG met a direction of non-positive curvature
-    pub negative_curvature: usize,
+    pub negative_curvature: u32,
     /// the CG direction was no descent direction, or the line search rejected it
-    pub rejected: usize,
+    pub rejected: u32,
     /// shifted Hessians (one per shift tried)
-    pub shift: usize,
+    pub shift: u32,
     /// LDLᵀ of an indefinite Hessian (following a branch beyond its loss of stability)
-    pub indefinite: usize,
+    pub indefinite: u32,
 }
 
 /// One cause of a numeric factorization (a counter of [`FactorizationCauses`]).
@@ -83,14 +84,14 @@ impl FactorizationCauses {
 
     /// All factorizations counted.
     pub fn total(&self) -> usize {
-        self.certificate
+        (self.certificate
             + self.no_factor
             + self.stale
             + self.cg_limit
             + self.negative_curvature
             + self.rejected
             + self.shift
-            + self.indefinite
+            + self.indefinite) as usize
     }
 }
 
@@ -113,6 +114,75 @@ impl std::fmt::Display for FactorizationCauses {
             first = false;
         }
         Ok(())
+    }
+}
+
+/// How much faster the numeric factorization runs per floating-point operation than a PCG
+/// iteration (triangular solves and the product with `H` are memory-bound, the supernodal
+/// factorization runs dense matrix products). Measured on this project's 2-core machine
+/// (`SHELLINDENT_NEWTON_TRACE` wall times, load 8–14, τ = 52.5 wrinkle meshes): 18.7k
+/// nodes, 2.0e10 flops per factorization and 6.8e7 per PCG iteration (ratio 296), mean
+/// 1.31 s per factorization (45) against 0.085 s per PCG iteration (990): 15.4, so 19;
+/// 66.5k nodes, 4.1e11 and 6.4e8 (ratio 642), 38.9 s (10) against 1.21 s (155): 32.1, so 20.
+pub const FACTORIZATION_FLOP_ADVANTAGE: f64 = 20.0;
+
+/// When to refactorize: the held factor (of an earlier iterate, or the previous load
+/// step's stability certificate) is kept while PCG needs about as many iterations as it
+/// did right after the factorization; the iterations beyond that count, summed over the
+/// Newton directions solved with the factor, are what its staleness has cost. Once they
+/// reach the price of a factorization (in PCG iterations, [`RefactorPolicy::cost`]) the
+/// next iterate's Hessian is factorized: the rule of ski rental, which never pays more
+/// than twice the cheaper of "refactorize at once" and "never refactorize".
+#[derive(Clone, Debug)]
+pub struct RefactorPolicy {
+    cost: f64,
+    generation: u64,
+    fresh: Option<usize>,
+    excess: f64,
+}
+
+impl RefactorPolicy {
+    /// A policy for factorizations worth `cost` PCG iterations.
+    pub fn new(cost: f64) -> Self {
+        RefactorPolicy {
+            cost: cost.max(1.0),
+            generation: u64::MAX,
+            fresh: None,
+            excess: 0.0,
+        }
+    }
+
+    /// The price of a numeric factorization in PCG iterations estimated from the symbolic
+    /// factor ([`Factorizer::flops`]) and the Hessian's stored entries (upper triangle), with
+    /// [`FACTORIZATION_FLOP_ADVANTAGE`].
+    pub fn for_factor(fact: &Factorizer, hessian_entries: usize, dofs: usize) -> Self {
+        let (factorization, solve) = fact.flops();
+        let cg = solve + 4.0 * hessian_entries as f64 + 12.0 * dofs as f64;
+        Self::new(factorization / cg / FACTORIZATION_FLOP_ADVANTAGE)
+    }
+
+    /// The price of a factorization in PCG iterations.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+
+    /// Records a PCG solve of `its` iterations with the factor of `generation`.
+    pub fn record(&mut self, generation: u64, its: usize) {
+        if generation != self.generation {
+            self.generation = generation;
+            self.fresh = None;
+            self.excess = 0.0;
+        }
+        match self.fresh {
+            None => self.fresh = Some(its),
+            Some(f) => self.excess += its.saturating_sub(f) as f64,
+        }
+    }
+
+    /// Whether the factor of `generation` has cost a factorization's worth of extra PCG
+    /// iterations.
+    pub fn stale(&self, generation: u64) -> bool {
+        generation == self.generation && self.excess >= self.cost
     }
 }
 
@@ -212,6 +282,26 @@ mod tests {
     /// of another state solves the Hessian system of this one to the forcing term, checked
     /// against the direct solve with this state's own factor; with its own factor as the
     /// preconditioner it converges in one iteration (P⁻¹H = I).
+    /// The ski-rental rule: the first PCG count after a factorization is the reference, the
+    /// iterations beyond it add up until they reach the price of a factorization; another
+    /// factor (generation) starts afresh.
+    #[test]
+    fn refactor_policy_is_ski_rental_on_the_extra_iterations() {
+        let mut p = RefactorPolicy::new(10.0);
+        p.record(1, 6);
+        assert!(!p.stale(1));
+        p.record(1, 9); // 3 beyond the reference 6
+        p.record(1, 5); // none
+        p.record(1, 12); // 6 more: 9 in all
+        assert!(!p.stale(1));
+        p.record(1, 7); // 10
+        assert!(p.stale(1));
+        assert!(!p.stale(2), "another factor is not stale");
+        p.record(2, 30);
+        assert!(!p.stale(2), "its first solve is the reference");
+        assert_eq!(RefactorPolicy::new(0.1).cost(), 1.0);
+    }
+
     #[test]
     fn pcg_with_a_stale_factor_matches_the_direct_solve() {
         let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.1), 0);

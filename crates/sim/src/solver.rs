@@ -10,7 +10,7 @@
 //! `stable` says whether it is positive definite.
 
 use crate::inexact_newton::{
-    preconditioned_cg, CgOutcome, FactorizationCause as Cause, FactorizationCauses,
+    preconditioned_cg, CgOutcome, FactorizationCause as Cause, FactorizationCauses, RefactorPolicy,
 };
 use crate::model::ShellModel;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -109,8 +109,24 @@ pub struct NewtonOptions {
     pub follow_saddle: bool,
     /// preconditioned CG iterations allowed per Newton direction with the factor held
     /// from an earlier iterate before a new factorization is made (0: factorize every
-    /// iteration)
+    /// iteration); with [`Refactorization::SkiRental`] at least the price of a
+    /// factorization in PCG iterations ([`RefactorPolicy::cost`])
     pub cg_iterations: usize,
+    /// when the held factor is judged stale (and the next iterate's Hessian factorized)
+    pub refactorization: Refactorization,
+}
+
+/// When the factor held to precondition CG is replaced by a factorization of the current
+/// Hessian (see [`crate::inexact_newton`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Refactorization {
+    /// the extra PCG iterations spent with the factor reach the price of a factorization
+    /// ([`RefactorPolicy`]); the default
+    #[default]
+    SkiRental,
+    /// after every PCG solve that needed at least half of `cg_iterations` (session 5's
+    /// rule, kept for comparison)
+    HalfLimit,
 }
 
 impl NewtonOptions {
@@ -124,6 +140,7 @@ impl NewtonOptions {
             stagnation_tol: 1e-5,
             follow_saddle: false,
             cg_iterations: 0,
+            refactorization: Refactorization::default(),
         }
     }
 }
@@ -154,6 +171,8 @@ pub struct Factorizer {
     /// the values hold the LLᵀ factor of a positive definite matrix (a usable
     /// preconditioner); false after a failed or an indefinite factorization
     spd: bool,
+    /// numeric factorizations made (which factor is held)
+    generation: u64,
 }
 
 impl Factorizer {
@@ -213,12 +232,43 @@ impl Factorizer {
             par,
             ldlt: false,
             spd: false,
+            generation: 0,
         })
     }
 
     /// Entries of the Cholesky factor.
     pub fn factor_nnz(&self) -> usize {
         self.symbolic.len_val()
+    }
+
+    /// Floating-point operations of one numeric factorization and of one solve with the
+    /// factor (forward and backward substitution), counted from the symbolic structure:
+    /// a supernode of `w` columns and `r` rows below its diagonal block costs
+    /// `w³/3 + w²r + wr²` multiply-adds (dense Cholesky of the diagonal block, the
+    /// triangular solve of the rows below, the update of the ancestors), its solve `2(w² + 2wr)`
+    /// flops; a simplicial factor: `Σ c²` multiply-adds over column counts `c`.
+    pub fn flops(&self) -> (f64, f64) {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw as Raw;
+        let (mut fact, mut solve) = (0.0, 0.0);
+        match self.symbolic.raw() {
+            Raw::Supernodal(sn) => {
+                for s in 0..sn.n_supernodes() {
+                    let w = (sn.supernode_end()[s] - sn.supernode_begin()[s]) as f64;
+                    let r = sn.supernode(s).pattern().len() as f64;
+                    fact += 2.0 * (w * w * w / 3.0 + w * w * r + w * r * r);
+                    solve += 2.0 * (w * w + 2.0 * w * r);
+                }
+            }
+            Raw::Simplicial(sp) => {
+                let cp = sp.col_ptr();
+                for j in 0..cp.len() - 1 {
+                    let c = (cp[j + 1] - cp[j]) as f64;
+                    fact += 2.0 * c * c;
+                    solve += 4.0 * c;
+                }
+            }
+        }
+        (fact, solve)
     }
 
     /// Whether faer chose the supernodal (rather than simplicial) factorization.
@@ -238,6 +288,7 @@ impl Factorizer {
         let stack = MemStack::new(&mut self.mem);
         self.ldlt = true;
         self.spd = false;
+        self.generation += 1;
         self.symbolic
             .factorize_numeric_ldlt(
                 &mut self.l_values,
@@ -259,6 +310,7 @@ impl Factorizer {
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
         self.ldlt = false;
+        self.generation += 1;
         self.spd = self
             .symbolic
             .factorize_numeric_llt(
@@ -278,6 +330,11 @@ impl Factorizer {
     /// last [`Factorizer::factorize`] succeeded and no indefinite one followed).
     pub fn holds_spd_factor(&self) -> bool {
         self.spd
+    }
+
+    /// Numeric factorizations made so far: says which factor is held.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Solves in place with the last successful factorization.
@@ -310,15 +367,21 @@ pub struct Newton {
     pub fact: Factorizer,
     grad: Vec<f64>,
     hval: Vec<f64>,
+    /// when the held factor goes stale (it outlives a solve: the next load step starts with
+    /// the last one's certificate)
+    refactor: RefactorPolicy,
 }
 
 impl Newton {
     /// Allocates the workspace and runs the symbolic analysis.
     pub fn new(model: &ShellModel) -> Result<Self, String> {
+        let fact = Factorizer::new(model)?;
+        let refactor = RefactorPolicy::for_factor(&fact, model.pattern.nnz(), model.ndof());
         Ok(Newton {
-            fact: Factorizer::new(model)?,
+            fact,
             grad: vec![0.0; model.ndof()],
             hval: vec![0.0; model.pattern.nnz()],
+            refactor,
         })
     }
 
@@ -379,6 +442,14 @@ impl Newton {
         let mut stale = false;
         let mut indefinite_seen = false;
         let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
+        // PCG iterations per Newton direction: with the ski-rental rule at least the price
+        // of a factorization (a direction is never worth more)
+        let limit = match opt.refactorization {
+            Refactorization::HalfLimit => opt.cg_iterations,
+            Refactorization::SkiRental => {
+                opt.cg_iterations.max(self.refactor.cost().ceil() as usize)
+            }
+        };
         'newton: loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
             st.residual = self.residual(model, opt);
@@ -434,36 +505,45 @@ impl Newton {
                         &self.hval,
                         &self.grad,
                         eta,
-                        opt.cg_iterations,
+                        limit,
                         &mut dir,
                     );
                     st.cg_iterations += its;
                     if trace {
                         let t = t0.elapsed().as_secs_f64();
-                        eprintln!("            cg: {out:?} after {its} iterations, {t:.3} s");
+                        eprintln!("            cg: {out:?} after {its} iterations, {t:.3} s (a factorization: {:.1} iterations)", self.refactor.cost());
                     }
                     from_cg = out == CgOutcome::Converged;
                     cause = match out {
                         CgOutcome::IterationLimit => Cause::CgLimit,
                         _ => Cause::NegativeCurvature,
                     };
-                    stale = 2 * its >= opt.cg_iterations.max(4);
+                    stale = match opt.refactorization {
+                        Refactorization::HalfLimit => 2 * its >= opt.cg_iterations.max(4),
+                        Refactorization::SkiRental => {
+                            let generation = self.fact.generation();
+                            self.refactor.record(generation, its);
+                            from_cg && self.refactor.stale(generation)
+                        }
+                    };
                 }
                 if !from_cg {
                     // following a branch whose Hessian was indefinite at an earlier iterate
                     // of this solve: straight to LDLᵀ (which also gives the Newton step of a
                     // positive definite Hessian; the final certificate decides stability)
-                    pd = !(opt.follow_saddle && indefinite_seen) && {
-                        st.factorizations += 1;
-                        st.causes.add(cause);
-                        let t0 = std::time::Instant::now();
-                        let ok = self.fact.factorize(model, &self.hval);
-                        if trace {
-                            let t = t0.elapsed().as_secs_f64();
-                            eprintln!("            factorization ({cause:?}): spd {ok}, {t:.3} s");
-                        }
-                        ok
-                    };
+                    pd = !(opt.follow_saddle && indefinite_seen)
+                        && {
+                            st.factorizations += 1;
+                            st.causes.add(cause);
+                            let t0 = std::time::Instant::now();
+                            let ok = self.fact.factorize(model, &self.hval);
+                            if trace {
+                                let t = t0.elapsed().as_secs_f64();
+                                let (ff, fs) = self.fact.flops();
+                                eprintln!("            factorization ({cause:?}): spd {ok}, {t:.3} s ({ff:.3e} flops; a solve {fs:.3e}, H {} entries)", self.hval.len());
+                            }
+                            ok
+                        };
                     if !pd && opt.follow_saddle {
                         indefinite_seen = true;
                         st.factorizations += 1;

@@ -125,6 +125,7 @@ pub fn newton_options(cfg: &SimConfig) -> NewtonOptions {
         stagnation_tol: cfg.solver.stagnation_rtol,
         follow_saddle: false,
         cg_iterations: cfg.solver.cg_iterations,
+        refactorization: Default::default(),
     }
 }
 

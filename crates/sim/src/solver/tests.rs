@@ -37,7 +37,7 @@ fn recovers_reference_from_crumpled_state_with_shifts() {
     // them (no factor held at the start), the final certificate
     let c = st.causes;
     assert_eq!(c.total(), st.factorizations, "{c:?}");
-    assert_eq!(c.shift, st.shifts, "{c:?}");
+    assert_eq!(c.shift as usize, st.shifts, "{c:?}");
     assert_eq!(c.certificate, 1, "{c:?}");
     assert!(c.no_factor >= 1, "{c:?}");
     let err = x
@@ -106,4 +106,60 @@ fn iteration_limit_is_a_status() {
     assert_eq!(st.status, NewtonStatus::MaxIterations);
     assert_eq!(st.iterations, 1);
     assert!(st.factorizations >= 2);
+}
+
+/// A load path of a pressurized clamped cap pushed at its pole (load steps solved one after
+/// the other, each starting from the last state with the factor of the last certificate,
+/// as a run does): the ski-rental refactorization reaches the same states as the session-5
+/// rule (half the CG limit) and as exact Newton (a factorization per iteration), with no
+/// more factorizations than the session-5 rule.
+#[test]
+fn ski_rental_refactorizes_no_more_than_the_half_limit_rule() {
+    let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.05), 0);
+    let mat = Material {
+        young: 1.0,
+        poisson: 0.3,
+        thickness: 0.01,
+    };
+    let mut m = ShellModel::new(mesh, mat, 1e-4);
+    let e = m.mesh.edge_ring();
+    m.clamp_ring(e);
+    let path = |m: &mut ShellModel, policy: Refactorization, cg: usize| {
+        let mut nt = Newton::new(m).expect("factorizer");
+        let mut opt = NewtonOptions::new(1e-4, 1e-11, 0.05);
+        opt.cg_iterations = cg;
+        opt.refactorization = policy;
+        let mut x = m.x_ref.clone();
+        let (mut fact, mut cg_its) = (0, 0);
+        for k in 1..=6 {
+            m.point_loads = vec![(0, [0.0, 0.0, -4e-6 * k as f64])];
+            let st = nt.solve(m, &mut x, &opt);
+            assert!(
+                st.status.is_success() && st.stable,
+                "step {k}, {policy:?}: {st:?}"
+            );
+            assert_eq!(st.causes.total(), st.factorizations, "{st:?}");
+            fact += st.factorizations;
+            cg_its += st.cg_iterations;
+        }
+        eprintln!("{policy:?}, cg {cg}: {fact} factorizations, {cg_its} CG iterations");
+        (x, fact)
+    };
+    let (x_exact, f_exact) = path(&mut m, Refactorization::SkiRental, 0);
+    let (x_half, f_half) = path(&mut m, Refactorization::HalfLimit, 20);
+    let (x_ski, f_ski) = path(&mut m, Refactorization::SkiRental, 20);
+    assert!(f_ski <= f_half, "{f_ski} > {f_half}");
+    assert!(f_half < f_exact, "{f_half} vs {f_exact}");
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .fold(0.0f64, |s, (u, v)| s.max((u - v).abs()))
+    };
+    let scale = diff(&x_exact, &m.x_ref);
+    assert!(
+        diff(&x_ski, &x_exact) <= 1e-6 * scale,
+        "{} vs {scale}",
+        diff(&x_ski, &x_exact)
+    );
+    assert!(diff(&x_half, &x_exact) <= 1e-6 * scale);
 }
