@@ -186,6 +186,24 @@ impl RefactorPolicy {
     }
 }
 
+/// When the factor held to precondition CG is replaced by a factorization of the current
+/// Hessian (see [`crate::inexact_newton`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Refactorization {
+    /// after a PCG solve that met its forcing term in at least half of `cg_iterations`
+    /// iterations; the default. (Session 5's rule also refactorized at the iterate after a
+    /// solve that reached the limit, though the factor had just been renewed there: on the
+    /// 66.5k-node wrinkle mesh 1 of 8 factorizations of a load step)
+    #[default]
+    HalfLimit,
+    /// the extra PCG iterations spent with the factor reach the price of a factorization
+    /// ([`RefactorPolicy`]). Measured against `HalfLimit` (session 5's) from the same
+    /// wrinkled state (66.5k nodes, Δ = 11.5, one load step): 4 factorizations and 227 PCG
+    /// iterations against 8 and 99, the same CPU time (138.5 s, 139.1 s); on 18.7k nodes
+    /// more Newton iterations (20 against 12): not the default
+    SkiRental,
+}
+
 /// How a preconditioned CG solve ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CgOutcome {

@@ -9,19 +9,12 @@
 //! At a converged state the unshifted Hessian is factorized once more if needed and
 //! `stable` says whether it is positive definite.
 
+pub use crate::inexact_newton::Refactorization;
 use crate::inexact_newton::{
     preconditioned_cg, CgOutcome, FactorizationCause as Cause, FactorizationCauses, RefactorPolicy,
 };
 use crate::model::ShellModel;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
-use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky,
-    SymmetricOrdering,
-};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+pub use factorizer::{Factorizer, Ordering};
 use serde::{Deserialize, Serialize};
 
 /// Why Newton stopped.
@@ -116,19 +109,6 @@ pub struct NewtonOptions {
     pub refactorization: Refactorization,
 }
 
-/// When the factor held to precondition CG is replaced by a factorization of the current
-/// Hessian (see [`crate::inexact_newton`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Refactorization {
-    /// the extra PCG iterations spent with the factor reach the price of a factorization
-    /// ([`RefactorPolicy`]); the default
-    #[default]
-    SkiRental,
-    /// after every PCG solve that needed at least half of `cg_iterations` (session 5's
-    /// rule, kept for comparison)
-    HalfLimit,
-}
-
 impl NewtonOptions {
     /// Options with `rtol`, 50 iterations and `stagnation_tol = 1e-5`.
     pub fn new(force_scale: f64, rtol: f64, moment_arm: f64) -> Self {
@@ -142,222 +122,6 @@ impl NewtonOptions {
             cg_iterations: 0,
             refactorization: Refactorization::default(),
         }
-    }
-}
-
-/// Fill-reducing ordering of the sparse Cholesky factorization.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Ordering {
-    /// geometric nested dissection of nodes and edges ([`ShellModel::nested_dissection_order`])
-    NestedDissection,
-    /// faer's approximate minimum degree on the DOF graph
-    Amd,
-    /// METIS's multilevel nested dissection of the entity graph
-    /// ([`crate::pattern::metis_nested_dissection`]); the default: on a 20.3k-node graded
-    /// cap it gives 0.58 times the factor entries of the geometric dissection and 0.70 times
-    /// its numeric factorization time (`step_phases` example)
-    #[default]
-    Metis,
-}
-
-/// Sparse Cholesky with the symbolic analysis done once for the model's pattern.
-pub struct Factorizer {
-    symbolic: SymbolicCholesky<usize>,
-    l_values: Vec<f64>,
-    mem: MemBuffer,
-    par: Par,
-    /// the current factor is LDLᵀ (indefinite) rather than LLᵀ
-    ldlt: bool,
-    /// the values hold the LLᵀ factor of a positive definite matrix (a usable
-    /// preconditioner); false after a failed or an indefinite factorization
-    spd: bool,
-    /// numeric factorizations made (which factor is held)
-    generation: u64,
-}
-
-impl Factorizer {
-    /// Symbolic analysis of the model's Hessian pattern with the default ordering.
-    pub fn new(model: &ShellModel) -> Result<Self, String> {
-        Self::with_ordering(model, Ordering::default())
-    }
-
-    /// Symbolic analysis with the given fill-reducing ordering.
-    pub fn with_ordering(model: &ShellModel, ordering: Ordering) -> Result<Self, String> {
-        let p = &model.pattern;
-        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let symbolic = match ordering {
-            Ordering::Amd => factorize_symbolic_cholesky(
-                sym,
-                Side::Upper,
-                SymmetricOrdering::Amd,
-                CholeskySymbolicParams::default(),
-            ),
-            Ordering::NestedDissection | Ordering::Metis => {
-                let fwd = if ordering == Ordering::Metis {
-                    crate::pattern::metis_nested_dissection(
-                        &model.pattern.entity_adjacency(),
-                        model.n_nodes(),
-                    )?
-                } else {
-                    model.nested_dissection_order()
-                };
-                let mut inv = vec![0usize; fwd.len()];
-                for (new, &old) in fwd.iter().enumerate() {
-                    inv[old] = new;
-                }
-                let perm = faer::perm::PermRef::new_checked(&fwd, &inv, fwd.len());
-                factorize_symbolic_cholesky(
-                    sym,
-                    Side::Upper,
-                    SymmetricOrdering::Custom(perm),
-                    CholeskySymbolicParams::default(),
-                )
-            }
-        }
-        .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
-        let par = if rayon::current_num_threads() > 1 {
-            Par::rayon(0)
-        } else {
-            Par::Seq
-        };
-        let req = symbolic
-            .factorize_numeric_llt_scratch::<f64>(par, Default::default())
-            .or(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()))
-            .or(symbolic.solve_in_place_scratch::<f64>(1, par));
-        let l_values = vec![0.0; symbolic.len_val()];
-        Ok(Factorizer {
-            symbolic,
-            l_values,
-            mem: MemBuffer::new(req),
-            par,
-            ldlt: false,
-            spd: false,
-            generation: 0,
-        })
-    }
-
-    /// Entries of the Cholesky factor.
-    pub fn factor_nnz(&self) -> usize {
-        self.symbolic.len_val()
-    }
-
-    /// Floating-point operations of one numeric factorization and of one solve with the
-    /// factor (forward and backward substitution), counted from the symbolic structure:
-    /// a supernode of `w` columns and `r` rows below its diagonal block costs
-    /// `w³/3 + w²r + wr²` multiply-adds (dense Cholesky of the diagonal block, the
-    /// triangular solve of the rows below, the update of the ancestors), its solve `2(w² + 2wr)`
-    /// flops; a simplicial factor: `Σ c²` multiply-adds over column counts `c`.
-    pub fn flops(&self) -> (f64, f64) {
-        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw as Raw;
-        let (mut fact, mut solve) = (0.0, 0.0);
-        match self.symbolic.raw() {
-            Raw::Supernodal(sn) => {
-                for s in 0..sn.n_supernodes() {
-                    let w = (sn.supernode_end()[s] - sn.supernode_begin()[s]) as f64;
-                    let r = sn.supernode(s).pattern().len() as f64;
-                    fact += 2.0 * (w * w * w / 3.0 + w * w * r + w * r * r);
-                    solve += 2.0 * (w * w + 2.0 * w * r);
-                }
-            }
-            Raw::Simplicial(sp) => {
-                let cp = sp.col_ptr();
-                for j in 0..cp.len() - 1 {
-                    let c = (cp[j + 1] - cp[j]) as f64;
-                    fact += 2.0 * c * c;
-                    solve += 4.0 * c;
-                }
-            }
-        }
-        (fact, solve)
-    }
-
-    /// Whether faer chose the supernodal (rather than simplicial) factorization.
-    pub fn is_supernodal(&self) -> bool {
-        matches!(
-            self.symbolic.raw(),
-            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
-        )
-    }
-
-    /// Numeric LDLᵀ without pivoting of a symmetric (possibly indefinite) matrix; false on a
-    /// zero pivot. Used for the pure Newton step towards an unstable equilibrium.
-    pub fn factorize_indefinite(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
-        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let a = SparseColMatRef::new(sym, hval);
-        let stack = MemStack::new(&mut self.mem);
-        self.ldlt = true;
-        self.spd = false;
-        self.generation += 1;
-        self.symbolic
-            .factorize_numeric_ldlt(
-                &mut self.l_values,
-                a,
-                Side::Upper,
-                LdltRegularization::default(),
-                self.par,
-                stack,
-                Default::default(),
-            )
-            .is_ok()
-            && self.l_values.iter().all(|v| v.is_finite())
-    }
-
-    /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
-    pub fn factorize(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
-        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let a = SparseColMatRef::new(sym, hval);
-        let stack = MemStack::new(&mut self.mem);
-        self.ldlt = false;
-        self.generation += 1;
-        self.spd = self
-            .symbolic
-            .factorize_numeric_llt(
-                &mut self.l_values,
-                a,
-                Side::Upper,
-                LltRegularization::default(),
-                self.par,
-                stack,
-                Default::default(),
-            )
-            .is_ok();
-        self.spd
-    }
-
-    /// Whether the factor held is the Cholesky factor of a positive definite matrix (the
-    /// last [`Factorizer::factorize`] succeeded and no indefinite one followed).
-    pub fn holds_spd_factor(&self) -> bool {
-        self.spd
-    }
-
-    /// Numeric factorizations made so far: says which factor is held.
-    pub fn generation(&self) -> u64 {
-        self.generation
-    }
-
-    /// Solves in place with the last successful factorization.
-    pub fn solve(&mut self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        let stack = MemStack::new(&mut self.mem);
-        if self.ldlt {
-            let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
-            ldlt.solve_in_place_with_conj(
-                Conj::No,
-                MatMut::from_column_major_slice_mut(rhs, n, 1),
-                self.par,
-                stack,
-            );
-            return;
-        }
-        let llt = LltRef::new(&self.symbolic, &self.l_values);
-        llt.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            self.par,
-            stack,
-        );
     }
 }
 
@@ -418,7 +182,7 @@ impl Newton {
     /// positive definite factor (of an earlier iterate or solve); a new factorization is made
     /// only where CG does not meet its forcing term in that many iterations, meets negative
     /// curvature, or gives a direction the line search rejects, and at the iterate after a
-    /// CG solve that needed at least half the limit (the held factor has gone stale). Whatever the route, the solve
+    /// CG solve the [`Refactorization`] rule judges stale. Whatever the route, the solve
     /// ends with the factorization of the unshifted Hessian of the final state: `stable` is
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
@@ -482,7 +246,7 @@ impl Newton {
                 st.status = status;
                 return st;
             }
-            // a CG solve that needed half its limit says the held factor has gone stale:
+            // a CG solve that says the held factor has gone stale (`opt.refactorization`):
             // this iterate's Hessian is factorized (the new factor serves the next ones)
             let mut try_cg = opt.cg_iterations > 0 && self.fact.holds_spd_factor() && !stale;
             // the cause of a factorization at this iterate, if one is made
@@ -519,7 +283,9 @@ impl Newton {
                         _ => Cause::NegativeCurvature,
                     };
                     stale = match opt.refactorization {
-                        Refactorization::HalfLimit => 2 * its >= opt.cg_iterations.max(4),
+                        Refactorization::HalfLimit => {
+                            from_cg && 2 * its >= opt.cg_iterations.max(4)
+                        }
                         Refactorization::SkiRental => {
                             let generation = self.fact.generation();
                             self.refactor.record(generation, its);
@@ -636,7 +402,12 @@ impl Newton {
                     break;
                 }
                 let (e0, mag) = model.energy(x);
-                let slack = 1e-10 * mag;
+                // the round-off of the energy sum: the membrane energy of a face carries the
+                // cancellation of its strain (a − A, relative 1e-16/|ε|), ~1e-12 of the
+                // magnitude. (1e-10 accepted energy *increases* of 3e-7..2e-6 J along the
+                // near-zero rotation mode of the wrinkled states, 66.5k nodes: each undid the
+                // last iteration's gain, the residual alternating 2e-8 / 2.5e-6)
+                let slack = 1e-12 * mag;
                 let mut alpha = 1.0;
                 let mut accepted = false;
                 for _ in 0..40 {
@@ -662,6 +433,16 @@ impl Newton {
                     continue;
                 }
                 st.iterations += 1;
+                if !accepted && st.residual <= opt.stagnation_tol {
+                    // no decrease of the energy above its round-off along a descent
+                    // direction: the floor is reached; the certificate decides as for
+                    // a stagnated residual
+                    st.factorizations += 1;
+                    st.causes.add(Cause::Certificate);
+                    st.stable = self.fact.factorize(model, &self.hval);
+                    st.status = NewtonStatus::Stagnated;
+                    return st;
+                }
                 if !accepted {
                     st.status = NewtonStatus::LineSearchFailed;
                     return st;
@@ -673,6 +454,7 @@ impl Newton {
     }
 }
 
+mod factorizer;
 #[cfg(test)]
 mod tests;
 mod trace;

@@ -110,11 +110,11 @@ fn iteration_limit_is_a_status() {
 
 /// A load path of a pressurized clamped cap pushed at its pole (load steps solved one after
 /// the other, each starting from the last state with the factor of the last certificate,
-/// as a run does): the ski-rental refactorization reaches the same states as the session-5
-/// rule (half the CG limit) and as exact Newton (a factorization per iteration), with no
-/// more factorizations than the session-5 rule.
+/// as a run does): both refactorization rules reach the states of exact Newton (a
+/// factorization per iteration) with fewer factorizations, every one of them counted under
+/// its cause.
 #[test]
-fn ski_rental_refactorizes_no_more_than_the_half_limit_rule() {
+fn refactorization_rules_reach_the_exact_newton_states() {
     let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.05), 0);
     let mat = Material {
         young: 1.0,
@@ -148,8 +148,8 @@ fn ski_rental_refactorizes_no_more_than_the_half_limit_rule() {
     let (x_exact, f_exact) = path(&mut m, Refactorization::SkiRental, 0);
     let (x_half, f_half) = path(&mut m, Refactorization::HalfLimit, 20);
     let (x_ski, f_ski) = path(&mut m, Refactorization::SkiRental, 20);
-    assert!(f_ski <= f_half, "{f_ski} > {f_half}");
-    assert!(f_half < f_exact, "{f_half} vs {f_exact}");
+    assert!(2 * f_half < f_exact, "{f_half} vs {f_exact}");
+    assert!(2 * f_ski < f_exact, "{f_ski} vs {f_exact}");
     let diff = |a: &[f64], b: &[f64]| {
         a.iter()
             .zip(b)
