@@ -188,6 +188,11 @@ pub struct SolverConfig {
     /// the price of a factorization in PCG iterations where that is more (estimated from
     /// the factor's flops: about 15 on an 18.7k-node wrinkle mesh, 32 on 66.5k nodes)
     pub cg_iterations: usize,
+    /// on the wrinkled branch (after the onset, once a state carries a pattern of more than
+    /// 0.1 t), hold the pattern's azimuthal phase in every Newton solve
+    /// ([`crate::solver::phase_pinning`]): removes the near-zero mode of its rotation
+    /// relative to the mesh, along which unpinned Newton steps drift
+    pub phase_pinning: bool,
 }
 
 impl Default for SolverConfig {
@@ -198,6 +203,7 @@ impl Default for SolverConfig {
             max_halvings: 6,
             stagnation_rtol: 1e-6,
             cg_iterations: 20,
+            phase_pinning: true,
         }
     }
 }

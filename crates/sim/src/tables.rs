@@ -340,6 +340,8 @@ mod tests {
                 stable: true,
                 cg_iterations: 0,
                 causes: Default::default(),
+                pin_force: 0.0,
+                stable_only_pinned: false,
             },
             solves: 1,
             stability: None,

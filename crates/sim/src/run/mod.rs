@@ -9,9 +9,12 @@
 //!
 //! * `setup`: mesh, model, boundary conditions, imperfection and initial guess;
 //! * `continuation`: the inflation and the load steps, with onset detection and branch
-//!   switching.
+//!   switching;
+//! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes.
 
 mod continuation;
+mod load_stepping;
+mod mode_descent;
 mod onset;
 mod setup;
 
@@ -266,6 +269,8 @@ mod tests {
                 stable: true,
                 cg_iterations: 0,
                 causes: Default::default(),
+                pin_force: 0.0,
+                stable_only_pinned: false,
             },
             solves: 1,
             stability: None,

@@ -1,6 +1,6 @@
-//! The sparse Cholesky factorizer: the symbolic analysis (fill-reducing ordering) done once
-//! for the model's Hessian pattern, numeric LLᵀ (positive definite) and LDLᵀ (indefinite)
-//! factorizations and solves with faer.
+//! The sparse Cholesky factorization of the model's Hessian (faer): symbolic analysis once
+//! with a fill-reducing ordering (METIS by default), numeric LLᵀ (positive definite) or
+//! LDLᵀ without pivoting (indefinite, with its inertia), triangular solves.
 
 use crate::model::ShellModel;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -192,6 +192,42 @@ impl Factorizer {
             )
             .is_ok();
         self.spd
+    }
+
+    /// The number of negative pivots of the LDLᵀ factor held (after a successful
+    /// [`Factorizer::factorize_indefinite`]): by Sylvester's law of inertia, the number of
+    /// negative eigenvalues of the matrix. D is the diagonal of each supernode's diagonal
+    /// block (supernodal) or the first entry of each column (simplicial).
+    pub fn negative_pivots(&self) -> Option<usize> {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
+        if !self.ldlt {
+            return None;
+        }
+        let mut neg = 0;
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Supernodal(sn) => {
+                let vp = sn.col_ptr_for_val();
+                let rp = sn.col_ptr_for_row_idx();
+                for s in 0..sn.n_supernodes() {
+                    let ncols = sn.supernode_end()[s] - sn.supernode_begin()[s];
+                    let nrows = ncols + (rp[s + 1] - rp[s]);
+                    for k in 0..ncols {
+                        if self.l_values[vp[s] + k * nrows + k] < 0.0 {
+                            neg += 1;
+                        }
+                    }
+                }
+            }
+            SymbolicCholeskyRaw::Simplicial(sp) => {
+                let cp = sp.col_ptr();
+                for j in 0..sp.nrows() {
+                    if self.l_values[cp[j]] < 0.0 {
+                        neg += 1;
+                    }
+                }
+            }
+        }
+        Some(neg)
     }
 
     /// Whether the factor held is the Cholesky factor of a positive definite matrix (the
