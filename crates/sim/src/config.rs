@@ -186,7 +186,7 @@ pub struct SolverConfig {
     /// earlier iterate or load step as the preconditioner, before a new factorization is
     /// made (0: a new factorization every Newton iteration; see `inexact_newton`); raised to
     /// the price of a factorization in PCG iterations where that is more (estimated from
-    /// the factor's flops: about 15 on an 18.7k-node wrinkle mesh, 32 on 66.5k nodes)
+    /// the factor's flops: about 15 on a 9.4k-node wrinkle mesh, 32 on 66.5k nodes)
     pub cg_iterations: usize,
     /// on the wrinkled branch (after the onset, once a state carries a pattern of more than
     /// 0.1 t), hold the pattern's azimuthal phase in every Newton solve

@@ -128,7 +128,7 @@ impl std::fmt::Display for FactorizationCauses {
 /// How much faster the numeric factorization runs per floating-point operation than a PCG
 /// iteration (triangular solves and the product with `H` are memory-bound, the supernodal
 /// factorization runs dense matrix products). Measured on this project's 2-core machine
-/// (`SHELLINDENT_NEWTON_TRACE` wall times, load 8–14, τ = 52.5 wrinkle meshes): 18.7k
+/// (`SHELLINDENT_NEWTON_TRACE` wall times, load 8–14, τ = 52.5 wrinkle meshes): 9.4k
 /// nodes, 2.0e10 flops per factorization and 6.8e7 per PCG iteration (ratio 296), mean
 /// 1.31 s per factorization (45) against 0.085 s per PCG iteration (990): 15.4, so 19;
 /// 66.5k nodes, 4.1e11 and 6.4e8 (ratio 642), 38.9 s (10) against 1.21 s (155): 32.1, so 20.
@@ -207,7 +207,7 @@ pub enum Refactorization {
     /// the extra PCG iterations spent with the factor reach the price of a factorization
     /// ([`RefactorPolicy`]). Measured against `HalfLimit` (session 5's) from the same
     /// wrinkled state (66.5k nodes, Δ = 11.5, one load step): 4 factorizations and 227 PCG
-    /// iterations against 8 and 99, the same CPU time (138.5 s, 139.1 s); on 18.7k nodes
+    /// iterations against 8 and 99, the same CPU time (138.5 s, 139.1 s); on 9.4k nodes
     /// more Newton iterations (20 against 12): not the default
     SkiRental,
 }
