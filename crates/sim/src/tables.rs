@@ -339,6 +339,7 @@ mod tests {
                 factorizations: 3,
                 stable: true,
                 cg_iterations: 0,
+                causes: Default::default(),
                 pin_force: 0.0,
                 stable_only_pinned: false,
             },
