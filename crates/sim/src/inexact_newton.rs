@@ -17,7 +17,7 @@
 //! did before), as does reaching the iteration limit (the preconditioner is stale: the
 //! caller refactorizes).
 
-use crate::model::ShellModel;
+use crate::solver::EnergyProblem;
 use crate::solver::Factorizer;
 
 /// How a preconditioned CG solve ended.
@@ -35,8 +35,8 @@ pub enum CgOutcome {
 /// preconditioner, to `sqrt(rᵀP⁻¹r / r₀ᵀP⁻¹r₀) ≤ eta`. `d` is zero at fixed DOFs.
 /// Returns the outcome and the iterations (each one triangular solve pair and one
 /// product with `H`).
-pub fn preconditioned_cg(
-    model: &ShellModel,
+pub fn preconditioned_cg<M: EnergyProblem + ?Sized>(
+    model: &M,
     fact: &mut Factorizer,
     hval: &[f64],
     grad: &[f64],
@@ -47,14 +47,14 @@ pub fn preconditioned_cg(
     let n = grad.len();
     let free = |v: &mut [f64]| {
         for (k, x) in v.iter_mut().enumerate() {
-            if model.fixed[k] {
+            if model.fixed()[k] {
                 *x = 0.0;
             }
         }
     };
     d.iter_mut().for_each(|v| *v = 0.0);
     let mut r: Vec<f64> = (0..n)
-        .map(|k| if model.fixed[k] { 0.0 } else { -grad[k] })
+        .map(|k| if model.fixed()[k] { 0.0 } else { -grad[k] })
         .collect();
     let mut z = r.clone();
     fact.solve(&mut z);
@@ -75,7 +75,7 @@ pub fn preconditioned_cg(
     let mut p = z.clone();
     let mut hp = vec![0.0; n];
     for it in 1..=max_iter {
-        model.pattern.sym_matvec(hval, &p, &mut hp);
+        model.pattern().sym_matvec(hval, &p, &mut hp);
         free(&mut hp);
         let php = dot(&p, &hp);
         if php.is_nan() || php <= 0.0 {
@@ -108,6 +108,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use crate::model::ShellModel;
     use super::*;
     use crate::mesh::{Mesh, Sizing};
     use crate::shell::Material;

@@ -16,12 +16,14 @@
 //!   spectra, the onset of wrinkling and branch switching;
 //! * [`seeding`]: equilibria seeded with a chosen wrinkle number (energy against m);
 //! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles;
+//! * [`cyclic_symmetry`]: pure-m states on one sector of an m-fold symmetric mesh;
 //! * [`dual`], [`dynamic_relaxation`], [`shell_relaxation`]: gradient-only evaluation and
 //!   damped fictitious dynamics (FIRE, under-damped) that can hop between metastable states.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 pub mod config;
 pub mod contact;
+pub mod cyclic_symmetry;
 pub mod dual;
 pub mod dynamic_relaxation;
 pub mod element;

@@ -102,6 +102,10 @@ struct RingSpec {
     /// nodes on the first ring about the north pole (0 = `n_k` of the size function,
     /// 5 for `h` uniform near the pole): the pole fan's symmetry
     pole_fan: usize,
+    /// m > 1: every ring's count is the nearest multiple of m (at least m) and the zipper
+    /// of each ring pair is built in one sector of angle 2π/m and replicated, so that the
+    /// rotation by 2π/m maps the mesh onto itself ([`crate::cyclic_symmetry`])
+    sectors: usize,
 }
 
 impl RingSpec {
@@ -131,6 +135,7 @@ impl Mesh {
                 mirror: false,
                 jitter: 0.0,
                 pole_fan: 0,
+                sectors: 1,
             },
             sizing,
         )
@@ -173,6 +178,40 @@ impl Mesh {
                 mirror: false,
                 jitter,
                 pole_fan,
+                sectors: 1,
+            },
+            size,
+        )
+    }
+
+    /// A cap (or, for `theta_max = π`, the sphere graded about both poles) with m-fold
+    /// cyclic symmetry, `m = sectors ≥ 2`: the ring construction of [`Mesh::cap_sized`]
+    /// with the same sizing and ring radii, each ring's count rounded to the nearest
+    /// multiple of m (at least m) and the zipper built in one sector and replicated, so that
+    /// the rotation by 2π/m about the axis maps node `i` of ring `k` to node
+    /// `i + n_k/m (mod n_k)`, and faces and edges onto faces and edges (exactly, by index).
+    /// Meshes for different m differ only by that rounding of the ring counts.
+    pub fn cap_cyclic(
+        radius: f64,
+        theta_max: f64,
+        size: &dyn SizeFunction,
+        ghost_rings: usize,
+        sectors: usize,
+    ) -> Self {
+        let closed = theta_max >= std::f64::consts::PI - 1e-12;
+        build(
+            &RingSpec {
+                radius,
+                s_start: 0.0,
+                s_end: radius * theta_max.min(std::f64::consts::PI),
+                south_pole: closed,
+                ghost: if closed { 0 } else { ghost_rings },
+                multiple: 1,
+                aligned: false,
+                mirror: closed,
+                jitter: 0.0,
+                pole_fan: 0,
+                sectors: sectors.max(1),
             },
             size,
         )
@@ -192,6 +231,7 @@ impl Mesh {
                 mirror: true,
                 jitter,
                 pole_fan: 0,
+                sectors: 1,
             },
             size,
         )
@@ -217,6 +257,7 @@ impl Mesh {
                 mirror: true,
                 jitter: 0.0,
                 pole_fan: 0,
+                sectors: 1,
             },
             sizing,
         )
@@ -238,6 +279,7 @@ impl Mesh {
                 mirror: false,
                 jitter: 0.0,
                 pole_fan: 0,
+                sectors: 1,
             },
             sizing,
         )
@@ -388,6 +430,10 @@ fn build(spec: &RingSpec, sizing: &dyn SizeFunction) -> Mesh {
         if spec.multiple > 1 {
             n = n.div_ceil(spec.multiple).max(1) * spec.multiple;
         }
+        if spec.sectors > 1 {
+            let m = spec.sectors;
+            n = ((n as f64 / m as f64).round() as usize).max(1) * m;
+        }
         if k == 1 && spec.s_start == 0.0 && spec.pole_fan >= 3 {
             n = spec.pole_fan;
         }
@@ -420,6 +466,8 @@ fn build(spec: &RingSpec, sizing: &dyn SizeFunction) -> Mesh {
             for i in 0..a.len() {
                 tris.push([a[i], a[(i + 1) % a.len()], b[0]]);
             }
+        } else if spec.sectors > 1 {
+            zipper_sectors(&nodes, a, b, spec.sectors, &mut tris);
         } else {
             zipper(&nodes, a, b, &mut tris);
         }
@@ -488,6 +536,66 @@ fn zipper(nodes: &[[f64; 3]], a: &[usize], b: &[usize], tris: &mut Vec<[usize; 3
         } else {
             tris.push([ai(i), bj(j), bj(j + 1)]);
             j += 1;
+        }
+    }
+}
+
+/// The zipper of [`zipper`] built in the first of `m` sectors (from `a[0]` and the `b` node
+/// nearest to it in azimuth, `a.len()/m` and `b.len()/m` nodes further) and replicated by
+/// index rotation in the others: every sector's triangles are the rotations of the first's.
+fn zipper_sectors(
+    nodes: &[[f64; 3]],
+    a: &[usize],
+    b: &[usize],
+    m: usize,
+    tris: &mut Vec<[usize; 3]>,
+) {
+    let (na, nb) = (a.len(), b.len());
+    let (ja, jb) = (na / m, nb / m);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let a0 = azimuth(nodes[a[0]]);
+    let mut j0 = 0;
+    let mut best = f64::INFINITY;
+    for (j, &bj) in b.iter().enumerate() {
+        let mut d = (azimuth(nodes[bj]) - a0).rem_euclid(two_pi);
+        if d > std::f64::consts::PI {
+            d = two_pi - d;
+        }
+        if d < best {
+            best = d;
+            j0 = j;
+        }
+    }
+    // local triangles of sector 0: (ring, offset) of each corner, ring 0 = a, 1 = b
+    let mut local: Vec<[(u8, usize); 3]> = Vec::with_capacity(ja + jb);
+    let (mut i, mut j) = (0usize, 0usize);
+    let pa = |i: usize| nodes[a[i % na]];
+    let pb = |j: usize| nodes[b[(j0 + j) % nb]];
+    while i < ja || j < jb {
+        let adv_a = if i == ja {
+            false
+        } else if j == jb {
+            true
+        } else {
+            norm(sub(pa(i + 1), pb(j))) <= norm(sub(pa(i), pb(j + 1)))
+        };
+        if adv_a {
+            local.push([(0, i), (1, j), (0, i + 1)]);
+            i += 1;
+        } else {
+            local.push([(0, i), (1, j), (1, j + 1)]);
+            j += 1;
+        }
+    }
+    for s in 0..m {
+        for t in &local {
+            tris.push(t.map(|(r, o)| {
+                if r == 0 {
+                    a[(o + s * ja) % na]
+                } else {
+                    b[(j0 + o + s * jb) % nb]
+                }
+            }));
         }
     }
 }

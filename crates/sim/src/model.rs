@@ -243,7 +243,7 @@ impl ShellModel {
         (e, mag)
     }
 
-    fn element(&self, x: &[f64], f: usize) -> (element::ElementDerivs, [usize; 9]) {
+    pub(crate) fn element(&self, x: &[f64], f: usize) -> (element::ElementDerivs, [usize; 9]) {
         let (p, has, th) = self.stencil_state(x, f);
         let sign = self.topo.face_edge_sign[f];
         let mut d = element::face_elastic_derivs(&p, has, th, sign, &self.refs[f], &self.material);

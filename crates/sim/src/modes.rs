@@ -146,20 +146,20 @@ fn m_dot(m: &[f64], a: &[f64], b: &[f64]) -> f64 {
 /// assembled Hessian (values in the model's pattern, fixed rows as [`ShellModel::assemble`]
 /// leaves them). `fact` holds the symbolic analysis of the pattern; its numeric factor is
 /// overwritten.
-pub fn lowest_eigenpairs(
-    model: &ShellModel,
+pub fn lowest_eigenpairs<M: crate::solver::EnergyProblem + ?Sized>(
+    model: &M,
     fact: &mut Factorizer,
     hval: &[f64],
     metric: &[f64],
     opts: &EigenOptions,
 ) -> Result<Eigenpairs, EigenError> {
     let n = model.ndof();
-    let free: Vec<usize> = (0..n).filter(|&d| !model.fixed[d]).collect();
+    let free: Vec<usize> = (0..n).filter(|&d| !model.fixed()[d]).collect();
     let count = opts.count.clamp(1, free.len().max(1));
     // scale of the spectrum: mean diagonal ratio
     let (mut sh, mut sm) = (0.0, 0.0);
     for &d in &free {
-        sh += hval[model.pattern.diag(d)].abs();
+        sh += hval[model.pattern().diag(d)].abs();
         sm += metric[d];
     }
     let scale = if sm > 0.0 { sh / sm } else { 1.0 };
@@ -173,7 +173,7 @@ pub fn lowest_eigenpairs(
             shift = -scale * 1e-7 * 10f64.powi(k - 1);
         }
         for &d in &free {
-            let p = model.pattern.diag(d);
+            let p = model.pattern().diag(d);
             shifted[p] = hval[p] - shift * metric[d];
         }
         if k == 0 && opts.factored_at_zero {
@@ -210,7 +210,7 @@ pub fn lowest_eigenpairs(
         }
         fact.solve(&mut w);
         for d in 0..n {
-            if model.fixed[d] {
+            if model.fixed()[d] {
                 w[d] = 0.0;
             }
         }

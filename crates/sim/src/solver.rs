@@ -11,6 +11,7 @@
 
 use crate::inexact_newton::{preconditioned_cg, CgOutcome};
 use crate::model::ShellModel;
+use crate::pattern::Pattern;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -21,6 +22,61 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use serde::{Deserialize, Serialize};
+
+/// What Newton's method, the factorizer and the eigen-solver need of a discrete energy:
+/// its DOFs (coordinates of `n_nodes` nodes, then angles), the fixed-DOF mask, the sparse
+/// pattern of its Hessian and the assembly. Implemented by the whole shell
+/// ([`ShellModel`]) and by its cyclic reduction to one sector
+/// ([`crate::cyclic_symmetry::CyclicModel`]), which so share one solver.
+pub trait EnergyProblem: Sync {
+    /// number of DOFs
+    fn ndof(&self) -> usize;
+    /// number of node entities (3 DOFs each; entities after them carry one angle)
+    fn n_nodes(&self) -> usize;
+    /// fixed-DOF mask
+    fn fixed(&self) -> &[bool];
+    /// sparse pattern of the Hessian (upper triangle)
+    fn pattern(&self) -> &Pattern;
+    /// whether DOF `d` is an edge angle
+    fn is_angle(&self, d: usize) -> bool {
+        d >= 3 * self.n_nodes()
+    }
+    /// energy and a magnitude for round-off estimates (see [`ShellModel::energy`])
+    fn energy(&self, x: &[f64]) -> (f64, f64);
+    /// energy, gradient and Hessian values (see [`ShellModel::assemble`])
+    fn assemble(&self, x: &[f64], grad: &mut [f64], hval: &mut [f64]) -> (f64, f64);
+    /// geometric nested-dissection order (`fwd[new] = old`)
+    fn nested_dissection_order(&self) -> Vec<usize>;
+    /// reference position of node `i` (for diagnostics)
+    fn reference_node(&self, i: usize) -> [f64; 3];
+}
+
+impl EnergyProblem for ShellModel {
+    fn ndof(&self) -> usize {
+        ShellModel::ndof(self)
+    }
+    fn n_nodes(&self) -> usize {
+        ShellModel::n_nodes(self)
+    }
+    fn fixed(&self) -> &[bool] {
+        &self.fixed
+    }
+    fn pattern(&self) -> &Pattern {
+        &self.pattern
+    }
+    fn energy(&self, x: &[f64]) -> (f64, f64) {
+        ShellModel::energy(self, x)
+    }
+    fn assemble(&self, x: &[f64], grad: &mut [f64], hval: &mut [f64]) -> (f64, f64) {
+        ShellModel::assemble(self, x, grad, hval)
+    }
+    fn nested_dissection_order(&self) -> Vec<usize> {
+        ShellModel::nested_dissection_order(self)
+    }
+    fn reference_node(&self, i: usize) -> [f64; 3] {
+        self.mesh.nodes[i]
+    }
+}
 
 /// Why Newton stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -153,13 +209,13 @@ pub struct Factorizer {
 
 impl Factorizer {
     /// Symbolic analysis of the model's Hessian pattern with the default ordering.
-    pub fn new(model: &ShellModel) -> Result<Self, String> {
+    pub fn new<M: EnergyProblem + ?Sized>(model: &M) -> Result<Self, String> {
         Self::with_ordering(model, Ordering::default())
     }
 
     /// Symbolic analysis with the given fill-reducing ordering.
-    pub fn with_ordering(model: &ShellModel, ordering: Ordering) -> Result<Self, String> {
-        let p = &model.pattern;
+    pub fn with_ordering<M: EnergyProblem + ?Sized>(model: &M, ordering: Ordering) -> Result<Self, String> {
+        let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let symbolic = match ordering {
             Ordering::Amd => factorize_symbolic_cholesky(
@@ -171,7 +227,7 @@ impl Factorizer {
             Ordering::NestedDissection | Ordering::Metis => {
                 let fwd = if ordering == Ordering::Metis {
                     crate::pattern::metis_nested_dissection(
-                        &model.pattern.entity_adjacency(),
+                        &model.pattern().entity_adjacency(),
                         model.n_nodes(),
                     )?
                 } else {
@@ -226,8 +282,8 @@ impl Factorizer {
 
     /// Numeric LDLᵀ without pivoting of a symmetric (possibly indefinite) matrix; false on a
     /// zero pivot. Used for the pure Newton step towards an unstable equilibrium.
-    pub fn factorize_indefinite(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
+    pub fn factorize_indefinite<M: EnergyProblem + ?Sized>(&mut self, model: &M, hval: &[f64]) -> bool {
+        let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
@@ -248,8 +304,8 @@ impl Factorizer {
     }
 
     /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
-    pub fn factorize(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
+    pub fn factorize<M: EnergyProblem + ?Sized>(&mut self, model: &M, hval: &[f64]) -> bool {
+        let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
@@ -309,11 +365,11 @@ pub struct Newton {
 
 impl Newton {
     /// Allocates the workspace and runs the symbolic analysis.
-    pub fn new(model: &ShellModel) -> Result<Self, String> {
+    pub fn new<M: EnergyProblem + ?Sized>(model: &M) -> Result<Self, String> {
         Ok(Newton {
             fact: Factorizer::new(model)?,
             grad: vec![0.0; model.ndof()],
-            hval: vec![0.0; model.pattern.nnz()],
+            hval: vec![0.0; model.pattern().nnz()],
         })
     }
 
@@ -327,10 +383,10 @@ impl Newton {
         &self.hval
     }
 
-    fn residual(&self, model: &ShellModel, opt: &NewtonOptions) -> f64 {
+    fn residual<M: EnergyProblem + ?Sized>(&self, model: &M, opt: &NewtonOptions) -> f64 {
         let mut r: f64 = 0.0;
         for (d, g) in self.grad.iter().enumerate() {
-            if model.fixed[d] {
+            if model.fixed()[d] {
                 continue;
             }
             let v = if model.is_angle(d) {
@@ -354,7 +410,7 @@ impl Newton {
     /// ends with the factorization of the unshifted Hessian of the final state: `stable` is
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
-    pub fn solve(&mut self, model: &ShellModel, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
+    pub fn solve<M: EnergyProblem + ?Sized>(&mut self, model: &M, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
         let mut st = NewtonStats {
             status: NewtonStatus::MaxIterations,
             iterations: 0,
@@ -443,11 +499,11 @@ impl Newton {
                             return st;
                         }
                         for d in 0..n {
-                            dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+                            dir[d] = if model.fixed()[d] { 0.0 } else { -self.grad[d] };
                         }
                         self.fact.solve(&mut dir);
                         for d in 0..n {
-                            trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+                            trial[d] = if model.fixed()[d] { x[d] } else { x[d] + dir[d] };
                         }
                         st.iterations += 1;
                         if !trial.iter().all(|v| v.is_finite()) {
@@ -463,11 +519,11 @@ impl Newton {
                         let mut mu = (0.1 * last_shift).max(1e-8 * mean_diag);
                         let mut ok = false;
                         let diag: Vec<f64> =
-                            (0..n).map(|d| self.hval[model.pattern.diag(d)]).collect();
+                            (0..n).map(|d| self.hval[model.pattern().diag(d)]).collect();
                         for _ in 0..30 {
                             for d in 0..n {
-                                if !model.fixed[d] {
-                                    self.hval[model.pattern.diag(d)] = diag[d] + mu;
+                                if !model.fixed()[d] {
+                                    self.hval[model.pattern().diag(d)] = diag[d] + mu;
                                 }
                             }
                             st.shifts += 1;
@@ -480,7 +536,7 @@ impl Newton {
                             mu *= 10.0;
                         }
                         for d in 0..n {
-                            self.hval[model.pattern.diag(d)] = diag[d];
+                            self.hval[model.pattern().diag(d)] = diag[d];
                         }
                         if !ok {
                             st.status = NewtonStatus::FactorizationFailed;
@@ -488,11 +544,11 @@ impl Newton {
                         }
                     }
                     for d in 0..n {
-                        dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+                        dir[d] = if model.fixed()[d] { 0.0 } else { -self.grad[d] };
                     }
                     self.fact.solve(&mut dir);
                     for d in 0..n {
-                        if model.fixed[d] {
+                        if model.fixed()[d] {
                             dir[d] = 0.0;
                         }
                     }
@@ -501,7 +557,7 @@ impl Newton {
                     self.trace_direction(model, &dir, pd, if pd { 0.0 } else { last_shift }, &st);
                 }
                 let slope: f64 = (0..n)
-                    .filter(|&d| !model.fixed[d])
+                    .filter(|&d| !model.fixed()[d])
                     .map(|d| self.grad[d] * dir[d])
                     .sum();
                 if from_cg && (slope.is_nan() || slope >= 0.0) {
@@ -513,7 +569,7 @@ impl Newton {
                     // line search on the energy would leave an unstable branch whose
                     // Hessian CG did not see to be indefinite)
                     for d in 0..n {
-                        trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+                        trial[d] = if model.fixed()[d] { x[d] } else { x[d] + dir[d] };
                     }
                     st.iterations += 1;
                     if !trial.iter().all(|v| v.is_finite()) {

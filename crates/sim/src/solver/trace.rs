@@ -1,14 +1,14 @@
 //! The Newton trace (`SHELLINDENT_NEWTON_TRACE=1`): one line per Newton direction.
 
 use super::{Newton, NewtonStats};
-use crate::model::ShellModel;
+use super::EnergyProblem;
 
 impl Newton {
     /// One line of the Newton trace (`SHELLINDENT_NEWTON_TRACE`): the relative residual of
     /// the linear solve (H d + g, max norm), the step, its stiffness and the worst DOF.
-    pub(super) fn trace_direction(
+    pub(super) fn trace_direction<M: EnergyProblem + ?Sized>(
         &self,
-        model: &ShellModel,
+        model: &M,
         dir: &[f64],
         pd: bool,
         shift: f64,
@@ -16,11 +16,11 @@ impl Newton {
     ) {
         let n = dir.len();
         let mut hd = vec![0.0; n];
-        model.pattern.sym_matvec(&self.hval, dir, &mut hd);
+        model.pattern().sym_matvec(&self.hval, dir, &mut hd);
         let (mut r, mut gm, mut dm, mut dhd, mut dd) = (0.0f64, 0.0f64, 0.0f64, 0.0, 0.0);
         let mut worst = 0;
         for d in 0..n {
-            if !model.fixed[d] {
+            if !model.fixed()[d] {
                 r = r.max((hd[d] + self.grad[d]).abs());
                 if self.grad[d].abs() > gm {
                     gm = self.grad[d].abs();
@@ -34,7 +34,7 @@ impl Newton {
             }
         }
         let wn = if model.is_angle(worst) { 0 } else { worst / 3 };
-        let p = model.mesh.nodes[wn];
+        let p = model.reference_node(wn);
         eprintln!(
             "newton {:3}: residual {:.3e}, pd {pd}, shift {shift:.2e}, linear solve {:.2e}, max |step| {dm:.2e} m, step stiffness {:.2e} N/m, worst dof {worst} (angle {}, r {:.4} m), cg {}, factorizations {}",
             st.iterations,
