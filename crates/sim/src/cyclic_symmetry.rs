@@ -129,9 +129,9 @@ impl CyclicSymmetry {
         for (e, ed) in topo.edges.iter().enumerate() {
             let (a, b) = (node_image[ed[0]], node_image[ed[1]]);
             let key = [a.min(b), a.max(b)];
-            edge_image[e] = *edge_of.get(&key).ok_or_else(|| {
-                format!("symmetry.sectors = {m}: edge {e} has no image edge")
-            })?;
+            edge_image[e] = *edge_of
+                .get(&key)
+                .ok_or_else(|| format!("symmetry.sectors = {m}: edge {e} has no image edge"))?;
             edge_sign[e] = if a < b { 1.0 } else { -1.0 };
         }
         Ok(CyclicSymmetry {
@@ -523,7 +523,10 @@ impl EnergyProblem for CyclicModel {
             .par_iter()
             .map(|&f| {
                 let (wm, wb, v) = full.face_terms(&x, f);
-                (m * (wm + wb - p * v), m * (wm.abs() + wb.abs() + (p * v).abs()))
+                (
+                    m * (wm + wb - p * v),
+                    m * (wm.abs() + wb.abs() + (p * v).abs()),
+                )
             })
             .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
         if let Some(tip) = &full.tip {

@@ -108,9 +108,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use crate::model::ShellModel;
     use super::*;
     use crate::mesh::{Mesh, Sizing};
+    use crate::model::ShellModel;
     use crate::shell::Material;
 
     /// A clamped cap, deformed: PCG preconditioned by the factor of the Hessian

@@ -214,7 +214,10 @@ impl Factorizer {
     }
 
     /// Symbolic analysis with the given fill-reducing ordering.
-    pub fn with_ordering<M: EnergyProblem + ?Sized>(model: &M, ordering: Ordering) -> Result<Self, String> {
+    pub fn with_ordering<M: EnergyProblem + ?Sized>(
+        model: &M,
+        ordering: Ordering,
+    ) -> Result<Self, String> {
         let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let symbolic = match ordering {
@@ -282,7 +285,11 @@ impl Factorizer {
 
     /// Numeric LDLᵀ without pivoting of a symmetric (possibly indefinite) matrix; false on a
     /// zero pivot. Used for the pure Newton step towards an unstable equilibrium.
-    pub fn factorize_indefinite<M: EnergyProblem + ?Sized>(&mut self, model: &M, hval: &[f64]) -> bool {
+    pub fn factorize_indefinite<M: EnergyProblem + ?Sized>(
+        &mut self,
+        model: &M,
+        hval: &[f64],
+    ) -> bool {
         let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let a = SparseColMatRef::new(sym, hval);
@@ -410,7 +417,12 @@ impl Newton {
     /// ends with the factorization of the unshifted Hessian of the final state: `stable` is
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
-    pub fn solve<M: EnergyProblem + ?Sized>(&mut self, model: &M, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
+    pub fn solve<M: EnergyProblem + ?Sized>(
+        &mut self,
+        model: &M,
+        x: &mut [f64],
+        opt: &NewtonOptions,
+    ) -> NewtonStats {
         let mut st = NewtonStats {
             status: NewtonStatus::MaxIterations,
             iterations: 0,
@@ -503,7 +515,11 @@ impl Newton {
                         }
                         self.fact.solve(&mut dir);
                         for d in 0..n {
-                            trial[d] = if model.fixed()[d] { x[d] } else { x[d] + dir[d] };
+                            trial[d] = if model.fixed()[d] {
+                                x[d]
+                            } else {
+                                x[d] + dir[d]
+                            };
                         }
                         st.iterations += 1;
                         if !trial.iter().all(|v| v.is_finite()) {
@@ -569,7 +585,11 @@ impl Newton {
                     // line search on the energy would leave an unstable branch whose
                     // Hessian CG did not see to be indefinite)
                     for d in 0..n {
-                        trial[d] = if model.fixed()[d] { x[d] } else { x[d] + dir[d] };
+                        trial[d] = if model.fixed()[d] {
+                            x[d]
+                        } else {
+                            x[d] + dir[d]
+                        };
                     }
                     st.iterations += 1;
                     if !trial.iter().all(|v| v.is_finite()) {

@@ -1,7 +1,7 @@
 //! The Newton trace (`SHELLINDENT_NEWTON_TRACE=1`): one line per Newton direction.
 
-use super::{Newton, NewtonStats};
 use super::EnergyProblem;
+use super::{Newton, NewtonStats};
 
 impl Newton {
     /// One line of the Newton trace (`SHELLINDENT_NEWTON_TRACE`): the relative residual of
