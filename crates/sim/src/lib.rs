@@ -17,6 +17,7 @@
 //! * [`seeding`]: equilibria seeded with a chosen wrinkle number (energy against m);
 //! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles;
 //! * [`cyclic_symmetry`]: pure-m states on one sector of an m-fold symmetric mesh;
+//! * [`pure_m`]: pure-m wrinkled states loaded on the sector (energy against m);
 //! * [`dual`], [`dynamic_relaxation`], [`shell_relaxation`]: gradient-only evaluation and
 //!   damped fictitious dynamics (FIRE, under-damped) that can hop between metastable states.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
@@ -35,6 +36,7 @@ pub mod model;
 pub mod modes;
 pub mod output;
 pub mod pattern;
+pub mod pure_m;
 pub mod run;
 pub mod seeding;
 pub mod shell;
