@@ -9,11 +9,12 @@
 //! and its prefactor (`shellindent wrinkles`).
 //!
 //! `cargo run -p shellindent-sim --release --example energy_against_m -- CFG M_LO M_HI OUTDIR
-//! [--step K] [--deltas D1,D2,..] [--amplitude A_T] [--no-full-check]`
+//! [--step K] [--deltas D1,D2,..] [--amplitude A_T] [--no-full-check] [--full-eigen]`
 //!
 //! `--deltas`: dimensionless depths Δ to record (default: the configured final depth);
 //! `--amplitude`: seed amplitude in thicknesses (default 0.5); `--no-full-check` skips the
-//! factorization of the whole shell's Hessian. Energies in J, force in N and in pℓ_p²,
+//! factorization of the whole shell's Hessian; `--full-eigen` adds, where it is not
+//! positive definite, its lowest eigenvalue and the mode's m (Lanczos). Energies in J, force in N and in pℓ_p²,
 //! lengths in ℓ_p.
 
 use shellindent_sim::config::SimConfig;
@@ -87,7 +88,7 @@ fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: energy_against_m CFG M_LO M_HI OUTDIR [--step K] [--deltas D1,D2] [--amplitude A_T] [--no-full-check]";
+    let usage = "usage: energy_against_m CFG M_LO M_HI OUTDIR [--step K] [--deltas D1,D2] [--amplitude A_T] [--no-full-check] [--full-eigen]";
     if args.len() < 5 {
         fail(usage.into());
     }
@@ -119,6 +120,7 @@ fn main() {
     let mut opts = PureMOptions {
         seed_amplitude_t: 0.5,
         full_check: true,
+        full_eigen: false,
     };
     let mut i = 5;
     while i < args.len() {
@@ -152,6 +154,7 @@ fn main() {
                 i += 1;
             }
             "--no-full-check" => opts.full_check = false,
+            "--full-eigen" => opts.full_eigen = true,
             other => fail(format!("unknown option {other}; {usage}")),
         }
         i += 1;

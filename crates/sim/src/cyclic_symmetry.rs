@@ -357,8 +357,9 @@ impl CyclicModel {
 
     /// The whole shell's stability at a sector state: the Cholesky factorization of the
     /// full unshifted Hessian (positive definite = stable against modes of every m). Where it
-    /// fails, the lowest eigenvalue and its azimuthal number from the Lanczos solver.
-    pub fn full_stability(&self, q: &[f64]) -> Result<FullStability, String> {
+    /// fails and `eigen` is set, the lowest eigenvalue and its azimuthal number from the
+    /// Lanczos solver.
+    pub fn full_stability(&self, q: &[f64], eigen: bool) -> Result<FullStability, String> {
         let x = self.expand(q);
         let full = &self.full;
         let mut g = vec![0.0; full.ndof()];
@@ -368,6 +369,12 @@ impl CyclicModel {
         if fact.factorize(full, &h) {
             return Ok(FullStability {
                 stable: true,
+                lowest: None,
+            });
+        }
+        if !eigen {
+            return Ok(FullStability {
+                stable: false,
                 lowest: None,
             });
         }

@@ -130,6 +130,8 @@ pub struct PureMOptions {
     pub seed_amplitude_t: f64,
     /// factorize the whole shell's Hessian at each recorded state
     pub full_check: bool,
+    /// and where it is not positive definite, its lowest eigenpair (Lanczos)
+    pub full_eigen: bool,
 }
 
 /// Half the largest spread over a ring of the distance from the sphere centre, on the
@@ -308,7 +310,7 @@ pub fn load_pure_m(
         let stats = last;
         let axisymmetric_total = qa.as_ref().map(|y| c.energy(y).0).unwrap_or(f64::NAN);
         let full = if opts.full_check {
-            Some(c.full_stability(&q)?)
+            Some(c.full_stability(&q, opts.full_eigen)?)
         } else {
             None
         };
