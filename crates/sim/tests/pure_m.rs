@@ -22,23 +22,29 @@ fn bad_input_is_refused_in_one_line() {
     let one_line = |e: String, key: &str| {
         assert!(e.contains(key) && !e.contains('\n'), "{e}");
     };
-    one_line(sector_model(&cfg, 1).unwrap_err(), "sectors = 1");
+    one_line(sector_model(&cfg, 1).expect_err("m = 1"), "sectors = 1");
     let mut c = cfg.clone();
     c.mesh.geometry = Geometry::Sphere;
-    one_line(sector_model(&c, 5).unwrap_err(), "whole spheres");
+    one_line(sector_model(&c, 5).expect_err("refused"), "whole spheres");
     let mut c = cfg.clone();
     c.indent.tip_radius = 1e-3;
-    one_line(sector_model(&c, 5).unwrap_err(), "indent.tip_radius");
+    one_line(
+        sector_model(&c, 5).expect_err("refused"),
+        "indent.tip_radius",
+    );
     let mut c = cfg.clone();
     c.imperfection.amplitude = 1e-5;
     c.imperfection.m = 10;
-    one_line(sector_model(&c, 5).unwrap_err(), "imperfection.amplitude");
+    one_line(
+        sector_model(&c, 5).expect_err("refused"),
+        "imperfection.amplitude",
+    );
     let opts = PureMOptions {
         seed_amplitude_t: 0.5,
         full_check: false,
         full_eigen: false,
     };
-    let e = load_pure_m(&cfg, 10, &[9.0], opts, &mut |_| {}).unwrap_err();
+    let e = load_pure_m(&cfg, 10, &[9.0], opts, &mut |_| {}).expect_err("refused");
     one_line(e, "record depth");
 }
 

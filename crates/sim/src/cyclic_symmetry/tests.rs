@@ -109,9 +109,9 @@ fn rotation_maps_the_mesh_onto_itself() {
 fn unsymmetric_meshes_are_refused() {
     let mesh = Mesh::cap_cyclic(1.0, 0.8, &graded(), 2, 6);
     let topo = Topology::new(&mesh.tris);
-    let e = CyclicSymmetry::new(&mesh, &topo, 1).unwrap_err();
+    let e = CyclicSymmetry::new(&mesh, &topo, 1).expect_err("m = 1");
     assert!(e.contains("m >= 2") && !e.contains('\n'), "{e}");
-    let e = CyclicSymmetry::new(&mesh, &topo, 4).unwrap_err();
+    let e = CyclicSymmetry::new(&mesh, &topo, 4).expect_err("m = 4 on a 6-fold mesh");
     assert!(e.contains("not a multiple of 4"), "{e}");
     let plain = Mesh::cap(1.0, 0.8, &graded(), 2);
     let topo = Topology::new(&plain.tris);
