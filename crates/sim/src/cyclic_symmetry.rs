@@ -387,6 +387,20 @@ impl CyclicModel {
         })
     }
 
+    /// The lumped metric of [`crate::modes::lumped_metric`] summed over each orbit (so that
+    /// `qᵀ M_r q = vᵀ M v` for the expanded `v`); zero at fixed DOFs.
+    pub fn lumped_metric(&self) -> Vec<f64> {
+        let mf = crate::modes::lumped_metric(&self.full);
+        let mut w = self.restrict(&mf);
+        let nr = self.master_nodes.len();
+        let m = self.sectors() as f64;
+        for (d, v) in w.iter_mut().enumerate() {
+            let orbit = if d < 3 * nr { self.orbit[d / 3] } else { m };
+            *v = if self.fixed[d] { 0.0 } else { orbit * *v };
+        }
+        w
+    }
+
     /// One face's derivatives (whole-shell weight m) in reduced DOFs: gradient and Hessian
     /// `m Gᵀ g`, `m Gᵀ H G` with `G` the block-diagonal `R^s` / `σ` of its slots, and the
     /// reduced entities of its slots.

@@ -27,7 +27,7 @@ use crate::model::ShellModel;
 use crate::run::{inflation_radius_change, newton_options, InflatedReference};
 use crate::seeding::{axisymmetrize, seed};
 use crate::shell::Material;
-use crate::solver::{EnergyProblem, Factorizer, Newton, NewtonOptions, NewtonStats};
+use crate::solver::{EnergyProblem, Factorizer, Newton, NewtonOptions, NewtonStats, NewtonStatus};
 use crate::wrinkles::{measure, Measures};
 use shellindent_theory::{Scales, Shell};
 
@@ -237,8 +237,38 @@ pub fn load_pure_m(
                 trial = c.restrict(&x);
             }
             opt.follow_saddle = false;
-            let st = newton.solve(&c, &mut trial, &opt);
+            let start = trial.clone();
+            let mut st = newton.solve(&c, &mut trial, &opt);
             iterations += st.iterations;
+            if !st.stable && matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated)
+            {
+                // an unstable equilibrium of the sector (a secondary bifurcation within the
+                // m-symmetric states): off it along the reduced Hessian's lowest mode, ±
+                if let Some(v) = sector_mode(&c, &mut newton, &trial) {
+                    for sign in [1.0, -1.0] {
+                        let mut y = trial.clone();
+                        for d in 0..y.len() {
+                            y[d] += sign * opts.seed_amplitude_t * t * v[d];
+                        }
+                        let sy = newton.solve(&c, &mut y, &opt);
+                        iterations += sy.iterations;
+                        progress(&format!(
+                            "m {m}: unstable sector state at Δ {:.4}: switched along its lowest mode ({sign:+}): {:?}, stable {}",
+                            sc.depth_to_dimensionless(d_try),
+                            sy.status,
+                            sy.stable
+                        ));
+                        if sy.at_stable_equilibrium() {
+                            trial = y;
+                            st = sy;
+                            break;
+                        }
+                    }
+                }
+                if !st.at_stable_equilibrium() {
+                    trial = start;
+                }
+            }
             if st.at_stable_equilibrium() {
                 q = trial;
                 d_done = d_try;
@@ -373,4 +403,22 @@ fn saddle_newton(
         }
     }
     (false, 30)
+}
+
+/// The lowest eigenvector of the reduced Hessian at `q` (metric: the lumped metric summed
+/// over each orbit), scaled to a largest coordinate entry of 1; None if the solve fails.
+fn sector_mode(c: &CyclicModel, newton: &mut Newton, q: &[f64]) -> Option<Vec<f64>> {
+    let n = c.ndof();
+    let (mut g, mut h) = (vec![0.0; n], vec![0.0; c.pattern.nnz()]);
+    c.assemble(q, &mut g, &mut h);
+    let metric = c.lumped_metric();
+    let opts = crate::modes::EigenOptions {
+        count: 1,
+        ..Default::default()
+    };
+    let ep = crate::modes::lowest_eigenpairs(c, &mut newton.fact, &h, &metric, &opts).ok()?;
+    let v = ep.vectors.into_iter().next()?;
+    let nr = c.n_nodes();
+    let top = v[..3 * nr].iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    (top > 0.0).then(|| v.iter().map(|x| x / top).collect())
 }

@@ -299,12 +299,7 @@ fn reduced_eigenpair_is_a_whole_shell_eigenpair() {
     let mut h = vec![0.0; c.pattern.nnz()];
     c.assemble(&q, &mut g, &mut h);
     let mf = crate::modes::lumped_metric(&c.full);
-    let mut metric = c.restrict(&mf);
-    let nr = c.master_nodes.len();
-    for (d, w) in metric.iter_mut().enumerate() {
-        let orbit = if d < 3 * nr { c.orbit[d / 3] } else { m as f64 };
-        *w = if c.fixed[d] { 0.0 } else { orbit * *w };
-    }
+    let metric = c.lumped_metric();
     let mut fact = crate::solver::Factorizer::new(&c).expect("symbolic");
     let opts = crate::modes::EigenOptions {
         count: 2,
