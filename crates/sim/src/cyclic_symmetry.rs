@@ -1,7 +1,7 @@
 //! Cyclic symmetry: pure-m states solved on one sector of angle 2π/m.
 //!
 //! A state with m-fold symmetry is invariant under the rotation `R` by 2π/m about the axis.
-//! On a mesh that the rotation maps onto itself ([`Mesh::cap_cyclic`]) such a state is
+//! On a mesh that the rotation maps onto itself ([`crate::mesh::Mesh::cap_cyclic`]) such a state is
 //! fixed by one *sector*: one master node per node orbit, one master edge per edge orbit,
 //! and every other node `n = rot^s(master)` has `x_n = R^s x_master`; an edge angle, a scalar
 //! about the edge's stored direction (lower → higher node index, [`crate::shell`]), maps to
@@ -23,126 +23,15 @@
 //! whole shell's residual at that node: a reduced solve to `rtol` is m times tighter there.
 
 use crate::element::ElementDerivs;
-use crate::mesh::Mesh;
 use crate::model::ShellModel;
 use crate::pattern::{entity_dofs, Pattern};
-use crate::shell::{Topology, NONE};
+use crate::shell::NONE;
 use crate::solver::EnergyProblem;
 use rayon::prelude::*;
-use std::collections::HashMap;
 
-/// The rotation by 2π/m as a map of a mesh onto itself, by index.
-#[derive(Clone, Debug)]
-pub struct CyclicSymmetry {
-    /// m
-    pub sectors: usize,
-    /// image of each node
-    pub node_image: Vec<usize>,
-    /// image of each face (with the same vertex order up to a cyclic shift)
-    pub face_image: Vec<usize>,
-    /// image of each edge
-    pub edge_image: Vec<usize>,
-    /// +1 where the image edge keeps the stored direction, −1 where it reverses it
-    pub edge_sign: Vec<f64>,
-}
-
-/// The rotation by `k` times 2π/m about z.
-pub fn rotation(m: usize, k: usize) -> [[f64; 3]; 3] {
-    let a = 2.0 * std::f64::consts::PI * (k % m) as f64 / m as f64;
-    let (s, c) = a.sin_cos();
-    [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
-}
-
-fn apply(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
-    std::array::from_fn(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2])
-}
-
-impl CyclicSymmetry {
-    /// The rotation by 2π/m on a ring mesh: node `i` of ring `k` goes to node
-    /// `i + n_k/m (mod n_k)`. Errors (one line) where m < 2, a ring's count is not a
-    /// multiple of m, or the rotation does not map positions, faces or edges onto the mesh.
-    pub fn new(mesh: &Mesh, topo: &Topology, m: usize) -> Result<Self, String> {
-        if m < 2 {
-            return Err(format!(
-                "symmetry.sectors = {m}: the cyclic symmetry needs m >= 2 sectors"
-            ));
-        }
-        let n = mesh.nodes.len();
-        let mut node_image = vec![NONE; n];
-        for (k, ring) in mesh.rings.iter().enumerate() {
-            let nk = ring.len();
-            if nk == 1 {
-                node_image[ring[0]] = ring[0];
-                continue;
-            }
-            if nk % m != 0 {
-                return Err(format!(
-                    "symmetry.sectors = {m}: ring {k} has {nk} nodes, not a multiple of {m} (build the mesh for these sectors)"
-                ));
-            }
-            for i in 0..nk {
-                node_image[ring[i]] = ring[(i + nk / m) % nk];
-            }
-        }
-        let r1 = rotation(m, 1);
-        let tol = 1e-9 * mesh.radius;
-        for i in 0..n {
-            let (p, q) = (apply(&r1, mesh.nodes[i]), mesh.nodes[node_image[i]]);
-            let d = (0..3).map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt();
-            if node_image[i] == NONE || d > tol {
-                return Err(format!(
-                    "symmetry.sectors = {m}: node {i} is not mapped onto a node by the rotation 2π/{m} (mesh not {m}-fold symmetric)"
-                ));
-            }
-        }
-        let mut face_of: HashMap<[usize; 3], usize> = HashMap::new();
-        for (f, t) in mesh.tris.iter().enumerate() {
-            let mut key = *t;
-            key.sort_unstable();
-            face_of.insert(key, f);
-        }
-        let mut face_image = vec![0; mesh.tris.len()];
-        for (f, t) in mesh.tris.iter().enumerate() {
-            let img = t.map(|v| node_image[v]);
-            let mut key = img;
-            key.sort_unstable();
-            let g = *face_of.get(&key).ok_or_else(|| {
-                format!("symmetry.sectors = {m}: face {f} has no image face (mesh not {m}-fold symmetric)")
-            })?;
-            let u = mesh.tris[g];
-            let shifted = (0..3).any(|s| (0..3).all(|i| u[(i + s) % 3] == img[i]));
-            if !shifted {
-                return Err(format!(
-                    "symmetry.sectors = {m}: face {f}'s image is reversed"
-                ));
-            }
-            face_image[f] = g;
-        }
-        let edge_of: HashMap<[usize; 2], usize> = topo
-            .edges
-            .iter()
-            .enumerate()
-            .map(|(e, ed)| (*ed, e))
-            .collect();
-        let mut edge_image = vec![0; topo.edges.len()];
-        let mut edge_sign = vec![0.0; topo.edges.len()];
-        for (e, ed) in topo.edges.iter().enumerate() {
-            let (a, b) = (node_image[ed[0]], node_image[ed[1]]);
-            let key = [a.min(b), a.max(b)];
-            edge_image[e] = *edge_of
-                .get(&key)
-                .ok_or_else(|| format!("symmetry.sectors = {m}: edge {e} has no image edge"))?;
-            edge_sign[e] = if a < b { 1.0 } else { -1.0 };
-        }
-        Ok(CyclicSymmetry {
-            sectors: m,
-            node_image,
-            face_image,
-            edge_image,
-            edge_sign,
-        })
-    }
-}
+mod rotation;
+use rotation::apply;
+pub use rotation::{rotation, CyclicSymmetry};
 
 /// The whole shell reduced to one sector of an m-fold symmetric mesh (module doc).
 #[derive(Clone, Debug)]
@@ -175,7 +64,7 @@ pub struct CyclicModel {
 }
 
 impl CyclicModel {
-    /// The reduction of `full` (on a mesh from [`Mesh::cap_cyclic`] with the same m). Its
+    /// The reduction of `full` (on a mesh from [`crate::mesh::Mesh::cap_cyclic`] with the same m). Its
     /// point loads must act on axis nodes, its tip (if any) be centred on the axis.
     pub fn new(full: ShellModel, m: usize) -> Result<Self, String> {
         let symmetry = CyclicSymmetry::new(&full.mesh, &full.topo, m)?;

@@ -28,6 +28,7 @@ pub mod cyclic_symmetry;
 pub mod dual;
 pub mod dynamic_relaxation;
 pub mod element;
+pub mod energy_problem;
 pub mod inexact_newton;
 pub mod jet;
 pub mod mesh;

@@ -10,8 +10,6 @@
 //! `stable` says whether it is positive definite.
 
 use crate::inexact_newton::{preconditioned_cg, CgOutcome};
-use crate::model::ShellModel;
-use crate::pattern::Pattern;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -23,60 +21,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use serde::{Deserialize, Serialize};
 
-/// What Newton's method, the factorizer and the eigen-solver need of a discrete energy:
-/// its DOFs (coordinates of `n_nodes` nodes, then angles), the fixed-DOF mask, the sparse
-/// pattern of its Hessian and the assembly. Implemented by the whole shell
-/// ([`ShellModel`]) and by its cyclic reduction to one sector
-/// ([`crate::cyclic_symmetry::CyclicModel`]), which so share one solver.
-pub trait EnergyProblem: Sync {
-    /// number of DOFs
-    fn ndof(&self) -> usize;
-    /// number of node entities (3 DOFs each; entities after them carry one angle)
-    fn n_nodes(&self) -> usize;
-    /// fixed-DOF mask
-    fn fixed(&self) -> &[bool];
-    /// sparse pattern of the Hessian (upper triangle)
-    fn pattern(&self) -> &Pattern;
-    /// whether DOF `d` is an edge angle
-    fn is_angle(&self, d: usize) -> bool {
-        d >= 3 * self.n_nodes()
-    }
-    /// energy and a magnitude for round-off estimates (see [`ShellModel::energy`])
-    fn energy(&self, x: &[f64]) -> (f64, f64);
-    /// energy, gradient and Hessian values (see [`ShellModel::assemble`])
-    fn assemble(&self, x: &[f64], grad: &mut [f64], hval: &mut [f64]) -> (f64, f64);
-    /// geometric nested-dissection order (`fwd[new] = old`)
-    fn nested_dissection_order(&self) -> Vec<usize>;
-    /// reference position of node `i` (for diagnostics)
-    fn reference_node(&self, i: usize) -> [f64; 3];
-}
-
-impl EnergyProblem for ShellModel {
-    fn ndof(&self) -> usize {
-        ShellModel::ndof(self)
-    }
-    fn n_nodes(&self) -> usize {
-        ShellModel::n_nodes(self)
-    }
-    fn fixed(&self) -> &[bool] {
-        &self.fixed
-    }
-    fn pattern(&self) -> &Pattern {
-        &self.pattern
-    }
-    fn energy(&self, x: &[f64]) -> (f64, f64) {
-        ShellModel::energy(self, x)
-    }
-    fn assemble(&self, x: &[f64], grad: &mut [f64], hval: &mut [f64]) -> (f64, f64) {
-        ShellModel::assemble(self, x, grad, hval)
-    }
-    fn nested_dissection_order(&self) -> Vec<usize> {
-        ShellModel::nested_dissection_order(self)
-    }
-    fn reference_node(&self, i: usize) -> [f64; 3] {
-        self.mesh.nodes[i]
-    }
-}
+pub use crate::energy_problem::EnergyProblem;
 
 /// Why Newton stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -182,7 +127,7 @@ impl NewtonOptions {
 /// Fill-reducing ordering of the sparse Cholesky factorization.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Ordering {
-    /// geometric nested dissection of nodes and edges ([`ShellModel::nested_dissection_order`])
+    /// geometric nested dissection of nodes and edges ([`crate::model::ShellModel::nested_dissection_order`])
     NestedDissection,
     /// faer's approximate minimum degree on the DOF graph
     Amd,

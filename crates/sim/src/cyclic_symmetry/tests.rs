@@ -1,6 +1,7 @@
 use super::*;
-use crate::mesh::Sizing;
+use crate::mesh::{Mesh, Sizing};
 use crate::shell::Material;
+use crate::shell::Topology;
 use crate::solver::{Newton, NewtonOptions};
 
 fn graded() -> Sizing {

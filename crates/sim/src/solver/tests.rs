@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::mesh::{Mesh, Sizing};
+use crate::model::ShellModel;
 use crate::shell::Material;
 
 fn crumpled() -> (ShellModel, Vec<f64>) {
