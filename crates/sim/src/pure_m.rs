@@ -277,9 +277,27 @@ pub fn load_pure_m(
                 qa = match qa.take() {
                     Some(_) if a < 0.05 * t => Some(q.clone()),
                     Some(prev) => {
-                        let mut y = c.restrict(&axisymmetrize(&c.full, &c.expand(&prev)));
-                        y[3 * rp + 2] = z0 - d_done;
-                        let (ok, its) = saddle_newton(&c, &mut newton.fact, &mut y, &opt);
+                        // from the previous saddle in 1, 2, 4 or 8 sub-steps
+                        let d_prev = z0 - prev[3 * rp + 2];
+                        let (mut ok, mut its, mut y) = (false, 0, prev.clone());
+                        for parts in [1usize, 2, 4, 8] {
+                            y = prev.clone();
+                            ok = true;
+                            for j in 1..=parts {
+                                y = c.restrict(&axisymmetrize(&c.full, &c.expand(&y)));
+                                y[3 * rp + 2] =
+                                    z0 - (d_prev + (d_done - d_prev) * j as f64 / parts as f64);
+                                let (o, i) = saddle_newton(&c, &mut newton.fact, &mut y, &opt);
+                                its += i;
+                                if !o {
+                                    ok = false;
+                                    break;
+                                }
+                            }
+                            if ok {
+                                break;
+                            }
+                        }
                         iterations += its;
                         let sa = amplitude(&c, &y);
                         if ok && (sa < 0.3 * a || a < 0.5 * t) {
