@@ -159,6 +159,12 @@ fn main() {
         }
         i += 1;
     }
+    let d_final = sc.depth_to_dimensionless(cfg.indent.depth);
+    if let Some(d) = deltas.iter().find(|&&d| d > d_final * (1.0 + 1e-9)) {
+        fail(format!(
+            "--deltas: Δ = {d} is beyond the configured depth (Δ = {d_final:.4}, indent.depth)"
+        ));
+    }
     std::fs::create_dir_all(&out)
         .unwrap_or_else(|e| fail(format!("cannot create {}: {e}", out.display())));
     let csv = out.join("energy_against_m.csv");
