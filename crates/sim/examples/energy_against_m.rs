@@ -29,7 +29,7 @@ fn fail(msg: String) -> ! {
     std::process::exit(1);
 }
 
-const HEADER: &str = "m,delta,depth_m,sector_nodes,full_nodes,E_total_J,E_stretch_J,E_bend_J,E_gas_J,E_axisym_J,E_minus_axisym_J,F_N,F_pl2,L_I_hoop,L_I_env,L_O_hoop,L_O_env,amplitude_t,dominant_m,m_fraction,newton_status,stable_full,lowest_eig,lowest_mode_m,loading_its,wall_s";
+const HEADER: &str = "m,delta,depth_m,sector_nodes,full_nodes,E_total_J,E_stretch_J,E_bend_J,E_gas_J,E_axisym_J,E_minus_axisym_J,axisym_amplitude_t,F_N,F_pl2,L_I_hoop,L_I_env,L_O_hoop,L_O_env,amplitude_t,dominant_m,m_fraction,newton_status,stable_full,lowest_eig,lowest_mode_m,loading_its,wall_s";
 
 fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
     let l = |v: Option<(f64, f64)>, i: usize| {
@@ -56,7 +56,7 @@ fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
         ),
     };
     format!(
-        "{},{:.6},{:.6e},{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e},{:.9e},{:.6},{},{},{},{},{:.4},{},{:.3},{:?},{},{},{},{},{:.1}",
+        "{},{:.6},{:.6e},{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e},{:.4},{:.9e},{:.6},{},{},{},{},{:.4},{},{:.3},{:?},{},{},{},{},{:.1}",
         s.m,
         s.delta,
         s.depth,
@@ -68,6 +68,7 @@ fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
         s.energies.2,
         s.axisymmetric_total,
         s.total - s.axisymmetric_total,
+        s.axisymmetric_amplitude / t,
         s.force,
         sc.force_to_dimensionless(s.force),
         l(me.zone_hoop, 0),

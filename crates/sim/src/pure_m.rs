@@ -109,6 +109,9 @@ pub struct PureMState {
     pub total: f64,
     /// E of the axisymmetric state of the same mesh and depth \[J\] (NaN if not found)
     pub axisymmetric_total: f64,
+    /// the m-pattern amplitude that state carries (the mesh's imprint, amplified near the
+    /// m-onset) \[m\]: a reference far below the wrinkles' amplitude is clean
+    pub axisymmetric_amplitude: f64,
     /// the indenter force \[N\]
     pub force: f64,
     /// the measurements on the whole mesh
@@ -300,7 +303,15 @@ pub fn load_pure_m(
                         }
                         iterations += its;
                         let sa = amplitude(&c, &y);
-                        if ok && (sa < 0.3 * a || a < 0.5 * t) {
+                        if ok {
+                            if sa > 0.3 * a && a > 0.5 * t {
+                                progress(&format!(
+                                    "m {m}: the axisymmetric branch at Δ {:.4} carries {:.3} t of the pattern (the wrinkles {:.3} t)",
+                                    sc.depth_to_dimensionless(d_done),
+                                    sa / t,
+                                    a / t
+                                ));
+                            }
                             Some(y)
                         } else {
                             progress(&format!(
@@ -357,6 +368,7 @@ pub fn load_pure_m(
         let force = c.axial_force(&g, pole);
         let stats = last;
         let axisymmetric_total = qa.as_ref().map(|y| c.energy(y).0).unwrap_or(f64::NAN);
+        let axisymmetric_amplitude = qa.as_ref().map(|y| amplitude(&c, y)).unwrap_or(f64::NAN);
         let full = if opts.full_check {
             Some(c.full_stability(&q, opts.full_eigen)?)
         } else {
@@ -369,6 +381,7 @@ pub fn load_pure_m(
             energies: c.energies(&q),
             total,
             axisymmetric_total,
+            axisymmetric_amplitude,
             force,
             measures,
             stats,
