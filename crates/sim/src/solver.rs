@@ -10,7 +10,10 @@
 //! `stable` says whether it is positive definite.
 
 pub use crate::energy_problem::EnergyProblem;
-use crate::inexact_newton::{preconditioned_cg, CgOutcome};
+pub use crate::inexact_newton::Refactorization;
+use crate::inexact_newton::{
+    preconditioned_cg, CgOutcome, FactorizationCause as Cause, FactorizationCauses, RefactorPolicy,
+};
 pub use factorizer::{Factorizer, Ordering};
 pub use phase_pinning::PhasePin;
 use serde::{Deserialize, Serialize};
@@ -61,6 +64,9 @@ pub struct NewtonStats {
     /// directions that needed no new factorization
     #[serde(default)]
     pub cg_iterations: usize,
+    /// why each numeric factorization was made
+    #[serde(default)]
+    pub causes: FactorizationCauses,
     /// a phase-pinned solve ([`Newton::solve_pinned`]): max |λ T₀| over the free DOFs at
     /// the final state relative to the force scale, the part of the unconstrained residual
     /// that the pin holds (the multiplier's force; 0 when not pinned)
@@ -107,8 +113,11 @@ pub struct NewtonOptions {
     pub follow_saddle: bool,
     /// preconditioned CG iterations allowed per Newton direction with the factor held
     /// from an earlier iterate before a new factorization is made (0: factorize every
-    /// iteration)
+    /// iteration); with [`Refactorization::SkiRental`] at least the price of a
+    /// factorization in PCG iterations ([`RefactorPolicy::cost`])
     pub cg_iterations: usize,
+    /// when the held factor is judged stale (and the next iterate's Hessian factorized)
+    pub refactorization: Refactorization,
 }
 
 impl NewtonOptions {
@@ -122,6 +131,7 @@ impl NewtonOptions {
             stagnation_tol: 1e-5,
             follow_saddle: false,
             cg_iterations: 0,
+            refactorization: Refactorization::default(),
         }
     }
 }
@@ -132,15 +142,21 @@ pub struct Newton {
     pub fact: Factorizer,
     grad: Vec<f64>,
     hval: Vec<f64>,
+    /// when the held factor goes stale (it outlives a solve: the next load step starts with
+    /// the last one's certificate)
+    refactor: RefactorPolicy,
 }
 
 impl Newton {
     /// Allocates the workspace and runs the symbolic analysis.
     pub fn new<M: EnergyProblem + ?Sized>(model: &M) -> Result<Self, String> {
+        let fact = Factorizer::new(model)?;
+        let refactor = RefactorPolicy::for_factor(&fact, model.pattern().nnz(), model.ndof());
         Ok(Newton {
-            fact: Factorizer::new(model)?,
+            fact,
             grad: vec![0.0; model.ndof()],
             hval: vec![0.0; model.pattern().nnz()],
+            refactor,
         })
     }
 
@@ -177,7 +193,7 @@ impl Newton {
     /// positive definite factor (of an earlier iterate or solve); a new factorization is made
     /// only where CG does not meet its forcing term in that many iterations, meets negative
     /// curvature, or gives a direction the line search rejects, and at the iterate after a
-    /// CG solve that needed at least half the limit (the held factor has gone stale). Whatever the route, the solve
+    /// CG solve the [`Refactorization`] rule judges stale. Whatever the route, the solve
     /// ends with the factorization of the unshifted Hessian of the final state: `stable` is
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
@@ -209,6 +225,7 @@ impl Newton {
             factorizations: 0,
             stable: false,
             cg_iterations: 0,
+            causes: FactorizationCauses::default(),
             pin_force: 0.0,
             stable_only_pinned: false,
         };
@@ -224,6 +241,14 @@ impl Newton {
         let mut stale = false;
         let mut indefinite_seen = false;
         let trace = std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some();
+        // PCG iterations per Newton direction: with the ski-rental rule at least the price
+        // of a factorization (a direction is never worth more)
+        let limit = match opt.refactorization {
+            Refactorization::HalfLimit => opt.cg_iterations,
+            Refactorization::SkiRental => {
+                opt.cg_iterations.max(self.refactor.cost().ceil() as usize)
+            }
+        };
         'newton: loop {
             let (e0, mean_diag) = model.assemble(x, &mut self.grad, &mut self.hval);
             st.residual = match pin {
@@ -262,18 +287,26 @@ impl Newton {
             if let Some(status) = end {
                 // the stability certificate: Cholesky of the unshifted Hessian
                 st.factorizations += 1;
+                st.causes.add(Cause::Certificate);
                 st.stable = self.fact.factorize(model, &self.hval);
                 if let (false, Some(p)) = (st.stable, pin) {
                     st.factorizations += 1;
+                    st.causes.add(Cause::Certificate);
                     st.stable_only_pinned = self.stable_on_pinned_subspace(model, p, &mut w);
                     st.stable = st.stable_only_pinned;
                 }
                 st.status = status;
                 return st;
             }
-            // a CG solve that needed half its limit says the held factor has gone stale:
+            // a CG solve that says the held factor has gone stale (`opt.refactorization`):
             // this iterate's Hessian is factorized (the new factor serves the next ones)
             let mut try_cg = opt.cg_iterations > 0 && self.fact.holds_spd_factor() && !stale;
+            // the cause of a factorization at this iterate, if one is made
+            let mut cause = if stale && self.fact.holds_spd_factor() {
+                Cause::Stale
+            } else {
+                Cause::NoFactor
+            };
             stale = false;
             loop {
                 let mut from_cg = false;
@@ -281,31 +314,59 @@ impl Newton {
                 if try_cg {
                     try_cg = false;
                     let eta = st.residual.sqrt().clamp(1e-6, 1e-2);
+                    let t0 = std::time::Instant::now();
                     let (out, its) = preconditioned_cg(
                         model,
                         &mut self.fact,
                         &self.hval,
                         &self.grad,
                         eta,
-                        opt.cg_iterations,
+                        limit,
                         pin.map(|p| p.generator()),
                         &mut dir,
                     );
                     st.cg_iterations += its;
+                    if trace {
+                        let t = t0.elapsed().as_secs_f64();
+                        eprintln!("            cg: {out:?} after {its} iterations, {t:.3} s (a factorization: {:.1} iterations)", self.refactor.cost());
+                    }
                     from_cg = out == CgOutcome::Converged;
-                    stale = 2 * its >= opt.cg_iterations.max(4);
+                    cause = match out {
+                        CgOutcome::IterationLimit => Cause::CgLimit,
+                        _ => Cause::NegativeCurvature,
+                    };
+                    stale = match opt.refactorization {
+                        Refactorization::HalfLimit => {
+                            from_cg && 2 * its >= opt.cg_iterations.max(4)
+                        }
+                        Refactorization::SkiRental => {
+                            let generation = self.fact.generation();
+                            self.refactor.record(generation, its);
+                            from_cg && self.refactor.stale(generation)
+                        }
+                    };
                 }
                 if !from_cg {
                     // following a branch whose Hessian was indefinite at an earlier iterate
                     // of this solve: straight to LDLᵀ (which also gives the Newton step of a
                     // positive definite Hessian; the final certificate decides stability)
-                    pd = !(opt.follow_saddle && indefinite_seen) && {
-                        st.factorizations += 1;
-                        self.fact.factorize(model, &self.hval)
-                    };
+                    pd = !(opt.follow_saddle && indefinite_seen)
+                        && {
+                            st.factorizations += 1;
+                            st.causes.add(cause);
+                            let t0 = std::time::Instant::now();
+                            let ok = self.fact.factorize(model, &self.hval);
+                            if trace {
+                                let t = t0.elapsed().as_secs_f64();
+                                let (ff, fs) = self.fact.flops();
+                                eprintln!("            factorization ({cause:?}): spd {ok}, {t:.3} s ({ff:.3e} flops; a solve {fs:.3e}, H {} entries)", self.hval.len());
+                            }
+                            ok
+                        };
                     if !pd && opt.follow_saddle {
                         indefinite_seen = true;
                         st.factorizations += 1;
+                        st.causes.add(Cause::Indefinite);
                         if !self.fact.factorize_indefinite(model, &self.hval) {
                             st.status = NewtonStatus::FactorizationFailed;
                             return st;
@@ -334,6 +395,7 @@ impl Newton {
                             }
                             st.shifts += 1;
                             st.factorizations += 1;
+                            st.causes.add(Cause::Shift);
                             if self.fact.factorize(model, &self.hval) {
                                 ok = true;
                                 last_shift = mu;
@@ -363,6 +425,7 @@ impl Newton {
                     .sum();
                 if from_cg && (slope.is_nan() || slope >= 0.0) {
                     // not a descent direction: factorize after all
+                    cause = Cause::Rejected;
                     continue;
                 }
                 if from_cg && opt.follow_saddle {
@@ -375,7 +438,12 @@ impl Newton {
                     break;
                 }
                 let (e0, mag) = model.energy(x);
-                let slack = 1e-10 * mag;
+                // the round-off of the energy sum: the membrane energy of a face carries the
+                // cancellation of its strain (a − A, relative 1e-16/|ε|), ~1e-12 of the
+                // magnitude. (1e-10 accepted energy *increases* of 3e-7..2e-6 J along the
+                // near-zero rotation mode of the wrinkled states, 66.5k nodes: each undid the
+                // last iteration's gain, the residual alternating 2e-8 / 2.5e-6)
+                let slack = 1e-12 * mag;
                 let mut alpha = 1.0;
                 let mut accepted = false;
                 for _ in 0..40 {
@@ -397,9 +465,26 @@ impl Newton {
                     alpha *= 0.5;
                 }
                 if !accepted && from_cg {
+                    cause = Cause::Rejected;
                     continue;
                 }
                 st.iterations += 1;
+                if !accepted && st.residual <= opt.stagnation_tol {
+                    // no decrease of the energy above its round-off along a descent
+                    // direction: the floor is reached; the certificate decides as for
+                    // a stagnated residual
+                    st.factorizations += 1;
+                    st.causes.add(Cause::Certificate);
+                    st.stable = self.fact.factorize(model, &self.hval);
+                    if let (false, Some(p)) = (st.stable, pin) {
+                        st.factorizations += 1;
+                        st.causes.add(Cause::Certificate);
+                        st.stable_only_pinned = self.stable_on_pinned_subspace(model, p, &mut w);
+                        st.stable = st.stable_only_pinned;
+                    }
+                    st.status = NewtonStatus::Stagnated;
+                    return st;
+                }
                 if !accepted {
                     st.status = NewtonStatus::LineSearchFailed;
                     return st;

@@ -105,6 +105,7 @@ mod tests {
             factorizations,
             stable: true,
             cg_iterations: 0,
+            causes: Default::default(),
             pin_force: 0.0,
             stable_only_pinned: false,
         }

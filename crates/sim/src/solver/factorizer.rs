@@ -39,6 +39,8 @@ pub struct Factorizer {
     /// the values hold the LLᵀ factor of a positive definite matrix (a usable
     /// preconditioner); false after a failed or an indefinite factorization
     spd: bool,
+    /// numeric factorizations made (which factor is held)
+    generation: u64,
 }
 
 impl Factorizer {
@@ -101,12 +103,43 @@ impl Factorizer {
             par,
             ldlt: false,
             spd: false,
+            generation: 0,
         })
     }
 
     /// Entries of the Cholesky factor.
     pub fn factor_nnz(&self) -> usize {
         self.symbolic.len_val()
+    }
+
+    /// Floating-point operations of one numeric factorization and of one solve with the
+    /// factor (forward and backward substitution), counted from the symbolic structure:
+    /// a supernode of `w` columns and `r` rows below its diagonal block costs
+    /// `w³/3 + w²r + wr²` multiply-adds (dense Cholesky of the diagonal block, the
+    /// triangular solve of the rows below, the update of the ancestors), its solve `2(w² + 2wr)`
+    /// flops; a simplicial factor: `Σ c²` multiply-adds over column counts `c`.
+    pub fn flops(&self) -> (f64, f64) {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw as Raw;
+        let (mut fact, mut solve) = (0.0, 0.0);
+        match self.symbolic.raw() {
+            Raw::Supernodal(sn) => {
+                for s in 0..sn.n_supernodes() {
+                    let w = (sn.supernode_end()[s] - sn.supernode_begin()[s]) as f64;
+                    let r = sn.supernode(s).pattern().len() as f64;
+                    fact += 2.0 * (w * w * w / 3.0 + w * w * r + w * r * r);
+                    solve += 2.0 * (w * w + 2.0 * w * r);
+                }
+            }
+            Raw::Simplicial(sp) => {
+                let cp = sp.col_ptr();
+                for j in 0..cp.len() - 1 {
+                    let c = (cp[j + 1] - cp[j]) as f64;
+                    fact += 2.0 * c * c;
+                    solve += 4.0 * c;
+                }
+            }
+        }
+        (fact, solve)
     }
 
     /// Whether faer chose the supernodal (rather than simplicial) factorization.
@@ -130,6 +163,7 @@ impl Factorizer {
         let stack = MemStack::new(&mut self.mem);
         self.ldlt = true;
         self.spd = false;
+        self.generation += 1;
         self.symbolic
             .factorize_numeric_ldlt(
                 &mut self.l_values,
@@ -151,6 +185,7 @@ impl Factorizer {
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
         self.ldlt = false;
+        self.generation += 1;
         self.spd = self
             .symbolic
             .factorize_numeric_llt(
@@ -206,6 +241,11 @@ impl Factorizer {
     /// last [`Factorizer::factorize`] succeeded and no indefinite one followed).
     pub fn holds_spd_factor(&self) -> bool {
         self.spd
+    }
+
+    /// Numeric factorizations made so far: says which factor is held.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Solves in place with the last successful factorization.
