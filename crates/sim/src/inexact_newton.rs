@@ -25,7 +25,7 @@
 //! model on T₀⊥; its curvature test then sees the Hessian on T₀⊥ only (the pinned rotation's
 //! near-zero eigenvalue is out of the Krylov space).
 
-use crate::model::ShellModel;
+use crate::solver::EnergyProblem;
 use crate::solver::Factorizer;
 use serde::{Deserialize, Serialize};
 
@@ -229,8 +229,8 @@ pub enum CgOutcome {
 /// ⟨T₀, d⟩ = 0 (module doc). Returns the outcome and the iterations (each one triangular
 /// solve pair and one product with `H`).
 #[allow(clippy::too_many_arguments)] // the solver's state, passed apart
-pub fn preconditioned_cg(
-    model: &ShellModel,
+pub fn preconditioned_cg<M: EnergyProblem + ?Sized>(
+    model: &M,
     fact: &mut Factorizer,
     hval: &[f64],
     grad: &[f64],
@@ -242,7 +242,7 @@ pub fn preconditioned_cg(
     let n = grad.len();
     let free = |v: &mut [f64]| {
         for (k, x) in v.iter_mut().enumerate() {
-            if model.fixed[k] {
+            if model.fixed()[k] {
                 *x = 0.0;
             }
         }
@@ -272,7 +272,7 @@ pub fn preconditioned_cg(
     };
     d.iter_mut().for_each(|v| *v = 0.0);
     let mut r: Vec<f64> = (0..n)
-        .map(|k| if model.fixed[k] { 0.0 } else { -grad[k] })
+        .map(|k| if model.fixed()[k] { 0.0 } else { -grad[k] })
         .collect();
     let mut z = r.clone();
     fact.solve(&mut z);
@@ -294,7 +294,7 @@ pub fn preconditioned_cg(
     let mut p = z.clone();
     let mut hp = vec![0.0; n];
     for it in 1..=max_iter {
-        model.pattern.sym_matvec(hval, &p, &mut hp);
+        model.pattern().sym_matvec(hval, &p, &mut hp);
         free(&mut hp);
         let php = dot(&p, &hp);
         if php.is_nan() || php <= 0.0 {
@@ -330,6 +330,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 mod tests {
     use super::*;
     use crate::mesh::{Mesh, Sizing};
+    use crate::model::ShellModel;
     use crate::shell::Material;
 
     /// A clamped cap, deformed: PCG preconditioned by the factor of the Hessian

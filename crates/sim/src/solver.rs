@@ -9,11 +9,11 @@
 //! At a converged state the unshifted Hessian is factorized once more if needed and
 //! `stable` says whether it is positive definite.
 
+pub use crate::energy_problem::EnergyProblem;
 pub use crate::inexact_newton::Refactorization;
 use crate::inexact_newton::{
     preconditioned_cg, CgOutcome, FactorizationCause as Cause, FactorizationCauses, RefactorPolicy,
 };
-use crate::model::ShellModel;
 pub use factorizer::{Factorizer, Ordering};
 pub use phase_pinning::PhasePin;
 use serde::{Deserialize, Serialize};
@@ -149,13 +149,13 @@ pub struct Newton {
 
 impl Newton {
     /// Allocates the workspace and runs the symbolic analysis.
-    pub fn new(model: &ShellModel) -> Result<Self, String> {
+    pub fn new<M: EnergyProblem + ?Sized>(model: &M) -> Result<Self, String> {
         let fact = Factorizer::new(model)?;
-        let refactor = RefactorPolicy::for_factor(&fact, model.pattern.nnz(), model.ndof());
+        let refactor = RefactorPolicy::for_factor(&fact, model.pattern().nnz(), model.ndof());
         Ok(Newton {
             fact,
             grad: vec![0.0; model.ndof()],
-            hval: vec![0.0; model.pattern.nnz()],
+            hval: vec![0.0; model.pattern().nnz()],
             refactor,
         })
     }
@@ -170,10 +170,10 @@ impl Newton {
         &self.hval
     }
 
-    fn residual(model: &ShellModel, opt: &NewtonOptions, grad: &[f64]) -> f64 {
+    fn residual<M: EnergyProblem + ?Sized>(model: &M, opt: &NewtonOptions, grad: &[f64]) -> f64 {
         let mut r: f64 = 0.0;
         for (d, g) in grad.iter().enumerate() {
-            if model.fixed[d] {
+            if model.fixed()[d] {
                 continue;
             }
             let v = if model.is_angle(d) {
@@ -197,7 +197,12 @@ impl Newton {
     /// ends with the factorization of the unshifted Hessian of the final state: `stable` is
     /// its success (a Cholesky factorization without shift exists iff the Hessian is positive
     /// definite), and the factor held afterwards is that of the final state's Hessian.
-    pub fn solve(&mut self, model: &ShellModel, x: &mut [f64], opt: &NewtonOptions) -> NewtonStats {
+    pub fn solve<M: EnergyProblem + ?Sized>(
+        &mut self,
+        model: &M,
+        x: &mut [f64],
+        opt: &NewtonOptions,
+    ) -> NewtonStats {
         self.solve_pinned(model, x, opt, None)
     }
 
@@ -205,9 +210,9 @@ impl Newton {
     /// [`phase_pinning`]): every direction is the bordered (constrained) Newton step, the
     /// residual is that of `g − λ T₀`, and the stability certificate is that of the Hessian
     /// on T₀⊥. `pin_force` reports the multiplier's force at the final state.
-    pub fn solve_pinned(
+    pub fn solve_pinned<M: EnergyProblem + ?Sized>(
         &mut self,
-        model: &ShellModel,
+        model: &M,
         x: &mut [f64],
         opt: &NewtonOptions,
         pin: Option<&PhasePin>,
@@ -381,11 +386,11 @@ impl Newton {
                         let mut mu = (0.1 * last_shift).max(1e-8 * mean_diag);
                         let mut ok = false;
                         let diag: Vec<f64> =
-                            (0..n).map(|d| self.hval[model.pattern.diag(d)]).collect();
+                            (0..n).map(|d| self.hval[model.pattern().diag(d)]).collect();
                         for _ in 0..30 {
                             for d in 0..n {
-                                if !model.fixed[d] {
-                                    self.hval[model.pattern.diag(d)] = diag[d] + mu;
+                                if !model.fixed()[d] {
+                                    self.hval[model.pattern().diag(d)] = diag[d] + mu;
                                 }
                             }
                             st.shifts += 1;
@@ -399,7 +404,7 @@ impl Newton {
                             mu *= 10.0;
                         }
                         for d in 0..n {
-                            self.hval[model.pattern.diag(d)] = diag[d];
+                            self.hval[model.pattern().diag(d)] = diag[d];
                         }
                         if !ok {
                             st.status = NewtonStatus::FactorizationFailed;
@@ -415,7 +420,7 @@ impl Newton {
                     self.trace_direction(model, &dir, pd, if pd { 0.0 } else { last_shift }, &st);
                 }
                 let slope: f64 = (0..n)
-                    .filter(|&d| !model.fixed[d])
+                    .filter(|&d| !model.fixed()[d])
                     .map(|d| self.grad[d] * dir[d])
                     .sum();
                 if from_cg && (slope.is_nan() || slope >= 0.0) {
@@ -493,16 +498,16 @@ impl Newton {
     /// The Newton direction with the factor held: `−P⁻¹g` over the free DOFs, and with a
     /// pin the bordered step ([`PhasePin::project`], one more solve for `w = P⁻¹T₀`). False
     /// where the pin's Schur complement ⟨T₀, w⟩ is zero or not finite.
-    fn bordered_direction(
+    fn bordered_direction<M: EnergyProblem + ?Sized>(
         &mut self,
-        model: &ShellModel,
+        model: &M,
         x: &[f64],
         pin: Option<&PhasePin>,
         w: &mut [f64],
         dir: &mut [f64],
     ) -> bool {
         for d in 0..dir.len() {
-            dir[d] = if model.fixed[d] { 0.0 } else { -self.grad[d] };
+            dir[d] = if model.fixed()[d] { 0.0 } else { -self.grad[d] };
         }
         self.fact.solve(dir);
         free_only(model, dir);
@@ -518,9 +523,9 @@ impl Newton {
     /// The certificate of a pinned state whose Hessian (held in `hval`) is not positive
     /// definite: positive definite on T₀⊥ iff exactly one LDLᵀ pivot is negative and
     /// ⟨T₀, H⁻¹T₀⟩ < 0 (module [`phase_pinning`], the inertia of the bordered matrix).
-    fn stable_on_pinned_subspace(
+    fn stable_on_pinned_subspace<M: EnergyProblem + ?Sized>(
         &mut self,
-        model: &ShellModel,
+        model: &M,
         pin: &PhasePin,
         w: &mut [f64],
     ) -> bool {
@@ -544,9 +549,9 @@ impl Newton {
 }
 
 /// Zeroes the fixed DOFs of `v`.
-fn free_only(model: &ShellModel, v: &mut [f64]) {
+fn free_only<M: EnergyProblem + ?Sized>(model: &M, v: &mut [f64]) {
     for (d, x) in v.iter_mut().enumerate() {
-        if model.fixed[d] {
+        if model.fixed()[d] {
             *x = 0.0;
         }
     }
@@ -555,15 +560,19 @@ fn free_only(model: &ShellModel, v: &mut [f64]) {
 /// The full Newton step `x ← x + dir` over the free DOFs (following a branch, without a
 /// line search), counted in `st`; false (and `st.status` = `NonFinite`, `x` unchanged)
 /// where the new state is not finite.
-fn take_full_step(
-    model: &ShellModel,
+fn take_full_step<M: EnergyProblem + ?Sized>(
+    model: &M,
     x: &mut [f64],
     dir: &[f64],
     trial: &mut [f64],
     st: &mut NewtonStats,
 ) -> bool {
     for d in 0..x.len() {
-        trial[d] = if model.fixed[d] { x[d] } else { x[d] + dir[d] };
+        trial[d] = if model.fixed()[d] {
+            x[d]
+        } else {
+            x[d] + dir[d]
+        };
     }
     st.iterations += 1;
     if !trial.iter().all(|v| v.is_finite()) {

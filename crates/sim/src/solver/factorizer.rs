@@ -2,7 +2,7 @@
 //! with a fill-reducing ordering (METIS by default), numeric LLᵀ (positive definite) or
 //! LDLᵀ without pivoting (indefinite, with its inertia), triangular solves.
 
-use crate::model::ShellModel;
+use super::EnergyProblem;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -16,7 +16,7 @@ use faer::{Conj, MatMut, Par, Side};
 /// Fill-reducing ordering of the sparse Cholesky factorization.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Ordering {
-    /// geometric nested dissection of nodes and edges ([`ShellModel::nested_dissection_order`])
+    /// geometric nested dissection of nodes and edges ([`crate::model::ShellModel::nested_dissection_order`])
     NestedDissection,
     /// faer's approximate minimum degree on the DOF graph
     Amd,
@@ -45,13 +45,16 @@ pub struct Factorizer {
 
 impl Factorizer {
     /// Symbolic analysis of the model's Hessian pattern with the default ordering.
-    pub fn new(model: &ShellModel) -> Result<Self, String> {
+    pub fn new<M: EnergyProblem + ?Sized>(model: &M) -> Result<Self, String> {
         Self::with_ordering(model, Ordering::default())
     }
 
     /// Symbolic analysis with the given fill-reducing ordering.
-    pub fn with_ordering(model: &ShellModel, ordering: Ordering) -> Result<Self, String> {
-        let p = &model.pattern;
+    pub fn with_ordering<M: EnergyProblem + ?Sized>(
+        model: &M,
+        ordering: Ordering,
+    ) -> Result<Self, String> {
+        let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let symbolic = match ordering {
             Ordering::Amd => factorize_symbolic_cholesky(
@@ -63,7 +66,7 @@ impl Factorizer {
             Ordering::NestedDissection | Ordering::Metis => {
                 let fwd = if ordering == Ordering::Metis {
                     crate::pattern::metis_nested_dissection(
-                        &model.pattern.entity_adjacency(),
+                        &model.pattern().entity_adjacency(),
                         model.n_nodes(),
                     )?
                 } else {
@@ -149,8 +152,12 @@ impl Factorizer {
 
     /// Numeric LDLᵀ without pivoting of a symmetric (possibly indefinite) matrix; false on a
     /// zero pivot. Used for the pure Newton step towards an unstable equilibrium.
-    pub fn factorize_indefinite(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
+    pub fn factorize_indefinite<M: EnergyProblem + ?Sized>(
+        &mut self,
+        model: &M,
+        hval: &[f64],
+    ) -> bool {
+        let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
@@ -172,8 +179,8 @@ impl Factorizer {
     }
 
     /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
-    pub fn factorize(&mut self, model: &ShellModel, hval: &[f64]) -> bool {
-        let p = &model.pattern;
+    pub fn factorize<M: EnergyProblem + ?Sized>(&mut self, model: &M, hval: &[f64]) -> bool {
+        let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
