@@ -10,8 +10,9 @@
 //!
 //! `cargo run -p shellindent-sim --release --example step_phases -- CONFIG.toml [repeats]`
 //!
-//! Timings are wall-clock medians of `repeats` (default 3) runs; they depend on the load of
-//! the machine (report `uptime` beside them).
+//! Timings are medians of `repeats` (default 3) runs, wall clock and CPU seconds of the
+//! process (user + system, /proc/self/stat) side by side: on a loaded machine the wall time
+//! depends on the load (report `uptime` beside it), the CPU time much less.
 
 use rayon::prelude::*;
 use shellindent_sim::config::SimConfig;
@@ -31,15 +32,30 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn time(repeats: usize, mut f: impl FnMut()) -> f64 {
-    median(
-        (0..repeats)
-            .map(|_| {
-                let t = Instant::now();
-                f();
-                t.elapsed().as_secs_f64()
-            })
-            .collect(),
+/// CPU seconds of this process so far (user + system, from /proc/self/stat; 0 elsewhere).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // fields after the command name (in parentheses): utime and stime are the 12th and
+    // 13th, in clock ticks of 1/100 s
+    let rest = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(11) + tick(12)) / 100.0
+}
+
+/// Medians of (wall, CPU) seconds over `repeats` runs of `f`.
+fn time(repeats: usize, mut f: impl FnMut()) -> (f64, f64) {
+    let runs: Vec<(f64, f64)> = (0..repeats)
+        .map(|_| {
+            let c = cpu_seconds();
+            let t = Instant::now();
+            f();
+            (t.elapsed().as_secs_f64(), cpu_seconds() - c)
+        })
+        .collect();
+    (
+        median(runs.iter().map(|r| r.0).collect()),
+        median(runs.iter().map(|r| r.1).collect()),
     )
 }
 
@@ -104,10 +120,12 @@ fn main() {
         refactorization: Default::default(),
     };
     let t = Instant::now();
+    let c = cpu_seconds();
     let st = newton.solve(&model, &mut x, &opts);
     println!(
-        "inflation solve {:.3} s: {:?} after {} iterations, {} factorizations",
+        "inflation solve {:.3} s ({:.2} CPU s): {:?} after {} iterations, {} factorizations",
         t.elapsed().as_secs_f64(),
+        cpu_seconds() - c,
         st.status,
         st.iterations,
         st.factorizations
@@ -191,33 +209,56 @@ fn main() {
             steps = s.lanczos_steps;
         }
     });
-    println!("phase                         time [s]");
-    println!(
-        "element derivatives, jets   {t_jets:10.4}   ({:.3} µs per face and core)",
-        t_jets * 1e6 * rayon::current_num_threads() as f64 / nf as f64
+    let per_face = |t: f64| t * 1e6 * rayon::current_num_threads() as f64 / nf as f64;
+    println!("phase                       wall [s]    CPU [s]");
+    let row = |name: &str, (w, c): (f64, f64), note: String| {
+        println!("{name:<27} {w:9.4} {c:10.3}   {note}");
+    };
+    row(
+        "element derivatives, jets",
+        t_jets,
+        format!("({:.3} µs per face and core)", per_face(t_jets.0)),
     );
-    println!(
-        "element gradient only       {t_gradient:10.4}   ({:.3} µs per face and core, incl. a zeroed Hessian)",
-        t_gradient * 1e6 * rayon::current_num_threads() as f64 / nf as f64
+    row(
+        "element gradient only",
+        t_gradient,
+        format!(
+            "({:.3} µs per face and core, incl. a zeroed Hessian)",
+            per_face(t_gradient.0)
+        ),
     );
-    println!(
-        "element derivatives (par.)  {t_derivs:10.4}   ({:.3} µs per face and core; {:.2}x faster than the jets)",
-        t_derivs * 1e6 * rayon::current_num_threads() as f64 / nf as f64,
-        t_jets / t_derivs
+    row(
+        "element derivatives (par.)",
+        t_derivs,
+        format!(
+            "({:.3} µs per face and core; {:.2}x faster than the jets)",
+            per_face(t_derivs.0),
+            t_jets.0 / t_derivs.0
+        ),
     );
-    println!(
-        "assembly (derivs + scatter) {t_assemble:10.4}   scatter ≈ {:.4}",
-        t_assemble - t_derivs
+    row(
+        "assembly (derivs + scatter)",
+        t_assemble,
+        format!("scatter ≈ {:.4} s wall", t_assemble.0 - t_derivs.0),
     );
-    println!("energy (one line-search try){t_energy:10.4}");
-    println!("numeric factorization       {t_fact:10.4}");
-    println!("triangular solve            {t_solve:10.4}");
-    println!("stability analysis          {t_eigen:10.4}   ({steps} Lanczos steps)");
-    println!(
-        "Newton iteration (asm + fact + solve + 1 energy) ≈ {:.4} s",
-        t_assemble + t_fact + t_solve + t_energy
+    row("energy (one line search try)", t_energy, String::new());
+    row("numeric factorization", t_fact, String::new());
+    row("triangular solve", t_solve, String::new());
+    row(
+        "stability analysis",
+        t_eigen,
+        format!("({steps} Lanczos steps)"),
     );
-    println!("ordering            symbolic [s]  factor nnz   numeric [s]");
+    let sum = |i: usize| {
+        let f = |t: (f64, f64)| if i == 0 { t.0 } else { t.1 };
+        f(t_assemble) + f(t_fact) + f(t_solve) + f(t_energy)
+    };
+    println!(
+        "Newton iteration (asm + fact + solve + 1 energy) ≈ {:.4} s wall, {:.3} CPU s",
+        sum(0),
+        sum(1)
+    );
+    println!("ordering            symbolic [s]  factor nnz   numeric [s, wall / CPU]");
     let mut base = None;
     for (name, ord) in [
         ("nested dissection", Ordering::NestedDissection),
@@ -234,11 +275,13 @@ fn main() {
         let t_sym = t.elapsed().as_secs_f64();
         let mut ok = true;
         let t_num = time(repeats, || ok &= f.factorize(&model, &h));
-        let b = *base.get_or_insert(t_num);
+        let b = *base.get_or_insert(t_num.0);
         println!(
-            "{name:<18} {t_sym:12.3} {:>11} {t_num:12.4}  ({:.2}x the first){}",
+            "{name:<18} {t_sym:12.3} {:>11} {:12.4} / {:.3}  ({:.2}x the first){}",
             f.factor_nnz(),
-            t_num / b,
+            t_num.0,
+            t_num.1,
+            t_num.0 / b,
             if ok { "" } else { "  NOT POSITIVE DEFINITE" }
         );
     }

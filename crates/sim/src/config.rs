@@ -193,6 +193,26 @@ pub struct SolverConfig {
     /// ([`crate::solver::phase_pinning`]): removes the near-zero mode of its rotation
     /// relative to the mesh, along which unpinned Newton steps drift
     pub phase_pinning: bool,
+    /// the tolerance of the solves on the wrinkled branch (past the onset, and the branch
+    /// switches), relative to the same force scale as `rtol`, where it is looser than `rtol`:
+    /// those solves otherwise spend half their Newton iterations below 1e-6, where the energy
+    /// line search no longer sees the decrease (66.5k nodes, τ = 52.5: 11 iterations and 7
+    /// factorizations at 1e-9 against 6 and 4 at 1e-6, F equal to 8e-10)
+    pub wrinkled_rtol: f64,
+    /// the first guess of each load step: `tangent` (dx/dδ from the factor of the last
+    /// accepted state's Hessian, one more assembly and triangular solve) or `secant` (the
+    /// extrapolation of the last two accepted states)
+    pub predictor: Predictor,
+}
+
+/// The first guess of a load step's Newton solve ([`SolverConfig::predictor`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Predictor {
+    /// `x + Δδ · dx/dδ`, the tangent `H⁻¹ ∂g/∂δ` from the held factor of the last state
+    Tangent,
+    /// `x + Δδ (x − x_prev)/(δ − δ_prev)`
+    Secant,
 }
 
 impl Default for SolverConfig {
@@ -204,6 +224,8 @@ impl Default for SolverConfig {
             stagnation_rtol: 1e-6,
             cg_iterations: 20,
             phase_pinning: true,
+            wrinkled_rtol: 1e-6,
+            predictor: Predictor::Tangent,
         }
     }
 }
@@ -310,12 +332,14 @@ fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
 impl SimConfig {
     /// Whether a run of `self` can continue one of `earlier`: the same configuration except
     /// the final depth and the number of load steps (a deeper target, or a finer stepping
-    /// of what is left). The run itself checks that the next target lies beyond the last
-    /// recorded depth.
+    /// of what is left), and the `[solver]` controls (tolerances, iteration limits, the
+    /// predictor: how the states are found, not which problem they solve). The run itself
+    /// checks that the next target lies beyond the last recorded depth.
     pub fn continues(&self, earlier: &SimConfig) -> bool {
         let mut same = earlier.clone();
         same.indent.depth = self.indent.depth;
         same.indent.steps = self.indent.steps;
+        same.solver = self.solver.clone();
         same == *self
     }
 
@@ -478,6 +502,13 @@ impl SimConfig {
                 "solver.stagnation_rtol",
                 self.solver.stagnation_rtol,
                 "a number in [solver.rtol, 1)",
+            ));
+        }
+        if !(self.solver.wrinkled_rtol > 0.0 && self.solver.wrinkled_rtol < 1.0) {
+            return Err(bad(
+                "solver.wrinkled_rtol",
+                self.solver.wrinkled_rtol,
+                "a number in (0, 1)",
             ));
         }
         if self.solver.cg_iterations > 1000 {

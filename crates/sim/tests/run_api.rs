@@ -65,7 +65,10 @@ fn checkpoint_resume_reproduces_run() {
     // the full depth: only [indent] depth and steps differ
     first.checkpoint.save(&path).expect("save");
     let ck = shellindent_sim::run::Checkpoint::load(&path).expect("load");
-    let resumed = run(&cfg, Some(ck), &mut |_| {}).unwrap_or_else(|e| panic!("resume: {e}"));
+    // the [solver] controls may change on resume (here an iteration limit no solve reaches)
+    let mut cfg_resume = cfg.clone();
+    cfg_resume.solver.max_iter += 10;
+    let resumed = run(&cfg_resume, Some(ck), &mut |_| {}).unwrap_or_else(|e| panic!("resume: {e}"));
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(resumed.steps.len(), 5);
     for (a, b) in resumed.steps.iter().zip(&full.steps) {

@@ -69,7 +69,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             .with_context(|| format!("cannot read the checkpoint {}", ck_path.display()))?;
         if !cfg.continues(&ck.config) {
             bail!(
-                "{} holds a run of another configuration (on resume only [indent] depth and steps may change): pass --fresh to start again, or another --out",
+                "{} holds a run of another configuration (on resume only [indent] depth and steps and the [solver] settings may change): pass --fresh to start again, or another --out",
                 ck_path.display()
             );
         }

@@ -10,7 +10,7 @@ use super::setup::{newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
 };
-use crate::config::SimConfig;
+use crate::config::{Predictor, SimConfig};
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus, PhasePin};
@@ -24,7 +24,9 @@ const PIN_AMPLITUDE: f64 = 0.1;
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
 /// `dx/dδ` at the converged state `x` with the pole prescribed: `H_ff t_f = −∂g_f/∂δ`, the
-/// right-hand side by a forward difference of the gradient (a predictor only).
+/// right-hand side by a forward difference of the gradient (a predictor only), H the
+/// Hessian of `x` factorized here (the first load step: the inflated state's factor may be
+/// gone).
 fn first_step_tangent(
     model: &ShellModel,
     newton: &mut Newton,
@@ -32,13 +34,30 @@ fn first_step_tangent(
     pole_z: usize,
     eps: f64,
 ) -> Option<Vec<f64>> {
-    let n = x.len();
-    let mut g0 = vec![0.0; n];
+    let mut g0 = vec![0.0; x.len()];
     let mut h = vec![0.0; model.pattern.nnz()];
     model.assemble(x, &mut g0, &mut h);
     if !newton.fact.factorize(model, &h) {
         return None;
     }
+    Some(tangent_with_held_factor(model, newton, x, &g0, pole_z, eps))
+}
+
+/// `dx/dδ` at the state `x` whose gradient is `g0`, with the factor that `newton` holds,
+/// which must be that of the Hessian at `x` (the certificate a solve ends with): one more
+/// assembly at the pole moved by `eps` and one triangular solve,
+/// `t_f = −H_ff⁻¹ (g_f(x − eps e_pole) − g_f(x))/eps`. The tangent of the equilibrium path
+/// g_f(x(δ), δ) = 0 (the pole z = z₀ − δ), differentiated in δ.
+fn tangent_with_held_factor(
+    model: &ShellModel,
+    newton: &mut Newton,
+    x: &[f64],
+    g0: &[f64],
+    pole_z: usize,
+    eps: f64,
+) -> Vec<f64> {
+    let n = x.len();
+    let mut h = vec![0.0; model.pattern.nnz()];
     let mut xp = x.to_vec();
     xp[pole_z] -= eps;
     let mut g1 = vec![0.0; n];
@@ -58,7 +77,21 @@ fn first_step_tangent(
             *v = 0.0;
         }
     }
-    Some(t)
+    t
+}
+
+/// `t` less its component along the rotation generator of the wrinkled state `x`
+/// ([`PhasePin`]): the Hessian is nearly singular along the rotation of the pattern, so
+/// `H⁻¹` may carry an arbitrary turn that the next solve's pin would then hold.
+fn without_rotation(model: &ShellModel, x: &[f64], t: &mut [f64]) {
+    if let Some(pin) = PhasePin::at(model, x) {
+        let g = pin.generator();
+        let tg: f64 = t.iter().zip(g).map(|(a, b)| a * b).sum();
+        let gg: f64 = g.iter().map(|b| b * b).sum();
+        for (a, b) in t.iter_mut().zip(g) {
+            *a -= tg / gg * b;
+        }
+    }
 }
 
 /// Runs inflation and indentation; `resume` continues from a checkpoint of the same
@@ -75,6 +108,12 @@ pub fn run(
     });
     let mut newton = Newton::new(&model).map_err(RunError::Linear)?;
     let opts = newton_options(cfg);
+    // the wrinkled branch: its own tolerance where that is looser (`solver.wrinkled_rtol`)
+    let wrinkled_opts = NewtonOptions {
+        rtol: opts.rtol.max(cfg.solver.wrinkled_rtol),
+        ..opts
+    };
+    let use_tangent = cfg.solver.predictor == Predictor::Tangent;
     let mut steps: Vec<StepResult>;
     let mut onset_found: Option<Onset> = None;
     let z0;
@@ -86,7 +125,7 @@ pub fn run(
     if let Some(ck) = resume {
         if !cfg.continues(&ck.config) {
             return Err(RunError::Checkpoint(
-                "configuration differs (only [indent] depth and steps may change on resume)".into(),
+                "configuration differs (only [indent] depth and steps and the [solver] settings may change on resume)".into(),
             ));
         }
         if ck.x.len() != x.len() {
@@ -155,7 +194,7 @@ pub fn run(
         model.fixed[pole_z] = point;
     }
     // tangent predictor for the first indentation step (no history for the secant yet)
-    let tangent = if point && x_prev.is_none() {
+    let mut tangent = if point && x_prev.is_none() {
         first_step_tangent(&model, &mut newton, &x, pole_z, 1e-3 * cfg.mesh.h_min)
     } else {
         None
@@ -226,6 +265,8 @@ pub fn run(
                 if db == dj && db - d_done <= sc.onset_resolution * db {
                     // the bracket below the jump is narrow: accept the state off the branch
                     if let Some((dj, xj, mut r)) = jumped.take() {
+                        // no tangent of that state held: the secant from here
+                        tangent = None;
                         x_prev = Some(std::mem::replace(&mut x, xj));
                         d_done = dj;
                         r.step = k;
@@ -256,14 +297,14 @@ pub fn run(
                 }
             };
             let mut xt = x.clone();
-            if let (None, Some(tg)) = (&x_prev, &tangent) {
+            let tangent_now = tangent.as_ref().filter(|_| use_tangent || x_prev.is_none());
+            if let Some(tg) = tangent_now {
                 for d in 0..xt.len() {
                     if !model.fixed[d] {
                         xt[d] += (d_try - d_done) * tg[d];
                     }
                 }
-            }
-            if let Some(xp) = &x_prev {
+            } else if let Some(xp) = &x_prev {
                 // secant predictor from the last two converged states
                 let prev_d = steps.len().checked_sub(2).map(|i| steps[i].depth);
                 if let Some(pd) = prev_d {
@@ -291,7 +332,11 @@ pub fn run(
             // that the loss of stability is seen (and not stumbled over)
             let follow = NewtonOptions {
                 follow_saddle: sc.track && onset_found.is_none(),
-                ..opts
+                ..(if onset_found.is_some() {
+                    wrinkled_opts
+                } else {
+                    opts
+                })
             };
             let predictor = follow.follow_saddle.then(|| xt.clone());
             // on the wrinkled branch: the pattern's phase held at the predictor's
@@ -380,7 +425,7 @@ pub fn run(
                                 // a secondary instability: as far as the energy falls
                                 lowest_along_mode(&model, &xt, &v).0
                             };
-                            let st2 = newton.solve(&model, &mut xs, &opts);
+                            let st2 = newton.solve(&model, &mut xs, &wrinkled_opts);
                             solves += 1;
                             report("switch", st2, None);
                             last_switch = Some(st2);
@@ -411,6 +456,19 @@ pub fn run(
                 }
             }
             if accepted {
+                // the tangent at the accepted state while the solve's factor is that of its
+                // Hessian (the eigen-solves below factorize shifted matrices)
+                let tangent_here = (point && use_tangent && st.stable).then(|| {
+                    let g0 = newton.gradient().to_vec();
+                    tangent_with_held_factor(
+                        &model,
+                        &mut newton,
+                        &xt,
+                        &g0,
+                        pole_z,
+                        1e-3 * cfg.mesh.h_min,
+                    )
+                });
                 // the eigenpairs where they serve: near the predicted onset and in its
                 // bracket (or at every step if asked); elsewhere the solve's Cholesky
                 // certificate says that the state is stable
@@ -468,6 +526,15 @@ pub fn run(
                     bisections += 1;
                     continue;
                 }
+                tangent = tangent_here.map(|mut t| {
+                    if cfg.solver.phase_pinning
+                        && r.wrinkle_m.is_some()
+                        && r.wrinkle_amplitude > PIN_AMPLITUDE * thickness
+                    {
+                        without_rotation(&model, &xt, &mut t);
+                    }
+                    t
+                });
                 x_prev = Some(std::mem::replace(&mut x, xt));
                 let used = d_try - d_done;
                 // a sub-step of the rounding residue left below a step's target says nothing
