@@ -6,6 +6,7 @@
 use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
+use super::predictor::{first_step_tangent, tangent_with_held_factor, without_rotation};
 use super::setup::{newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
@@ -22,77 +23,6 @@ use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability}
 const PIN_AMPLITUDE: f64 = 0.1;
 /// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
-
-/// `dx/dδ` at the converged state `x` with the pole prescribed: `H_ff t_f = −∂g_f/∂δ`, the
-/// right-hand side by a forward difference of the gradient (a predictor only), H the
-/// Hessian of `x` factorized here (the first load step: the inflated state's factor may be
-/// gone).
-fn first_step_tangent(
-    model: &ShellModel,
-    newton: &mut Newton,
-    x: &[f64],
-    pole_z: usize,
-    eps: f64,
-) -> Option<Vec<f64>> {
-    let mut g0 = vec![0.0; x.len()];
-    let mut h = vec![0.0; model.pattern.nnz()];
-    model.assemble(x, &mut g0, &mut h);
-    if !newton.fact.factorize(model, &h) {
-        return None;
-    }
-    Some(tangent_with_held_factor(model, newton, x, &g0, pole_z, eps))
-}
-
-/// `dx/dδ` at the state `x` whose gradient is `g0`, with the factor that `newton` holds,
-/// which must be that of the Hessian at `x` (the certificate a solve ends with): one more
-/// assembly at the pole moved by `eps` and one triangular solve,
-/// `t_f = −H_ff⁻¹ (g_f(x − eps e_pole) − g_f(x))/eps`. The tangent of the equilibrium path
-/// g_f(x(δ), δ) = 0 (the pole z = z₀ − δ), differentiated in δ.
-fn tangent_with_held_factor(
-    model: &ShellModel,
-    newton: &mut Newton,
-    x: &[f64],
-    g0: &[f64],
-    pole_z: usize,
-    eps: f64,
-) -> Vec<f64> {
-    let n = x.len();
-    let mut h = vec![0.0; model.pattern.nnz()];
-    let mut xp = x.to_vec();
-    xp[pole_z] -= eps;
-    let mut g1 = vec![0.0; n];
-    model.assemble(&xp, &mut g1, &mut h);
-    let mut t: Vec<f64> = (0..n)
-        .map(|d| {
-            if model.fixed[d] {
-                0.0
-            } else {
-                -(g1[d] - g0[d]) / eps
-            }
-        })
-        .collect();
-    newton.fact.solve(&mut t);
-    for (d, v) in t.iter_mut().enumerate() {
-        if model.fixed[d] || !v.is_finite() {
-            *v = 0.0;
-        }
-    }
-    t
-}
-
-/// `t` less its component along the rotation generator of the wrinkled state `x`
-/// ([`PhasePin`]): the Hessian is nearly singular along the rotation of the pattern, so
-/// `H⁻¹` may carry an arbitrary turn that the next solve's pin would then hold.
-fn without_rotation(model: &ShellModel, x: &[f64], t: &mut [f64]) {
-    if let Some(pin) = PhasePin::at(model, x) {
-        let g = pin.generator();
-        let tg: f64 = t.iter().zip(g).map(|(a, b)| a * b).sum();
-        let gg: f64 = g.iter().map(|b| b * b).sum();
-        for (a, b) in t.iter_mut().zip(g) {
-            *a -= tg / gg * b;
-        }
-    }
-}
 
 /// Runs inflation and indentation; `resume` continues from a checkpoint of the same
 /// configuration. The observer sees every converged step.
@@ -459,12 +389,10 @@ pub fn run(
                 // the tangent at the accepted state while the solve's factor is that of its
                 // Hessian (the eigen-solves below factorize shifted matrices)
                 let tangent_here = (point && use_tangent && st.stable).then(|| {
-                    let g0 = newton.gradient().to_vec();
                     tangent_with_held_factor(
                         &model,
                         &mut newton,
                         &xt,
-                        &g0,
                         pole_z,
                         1e-3 * cfg.mesh.h_min,
                     )

@@ -16,6 +16,7 @@ mod continuation;
 mod load_stepping;
 mod mode_descent;
 mod onset;
+mod predictor;
 mod setup;
 
 pub use continuation::run;
