@@ -310,12 +310,14 @@ fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
 impl SimConfig {
     /// Whether a run of `self` can continue one of `earlier`: the same configuration except
     /// the final depth and the number of load steps (a deeper target, or a finer stepping
-    /// of what is left). The run itself checks that the next target lies beyond the last
-    /// recorded depth.
+    /// of what is left) and the `[solver]` controls (iteration limits, tolerances: they
+    /// decide how the states are found, not which states the shell has). The run itself
+    /// checks that the next target lies beyond the last recorded depth.
     pub fn continues(&self, earlier: &SimConfig) -> bool {
         let mut same = earlier.clone();
         same.indent.depth = self.indent.depth;
         same.indent.steps = self.indent.steps;
+        same.solver = self.solver.clone();
         same == *self
     }
 

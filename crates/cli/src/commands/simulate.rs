@@ -24,7 +24,7 @@ use std::path::PathBuf;
 /// step_NNNN.vtu with a simulation.pvd index for ParaView, and checkpoint.json, from which
 /// an interrupted run resumes at its last converged load step. A finished run continues
 /// deeper from it when only [indent] depth and steps change (the next step's target must lie
-/// beyond the last recorded depth).
+/// beyond the last recorded depth); the [solver] controls may change on resume too.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// The configuration (TOML).
@@ -69,11 +69,16 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             .with_context(|| format!("cannot read the checkpoint {}", ck_path.display()))?;
         if !cfg.continues(&ck.config) {
             bail!(
-                "{} holds a run of another configuration (on resume only [indent] depth and steps may change): pass --fresh to start again, or another --out",
+                "{} holds a run of another configuration (on resume only [indent] depth and steps and the [solver] controls may change): pass --fresh to start again, or another --out",
                 ck_path.display()
             );
         }
-        if ck.config != cfg {
+        if ck.config.solver != cfg.solver {
+            eprintln!(
+                "the [solver] controls differ from the checkpoint's: the steps still to come use this configuration's"
+            );
+        }
+        if ck.config.indent != cfg.indent {
             eprintln!(
                 "continuing the run to δ = {} m in {} load steps (the checkpoint's: δ = {} m in {})",
                 cfg.indent.depth, cfg.indent.steps, ck.config.indent.depth, ck.config.indent.steps

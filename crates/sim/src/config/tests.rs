@@ -67,3 +67,20 @@ fn errors_name_key_and_value() {
     let e = SimConfig::from_toml_str("[shell]\nyoungs = 1.0\n").expect_err("invalid");
     assert!(matches!(e, ConfigError::Parse(_)), "{e}");
 }
+
+#[test]
+fn a_resume_may_change_depth_steps_and_solver_controls_only() {
+    let earlier = SimConfig::default();
+    let mut later = earlier.clone();
+    later.indent.depth *= 2.0;
+    later.indent.steps += 3;
+    later.solver.max_iter = 200;
+    later.solver.rtol = 1e-6;
+    assert!(later.continues(&earlier));
+    let mut other = later.clone();
+    other.shell.pressure *= 2.0;
+    assert!(!other.continues(&earlier));
+    let mut other = later.clone();
+    other.mesh.h_min *= 0.5;
+    assert!(!other.continues(&earlier));
+}

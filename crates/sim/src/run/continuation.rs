@@ -86,7 +86,7 @@ pub fn run(
     if let Some(ck) = resume {
         if !cfg.continues(&ck.config) {
             return Err(RunError::Checkpoint(
-                "configuration differs (only [indent] depth and steps may change on resume)".into(),
+                "configuration differs (only [indent] depth and steps and the [solver] controls may change on resume)".into(),
             ));
         }
         if ck.x.len() != x.len() {
