@@ -24,7 +24,8 @@
 
 use crate::element::ElementDerivs;
 use crate::model::ShellModel;
-use crate::pattern::{entity_dofs, Pattern};
+use crate::ordered_sum::ordered_sum;
+use crate::pattern::Pattern;
 use crate::shell::NONE;
 use crate::solver::EnergyProblem;
 use rayon::prelude::*;
@@ -230,11 +231,10 @@ impl CyclicModel {
     pub fn energies(&self, q: &[f64]) -> (f64, f64, f64) {
         let x = self.expand(q);
         let m = self.sectors() as f64;
-        let (wm, wb, v) = self
-            .master_faces
-            .par_iter()
-            .map(|&f| self.full.face_terms(&x, f))
-            .reduce(|| (0.0, 0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2));
+        let [wm, wb, v] = ordered_sum(self.master_faces.len(), |k| {
+            let (wm, wb, v) = self.full.face_terms(&x, self.master_faces[k]);
+            [wm, wb, v]
+        });
         (m * wm, m * wb, -self.full.pressure * m * v)
     }
 
@@ -361,41 +361,8 @@ impl CyclicModel {
     /// ordered slot pair is visited and the upper triangle of each entity block kept.
     fn scatter(&self, d: &ElementDerivs, ent: &[usize; 9], grad: &mut [f64], hval: &mut [f64]) {
         let nr = self.master_nodes.len();
-        let loc = |s: usize, c: usize| if s < 6 { 3 * s + c } else { 18 + (s - 6) };
-        let col_ptr = &self.pattern.col_ptr;
-        for sa in 0..9 {
-            let ea = ent[sa];
-            if ea == NONE {
-                continue;
-            }
-            let (da, ka) = entity_dofs(ea, nr);
-            for ca in 0..ka {
-                grad[da + ca] += d.g[loc(sa, ca)];
-            }
-            for sb in 0..9 {
-                let eb = ent[sb];
-                if eb == NONE || eb < ea {
-                    continue;
-                }
-                let (db, kb) = entity_dofs(eb, nr);
-                let off = (eb != ea).then(|| self.pattern.block_offset(ea, eb));
-                for cb in 0..kb {
-                    if self.fixed[db + cb] {
-                        continue;
-                    }
-                    let lb = loc(sb, cb);
-                    let (base, top) = match off {
-                        Some(o) => (col_ptr[db + cb] + o, ka),
-                        None => (col_ptr[db + cb + 1] - (cb + 1), cb + 1),
-                    };
-                    for ca in 0..top {
-                        if !self.fixed[da + ca] {
-                            hval[base + ca] += d.h[loc(sa, ca)][lb];
-                        }
-                    }
-                }
-            }
-        }
+        self.pattern
+            .scatter_element(&self.fixed, nr, d, ent, grad, hval);
     }
 }
 
@@ -428,17 +395,13 @@ impl EnergyProblem for CyclicModel {
         let full = &self.full;
         let p = full.pressure;
         let m = self.sectors() as f64;
-        let (mut e, mut mag) = self
-            .master_faces
-            .par_iter()
-            .map(|&f| {
-                let (wm, wb, v) = full.face_terms(&x, f);
-                (
-                    m * (wm + wb - p * v),
-                    m * (wm.abs() + wb.abs() + (p * v).abs()),
-                )
-            })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let [mut e, mut mag] = ordered_sum(self.master_faces.len(), |k| {
+            let (wm, wb, v) = full.face_terms(&x, self.master_faces[k]);
+            [
+                m * (wm + wb - p * v),
+                m * (wm.abs() + wb.abs() + (p * v).abs()),
+            ]
+        });
         if let Some(tip) = &full.tip {
             for (r, &i) in self.master_nodes.iter().enumerate() {
                 if let Some((w, _, _)) = tip.node_terms([x[3 * i], x[3 * i + 1], x[3 * i + 2]]) {

@@ -329,9 +329,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::{Mesh, Sizing};
     use crate::model::ShellModel;
-    use crate::shell::Material;
 
     /// A clamped cap, deformed: PCG preconditioned by the factor of the Hessian
     /// of another state solves the Hessian system of this one to the forcing term, checked
@@ -359,15 +357,7 @@ mod tests {
 
     #[test]
     fn pcg_with_a_stale_factor_matches_the_direct_solve() {
-        let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.1), 0);
-        let mat = Material {
-            young: 1.0,
-            poisson: 0.3,
-            thickness: 0.02,
-        };
-        let mut m = ShellModel::new(mesh, mat, 0.0);
-        let e = m.mesh.edge_ring();
-        m.clamp_ring(e);
+        let m = ShellModel::clamped_test_cap(0.5, 0.1, 0.0);
         let bump = |s: f64| {
             let mut x = m.x_ref.clone();
             for (k, v) in x.iter_mut().enumerate().take(3 * m.n_nodes()) {

@@ -35,6 +35,7 @@ pub mod mesh;
 pub mod midedge;
 pub mod model;
 pub mod modes;
+pub mod ordered_sum;
 pub mod output;
 pub mod pattern;
 pub mod pure_m;

@@ -15,7 +15,7 @@
 pub use crate::contact::Tip;
 use crate::element;
 use crate::mesh::Mesh;
-use crate::pattern::entity_dofs;
+use crate::ordered_sum::ordered_sum;
 pub use crate::pattern::Pattern;
 use crate::shell::{self, FaceRef, Material, Topology, NONE};
 use rayon::prelude::*;
@@ -204,29 +204,21 @@ impl ShellModel {
 
     /// Enclosed (swept) volume of the state `x`.
     pub fn volume(&self, x: &[f64]) -> f64 {
-        (0..self.topo.stencils.len())
-            .into_par_iter()
-            .map(|f| {
-                let st = &self.topo.stencils[f];
-                let p = |k: usize| [x[3 * st[k]], x[3 * st[k] + 1], x[3 * st[k] + 2]];
-                shell::face_volume(p(0), p(1), p(2))
-            })
-            .sum()
+        let [v] = ordered_sum(self.topo.stencils.len(), |f| {
+            let st = &self.topo.stencils[f];
+            let p = |k: usize| [x[3 * st[k]], x[3 * st[k] + 1], x[3 * st[k] + 2]];
+            [shell::face_volume(p(0), p(1), p(2))]
+        });
+        v
     }
 
     /// Total energy and a magnitude for round-off estimates (sum of absolute terms).
     pub fn energy(&self, x: &[f64]) -> (f64, f64) {
         let p = self.pressure;
-        let (e, mag) = (0..self.topo.stencils.len())
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(|f| {
-                let (wm, wb, v) = self.face_terms(x, f);
-                (wm + wb - p * v, wm.abs() + wb.abs() + (p * v).abs())
-            })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
-        let mut e = e;
-        let mut mag = mag;
+        let [mut e, mut mag] = ordered_sum(self.topo.stencils.len(), |f| {
+            let (wm, wb, v) = self.face_terms(x, f);
+            [wm + wb - p * v, wm.abs() + wb.abs() + (p * v).abs()]
+        });
         if let Some(tip) = &self.tip {
             for i in 0..self.n_nodes() {
                 if let Some((w, _, _)) = tip.node_terms([x[3 * i], x[3 * i + 1], x[3 * i + 2]]) {
@@ -277,62 +269,10 @@ impl ShellModel {
         let mut e = 0.0;
         for (d, ent) in block {
             e += d.e;
-            self.scatter(d, ent, grad, hval);
+            self.pattern
+                .scatter_element(&self.fixed, self.n_nodes(), d, ent, grad, hval);
         }
         e
-    }
-
-    /// Adds one element's gradient and upper Hessian (free rows and columns only) into the
-    /// global arrays; the pattern position is looked up once per entity pair.
-    fn scatter(
-        &self,
-        d: &element::ElementDerivs,
-        ent: &[usize; 9],
-        grad: &mut [f64],
-        hval: &mut [f64],
-    ) {
-        let nn = self.n_nodes();
-        // local DOF of component c of stencil slot s (module doc of `shell`)
-        let loc = |s: usize, c: usize| if s < 6 { 3 * s + c } else { 18 + (s - 6) };
-        let col_ptr = &self.pattern.col_ptr;
-        for sa in 0..9 {
-            let ea = ent[sa];
-            if ea == NONE {
-                continue;
-            }
-            let (da, ka) = entity_dofs(ea, nn);
-            for ca in 0..ka {
-                grad[da + ca] += d.g[loc(sa, ca)];
-            }
-            for sb in 0..9 {
-                let eb = ent[sb];
-                if eb == NONE || eb < ea {
-                    continue;
-                }
-                let (db, kb) = entity_dofs(eb, nn);
-                // rows of ea inside the columns of eb; the own block keeps its upper triangle
-                let off = if eb == ea {
-                    None
-                } else {
-                    Some(self.pattern.block_offset(ea, eb))
-                };
-                for cb in 0..kb {
-                    if self.fixed[db + cb] {
-                        continue;
-                    }
-                    let lb = loc(sb, cb);
-                    let (base, top) = match off {
-                        Some(o) => (col_ptr[db + cb] + o, ka),
-                        None => (col_ptr[db + cb + 1] - (cb + 1), cb + 1),
-                    };
-                    for ca in 0..top {
-                        if !self.fixed[da + ca] {
-                            hval[base + ca] += d.h[loc(sa, ca)][lb];
-                        }
-                    }
-                }
-            }
-        }
     }
 
     /// Assembles energy, gradient (all DOFs, fixed included) and Hessian values in
@@ -346,7 +286,8 @@ impl ShellModel {
         let mut energy = 0.0;
         // blocks of faces: the serial scatter of one block overlaps the parallel element
         // derivatives of the next
-        let big = CHUNK * rayon::current_num_threads().max(1) * 4;
+        // (a fixed block length, so that the energy's sum does not depend on the threads)
+        let big = CHUNK * 8;
         let compute = |start: usize| -> Vec<(element::ElementDerivs, [usize; 9])> {
             (start..(start + big).min(nf))
                 .into_par_iter()
@@ -416,6 +357,25 @@ pub fn stencil_positions(nodes: &[[f64; 3]], st: &[usize; 6]) -> ([[f64; 3]; 6],
         }
     });
     (x, has)
+}
+
+#[cfg(test)]
+impl ShellModel {
+    /// Test fixture: a spherical cap of unit radius and half-angle `angle` (rad), uniform
+    /// element size `h`, E = 1, ν = 0.3, t = 0.02, clamped along its edge ring, under the
+    /// pressure `pressure`.
+    pub(crate) fn clamped_test_cap(angle: f64, h: f64, pressure: f64) -> ShellModel {
+        let mesh = crate::mesh::Mesh::cap(1.0, angle, &crate::mesh::Sizing::uniform(h), 0);
+        let mat = Material {
+            young: 1.0,
+            poisson: 0.3,
+            thickness: 0.02,
+        };
+        let mut m = ShellModel::new(mesh, mat, pressure);
+        let e = m.mesh.edge_ring();
+        m.clamp_ring(e);
+        m
+    }
 }
 
 #[cfg(test)]

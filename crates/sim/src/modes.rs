@@ -313,20 +313,10 @@ fn tridiagonal_eigen(a: &[f64], b: &[f64]) -> Result<(Vec<f64>, faer::Mat<f64>),
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::{Mesh, Sizing};
-    use crate::shell::Material;
 
     /// A crumpled clamped cap: an indefinite Hessian (several negative eigenvalues).
     fn crumpled() -> (ShellModel, Vec<f64>) {
-        let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.12), 0);
-        let mat = Material {
-            young: 1.0,
-            poisson: 0.3,
-            thickness: 0.02,
-        };
-        let mut m = ShellModel::new(mesh, mat, 0.01);
-        let e = m.mesh.edge_ring();
-        m.clamp_ring(e);
+        let m = ShellModel::clamped_test_cap(0.5, 0.12, 0.01);
         let mut x = m.x_ref.clone();
         for (d, v) in x.iter_mut().enumerate() {
             if !m.fixed[d] {

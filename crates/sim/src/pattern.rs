@@ -14,6 +14,7 @@
 //! Karypis & Kumar, SIAM J. Sci. Comput. 20, 1998) of the same graph, from the C source
 //! that the `metis-sys` crate vendors (no system library).
 
+use crate::element::ElementDerivs;
 use crate::shell::NONE;
 
 /// Sparse symmetric matrix pattern (upper triangle, CSC) over all DOFs.
@@ -41,6 +42,59 @@ pub(crate) fn entity_dofs(e: usize, n_nodes: usize) -> (usize, usize) {
 }
 
 impl Pattern {
+    /// Adds one element's gradient and the upper triangle of its Hessian into the global
+    /// gradient `grad` and the Hessian values `hval` (this pattern's order). `ent` names the
+    /// element's nine entities (six stencil nodes, three edges; `NONE` where absent), `d`
+    /// holds their derivatives in the local DOF order of the module doc of `shell`; rows and
+    /// columns of `fixed` DOFs are skipped. Shared by the whole shell's assembly and the
+    /// cyclic sector's, which differ only in the entity numbering (`n_nodes`) and the mask.
+    pub(crate) fn scatter_element(
+        &self,
+        fixed: &[bool],
+        n_nodes: usize,
+        d: &ElementDerivs,
+        ent: &[usize; 9],
+        grad: &mut [f64],
+        hval: &mut [f64],
+    ) {
+        // local DOF of component c of stencil slot s
+        let loc = |s: usize, c: usize| if s < 6 { 3 * s + c } else { 18 + (s - 6) };
+        for sa in 0..9 {
+            let ea = ent[sa];
+            if ea == NONE {
+                continue;
+            }
+            let (da, ka) = entity_dofs(ea, n_nodes);
+            for ca in 0..ka {
+                grad[da + ca] += d.g[loc(sa, ca)];
+            }
+            for sb in 0..9 {
+                let eb = ent[sb];
+                if eb == NONE || eb < ea {
+                    continue;
+                }
+                let (db, kb) = entity_dofs(eb, n_nodes);
+                // rows of ea inside the columns of eb; the own block keeps its upper triangle
+                let off = (eb != ea).then(|| self.block_offset(ea, eb));
+                for cb in 0..kb {
+                    if fixed[db + cb] {
+                        continue;
+                    }
+                    let lb = loc(sb, cb);
+                    let (base, top) = match off {
+                        Some(o) => (self.col_ptr[db + cb] + o, ka),
+                        None => (self.col_ptr[db + cb + 1] - (cb + 1), cb + 1),
+                    };
+                    for ca in 0..top {
+                        if !fixed[da + ca] {
+                            hval[base + ca] += d.h[loc(sa, ca)][lb];
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     pub(crate) fn new(n_nodes: usize, n_edges: usize, elements: &[[usize; 9]]) -> Self {
         let ne = n_nodes + n_edges;
         let mut nbr: Vec<Vec<u32>> = vec![Vec::new(); ne];

@@ -43,23 +43,13 @@ pub(super) fn lowest_along_mode(model: &ShellModel, x: &[f64], v: &[f64]) -> (Ve
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::{Mesh, Sizing};
-    use crate::shell::Material;
 
     /// From the stress-free cap displaced by −8 v, the energy along v is lowest at the
     /// multiple 8 (the reference, a minimum): it is found among 1, 2, 4, … 64; from the
     /// reference itself the energy only rises and the multiple stays 1.
     #[test]
     fn the_multiple_of_lowest_energy_along_the_mode() {
-        let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.1), 0);
-        let mat = Material {
-            young: 1.0,
-            poisson: 0.3,
-            thickness: 0.02,
-        };
-        let mut m = ShellModel::new(mesh, mat, 0.0);
-        let e = m.mesh.edge_ring();
-        m.clamp_ring(e);
+        let m = ShellModel::clamped_test_cap(0.5, 0.1, 0.0);
         let v: Vec<f64> = (0..m.ndof())
             .map(|d| {
                 if m.fixed[d] {

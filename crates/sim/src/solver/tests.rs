@@ -6,15 +6,7 @@ use crate::model::ShellModel;
 use crate::shell::Material;
 
 fn crumpled() -> (ShellModel, Vec<f64>) {
-    let mesh = Mesh::cap(1.0, 0.6, &Sizing::uniform(0.08), 0);
-    let mat = Material {
-        young: 1.0,
-        poisson: 0.3,
-        thickness: 0.02,
-    };
-    let mut m = ShellModel::new(mesh, mat, 0.0);
-    let e = m.mesh.edge_ring();
-    m.clamp_ring(e);
+    let m = ShellModel::clamped_test_cap(0.6, 0.08, 0.0);
     let mut x = m.x_ref.clone();
     for (d, v) in x.iter_mut().enumerate() {
         if !m.fixed[d] {
