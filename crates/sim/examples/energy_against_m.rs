@@ -21,7 +21,7 @@ use shellindent_sim::config::SimConfig;
 use shellindent_sim::pure_m::{load_pure_m, PureMOptions, PureMState};
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::TensionField;
-use shellindent_theory::{Model, Scales, Shell};
+use shellindent_theory::{Model, Scales};
 use std::time::Instant;
 
 fn fail(msg: String) -> ! {
@@ -107,15 +107,10 @@ fn main() {
         fail(format!("M_HI = {m_hi} is below M_LO = {m_lo}"));
     }
     let out = std::path::PathBuf::from(&args[4]);
-    let s = &cfg.shell;
-    let sc = Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .unwrap_or_else(|e| fail(format!("{}: {e}", args[1])));
+    let sc = cfg
+        .shell
+        .scales()
+        .unwrap_or_else(|e| fail(format!("{}: {e}", args[1])));
     let mut step = 1;
     let mut deltas = vec![sc.depth_to_dimensionless(cfg.indent.depth)];
     let mut opts = PureMOptions {
@@ -207,7 +202,7 @@ fn main() {
         let theory = TensionField::default()
             .solve_depth(d, None)
             .ok()
-            .and_then(|sol| energies(&sol, sc.tau, s.poisson).ok());
+            .and_then(|sol| energies(&sol, sc.tau, cfg.shell.poisson).ok());
         let k = (0..pts.len()).min_by(|&a, &b| pts[a].1.total_cmp(&pts[b].1));
         let vertex = match k {
             Some(k) if k > 0 && k + 1 < pts.len() => {

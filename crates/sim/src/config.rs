@@ -307,6 +307,20 @@ fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
     }
 }
 
+impl ShellConfig {
+    /// The theory's scales (ℓ_p, τ, the force and energy units) of this shell; a
+    /// non-physical shell is an error naming the value.
+    pub fn scales(&self) -> Result<shellindent_theory::Scales, shellindent_theory::TheoryError> {
+        shellindent_theory::Scales::new(shellindent_theory::Shell {
+            young: self.young,
+            thickness: self.thickness,
+            radius: self.radius,
+            poisson: self.poisson,
+            pressure: self.pressure,
+        })
+    }
+}
+
 impl SimConfig {
     /// Whether a run of `self` can continue one of `earlier`: the same configuration except
     /// the final depth and the number of load steps (a deeper target, or a finer stepping

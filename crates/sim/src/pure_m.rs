@@ -29,7 +29,6 @@ use crate::seeding::{axisymmetrize, seed};
 use crate::shell::Material;
 use crate::solver::{EnergyProblem, Factorizer, Newton, NewtonOptions, NewtonStats, NewtonStatus};
 use crate::wrinkles::{measure, Measures};
-use shellindent_theory::{Scales, Shell};
 
 /// The sector model of a configuration with `m` sectors, the pole node and the initial guess
 /// (reduced), with the boundary conditions of [`crate::run::build_model`] for a cap.
@@ -169,15 +168,7 @@ pub fn load_pure_m(
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<PureMState>, String> {
     let (mut c, pole, mut q) = sector_model(cfg, m)?;
-    let s = &cfg.shell;
-    let sc = Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .map_err(|e| e.to_string())?;
+    let sc = cfg.shell.scales().map_err(|e| e.to_string())?;
     let d_final = sc.depth_to_dimensionless(cfg.indent.depth);
     for &d in record {
         if !(d.is_finite() && d > 0.0 && d <= d_final * (1.0 + 1e-9)) {
@@ -187,7 +178,7 @@ pub fn load_pure_m(
         }
     }
     let zone = crate::wrinkle_mesh::expected(cfg).map(|e| {
-        let edge = s.radius * cfg.mesh.cap_angle;
+        let edge = cfg.shell.radius * cfg.mesh.cap_angle;
         (0.5 * e.l_inner, (1.2 * e.l_outer).min(0.9 * edge))
     });
     let mut opt = newton_options(cfg);

@@ -12,7 +12,7 @@ use crate::run::{InflatedReference, StepResult};
 use crate::stability::Onset;
 use crate::wrinkles::measure;
 use shellindent_files::write_atomic;
-use shellindent_theory::{Scales, Shell};
+use shellindent_theory::Scales;
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
@@ -22,15 +22,7 @@ const SPECTRUM_M: usize = 60;
 
 /// The theory's scales of the configured shell (None without pressure).
 pub fn scales(cfg: &SimConfig) -> Option<Scales> {
-    let s = &cfg.shell;
-    Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .ok()
+    cfg.shell.scales().ok()
 }
 
 fn num(v: f64) -> String {

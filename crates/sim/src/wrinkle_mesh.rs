@@ -25,7 +25,7 @@ use crate::config::SimConfig;
 use crate::mesh::SizeFunction;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::{onset_depth, TensionField};
-use shellindent_theory::{Model, Scales, Shell};
+use shellindent_theory::Model;
 
 /// What the theory expects at the final depth, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,21 +43,13 @@ pub struct Expected {
 /// The theory's expectation at the configured final depth; None below the onset or
 /// without pressure.
 pub fn expected(cfg: &SimConfig) -> Option<Expected> {
-    let s = &cfg.shell;
-    let sc = Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .ok()?;
+    let sc = cfg.shell.scales().ok()?;
     let delta = sc.depth_to_dimensionless(cfg.indent.depth);
     if delta <= onset_depth().ok()? * 1.02 {
         return None;
     }
     let sol = TensionField::default().solve_depth(delta, None).ok()?;
-    let e = energies(&sol, sc.tau, s.poisson).ok()?;
+    let e = energies(&sol, sc.tau, cfg.shell.poisson).ok()?;
     Some(Expected {
         delta,
         l_inner: sc.radius_to_si(sol.l_inner),

@@ -8,21 +8,14 @@
 use shellindent_sim::config::{EdgeCondition, SimConfig};
 use shellindent_sim::run::run;
 use shellindent_theory::bending::BendingShell;
-use shellindent_theory::{Model, Scales, Shell};
+use shellindent_theory::Model;
 
 /// The largest |F_sim/F_theory − 1| over 4 steps to Δ = 2.2 on the recipe's mesh changed by
 /// `mesh`, with the forces of the steps.
 fn worst_force_difference(mesh: impl FnOnce(&mut SimConfig)) -> (f64, Vec<f64>) {
     let mut cfg = SimConfig::default();
     let s = cfg.shell.clone();
-    let scales = Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .expect("physical");
+    let scales = s.scales().expect("physical");
     let tau = scales.tau;
     assert!((tau - 52.5).abs() < 0.1);
     // The mesh recipe of the pressurized-stiffness verification (tests/verification.rs).

@@ -18,18 +18,10 @@ use shellindent_theory::bending::BendingShell;
 use shellindent_theory::energies::energies;
 use shellindent_theory::tension_field::TensionField;
 use shellindent_theory::Model;
-use shellindent_theory::{Scales, Shell};
+use shellindent_theory::Scales;
 
 fn scales(cfg: &SimConfig) -> Scales {
-    let s = &cfg.shell;
-    Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .expect("physical")
+    cfg.shell.scales().expect("physical")
 }
 
 /// A coarse cap of the paper's shell (r ≤ 0.16 m, h = 6 mm in r < 10 cm: about 5 elements
