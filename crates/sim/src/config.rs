@@ -329,11 +329,25 @@ fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
     }
 }
 
+impl ShellConfig {
+    /// The theory's scales (ℓ_p, τ, the force and energy units) of this shell; a
+    /// non-physical shell is an error naming the value.
+    pub fn scales(&self) -> Result<shellindent_theory::Scales, shellindent_theory::TheoryError> {
+        shellindent_theory::Scales::new(shellindent_theory::Shell {
+            young: self.young,
+            thickness: self.thickness,
+            radius: self.radius,
+            poisson: self.poisson,
+            pressure: self.pressure,
+        })
+    }
+}
+
 impl SimConfig {
     /// Whether a run of `self` can continue one of `earlier`: the same configuration except
     /// the final depth and the number of load steps (a deeper target, or a finer stepping
-    /// of what is left), and the `[solver]` controls (tolerances, iteration limits, the
-    /// predictor: how the states are found, not which problem they solve). The run itself
+    /// of what is left) and the `[solver]` controls (iteration limits, tolerances: they
+    /// decide how the states are found, not which states the shell has). The run itself
     /// checks that the next target lies beyond the last recorded depth.
     pub fn continues(&self, earlier: &SimConfig) -> bool {
         let mut same = earlier.clone();

@@ -55,7 +55,7 @@ pub fn run(
     if let Some(ck) = resume {
         if !cfg.continues(&ck.config) {
             return Err(RunError::Checkpoint(
-                "configuration differs (only [indent] depth and steps and the [solver] settings may change on resume)".into(),
+                "configuration differs (only [indent] depth and steps and the [solver] controls may change on resume)".into(),
             ));
         }
         if ck.x.len() != x.len() {
