@@ -193,8 +193,9 @@ pub struct SolverConfig {
     /// ([`crate::solver::phase_pinning`]): removes the near-zero mode of its rotation
     /// relative to the mesh, along which unpinned Newton steps drift
     pub phase_pinning: bool,
-    /// the tolerance of the solves on the wrinkled branch (past the onset, and the branch
-    /// switches), relative to the same force scale as `rtol`, where it is looser than `rtol`:
+    /// the tolerance of the solves on the wrinkled branch once its pattern exceeds one
+    /// thickness (nearer the onset the branch is too soft along the amplitude for it), relative
+    /// to the same force scale as `rtol`, where it is looser than `rtol`:
     /// those solves otherwise spend half their Newton iterations below 1e-6, where the energy
     /// line search no longer sees the decrease (66.5k nodes, τ = 52.5: 11 iterations and 7
     /// factorizations at 1e-9 against 6 and 4 at 1e-6, F equal to 8e-10)

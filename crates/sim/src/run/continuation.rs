@@ -21,6 +21,14 @@ use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability}
 /// next solves hold the pattern's phase (with `solver.phase_pinning`, after the onset): the
 /// switch's near-axisymmetric states carry only the mesh's imprint, no phase to hold.
 const PIN_AMPLITUDE: f64 = 0.1;
+/// Wrinkle envelope (in units of t) of the last accepted state from which the solves use
+/// `solver.wrinkled_rtol`. Nearer the onset the branch is soft along the amplitude (its
+/// stiffness vanishes at the bifurcation), and a residual of 1e-6 leaves the state off:
+/// measured on the 66.5k-node τ = 52.5 mesh, the switch (0.28 t) and Δ = 4.0 (0.68 t) at
+/// residuals 7e-8 / 7e-7 had F 6e-5 / 1.2e-4 and the envelope 5 % / 3 % from the solves of the
+/// old rtol, while from 1 t on (2144-node dev run, Δ = 3.75…6: 1.0–1.7 t) F stays within
+/// 9e-7 and at 6–7 t (66.5k nodes, Δ = 12–13) within 4e-6 (a path difference).
+const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
 /// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
@@ -260,13 +268,13 @@ pub fn run(
             }
             // before the onset follow the axisymmetric branch even where it is unstable, so
             // that the loss of stability is seen (and not stumbled over)
+            let developed = onset_found.is_some()
+                && steps
+                    .last()
+                    .is_some_and(|s| s.wrinkle_amplitude > WRINKLED_RTOL_AMPLITUDE * thickness);
             let follow = NewtonOptions {
                 follow_saddle: sc.track && onset_found.is_none(),
-                ..(if onset_found.is_some() {
-                    wrinkled_opts
-                } else {
-                    opts
-                })
+                ..(if developed { wrinkled_opts } else { opts })
             };
             let predictor = follow.follow_saddle.then(|| xt.clone());
             // on the wrinkled branch: the pattern's phase held at the predictor's
@@ -355,7 +363,9 @@ pub fn run(
                                 // a secondary instability: as far as the energy falls
                                 lowest_along_mode(&model, &xt, &v).0
                             };
-                            let st2 = newton.solve(&model, &mut xs, &wrinkled_opts);
+                            // the switch lands near the bifurcation, where the branch is
+                            // soft: the tight tolerance
+                            let st2 = newton.solve(&model, &mut xs, &opts);
                             solves += 1;
                             report("switch", st2, None);
                             last_switch = Some(st2);
