@@ -205,21 +205,134 @@ pub fn nested_dissection(coords: &[[f64; 3]], adj: &[Vec<u32>], n_nodes: usize) 
         stack.push((right, false));
         stack.push((left, false));
     }
-    let nn = n_nodes;
-    let mut fwd = Vec::new();
-    for e in order {
-        let (d0, k) = entity_dofs(e as usize, nn);
+    entity_order_to_dofs(&postorder_by_elimination_tree(adj, &order), n_nodes)
+}
+
+/// Expands an entity order (`order[new] = old` entity) to the DOF order `fwd[new] = old` DOF,
+/// each entity's DOFs kept together in their own order.
+pub fn entity_order_to_dofs(order: &[u32], n_nodes: usize) -> Vec<usize> {
+    let mut fwd = Vec::with_capacity(3 * order.len());
+    for &e in order {
+        let (d0, k) = entity_dofs(e as usize, n_nodes);
         fwd.extend(d0..d0 + k);
     }
     fwd
 }
 
+/// The same fill as `order` (`order[new] = old` entity), renumbered in a postorder of its
+/// elimination tree: every subtree gets consecutive numbers and a parent follows its last
+/// child (Liu 1990, *The role of elimination trees in sparse factorization*, SIAM J. Matrix
+/// Anal. Appl. 11, §3.2: an equivalent reordering, same factor entries and flops).
+///
+/// Why: a supernode is a run of consecutive columns, each the only child of the next with the
+/// same structure below; and faer amalgamates a supernode with its parent only when it is
+/// numbered right before it (`SymbolicSupernodalParams::relax`), while it takes a custom
+/// ordering as given. METIS numbers each separator's vertices in an order unrelated to the
+/// elimination tree, so without this the supernodes come in fragments (CHOLMOD postorders
+/// every ordering in `cholmod_analyze`, so it never sees this).
+///
+/// The elimination tree is computed on the entity graph (`adj`, symmetric) by Liu's algorithm
+/// with path compression (as `cs_etree` of Davis, *Direct Methods for Sparse Linear Systems*,
+/// §4.1). An entity's DOFs form a dense diagonal block, so the DOF-level tree is this tree
+/// with each entity expanded to a chain, and the expansion by [`entity_order_to_dofs`] is a
+/// postorder of it. Children are visited in increasing order of their subtree's size, so
+/// the largest subtree (of a nested-dissection separator: the next separator chain) is
+/// numbered right before its parent, where amalgamation can merge it.
+pub fn postorder_by_elimination_tree(adj: &[Vec<u32>], order: &[u32]) -> Vec<u32> {
+    const NIL: u32 = u32::MAX;
+    let n = order.len();
+    let mut inv = vec![NIL; adj.len()];
+    for (k, &e) in order.iter().enumerate() {
+        inv[e as usize] = k as u32;
+    }
+    // elimination tree in the new numbering
+    let mut parent = vec![NIL; n];
+    let mut ancestor = vec![NIL; n];
+    for (k, &e) in order.iter().enumerate() {
+        let k = k as u32;
+        for &nb in &adj[e as usize] {
+            let mut i = inv[nb as usize];
+            while i != NIL && i < k {
+                let next = ancestor[i as usize];
+                ancestor[i as usize] = k;
+                if next == NIL {
+                    parent[i as usize] = k;
+                }
+                i = next;
+            }
+        }
+    }
+    // subtree sizes (a child is numbered before its parent)
+    let mut size = vec![1u32; n];
+    for j in 0..n {
+        if parent[j] != NIL {
+            size[parent[j] as usize] += size[j];
+        }
+    }
+    // children lists sorted by decreasing size: a depth-first search that pops from the
+    // end of each list visits the smallest subtree first and the largest last
+    let mut first = vec![0u32; n + 1];
+    for &p in &parent {
+        if p != NIL {
+            first[p as usize + 1] += 1;
+        }
+    }
+    for j in 0..n {
+        first[j + 1] += first[j];
+    }
+    let mut fill = first.clone();
+    let mut child = vec![0u32; first[n] as usize];
+    let mut roots = Vec::new();
+    for (j, &p) in parent.iter().enumerate() {
+        if p == NIL {
+            roots.push(j as u32);
+        } else {
+            child[fill[p as usize] as usize] = j as u32;
+            fill[p as usize] += 1;
+        }
+    }
+    for j in 0..n {
+        child[first[j] as usize..first[j + 1] as usize]
+            .sort_unstable_by_key(|&c| std::cmp::Reverse(size[c as usize]));
+    }
+    roots.sort_unstable_by_key(|&c| std::cmp::Reverse(size[c as usize]));
+    let mut post = Vec::with_capacity(n);
+    // (node, next child position to visit)
+    let mut stack: Vec<(u32, u32)> = Vec::new();
+    while let Some(r) = roots.pop() {
+        stack.push((r, first[r as usize + 1]));
+        while let Some(top) = stack.last_mut() {
+            let (j, next) = *top;
+            if next > first[j as usize] {
+                top.1 = next - 1;
+                let c = child[(next - 1) as usize];
+                stack.push((c, first[c as usize + 1]));
+            } else {
+                post.push(order[j as usize]);
+                stack.pop();
+            }
+        }
+    }
+    post
+}
+
 /// Fill-reducing DOF ordering by METIS's multilevel nested dissection (`METIS_NodeND`) of
 /// the entity graph `adj` (symmetric, no self loops needed), each entity weighted by its
-/// number of DOFs (3 for a node, 1 for an edge) and expanded to its DOFs in place. Returns
+/// number of DOFs (3 for a node, 1 for an edge), postordered by its elimination tree
+/// ([`postorder_by_elimination_tree`]) and expanded to its DOFs in place. Returns
 /// `fwd` with `fwd[new] = old` DOF index, or METIS's error code.
-#[allow(unsafe_code)] // the FFI call to METIS_NodeND
 pub fn metis_nested_dissection(adj: &[Vec<u32>], n_nodes: usize) -> Result<Vec<usize>, String> {
+    let order = metis_entity_order(adj, n_nodes)?;
+    Ok(entity_order_to_dofs(
+        &postorder_by_elimination_tree(adj, &order),
+        n_nodes,
+    ))
+}
+
+/// METIS's nested-dissection order of the entities as METIS returns it (`order[new] = old`
+/// entity), not postordered: [`metis_nested_dissection`] without its last two steps.
+#[allow(unsafe_code)] // the FFI call to METIS_NodeND
+pub fn metis_entity_order(adj: &[Vec<u32>], n_nodes: usize) -> Result<Vec<u32>, String> {
     let ne = adj.len();
     if ne == 0 {
         return Ok(Vec::new());
@@ -256,10 +369,120 @@ pub fn metis_nested_dissection(adj: &[Vec<u32>], n_nodes: usize) -> Result<Vec<u
     if rc != metis_sys::rstatus_et_METIS_OK {
         return Err(format!("METIS_NodeND failed with status {rc}"));
     }
-    let mut fwd = Vec::with_capacity(3 * n_nodes + ne - n_nodes.min(ne));
-    for &e in &perm {
-        let (d0, k) = entity_dofs(e as usize, n_nodes);
-        fwd.extend(d0..d0 + k);
+    Ok(perm.iter().map(|&e| e as u32).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    /// The 4-neighbour grid graph of `nx × ny` vertices.
+    fn grid(nx: usize, ny: usize) -> Vec<Vec<u32>> {
+        let mut adj = vec![Vec::new(); nx * ny];
+        for y in 0..ny {
+            for x in 0..nx {
+                let v = y * nx + x;
+                if x + 1 < nx {
+                    adj[v].push((v + 1) as u32);
+                    adj[v + 1].push(v as u32);
+                }
+                if y + 1 < ny {
+                    adj[v].push((v + nx) as u32);
+                    adj[v + nx].push(v as u32);
+                }
+            }
+        }
+        adj
     }
-    Ok(fwd)
+
+    /// Elimination by brute force on sets (no elimination-tree algorithm): the number of
+    /// entries of L below the diagonal and the parent of each position (its first
+    /// off-diagonal row in L), positions in the order `order[new] = old`.
+    fn eliminate(adj: &[Vec<u32>], order: &[u32]) -> (usize, Vec<Option<usize>>) {
+        let n = order.len();
+        let mut inv = vec![0usize; n];
+        for (k, &e) in order.iter().enumerate() {
+            inv[e as usize] = k;
+        }
+        let mut g: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); n];
+        for (e, l) in adj.iter().enumerate() {
+            for &f in l {
+                g[inv[e]].insert(inv[f as usize]);
+            }
+        }
+        let (mut fill, mut parent) = (0, vec![None; n]);
+        for k in 0..n {
+            let higher: Vec<usize> = g[k].iter().copied().filter(|&i| i > k).collect();
+            fill += higher.len();
+            parent[k] = higher.first().copied();
+            for &a in &higher {
+                for &b in &higher {
+                    if a != b {
+                        g[a].insert(b);
+                    }
+                }
+            }
+        }
+        (fill, parent)
+    }
+
+    /// A scrambled order: a fixed pseudo-random permutation (linear congruential).
+    fn scrambled(n: usize) -> Vec<u32> {
+        let mut v: Vec<u32> = (0..n as u32).collect();
+        let mut s = 12345u64;
+        for i in (1..n).rev() {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            v.swap(i, (s >> 33) as usize % (i + 1));
+        }
+        v
+    }
+
+    /// The postorder is an equivalent reordering (Liu 1990): the same number of entries in L;
+    /// every parent follows its children and every subtree is numbered consecutively, ending
+    /// at its root (checked on the factor's structure found by brute-force elimination).
+    #[test]
+    fn postorder_keeps_the_fill_and_numbers_each_subtree_consecutively() {
+        let adj = grid(13, 11);
+        let metis = metis_entity_order(&adj, adj.len()).expect("metis");
+        for order in [metis, scrambled(adj.len())] {
+            let post = postorder_by_elimination_tree(&adj, &order);
+            let mut sorted = post.clone();
+            sorted.sort_unstable();
+            assert!(sorted.iter().enumerate().all(|(i, &v)| i as u32 == v));
+            let (fill0, _) = eliminate(&adj, &order);
+            let (fill1, parent) = eliminate(&adj, &post);
+            assert_eq!(fill0, fill1);
+            let n = post.len();
+            let (mut size, mut first) = (vec![1usize; n], (0..n).collect::<Vec<_>>());
+            for j in 0..n {
+                if let Some(p) = parent[j] {
+                    assert!(p > j);
+                    size[p] += size[j];
+                    first[p] = first[p].min(first[j]);
+                }
+            }
+            for j in 0..n {
+                assert_eq!(first[j], j + 1 - size[j], "subtree of {j} not consecutive");
+            }
+        }
+    }
+
+    /// A scrambled order is far from a postorder: the check above can fail.
+    #[test]
+    fn a_scrambled_order_is_not_a_postorder() {
+        let adj = grid(13, 11);
+        let (_, parent) = eliminate(&adj, &scrambled(adj.len()));
+        let n = parent.len();
+        let (mut size, mut first) = (vec![1usize; n], (0..n).collect::<Vec<_>>());
+        for j in 0..n {
+            if let Some(p) = parent[j] {
+                size[p] += size[j];
+                first[p] = first[p].min(first[j]);
+            }
+        }
+        assert!((0..n).any(|j| first[j] != j + 1 - size[j]));
+    }
 }

@@ -585,6 +585,7 @@ fn take_full_step<M: EnergyProblem + ?Sized>(
 
 mod factorizer;
 pub mod phase_pinning;
+mod supernodal;
 #[cfg(test)]
 mod tests;
 mod trace;

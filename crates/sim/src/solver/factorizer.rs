@@ -2,6 +2,7 @@
 //! with a fill-reducing ordering (METIS by default), numeric LLᵀ (positive definite) or
 //! LDLᵀ without pivoting (indefinite, with its inertia), triangular solves.
 
+use super::supernodal::TreePlan;
 use super::EnergyProblem;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
@@ -41,6 +42,10 @@ pub struct Factorizer {
     spd: bool,
     /// numeric factorizations made (which factor is held)
     generation: u64,
+    /// the plan of the tree-parallel numeric LLᵀ (supernodal factors with a permutation)
+    tree: Option<TreePlan>,
+    /// whether [`Factorizer::factorize`] uses `tree`
+    use_tree: bool,
 }
 
 impl Factorizer {
@@ -54,38 +59,83 @@ impl Factorizer {
         model: &M,
         ordering: Ordering,
     ) -> Result<Self, String> {
-        let p = model.pattern();
-        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
-        let symbolic = match ordering {
-            Ordering::Amd => factorize_symbolic_cholesky(
-                sym,
-                Side::Upper,
-                SymmetricOrdering::Amd,
-                CholeskySymbolicParams::default(),
-            ),
-            Ordering::NestedDissection | Ordering::Metis => {
-                let fwd = if ordering == Ordering::Metis {
-                    crate::pattern::metis_nested_dissection(
-                        &model.pattern().entity_adjacency(),
-                        model.n_nodes(),
-                    )?
-                } else {
-                    model.nested_dissection_order()
-                };
-                let mut inv = vec![0usize; fwd.len()];
-                for (new, &old) in fwd.iter().enumerate() {
-                    inv[old] = new;
-                }
-                let perm = faer::perm::PermRef::new_checked(&fwd, &inv, fwd.len());
-                factorize_symbolic_cholesky(
+        match ordering {
+            Ordering::Amd => {
+                let p = model.pattern();
+                let sym =
+                    SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
+                let symbolic = factorize_symbolic_cholesky(
                     sym,
                     Side::Upper,
-                    SymmetricOrdering::Custom(perm),
+                    SymmetricOrdering::Amd,
                     CholeskySymbolicParams::default(),
                 )
+                .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
+                Ok(Self::from_symbolic(symbolic, p))
+            }
+            Ordering::NestedDissection => {
+                Self::with_dof_permutation(model, &model.nested_dissection_order())
+            }
+            Ordering::Metis => {
+                let fwd = crate::pattern::metis_nested_dissection(
+                    &model.pattern().entity_adjacency(),
+                    model.n_nodes(),
+                )?;
+                Self::with_dof_permutation(model, &fwd)
             }
         }
+    }
+
+    /// Symbolic analysis with the DOF ordering `fwd` (`fwd[new] = old`), used as given: faer
+    /// neither postorders it nor checks its quality (the orderings of [`Ordering`] come
+    /// postordered, [`crate::pattern::postorder_by_elimination_tree`]). An error if `fwd`
+    /// is not a permutation of the DOFs.
+    pub fn with_dof_permutation<M: EnergyProblem + ?Sized>(
+        model: &M,
+        fwd: &[usize],
+    ) -> Result<Self, String> {
+        let p = model.pattern();
+        if fwd.len() != p.n {
+            return Err(format!(
+                "DOF ordering has {} entries, the Hessian {} DOFs",
+                fwd.len(),
+                p.n
+            ));
+        }
+        let mut inv = vec![usize::MAX; fwd.len()];
+        for (new, &old) in fwd.iter().enumerate() {
+            if old >= p.n || inv[old] != usize::MAX {
+                return Err(format!(
+                    "DOF ordering is not a permutation of 0..{} (entry {new} = {old})",
+                    p.n
+                ));
+            }
+            inv[old] = new;
+        }
+        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
+        let perm = faer::perm::PermRef::new_checked(fwd, &inv, fwd.len());
+        let symbolic = factorize_symbolic_cholesky(
+            sym,
+            Side::Upper,
+            SymmetricOrdering::Custom(perm),
+            CholeskySymbolicParams::default(),
+        )
         .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
+        Ok(Self::from_symbolic(symbolic, p))
+    }
+
+    fn from_symbolic(symbolic: SymbolicCholesky<usize>, p: &crate::pattern::Pattern) -> Self {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw as Raw;
+        let tree = match (symbolic.raw(), symbolic.perm()) {
+            (Raw::Supernodal(sn), Some(perm)) => Some(TreePlan::new(
+                sn,
+                &p.col_ptr,
+                &p.row_idx,
+                perm.arrays().1,
+                rayon::current_num_threads(),
+            )),
+            _ => None,
+        };
         let par = if rayon::current_num_threads() > 1 {
             Par::rayon(0)
         } else {
@@ -96,7 +146,7 @@ impl Factorizer {
             .or(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()))
             .or(symbolic.solve_in_place_scratch::<f64>(1, par));
         let l_values = vec![0.0; symbolic.len_val()];
-        Ok(Factorizer {
+        Factorizer {
             symbolic,
             l_values,
             mem: MemBuffer::new(req),
@@ -104,7 +154,33 @@ impl Factorizer {
             ldlt: false,
             spd: false,
             generation: 0,
-        })
+            tree,
+            use_tree: true,
+        }
+    }
+
+    /// Chooses the numeric LLᵀ: the tree-parallel one of [`super::supernodal`] (`true`, the
+    /// default where the factor is supernodal) or faer's own (`false`); both give the same
+    /// factor up to round-off.
+    pub fn set_tree_parallel(&mut self, on: bool) {
+        self.use_tree = on;
+    }
+
+    /// Subtrees factorized in parallel and supernodes above them, if the tree-parallel
+    /// LLᵀ is available.
+    pub fn tree_cut(&self) -> Option<(usize, usize)> {
+        self.tree.as_ref().map(TreePlan::cut)
+    }
+
+    /// The number of columns of each supernode (empty for a simplicial factor).
+    pub fn supernode_widths(&self) -> Vec<usize> {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw as Raw;
+        match self.symbolic.raw() {
+            Raw::Supernodal(sn) => (0..sn.n_supernodes())
+                .map(|s| sn.supernode_end()[s] - sn.supernode_begin()[s])
+                .collect(),
+            Raw::Simplicial(_) => Vec::new(),
+        }
     }
 
     /// Entries of the Cholesky factor.
@@ -180,12 +256,16 @@ impl Factorizer {
 
     /// Numeric LLᵀ of the matrix with values `hval` in the pattern; false if not SPD.
     pub fn factorize<M: EnergyProblem + ?Sized>(&mut self, model: &M, hval: &[f64]) -> bool {
+        self.ldlt = false;
+        self.generation += 1;
+        if let (Some(tree), true) = (&self.tree, self.use_tree) {
+            self.spd = tree.factorize(hval, &mut self.l_values, self.par);
+            return self.spd;
+        }
         let p = model.pattern();
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         let a = SparseColMatRef::new(sym, hval);
         let stack = MemStack::new(&mut self.mem);
-        self.ldlt = false;
-        self.generation += 1;
         self.spd = self
             .symbolic
             .factorize_numeric_llt(

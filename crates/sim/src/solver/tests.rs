@@ -96,6 +96,59 @@ fn nested_dissection_amd_and_metis_agree() {
     }
 }
 
+/// METIS's order postordered by its elimination tree (the default) against the same order as
+/// METIS returns it: the same solve to round-off, the same fill up to amalgamation, and
+/// fewer supernodes (faer amalgamates only a supernode numbered right before its parent).
+#[test]
+fn postordered_metis_has_fewer_supernodes_and_the_same_solution() {
+    let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.03), 0);
+    let mat = Material {
+        young: 70e9,
+        poisson: 0.3,
+        thickness: 3e-4,
+    };
+    let mut m = ShellModel::new(mesh, mat, 1e5);
+    let e = m.mesh.edge_ring();
+    m.clamp_ring(e);
+    let mut g = vec![0.0; m.ndof()];
+    let mut h = vec![0.0; m.pattern.nnz()];
+    m.assemble(&m.x_ref, &mut g, &mut h);
+    let raw = crate::pattern::metis_entity_order(&m.pattern.entity_adjacency(), m.n_nodes())
+        .expect("metis");
+    let raw = crate::pattern::entity_order_to_dofs(&raw, m.n_nodes());
+    let mut f_raw = Factorizer::with_dof_permutation(&m, &raw).expect("symbolic");
+    let mut f_post = Factorizer::with_ordering(&m, Ordering::Metis).expect("symbolic");
+    let (n_raw, n_post) = (
+        f_raw.supernode_widths().len(),
+        f_post.supernode_widths().len(),
+    );
+    assert!(
+        n_post > 0 && 2 * n_post < n_raw,
+        "{n_post} vs {n_raw} supernodes"
+    );
+    // amalgamation adds explicit zeros, a few per cent at most
+    let (z_raw, z_post) = (f_raw.factor_nnz() as f64, f_post.factor_nnz() as f64);
+    assert!(z_post < 1.1 * z_raw, "{z_post} vs {z_raw} factor entries");
+    let ones = vec![1.0; m.ndof()];
+    let mut b = vec![0.0; m.ndof()];
+    m.pattern.sym_matvec(&h, &ones, &mut b);
+    for f in [&mut f_raw, &mut f_post] {
+        assert!(f.factorize(&m, &h));
+        let mut x = b.clone();
+        f.solve(&mut x);
+        let err = x.iter().fold(0.0f64, |a, v| a.max((v - 1.0).abs()));
+        assert!(err < 1e-8, "max |x - 1| = {err}");
+    }
+    // a DOF ordering that is not a permutation is refused with the offending entry
+    let mut bad = raw.clone();
+    bad[1] = bad[0];
+    let msg = Factorizer::with_dof_permutation(&m, &bad)
+        .err()
+        .expect("refused");
+    assert!(msg.contains("not a permutation"), "{msg}");
+    assert!(Factorizer::with_dof_permutation(&m, &raw[1..]).is_err());
+}
+
 /// Running out of iterations is reported as a status, not a panic.
 #[test]
 fn iteration_limit_is_a_status() {
