@@ -1,7 +1,10 @@
 //! Times one Newton iteration (assembly, numeric sparse Cholesky, solve) on caps of
 //! ~10k, 40k and 160k nodes and prints the growth exponents d log(time) / d log(nodes).
-//! The symbolic analysis (METIS nested-dissection ordering + symbolic factorization), done once per
-//! mesh, is timed separately.
+//! The symbolic analysis (METIS nested-dissection ordering postordered by its elimination tree,
+//! symbolic factorization, the plan of the tree-parallel numeric LLᵀ), done once per mesh, is
+//! timed separately. The numeric factorization is the solver's default, the tree-parallel
+//! supernodal LLᵀ (`solver/supernodal.rs`); `SHELLINDENT_BENCH_FAER_KERNEL=1` times faer's
+//! own numeric LLᵀ on the same symbolic structure instead.
 //!
 //! `cargo bench -p shellindent-sim --bench newton_iteration` (sizes can be overridden:
 //! `SHELLINDENT_BENCH_NODES=10000,40000`).
@@ -75,6 +78,8 @@ fn main() {
             }
         };
         let t_symb = t0.elapsed().as_secs_f64();
+        let faer_kernel = std::env::var_os("SHELLINDENT_BENCH_FAER_KERNEL").is_some();
+        fact.set_tree_parallel(!faer_kernel);
         let mut g = vec![0.0; m.ndof()];
         let mut hv = vec![0.0; m.pattern.nnz()];
         let reps = if n <= 20_000 { 3 } else { 1 };
@@ -119,7 +124,9 @@ fn main() {
                 "dofs": m.ndof(),
                 "a_nnz_upper": m.pattern.nnz(),
                 "a_explicit_zeros": hv.iter().filter(|v| **v == 0.0).count(),
-                "ordering": "METIS nested dissection of the entity graph (the solver's default, pattern::metis_nested_dissection)",
+                "ordering": "METIS nested dissection of the entity graph, postordered by its elimination tree (the solver's default, pattern::metis_nested_dissection)",
+                "numeric": if faer_kernel { "faer's supernodal LLT" } else { "tree-parallel supernodal LLT (solver/supernodal.rs)" },
+                "tree_cut": fact.tree_cut(),
                 "threads": rayon::current_num_threads(),
                 "reps": reps,
                 "faer_symbolic_s": t_symb,

@@ -9,13 +9,18 @@
 //! |A x − b| / |b| of one solve with b = A·1 (and max |x − 1|).
 //!
 //! `cargo run -p shellindent-sim --release --example factor_supernodes -- [NODES] [REPEATS]`
-//! (defaults 10000 nodes, 3 repeats; the minimum over the repeats is printed).
+//! (defaults 10000 nodes, 3 repeats; the minimum over the repeats is printed), or with a
+//! simulation config instead of NODES (`examples/tau52_d15_66k.toml`): its mesh and model at
+//! the initial state. For each ordering, faer's numeric LLᵀ and the tree-parallel one. A third
+//! argument `metis` leaves out the geometric nested dissection.
 //! `RAYON_NUM_THREADS=1` makes the factorization sequential (`Par::Seq`): on a loaded machine
 //! its CPU time is the meaningful number.
 
+use shellindent_sim::config::SimConfig;
 use shellindent_sim::mesh::{Mesh, Sizing};
 use shellindent_sim::model::ShellModel;
 use shellindent_sim::pattern::{entity_order_to_dofs, metis_entity_order};
+use shellindent_sim::run::build_model;
 use shellindent_sim::shell::Material;
 use shellindent_sim::solver::Factorizer;
 use std::time::Instant;
@@ -53,14 +58,8 @@ fn histogram(widths: &[usize]) -> String {
     out.join(", ")
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let nodes: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(10_000);
-    let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(3).max(1);
-    if nodes < 100 {
-        eprintln!("NODES must be at least 100 (got {nodes})");
-        std::process::exit(2);
-    }
+/// The Newton-iteration benchmark's cap of about `nodes` nodes at its reference state.
+fn bench_cap(nodes: usize) -> (ShellModel, Vec<f64>) {
     let theta: f64 = 0.5;
     let area = 2.0 * std::f64::consts::PI * (1.0 - theta.cos());
     let h = (area / (0.866 * nodes as f64)).sqrt();
@@ -74,9 +73,44 @@ fn main() {
     let e = m.mesh.edge_ring();
     m.clamp_ring(e);
     let x = m.x_ref.clone();
+    (m, x)
+}
+
+/// The model of a simulation config at its initial state (the Hessian's pattern is that of
+/// every Newton iteration of the run).
+fn from_config(path: &str) -> (ShellModel, Vec<f64>) {
+    let cfg = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {path}: {e}"))
+        .and_then(|t| SimConfig::from_toml_str(&t).map_err(|e| e.to_string()))
+        .and_then(|c| build_model(&c).map_err(|e| e.to_string()));
+    match cfg {
+        Ok((m, _pole, x)) => (m, x),
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(3).max(1);
+    let (m, x) = match args.get(1) {
+        Some(path) if path.ends_with(".toml") => from_config(path),
+        arg => {
+            let nodes: usize = arg.and_then(|s| s.parse().ok()).unwrap_or(10_000);
+            if nodes < 100 {
+                eprintln!("NODES must be at least 100 (got {nodes})");
+                std::process::exit(2);
+            }
+            bench_cap(nodes)
+        }
+    };
     let mut g = vec![0.0; m.ndof()];
     let mut hv = vec![0.0; m.pattern.nnz()];
+    let t = Instant::now();
     m.assemble(&x, &mut g, &mut hv);
+    println!("assembly {:.3} s", t.elapsed().as_secs_f64());
     println!(
         "{} nodes, {} DOFs, rayon threads {}, {} repeats",
         m.n_nodes(),
@@ -111,7 +145,13 @@ fn main() {
         ),
         ("geometric ND postordered", m.nested_dissection_order()),
     ];
-    for (name, fwd) in cases {
+    // a third argument `metis` skips the geometric dissection (2× the flops of METIS)
+    let n_cases = if args.get(3).map(String::as_str) == Some("metis") {
+        2
+    } else {
+        3
+    };
+    for (name, fwd) in cases.into_iter().take(n_cases) {
         let t = Instant::now();
         let mut f = match Factorizer::with_dof_permutation(&m, &fwd) {
             Ok(f) => f,

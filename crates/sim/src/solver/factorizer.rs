@@ -166,6 +166,18 @@ impl Factorizer {
         self.use_tree = on;
     }
 
+    /// The values of the factor held (faer's supernodal layout), for the tests.
+    #[cfg(test)]
+    pub(crate) fn values(&self) -> &[f64] {
+        &self.l_values
+    }
+
+    /// The symbolic structure, for the tests.
+    #[cfg(test)]
+    pub(crate) fn symbolic(&self) -> &SymbolicCholesky<usize> {
+        &self.symbolic
+    }
+
     /// Subtrees factorized in parallel and supernodes above them, if the tree-parallel
     /// LLᵀ is available.
     pub fn tree_cut(&self) -> Option<(usize, usize)> {

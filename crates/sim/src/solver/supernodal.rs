@@ -105,19 +105,27 @@ impl TreePlan {
             col_super[begin_all[s]..begin_all[s + 1]].fill(s as u32);
         }
         let ncols = |s: usize| begin_all[s + 1] - begin_all[s];
-        // entries of A (lower triangle of the permuted matrix) to their place in L
-        let mut count = vec![0usize; ns + 1];
-        let mut place = Vec::with_capacity(row_idx.len());
+        // entries of A (lower triangle of the permuted matrix) to their place in L, bucketed
+        // by supernode in two passes (count, then fill)
+        let target = |r: usize, c: usize| {
+            let (a, b) = (inv[r], inv[c]);
+            let (i, j) = if a >= b { (a, b) } else { (b, a) };
+            (i, j, col_super[j] as usize)
+        };
+        let mut a_ptr = vec![0usize; ns + 1];
         for c in 0..col_ptr.len() - 1 {
-            for (p, &r) in row_idx
-                .iter()
-                .enumerate()
-                .take(col_ptr[c + 1])
-                .skip(col_ptr[c])
-            {
-                let (a, b) = (inv[r], inv[c]);
-                let (i, j) = if a >= b { (a, b) } else { (b, a) };
-                let s = col_super[j] as usize;
+            for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+                a_ptr[target(r, c).2 + 1] += 1;
+            }
+        }
+        for s in 0..ns {
+            a_ptr[s + 1] += a_ptr[s];
+        }
+        let mut fill = a_ptr.clone();
+        let (mut a_src, mut a_dst) = (vec![0u32; row_idx.len()], vec![0u32; row_idx.len()]);
+        for c in 0..col_ptr.len() - 1 {
+            for p in col_ptr[c]..col_ptr[c + 1] {
+                let (i, j, s) = target(row_idx[p], c);
                 let nrows = ncols(s) + (row_ptr[s + 1] - row_ptr[s]);
                 let li = if i < begin_all[s + 1] {
                     i - begin_all[s]
@@ -125,48 +133,45 @@ impl TreePlan {
                     let pat = &rows[row_ptr[s]..row_ptr[s + 1]];
                     ncols(s) + pat.partition_point(|&x| x < i)
                 };
-                let off = (j - begin_all[s]) * nrows + li;
-                place.push((s as u32, p as u32, off as u32));
-                count[s + 1] += 1;
+                let k = fill[s];
+                a_src[k] = p as u32;
+                a_dst[k] = ((j - begin_all[s]) * nrows + li) as u32;
+                fill[s] += 1;
             }
         }
-        for s in 0..ns {
-            count[s + 1] += count[s];
-        }
-        let a_ptr = count.clone();
-        let mut fill = count;
-        let (mut a_src, mut a_dst) = (vec![0u32; place.len()], vec![0u32; place.len()]);
-        for (s, p, off) in place {
-            let k = fill[s as usize];
-            a_src[k] = p;
-            a_dst[k] = off;
-            fill[s as usize] += 1;
-        }
-        // descendants: d updates every supernode its pattern meets
+        // descendants: d updates every supernode its pattern meets (two passes again); the
+        // first one met is d's parent in the supernodal elimination tree
         let mut parent = vec![u32::MAX; ns];
-        let mut pairs: Vec<(u32, u32, u32)> = Vec::new();
-        for d in 0..ns {
+        let meets = |d: usize, f: &mut dyn FnMut(usize, usize)| {
             let pat = &rows[row_ptr[d]..row_ptr[d + 1]];
             let mut k = 0;
             while k < pat.len() {
-                let s = col_super[pat[k]];
-                if k == 0 {
-                    parent[d] = s;
-                }
-                pairs.push((s, d as u32, k as u32));
-                let end = begin_all[s as usize + 1];
+                let s = col_super[pat[k]] as usize;
+                f(s, k);
+                let end = begin_all[s + 1];
                 k += pat[k..].partition_point(|&x| x < end);
             }
-        }
-        pairs.sort_unstable();
+        };
         let mut desc_ptr = vec![0usize; ns + 1];
-        for &(s, _, _) in &pairs {
-            desc_ptr[s as usize + 1] += 1;
+        for d in 0..ns {
+            meets(d, &mut |s, k| {
+                if k == 0 {
+                    parent[d] = s as u32;
+                }
+                desc_ptr[s + 1] += 1;
+            });
         }
         for s in 0..ns {
             desc_ptr[s + 1] += desc_ptr[s];
         }
-        let desc: Vec<(u32, u32)> = pairs.iter().map(|&(_, d, k)| (d, k)).collect();
+        let mut fill = desc_ptr.clone();
+        let mut desc = vec![(0u32, 0u32); desc_ptr[ns]];
+        for d in 0..ns {
+            meets(d, &mut |s, k| {
+                desc[fill[s]] = (d as u32, k as u32);
+                fill[s] += 1;
+            });
+        }
         // subtree work, children lists (a child has a smaller index than its parent)
         let mut sub = vec![0.0f64; ns];
         for s in 0..ns {
@@ -312,6 +317,13 @@ impl TreePlan {
             if scr.w.len() < m * k {
                 scr.w.resize(m * k, 0.0);
             }
+            // faer's kernels go parallel above 32³ multiply-adds, where the threads' start
+            // costs about what they gain: only large updates get `par`
+            let upd_par = if m * k * dcols >= 1 << 21 {
+                par
+            } else {
+                Par::Seq
+            };
             let mut w = MatMut::from_column_major_slice_mut(&mut scr.w[..m * k], m, k);
             let (w_top, w_rest) = w.rb_mut().split_at_row_mut(k);
             faer::linalg::matmul::triangular::matmul(
@@ -323,7 +335,7 @@ impl TreePlan {
                 l_mid.transpose(),
                 BlockStructure::Rectangular,
                 1.0,
-                par,
+                upd_par,
             );
             faer::linalg::matmul::matmul(
                 w_rest,
@@ -331,7 +343,7 @@ impl TreePlan {
                 l_bot.subrows(k, m - k),
                 l_mid.transpose(),
                 1.0,
-                par,
+                upd_par,
             );
             let w = &scr.w[..m * k];
             for jj in 0..k {

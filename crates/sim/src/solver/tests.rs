@@ -88,12 +88,10 @@ fn nested_dissection_amd_and_metis_agree() {
     }
 }
 
-/// METIS's order postordered by its elimination tree (the default) against the same order as
-/// METIS returns it: the same solve to round-off, the same fill up to amalgamation, and
-/// fewer supernodes (faer amalgamates only a supernode numbered right before its parent).
-#[test]
-fn postordered_metis_has_fewer_supernodes_and_the_same_solution() {
-    let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(0.03), 0);
+/// The benchmark's clamped cap (0.5 rad, uniform element size `h`) at the stress-free sphere
+/// under pressure, and its Hessian there (positive definite).
+fn pressurized_cap(h: f64) -> (ShellModel, Vec<f64>) {
+    let mesh = Mesh::cap(1.0, 0.5, &Sizing::uniform(h), 0);
     let mat = Material {
         young: 70e9,
         poisson: 0.3,
@@ -103,8 +101,66 @@ fn postordered_metis_has_fewer_supernodes_and_the_same_solution() {
     let e = m.mesh.edge_ring();
     m.clamp_ring(e);
     let mut g = vec![0.0; m.ndof()];
-    let mut h = vec![0.0; m.pattern.nnz()];
-    m.assemble(&m.x_ref, &mut g, &mut h);
+    let mut hv = vec![0.0; m.pattern.nnz()];
+    m.assemble(&m.x_ref, &mut g, &mut hv);
+    (m, hv)
+}
+
+/// The tree-parallel LLᵀ (`supernodal.rs`) against faer's own numeric LLᵀ on the same
+/// symbolic structure: the same factor to round-off, whether the tree is cut for 1 or 4
+/// threads; an indefinite matrix is refused as faer refuses it.
+#[test]
+fn tree_parallel_llt_matches_faers_factor() {
+    use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw as Raw;
+    let (m, h) = pressurized_cap(0.02);
+    let mut f = Factorizer::with_ordering(&m, Ordering::Metis).expect("symbolic");
+    f.set_tree_parallel(false);
+    assert!(f.factorize(&m, &h));
+    let reference = f.values().to_vec();
+    let scale = reference.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let (Raw::Supernodal(sn), Some(perm)) = (f.symbolic().raw(), f.symbolic().perm()) else {
+        panic!("expected a supernodal factor with a permutation");
+    };
+    let p = &m.pattern;
+    for threads in [1, 4] {
+        let plan =
+            super::supernodal::TreePlan::new(sn, &p.col_ptr, &p.row_idx, perm.arrays().1, threads);
+        let (subtrees, top) = plan.cut();
+        if threads > 1 {
+            assert!(subtrees >= 4 && top >= 1, "cut {subtrees} / {top}");
+        } else {
+            assert!(subtrees >= 1 && top == 0, "cut {subtrees} / {top}");
+        }
+        let mut values = vec![f64::NAN; reference.len()];
+        assert!(plan.factorize(&h, &mut values, faer::Par::rayon(0)));
+        let diff = values
+            .iter()
+            .zip(&reference)
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        assert!(
+            diff <= 1e-12 * scale,
+            "{threads} threads: {diff} vs {scale}"
+        );
+        let neg: Vec<f64> = h.iter().map(|v| -v).collect();
+        assert!(!plan.factorize(&neg, &mut values, faer::Par::rayon(0)));
+    }
+    // through the factorizer (its default) and a solve
+    f.set_tree_parallel(true);
+    assert!(f.factorize(&m, &h));
+    let ones = vec![1.0; m.ndof()];
+    let mut x = vec![0.0; m.ndof()];
+    p.sym_matvec(&h, &ones, &mut x);
+    f.solve(&mut x);
+    let err = x.iter().fold(0.0f64, |a, v| a.max((v - 1.0).abs()));
+    assert!(err < 1e-8, "max |x - 1| = {err}");
+}
+
+/// METIS's order postordered by its elimination tree (the default) against the same order as
+/// METIS returns it: the same solve to round-off, the same fill up to amalgamation, and
+/// fewer supernodes (faer amalgamates only a supernode numbered right before its parent).
+#[test]
+fn postordered_metis_has_fewer_supernodes_and_the_same_solution() {
+    let (m, h) = pressurized_cap(0.02);
     let raw = crate::pattern::metis_entity_order(&m.pattern.entity_adjacency(), m.n_nodes())
         .expect("metis");
     let raw = crate::pattern::entity_order_to_dofs(&raw, m.n_nodes());
