@@ -34,6 +34,14 @@ static double now(void)
     return (double) t.tv_sec + 1e-9 * (double) t.tv_nsec;
 }
 
+/* CPU seconds of the process, all threads together (user + system). */
+static double cpu_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double) t.tv_sec + 1e-9 * (double) t.tv_nsec;
+}
+
 static SuiteSparse_long *read_perm(const char *path, size_t n)
 {
     FILE *f = fopen(path, "r");
@@ -123,14 +131,16 @@ int main(int argc, char **argv)
         double lnz = c.lnz, fl = c.fl, anz = c.anz;
         int is_super = L->is_super;
         long nsuper = (long) L->nsuper;
-        double t_fact = INFINITY;
+        double t_fact = INFINITY, cpu_fact = INFINITY;
         printf("{\"ordering\":\"%s\",\"analyze_s\":%.6f,\"factorize_s_all\":[", name, t_an);
         int status = CHOLMOD_OK;
         for (int r = 0; r < reps; r++) {
             t = now();
+            double c0 = cpu_now();
             cholmod_l_factorize(A, L, &c);
-            double dt = now() - t;
+            double dt = now() - t, dc = cpu_now() - c0;
             if (dt < t_fact) t_fact = dt;
+            if (dc < cpu_fact) cpu_fact = dc;
             if (c.status != CHOLMOD_OK) status = c.status;
             printf("%s%.6f", r ? "," : "", dt);
         }
@@ -144,10 +154,10 @@ int main(int argc, char **argv)
             for (size_t i = 0; i < n; i++) err = fmax(err, fabs(((double *) x->x)[i] - 1.0));
             cholmod_l_free_dense(&x, &c);
         }
-        printf("],\"factorize_s\":%.6f,\"reps\":%d,\"status\":%d,\"posdef\":%s,\"is_super\":%s,"
+        printf("],\"factorize_s\":%.6f,\"factorize_cpu_s\":%.6f,\"reps\":%d,\"status\":%d,\"posdef\":%s,\"is_super\":%s,"
                "\"nsuper\":%ld,\"is_ll\":%s,\"factor_nnz_exact\":%.0f,\"factor_nnz_stored\":%.0f,"
                "\"flops\":%.6g,\"anz\":%.0f,\"solve_max_err\":%.3g,\"n\":%zu}\n",
-               t_fact, reps, status, (long) L->minor == (long) n ? "true" : "false",
+               t_fact, cpu_fact, reps, status, (long) L->minor == (long) n ? "true" : "false",
                is_super ? "true" : "false", nsuper, L->is_ll ? "true" : "false", lnz, stored,
                fl, anz, err, n);
         fflush(stdout);
