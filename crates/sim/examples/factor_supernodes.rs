@@ -13,6 +13,7 @@
 //! simulation config instead of NODES (`examples/tau52_d15_66k.toml`): its mesh and model at
 //! the initial state. For each ordering, faer's numeric LLᵀ and the tree-parallel one. A third
 //! argument `metis` leaves out the geometric nested dissection.
+//! One untimed factorization per ordering comes first (it maps the factor's pages).
 //! `RAYON_NUM_THREADS=1` makes the factorization sequential (`Par::Seq`): on a loaded machine
 //! its CPU time is the meaningful number.
 
@@ -174,6 +175,9 @@ fn main() {
             f.tree_cut()
         );
         println!("   widths: {}", histogram(&widths));
+        // one untimed factorization first: the factor's pages are mapped on their first
+        // write, which would otherwise be charged to whichever kernel runs first
+        f.factorize(&m, &hv);
         for (kernel, tree) in [("faer's numeric LLt", false), ("tree-parallel LLt", true)] {
             if tree && f.tree_cut().is_none() {
                 continue;
