@@ -14,12 +14,16 @@
 //! `--deltas`: dimensionless depths Δ to record (default: the configured final depth);
 //! `--amplitude`: seed amplitude in thicknesses (default 0.5); `--no-full-check` skips the
 //! factorization of the whole shell's Hessian; `--full-eigen` adds, where it is not
-//! positive definite, its lowest eigenvalue and the mode's m (Lanczos). Energies in J, force in N and in pℓ_p²,
-//! lengths in ℓ_p.
+//! positive definite, its lowest eigenvalue and the mode's m (Lanczos); `--reference-only`
+//! computes only the axisymmetric references ([`shellindent_sim::axisymmetric_reference`],
+//! `OUTDIR/reference.csv`). Energies in J, force in N and in pℓ_p², lengths in ℓ_p; beside
+//! each state the theory's sub-dominant energies U_b = B m², U_s = S/m² and the slaving
+//! amplitude at that m (`shellindent wrinkles`).
 
+use shellindent_sim::axisymmetric_reference::axisymmetric_reference;
 use shellindent_sim::config::SimConfig;
 use shellindent_sim::pure_m::{load_pure_m, PureMOptions, PureMState};
-use shellindent_theory::energies::energies;
+use shellindent_theory::energies::{energies, slaving};
 use shellindent_theory::tension_field::TensionField;
 use shellindent_theory::{Model, Scales, Shell};
 use std::time::Instant;
@@ -29,9 +33,35 @@ fn fail(msg: String) -> ! {
     std::process::exit(1);
 }
 
-const HEADER: &str = "m,delta,depth_m,sector_nodes,full_nodes,E_total_J,E_stretch_J,E_bend_J,E_gas_J,E_axisym_J,E_minus_axisym_J,axisym_amplitude_t,F_N,F_pl2,L_I_hoop,L_I_env,L_O_hoop,L_O_env,amplitude_t,dominant_m,m_fraction,newton_status,stable_full,lowest_eig,lowest_mode_m,loading_its,wall_s";
+const HEADER: &str = "m,delta,depth_m,sector_nodes,full_nodes,E_total_J,E_stretch_J,E_bend_J,E_gas_J,E_axisym_J,E_minus_axisym_J,axisym_stretch_J,axisym_bend_J,axisym_gas_J,F_N,F_pl2,L_I_hoop,L_I_env,L_O_hoop,L_O_env,amplitude_t,dominant_m,m_fraction,newton_status,stable_full,lowest_eig,lowest_mode_m,loading_its,wall_s,Ub_theory_J,Us_theory_J,A_slaving_t";
+const REF_HEADER: &str =
+    "m,delta,E_axisym_J,axisym_stretch_J,axisym_bend_J,axisym_gas_J,F_N,F_pl2,newton_status,wall_s";
 
-fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
+/// The theory's sub-dominant energies at m (SI "Sub-dominant stretching energy" eq. (86)
+/// [UstretchFinal], "Bending energy": U_s = S/m², U_b = B m², in J) and the slaving
+/// amplitude max f = (ℓ_p²/R) max_ρ √A(ρ) / m (main text eq. (16) [FTslaving]) in
+/// thicknesses, at the dimensionless depth Δ; NaN where the theory has no solution.
+fn theory_at(sc: &Scales, nu: f64, delta: f64, m: usize, t: f64) -> (f64, f64, f64) {
+    let Some(sol) = TensionField::default().solve_depth(delta, None).ok() else {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    };
+    let Some(e) = energies(&sol, sc.tau, nu).ok() else {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    };
+    let m = m as f64;
+    let n = 400;
+    let top = (1..n)
+        .map(|k| sol.l_inner + (sol.l_outer - sol.l_inner) * k as f64 / n as f64)
+        .map(|r| slaving(&sol, r).max(0.0).sqrt())
+        .fold(0.0, f64::max);
+    (
+        sc.energy_to_si(e.bend_coefficient * m * m),
+        sc.energy_to_si(e.stretch_coefficient / (m * m)),
+        sc.deflection_to_si(top) / m / t,
+    )
+}
+
+fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64, nu: f64) -> String {
     let l = |v: Option<(f64, f64)>, i: usize| {
         v.map(|z| {
             format!(
@@ -42,6 +72,7 @@ fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
         .unwrap_or_else(|| "nan".into())
     };
     let me = &s.measures;
+    let th = theory_at(sc, nu, s.delta, s.m, t);
     let (stable, eig, mode) = match &s.full {
         None => ("unchecked".to_string(), "nan".to_string(), "".to_string()),
         Some(f) => (
@@ -56,7 +87,7 @@ fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
         ),
     };
     format!(
-        "{},{:.6},{:.6e},{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e},{:.4},{:.9e},{:.6},{},{},{},{},{:.4},{},{:.3},{:?},{},{},{},{},{:.1}",
+        "{},{:.6},{:.6e},{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6},{},{},{},{},{:.4},{},{:.3},{:?},{},{},{},{},{:.1},{:.6e},{:.6e},{:.4}",
         s.m,
         s.delta,
         s.depth,
@@ -68,7 +99,9 @@ fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
         s.energies.2,
         s.axisymmetric_total,
         s.total - s.axisymmetric_total,
-        s.axisymmetric_amplitude / t,
+        s.axisymmetric_energies.0,
+        s.axisymmetric_energies.1,
+        s.axisymmetric_energies.2,
         s.force,
         sc.force_to_dimensionless(s.force),
         l(me.zone_hoop, 0),
@@ -83,13 +116,16 @@ fn row(s: &PureMState, sc: &Scales, t: f64, wall: f64) -> String {
         eig,
         mode,
         s.iterations,
-        wall
+        wall,
+        th.0,
+        th.1,
+        th.2
     )
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: energy_against_m CFG M_LO M_HI OUTDIR [--step K] [--deltas D1,D2] [--amplitude A_T] [--no-full-check] [--full-eigen]";
+    let usage = "usage: energy_against_m CFG M_LO M_HI OUTDIR [--step K] [--deltas D1,D2] [--amplitude A_T] [--no-full-check] [--full-eigen] [--reference-only]";
     if args.len() < 5 {
         fail(usage.into());
     }
@@ -123,6 +159,7 @@ fn main() {
         full_check: true,
         full_eigen: false,
     };
+    let mut reference_only = false;
     let mut i = 5;
     while i < args.len() {
         let val = || {
@@ -156,6 +193,7 @@ fn main() {
             }
             "--no-full-check" => opts.full_check = false,
             "--full-eigen" => opts.full_eigen = true,
+            "--reference-only" => reference_only = true,
             other => fail(format!("unknown option {other}; {usage}")),
         }
         i += 1;
@@ -168,6 +206,37 @@ fn main() {
     }
     std::fs::create_dir_all(&out)
         .unwrap_or_else(|e| fail(format!("cannot create {}: {e}", out.display())));
+    if reference_only {
+        let csv = out.join("reference.csv");
+        let mut lines = vec![REF_HEADER.to_string()];
+        for m in (m_lo..=m_hi).step_by(step) {
+            let t0 = Instant::now();
+            let refs = axisymmetric_reference(&cfg, m, &deltas, &mut |l| {
+                eprintln!("[{:7.1} s] {l}", t0.elapsed().as_secs_f64())
+            })
+            .unwrap_or_else(|e| fail(format!("m = {m}: {e}")));
+            let wall = t0.elapsed().as_secs_f64();
+            for r in &refs {
+                lines.push(format!(
+                    "{m},{:.6},{:.12e},{:.12e},{:.12e},{:.12e},{:.9e},{:.6},{:?},{wall:.1}",
+                    r.delta,
+                    r.total,
+                    r.energies.0,
+                    r.energies.1,
+                    r.energies.2,
+                    r.force,
+                    sc.force_to_dimensionless(r.force),
+                    r.stats.status
+                ));
+            }
+            let tmp = out.join("reference.csv.tmp");
+            std::fs::write(&tmp, lines.join("\n") + "\n")
+                .and_then(|_| std::fs::rename(&tmp, &csv))
+                .unwrap_or_else(|e| fail(format!("cannot write {}: {e}", csv.display())));
+        }
+        println!("wrote {}", csv.display());
+        return;
+    }
     let csv = out.join("energy_against_m.csv");
     let mut lines = vec![HEADER.to_string()];
     let mut all: Vec<PureMState> = Vec::new();
@@ -180,7 +249,7 @@ fn main() {
         .unwrap_or_else(|e| fail(format!("m = {m}: {e}")));
         let wall = t0.elapsed().as_secs_f64();
         for st in &states {
-            lines.push(row(st, &sc, t, wall));
+            lines.push(row(st, &sc, t, wall, s.poisson));
             eprintln!(
                 "m {m}: Δ {:.3}, E {:.9e} J, E − E_axisym {:.4e} J, F {:.4} pℓ², dominant m {:?}, stable on the whole shell {:?} ({wall:.0} s)",
                 st.delta,

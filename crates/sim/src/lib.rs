@@ -22,6 +22,7 @@
 //!   damped fictitious dynamics (FIRE, under-damped) that can hop between metastable states.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
+pub mod axisymmetric_reference;
 pub mod config;
 pub mod contact;
 pub mod cyclic_symmetry;

@@ -11,23 +11,25 @@
 //! tension-field L_I, L_O at the final depth) added to the predictor of every step while the
 //! state is still axisymmetric. At each recorded depth: the energies apart, the force, the
 //! wrinkled zone (hoop and envelope definitions, [`crate::wrinkles::measure`]), the energy of
-//! the axisymmetric (unstable) state of the same mesh and depth (its branch followed beside
-//! the wrinkled one by the Newton step that follows saddles: E − E_axisym cancels the part of
-//! the discretization error that differs between the meshes of different m), and the
+//! the axisymmetric reference of the same mesh and depth ([`axisymmetric_reference`]: the
+//! minimum over the rings' axisymmetric motions, defined for every m and depth; E − E_axisym
+//! cancels the part of the discretization error that differs between the meshes of
+//! different m), and the
 //! stability of the pure-m state
 //! on the *whole* shell ([`CyclicModel::full_stability`]).
 //!
 //! The energy compared between m is the total potential at the prescribed depth,
 //! `E = W_stretch + W_bend − pV` (the point indenter does no work at fixed δ).
 
+use crate::axisymmetric_reference::axisymmetric_reference;
 use crate::config::{EdgeCondition, Geometry, SimConfig};
 use crate::cyclic_symmetry::{CyclicModel, FullStability};
 use crate::mesh::{Mesh, Sizing};
 use crate::model::ShellModel;
 use crate::run::{inflation_radius_change, newton_options, InflatedReference};
-use crate::seeding::{axisymmetrize, seed};
+use crate::seeding::seed;
 use crate::shell::Material;
-use crate::solver::{EnergyProblem, Factorizer, Newton, NewtonOptions, NewtonStats, NewtonStatus};
+use crate::solver::{EnergyProblem, Newton, NewtonStats, NewtonStatus};
 use crate::wrinkles::{measure, Measures};
 use shellindent_theory::{Scales, Shell};
 
@@ -107,11 +109,11 @@ pub struct PureMState {
     pub energies: (f64, f64, f64),
     /// total potential E = W − pV \[J\]
     pub total: f64,
-    /// E of the axisymmetric state of the same mesh and depth \[J\] (NaN if not found)
+    /// E of the axisymmetric reference of the same mesh and depth \[J\]
+    /// ([`crate::axisymmetric_reference`]: the minimum over the rings' axisymmetric motions)
     pub axisymmetric_total: f64,
-    /// the m-pattern amplitude that state carries (the mesh's imprint, amplified near the
-    /// m-onset) \[m\]: a reference far below the wrinkles' amplitude is clean
-    pub axisymmetric_amplitude: f64,
+    /// its stretching, bending and gas (−pV) energies \[J\]
+    pub axisymmetric_energies: (f64, f64, f64),
     /// the indenter force \[N\]
     pub force: f64,
     /// the measurements on the whole mesh
@@ -221,10 +223,6 @@ pub fn load_pure_m(
     let mut d_done = 0.0;
     let mut iterations = st.iterations;
     let mut last = st;
-    // the axisymmetric (unstable) branch of the same mesh, followed beside the wrinkled one:
-    // at every step the previous state made axisymmetric ([`axisymmetrize`]) is the predictor
-    // of pure Newton steps (the nearest equilibrium, the saddle); None once lost
-    let mut qa = Some(q.clone());
     let t = cfg.shell.thickness;
     for (k, &end) in ends.iter().enumerate() {
         let mut halvings = 0usize;
@@ -277,54 +275,6 @@ pub fn load_pure_m(
                 d_done = d_try;
                 last = st;
                 let a = amplitude(&c, &q);
-                qa = match qa.take() {
-                    Some(_) if a < 0.05 * t => Some(q.clone()),
-                    Some(prev) => {
-                        // from the previous saddle in 1, 2, 4 or 8 sub-steps
-                        let d_prev = z0 - prev[3 * rp + 2];
-                        let (mut ok, mut its, mut y) = (false, 0, prev.clone());
-                        for parts in [1usize, 2, 4, 8] {
-                            y = prev.clone();
-                            ok = true;
-                            for j in 1..=parts {
-                                y = c.restrict(&axisymmetrize(&c.full, &c.expand(&y)));
-                                y[3 * rp + 2] =
-                                    z0 - (d_prev + (d_done - d_prev) * j as f64 / parts as f64);
-                                let (o, i) = saddle_newton(&c, &mut newton.fact, &mut y, &opt);
-                                its += i;
-                                if !o {
-                                    ok = false;
-                                    break;
-                                }
-                            }
-                            if ok {
-                                break;
-                            }
-                        }
-                        iterations += its;
-                        let sa = amplitude(&c, &y);
-                        if ok {
-                            if sa > 0.3 * a && a > 0.5 * t {
-                                progress(&format!(
-                                    "m {m}: the axisymmetric branch at Δ {:.4} carries {:.3} t of the pattern (the wrinkles {:.3} t)",
-                                    sc.depth_to_dimensionless(d_done),
-                                    sa / t,
-                                    a / t
-                                ));
-                            }
-                            Some(y)
-                        } else {
-                            progress(&format!(
-                                "m {m}: lost the axisymmetric branch at Δ {:.4} (converged {ok} in {its} its, amplitude {:.3} t against the wrinkles' {:.3} t)",
-                                sc.depth_to_dimensionless(d_done),
-                                sa / t,
-                                a / t
-                            ));
-                            None
-                        }
-                    }
-                    None => None,
-                };
                 progress(&format!(
                     "m {m}: step {}/{} Δ {:.4}, {} its ({} shifts), amplitude {:.3} t{}",
                     k + 1,
@@ -353,7 +303,7 @@ pub fn load_pure_m(
         {
             continue;
         }
-        // the state, then the axisymmetric saddle of the same depth from its average
+        // the state (its axisymmetric reference after the loading)
         let x = c.expand(&q);
         let (measures, _) = measure(
             &c.full,
@@ -367,8 +317,6 @@ pub fn load_pure_m(
         let (total, _) = c.assemble(&q, &mut g, &mut h);
         let force = c.axial_force(&g, pole);
         let stats = last;
-        let axisymmetric_total = qa.as_ref().map(|y| c.energy(y).0).unwrap_or(f64::NAN);
-        let axisymmetric_amplitude = qa.as_ref().map(|y| amplitude(&c, y)).unwrap_or(f64::NAN);
         let full = if opts.full_check {
             Some(c.full_stability(&q, opts.full_eigen)?)
         } else {
@@ -380,8 +328,8 @@ pub fn load_pure_m(
             depth: end,
             energies: c.energies(&q),
             total,
-            axisymmetric_total,
-            axisymmetric_amplitude,
+            axisymmetric_total: f64::NAN,
+            axisymmetric_energies: (f64::NAN, f64::NAN, f64::NAN),
             force,
             measures,
             stats,
@@ -390,50 +338,17 @@ pub fn load_pure_m(
             nodes,
         });
     }
-    Ok(out)
-}
-
-/// Newton's full steps with the LDLᵀ factor (no line search, no shift) to the equilibrium
-/// nearest to `q`, whatever its stability: the axisymmetric saddle from an axisymmetrized
-/// state. Returns (converged to `opt.rtol`, iterations); at most 30 iterations.
-fn saddle_newton(
-    c: &CyclicModel,
-    fact: &mut Factorizer,
-    q: &mut [f64],
-    opt: &NewtonOptions,
-) -> (bool, usize) {
-    let n = c.ndof();
-    let (mut g, mut h) = (vec![0.0; n], vec![0.0; c.pattern.nnz()]);
-    for it in 0..30 {
-        c.assemble(q, &mut g, &mut h);
-        let r = (0..n)
-            .filter(|&d| !c.fixed[d])
-            .map(|d| {
-                if c.is_angle(d) {
-                    g[d].abs() / opt.moment_arm
-                } else {
-                    g[d].abs()
-                }
-            })
-            .fold(0.0, f64::max)
-            / opt.force_scale;
-        if r <= opt.rtol.max(1e-9) {
-            return (true, it);
-        }
-        if !r.is_finite() || !fact.factorize_indefinite(c, &h) {
-            return (false, it);
-        }
-        let mut dir: Vec<f64> = (0..n)
-            .map(|d| if c.fixed[d] { 0.0 } else { -g[d] })
-            .collect();
-        fact.solve(&mut dir);
-        for d in 0..n {
-            if !c.fixed[d] {
-                q[d] += dir[d];
-            }
+    let refs = axisymmetric_reference(cfg, m, record, progress)?;
+    for st in out.iter_mut() {
+        if let Some(r) = refs
+            .iter()
+            .find(|r| (r.delta - st.delta).abs() < 1e-9 * st.delta)
+        {
+            st.axisymmetric_total = r.total;
+            st.axisymmetric_energies = r.energies;
         }
     }
-    (false, 30)
+    Ok(out)
 }
 
 /// The lowest eigenvector of the reduced Hessian at `q` (metric: the lumped metric summed
