@@ -16,7 +16,8 @@
 //! factorization of the whole shell's Hessian; `--full-eigen` adds, where it is not
 //! positive definite, its lowest eigenvalue and the mode's m (Lanczos); `--reference-only`
 //! computes only the axisymmetric references ([`shellindent_sim::axisymmetric_reference`],
-//! `OUTDIR/reference.csv`). Energies in J, force in N and in pℓ_p², lengths in ℓ_p; beside
+//! `OUTDIR/reference.csv`). Per state, `OUTDIR/profile_mM_deltaD.csv`: the ring profile
+//! (mean ζ, envelope, crest, trough, averaged hoop stress). Energies in J, force in N and in pℓ_p², lengths in ℓ_p; beside
 //! each state the theory's sub-dominant energies U_b = B m², U_s = S/m² and the slaving
 //! amplitude at that m (`shellindent wrinkles`).
 
@@ -249,6 +250,25 @@ fn main() {
         .unwrap_or_else(|e| fail(format!("m = {m}: {e}")));
         let wall = t0.elapsed().as_secs_f64();
         for st in &states {
+            let prof = out.join(format!("profile_m{m}_delta{:.2}.csv", st.delta));
+            let mut text = String::from(
+                "r_m,rho,mean_zeta_m,envelope_m,crest_m,trough_m,hoop_N_per_m,hoop_pR\n",
+            );
+            for p in &st.profile {
+                text += &format!(
+                    "{:.9e},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}\n",
+                    p.r,
+                    sc.radius_to_dimensionless(p.r),
+                    p.mean,
+                    p.envelope,
+                    p.crest,
+                    p.trough,
+                    p.hoop,
+                    p.hoop / (s.pressure * s.radius)
+                );
+            }
+            std::fs::write(&prof, text)
+                .unwrap_or_else(|e| fail(format!("cannot write {}: {e}", prof.display())));
             lines.push(row(st, &sc, t, wall, s.poisson));
             eprintln!(
                 "m {m}: Δ {:.3}, E {:.9e} J, E − E_axisym {:.4e} J, F {:.4} pℓ², dominant m {:?}, stable on the whole shell {:?} ({wall:.0} s)",

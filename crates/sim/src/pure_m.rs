@@ -30,7 +30,7 @@ use crate::run::{inflation_radius_change, newton_options, InflatedReference};
 use crate::seeding::seed;
 use crate::shell::Material;
 use crate::solver::{EnergyProblem, Newton, NewtonStats, NewtonStatus};
-use crate::wrinkles::{measure, Measures};
+use crate::wrinkles::{measure, Measures, RingProfile};
 use shellindent_theory::{Scales, Shell};
 
 /// The sector model of a configuration with `m` sectors, the pole node and the initial guess
@@ -118,6 +118,8 @@ pub struct PureMState {
     pub force: f64,
     /// the measurements on the whole mesh
     pub measures: Measures,
+    /// the per-ring profile of the whole mesh (mean, envelope, crest, trough, hoop stress)
+    pub profile: Vec<RingProfile>,
     /// Newton statistics of the last solve
     pub stats: NewtonStats,
     /// stability on the whole shell (None: not checked)
@@ -305,7 +307,7 @@ pub fn load_pure_m(
         }
         // the state (its axisymmetric reference after the loading)
         let x = c.expand(&q);
-        let (measures, _) = measure(
+        let (measures, profile) = measure(
             &c.full,
             &x,
             reference.strain,
@@ -332,6 +334,7 @@ pub fn load_pure_m(
             axisymmetric_energies: (f64::NAN, f64::NAN, f64::NAN),
             force,
             measures,
+            profile,
             stats,
             full,
             iterations,
