@@ -68,6 +68,8 @@ fn loaded_sector_state_is_a_stable_pure_m_state() {
     let (w, b, g) = s.energies;
     assert!((w + b + g - s.total).abs() < 1e-9 * s.total.abs());
     assert!(s.axisymmetric_total.is_finite() && s.total < s.axisymmetric_total);
+    let (ra, rb, rg) = s.axisymmetric_energies;
+    assert!((ra + rb + rg - s.axisymmetric_total).abs() < 1e-9 * s.axisymmetric_total.abs());
     assert_eq!(s.full.map(|f| f.stable), Some(true));
     assert!(s.nodes.0 * 10 < s.nodes.1);
 }
