@@ -4,7 +4,8 @@
 //! multiples of m), one sector is loaded from the undeformed shell to the configured depth
 //! with the m-seed, and the states at the recorded depths are written to
 //! `OUTDIR/energy_against_m.csv` (rewritten whole after each m), with the stability of each
-//! pure-m state on the whole shell. At the end, per depth, the discrete minimum of E and
+//! pure-m state on the whole shell. At the end, per depth, the discrete minimum of E − E_axisym (the raw E carries a mesh offset of ~1 J
+//! between the m-meshes) and
 //! the vertex of the parabola through it and its neighbours (m_min), beside the theory's m*
 //! and its prefactor (`shellindent wrinkles`).
 //!
@@ -290,7 +291,7 @@ fn main() {
         let mut pts: Vec<(f64, f64)> = all
             .iter()
             .filter(|s| (s.delta - d).abs() < 1e-6 * d)
-            .map(|s| (s.m as f64, s.total))
+            .map(|s| (s.m as f64, s.total - s.axisymmetric_total))
             .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let theory = TensionField::default()
