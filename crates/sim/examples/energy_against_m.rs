@@ -4,10 +4,10 @@
 //! multiples of m), one sector is loaded from the undeformed shell to the configured depth
 //! with the m-seed, and the states at the recorded depths are written to
 //! `OUTDIR/energy_against_m.csv` (rewritten whole after each m), with the stability of each
-//! pure-m state on the whole shell. At the end, per depth, the discrete minimum of E − E_axisym (the raw E carries a mesh offset of ~1 J
-//! between the m-meshes) and
-//! the vertex of the parabola through it and its neighbours (m_min), beside the theory's m*
-//! and its prefactor (`shellindent wrinkles`).
+//! pure-m state on the whole shell. At the end, per depth, the discrete minimum of
+//! E − E_axisym (the raw E carries a mesh offset of ~1 J between the m-meshes) and the
+//! vertex of the parabola through it and its neighbours (m_min), beside the theory's m* and
+//! its prefactor (`shellindent wrinkles`).
 //!
 //! `cargo run -p shellindent-sim --release --example energy_against_m -- CFG M_LO M_HI OUTDIR
 //! [--step K] [--deltas D1,D2,..] [--amplitude A_T] [--no-full-check] [--full-eigen]`
