@@ -27,7 +27,7 @@ use shellindent_sim::config::SimConfig;
 use shellindent_sim::pure_m::{load_pure_m, PureMOptions, PureMState};
 use shellindent_theory::energies::{energies, slaving};
 use shellindent_theory::tension_field::TensionField;
-use shellindent_theory::{Model, Scales, Shell};
+use shellindent_theory::{Model, Scales};
 use std::time::Instant;
 
 fn fail(msg: String) -> ! {
@@ -145,15 +145,10 @@ fn main() {
         fail(format!("M_HI = {m_hi} is below M_LO = {m_lo}"));
     }
     let out = std::path::PathBuf::from(&args[4]);
-    let s = &cfg.shell;
-    let sc = Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .unwrap_or_else(|e| fail(format!("{}: {e}", args[1])));
+    let sc = cfg
+        .shell
+        .scales()
+        .unwrap_or_else(|e| fail(format!("{}: {e}", args[1])));
     let mut step = 1;
     let mut deltas = vec![sc.depth_to_dimensionless(cfg.indent.depth)];
     let mut opts = PureMOptions {
@@ -265,12 +260,12 @@ fn main() {
                     p.crest,
                     p.trough,
                     p.hoop,
-                    p.hoop / (s.pressure * s.radius)
+                    p.hoop / (cfg.shell.pressure * cfg.shell.radius)
                 );
             }
             std::fs::write(&prof, text)
                 .unwrap_or_else(|e| fail(format!("cannot write {}: {e}", prof.display())));
-            lines.push(row(st, &sc, t, wall, s.poisson));
+            lines.push(row(st, &sc, t, wall, cfg.shell.poisson));
             eprintln!(
                 "m {m}: Δ {:.3}, E {:.9e} J, E − E_axisym {:.4e} J, F {:.4} pℓ², dominant m {:?}, stable on the whole shell {:?} ({wall:.0} s)",
                 st.delta,
@@ -297,7 +292,7 @@ fn main() {
         let theory = TensionField::default()
             .solve_depth(d, None)
             .ok()
-            .and_then(|sol| energies(&sol, sc.tau, s.poisson).ok());
+            .and_then(|sol| energies(&sol, sc.tau, cfg.shell.poisson).ok());
         let k = (0..pts.len()).min_by(|&a, &b| pts[a].1.total_cmp(&pts[b].1));
         let vertex = match k {
             Some(k) if k > 0 && k + 1 < pts.len() => {

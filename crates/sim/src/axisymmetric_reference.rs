@@ -24,7 +24,6 @@ use crate::pure_m::sector_model;
 use crate::run::newton_options;
 use crate::shell::NONE;
 use crate::solver::{EnergyProblem, Newton, NewtonStats};
-use shellindent_theory::{Scales, Shell};
 
 /// The sector energy restricted to axisymmetric ring motions (module doc).
 #[derive(Clone, Debug)]
@@ -350,14 +349,7 @@ pub fn axisymmetric_reference(
 ) -> Result<Vec<AxisymmetricReference>, String> {
     let (mut c, pole, mut q) = sector_model(cfg, m)?;
     let s = &cfg.shell;
-    let sc = Scales::new(Shell {
-        young: s.young,
-        thickness: s.thickness,
-        radius: s.radius,
-        poisson: s.poisson,
-        pressure: s.pressure,
-    })
-    .map_err(|e| e.to_string())?;
+    let sc = s.scales().map_err(|e| e.to_string())?;
     let opt = newton_options(cfg);
     let mut newton = Newton::new(&c)?;
     let st = newton.solve(&c, &mut q, &opt);

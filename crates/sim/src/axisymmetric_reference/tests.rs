@@ -150,14 +150,7 @@ fn restricted_derivatives_match_finite_differences() {
 /// the onset): (E_ref, E_sector, W_ref, F_ref, F_sector).
 fn both_at_two(cfg: &SimConfig, m: usize) -> (f64, f64, f64, f64, f64) {
     let mut cfg = cfg.clone();
-    let sc = Scales::new(Shell {
-        young: cfg.shell.young,
-        thickness: cfg.shell.thickness,
-        radius: cfg.shell.radius,
-        poisson: cfg.shell.poisson,
-        pressure: cfg.shell.pressure,
-    })
-    .expect("scales");
+    let sc = cfg.shell.scales().expect("scales");
     cfg.indent.depth = sc.depth_to_si(2.0);
     cfg.indent.steps = 2;
     let refs = axisymmetric_reference(&cfg, m, &[2.0], &mut |_| {}).expect("reference");
