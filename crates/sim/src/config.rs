@@ -273,6 +273,17 @@ impl Default for ImperfectionConfig {
     }
 }
 
+/// Imposed cyclic symmetry ([`crate::run::sectors`]): the shell is meshed with m-fold
+/// symmetry and one sector of it is solved, so that only patterns whose azimuthal numbers
+/// are multiples of m exist (m imposed; about 1/m of the cost of the whole shell per
+/// Newton iteration).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct SymmetryConfig {
+    /// number of sectors m (0 = the whole shell, no symmetry imposed; else 2..=400)
+    pub sectors: usize,
+}
+
 /// A whole simulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -289,6 +300,8 @@ pub struct SimConfig {
     pub stability: StabilityConfig,
     /// geometric imperfection (none by default)
     pub imperfection: ImperfectionConfig,
+    /// imposed cyclic symmetry (none by default)
+    pub symmetry: SymmetryConfig,
 }
 
 fn bad(key: &str, value: impl std::fmt::Display, expected: &str) -> ConfigError {
@@ -547,7 +560,29 @@ impl SimConfig {
                 &format!("a length in (0, {extent}] m"),
             ));
         }
-        Ok(())
+        self.validate_symmetry(sphere)
+    }
+
+    /// The `[symmetry]` keys: a sector run needs an m-fold symmetric shell and load.
+    fn validate_symmetry(&self, sphere: bool) -> Result<(), ConfigError> {
+        let k = self.symmetry.sectors;
+        if k == 0 {
+            return Ok(());
+        }
+        let why = if !(2..=400).contains(&k) {
+            "0 (the whole shell) or an integer in 2..=400"
+        } else if sphere {
+            "0 on the whole sphere (sectors need a cap, e.g. the hemisphere mesh.cap_angle = 1.5708)"
+        } else if self.indent.tip_radius != 0.0 {
+            "0 with a tip (sectors use the point indenter, indent.tip_radius = 0)"
+        } else if self.imperfection.amplitude != 0.0 {
+            "0 with an imperfection (a sector run seeds its own m-fold pattern: imperfection.amplitude = 0)"
+        } else if self.mesh.ring_jitter != 0.0 || self.mesh.pole_ring_nodes != 0 {
+            "0 with mesh.ring_jitter or mesh.pole_ring_nodes (the sector mesh is m-fold symmetric)"
+        } else {
+            return Ok(());
+        };
+        Err(bad("symmetry.sectors", k, why))
     }
 }
 

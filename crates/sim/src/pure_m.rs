@@ -20,7 +20,7 @@
 //! The energy compared between m is the total potential at the prescribed depth,
 //! `E = W_stretch + W_bend − pV` (the point indenter does no work at fixed δ).
 
-use crate::config::{EdgeCondition, Geometry, SimConfig};
+use crate::config::{EdgeCondition, SimConfig};
 use crate::cyclic_symmetry::{CyclicModel, FullStability};
 use crate::mesh::{Mesh, Sizing};
 use crate::model::ShellModel;
@@ -34,23 +34,14 @@ use shellindent_theory::{Scales, Shell};
 /// The sector model of a configuration with `m` sectors, the pole node and the initial guess
 /// (reduced), with the boundary conditions of [`crate::run::build_model`] for a cap.
 pub fn sector_model(cfg: &SimConfig, m: usize) -> Result<(CyclicModel, usize, Vec<f64>), String> {
-    cfg.validate().map_err(|e| e.to_string())?;
+    if m < 2 {
+        return Err(format!("symmetry.sectors = {m}: expected m >= 2"));
+    }
+    // the configuration's [symmetry] rules decide what a sector run accepts
+    let mut with_m = cfg.clone();
+    with_m.symmetry.sectors = m;
+    with_m.validate().map_err(|e| e.to_string())?;
     let mc = &cfg.mesh;
-    if mc.geometry == Geometry::Sphere || mc.cap_angle >= std::f64::consts::PI - 1e-9 {
-        return Err("symmetry.sectors: whole spheres are not supported (a cap, e.g. the hemisphere cap_angle = 1.5708)".into());
-    }
-    if cfg.indent.tip_radius != 0.0 {
-        return Err(format!(
-            "indent.tip_radius = {}: the sector runs use the point indenter (0)",
-            cfg.indent.tip_radius
-        ));
-    }
-    if cfg.imperfection.amplitude != 0.0 {
-        return Err("imperfection.amplitude: the sector runs break the symmetry with their own seed (set 0)".into());
-    }
-    if mc.ring_jitter != 0.0 || mc.pole_ring_nodes != 0 {
-        return Err("mesh.ring_jitter / mesh.pole_ring_nodes: not available with sectors (the mesh is m-fold symmetric)".into());
-    }
     let s = &cfg.shell;
     let mat = Material {
         young: s.young,
@@ -68,9 +59,6 @@ pub fn sector_model(cfg: &SimConfig, m: usize) -> Result<(CyclicModel, usize, Ve
         Some((w, _)) => w,
         None => &sizing,
     };
-    if m < 2 {
-        return Err(format!("symmetry.sectors = {m}: expected m >= 2"));
-    }
     let mesh = Mesh::cap_cyclic(s.radius, mc.cap_angle, size, 0, m);
     let pole = mesh.rings[0][0];
     let mut model = ShellModel::new(mesh, mat, s.pressure);
@@ -247,26 +235,25 @@ pub fn load_pure_m(
             {
                 // an unstable equilibrium of the sector (a secondary bifurcation within the
                 // m-symmetric states): off it along the reduced Hessian's lowest mode, ±
-                if let Some(v) = sector_mode(&c, &mut newton, &trial) {
-                    for sign in [1.0, -1.0] {
-                        let mut y = trial.clone();
-                        for d in 0..y.len() {
-                            y[d] += sign * opts.seed_amplitude_t * t * v[d];
-                        }
-                        let sy = newton.solve(&c, &mut y, &opt);
-                        iterations += sy.iterations;
+                let (left, its) = leave_along_sector_mode(
+                    &c,
+                    &mut newton,
+                    &trial,
+                    opts.seed_amplitude_t * t,
+                    &opt,
+                    &mut |sign, sy| {
                         progress(&format!(
                             "m {m}: unstable sector state at Δ {:.4}: switched along its lowest mode ({sign:+}): {:?}, stable {}",
                             sc.depth_to_dimensionless(d_try),
                             sy.status,
                             sy.stable
-                        ));
-                        if sy.at_stable_equilibrium() {
-                            trial = y;
-                            st = sy;
-                            break;
-                        }
-                    }
+                        ))
+                    },
+                );
+                iterations += its;
+                if let Some((y, sy)) = left {
+                    trial = y;
+                    st = sy;
                 }
                 if !st.at_stable_equilibrium() {
                     trial = start;
@@ -452,4 +439,35 @@ fn sector_mode(c: &CyclicModel, newton: &mut Newton, q: &[f64]) -> Option<Vec<f6
     let nr = c.n_nodes();
     let top = v[..3 * nr].iter().fold(0.0f64, |a, b| a.max(b.abs()));
     (top > 0.0).then(|| v.iter().map(|x| x / top).collect())
+}
+
+/// Off an unstable equilibrium `q` of the sector (a secondary bifurcation within the
+/// m-symmetric states): `q ± amplitude v`, v the reduced Hessian's lowest mode (largest
+/// coordinate 1), each solved; the first stable state reached and its statistics, and the
+/// Newton iterations spent. `report` sees each try (sign, statistics).
+pub(crate) fn leave_along_sector_mode(
+    c: &CyclicModel,
+    newton: &mut Newton,
+    q: &[f64],
+    amplitude: f64,
+    opt: &NewtonOptions,
+    report: &mut dyn FnMut(f64, &NewtonStats),
+) -> (Option<(Vec<f64>, NewtonStats)>, usize) {
+    let mut iterations = 0;
+    let Some(v) = sector_mode(c, newton, q) else {
+        return (None, 0);
+    };
+    for sign in [1.0, -1.0] {
+        let mut y = q.to_vec();
+        for d in 0..y.len() {
+            y[d] += sign * amplitude * v[d];
+        }
+        let sy = newton.solve(c, &mut y, opt);
+        iterations += sy.iterations;
+        report(sign, &sy);
+        if sy.at_stable_equilibrium() {
+            return (Some((y, sy)), iterations);
+        }
+    }
+    (None, iterations)
 }

@@ -25,7 +25,7 @@ fn bad_input_is_refused_in_one_line() {
     one_line(sector_model(&cfg, 1).expect_err("m = 1"), "sectors = 1");
     let mut c = cfg.clone();
     c.mesh.geometry = Geometry::Sphere;
-    one_line(sector_model(&c, 5).expect_err("refused"), "whole spheres");
+    one_line(sector_model(&c, 5).expect_err("refused"), "whole sphere");
     let mut c = cfg.clone();
     c.indent.tip_radius = 1e-3;
     one_line(

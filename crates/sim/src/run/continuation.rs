@@ -6,14 +6,14 @@
 use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
-use super::setup::{newton_options, step_result};
+use super::setup::{indenter_force, newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
 };
 use crate::config::SimConfig;
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
-use crate::solver::{Newton, NewtonOptions, NewtonStatus, PhasePin};
+use crate::solver::{EnergyProblem, Newton, NewtonOptions, NewtonStatus, PhasePin};
 use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability};
 
 /// Wrinkle envelope (in units of the thickness) of the last accepted state above which the
@@ -24,17 +24,19 @@ const PIN_AMPLITUDE: f64 = 0.1;
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
 /// `dx/dδ` at the converged state `x` with the pole prescribed: `H_ff t_f = −∂g_f/∂δ`, the
-/// right-hand side by a forward difference of the gradient (a predictor only).
-fn first_step_tangent(
-    model: &ShellModel,
+/// right-hand side by a forward difference of the gradient (a predictor only). Generic over
+/// the problem: the whole shell, or one sector ([`super::sectors`]).
+pub(super) fn first_step_tangent<M: EnergyProblem>(
+    model: &M,
     newton: &mut Newton,
     x: &[f64],
     pole_z: usize,
     eps: f64,
 ) -> Option<Vec<f64>> {
     let n = x.len();
+    let fixed = model.fixed();
     let mut g0 = vec![0.0; n];
-    let mut h = vec![0.0; model.pattern.nnz()];
+    let mut h = vec![0.0; model.pattern().nnz()];
     model.assemble(x, &mut g0, &mut h);
     if !newton.fact.factorize(model, &h) {
         return None;
@@ -45,7 +47,7 @@ fn first_step_tangent(
     model.assemble(&xp, &mut g1, &mut h);
     let mut t: Vec<f64> = (0..n)
         .map(|d| {
-            if model.fixed[d] {
+            if fixed[d] {
                 0.0
             } else {
                 -(g1[d] - g0[d]) / eps
@@ -54,7 +56,7 @@ fn first_step_tangent(
         .collect();
     newton.fact.solve(&mut t);
     for (d, v) in t.iter_mut().enumerate() {
-        if model.fixed[d] || !v.is_finite() {
+        if fixed[d] || !v.is_finite() {
             *v = 0.0;
         }
     }
@@ -62,12 +64,17 @@ fn first_step_tangent(
 }
 
 /// Runs inflation and indentation; `resume` continues from a checkpoint of the same
-/// configuration. The observer sees every converged step.
+/// configuration. The observer sees every converged step. With `[symmetry] sectors` the
+/// path is that of [`super::sectors::run_sectors`] (one sector, m imposed).
 pub fn run(
     cfg: &SimConfig,
     resume: Option<Checkpoint>,
     observer: &mut dyn FnMut(Progress<'_>),
 ) -> Result<RunResult, RunError> {
+    if cfg.symmetry.sectors >= 2 {
+        cfg.validate()?;
+        return super::sectors::run_sectors(cfg, resume, observer);
+    }
     let (mut model, pole, mut x) = build_model(cfg)?;
     observer(Progress::Setup {
         nodes: model.n_nodes(),
@@ -140,8 +147,7 @@ pub fn run(
         let r = step_result(
             &model,
             &x,
-            newton.gradient(),
-            pole,
+            indenter_force(&model, &x, newton.gradient(), pole),
             0,
             0.0,
             st,
@@ -438,8 +444,7 @@ pub fn run(
                 let mut r = step_result(
                     &model,
                     &xt,
-                    newton.gradient(),
-                    pole,
+                    indenter_force(&model, &xt, newton.gradient(), pole),
                     k,
                     d_try,
                     st,

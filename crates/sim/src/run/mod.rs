@@ -10,12 +10,14 @@
 //! * `setup`: mesh, model, boundary conditions, imperfection and initial guess;
 //! * `continuation`: the inflation and the load steps, with onset detection and branch
 //!   switching;
-//! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes.
+//! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes;
+//! * [`sectors`]: the same path on one sector of an m-fold symmetric shell (m imposed).
 
 mod continuation;
 mod load_stepping;
 mod mode_descent;
 mod onset;
+pub mod sectors;
 mod setup;
 
 pub use continuation::run;

@@ -181,12 +181,22 @@ impl InflatedReference {
     }
 }
 
+/// The indenter force \[N\]: the tip's total contact force, or the pole's reaction
+/// `F = −∂E/∂z_pole` from the gradient `grad` at `x` for the point indenter.
+pub(super) fn indenter_force(model: &ShellModel, x: &[f64], grad: &[f64], pole: usize) -> f64 {
+    match &model.tip {
+        Some(tip) => tip.force(x),
+        None => -grad[3 * pole + 2],
+    }
+}
+
+/// The record of a converged state `x` of `model` at depth `depth` with the indenter force
+/// `force` \[N\]: energies, volume and the measurements of [`crate::wrinkles`].
 #[allow(clippy::too_many_arguments)]
 pub(super) fn step_result(
     model: &ShellModel,
     x: &[f64],
-    grad: &[f64],
-    pole: usize,
+    force: f64,
     step: usize,
     depth: f64,
     stats: NewtonStats,
@@ -210,10 +220,7 @@ pub(super) fn step_result(
     StepResult {
         step,
         depth,
-        force: match &model.tip {
-            Some(tip) => tip.force(x),
-            None => -grad[3 * pole + 2],
-        },
+        force,
         membrane_energy: wm,
         bending_energy: wb,
         volume: model.volume(x),

@@ -1,0 +1,298 @@
+//! The loading path on one sector of an m-fold symmetric shell (`[symmetry] sectors = m`):
+//! m is imposed. The shell is meshed with [`crate::mesh::Mesh::cap_cyclic`] (the
+//! configuration's sizing with each ring's node count rounded to a multiple of m) and only
+//! one sector's DOFs are solved ([`CyclicModel`]); the whole shell's state is the sector's
+//! rotated copies, so the deflection contains only the azimuthal numbers 0, m, 2m, 3m …
+//! (a change of m along the path can only be to another multiple of m).
+//!
+//! The protocol is that of [`super::run`] for a point indenter, with these differences:
+//!
+//! * the symmetry is broken on purpose, not by an eigenvalue crossing: while no state has
+//!   wrinkled, the predictor of every step carries the seed `A cos(mφ) sin²(π(s − s_I)/(s_O −
+//!   s_I))` ([`crate::seeding::seed`], A = `stability.switch_amplitude` t) on the annulus
+//!   (0.5 L_I, 1.2 L_O) of the tension field at the step's depth; below the onset the solve
+//!   returns to the axisymmetric state, beyond it the pattern grows;
+//! * the run's onset ([`Onset`], method `"sector seed"`) is the first state whose azimuthal
+//!   envelope exceeds [`WRINKLED`] t above the inflated state's (the mesh's imprint): the
+//!   depth where the seeded m-pattern persists, bracketed by the last axisymmetric state;
+//! * "stable" certifies the sector's reduced Hessian only (stable against perturbations with
+//!   the imposed symmetry); a state that is an unstable equilibrium of the sector is left
+//!   along the reduced Hessian's lowest mode (± the seed amplitude), as in
+//!   [`crate::pure_m`];
+//! * no phase pinning (the rotation of the pattern stays a soft mode of the sector).
+//!
+//! The records ([`StepResult`]), checkpoints and the observer's model are those of the whole
+//! shell (`CyclicModel::full`, the expanded state), so `simulate` writes `wrinkles.csv`,
+//! the profiles and the VTU files as for a whole-shell run.
+
+use super::continuation::first_step_tangent;
+use super::load_stepping::LoadStepping;
+use super::setup::{newton_options, step_result};
+use super::{Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult};
+use crate::config::SimConfig;
+use crate::cyclic_symmetry::CyclicModel;
+use crate::pure_m::{leave_along_sector_mode, sector_model};
+use crate::seeding::seed;
+use crate::solver::{EnergyProblem, Newton, NewtonStats, NewtonStatus};
+use crate::stability::Onset;
+use crate::wrinkle_mesh::expected;
+
+/// Envelope above the imprint, in thicknesses, from which a sector state counts as wrinkled.
+pub const WRINKLED: f64 = 0.05;
+
+/// Runs inflation and indentation on one sector (`cfg.symmetry.sectors` ≥ 2); `resume`
+/// continues from a checkpoint of the same configuration (its state is the whole shell's).
+pub fn run_sectors(
+    cfg: &SimConfig,
+    resume: Option<Checkpoint>,
+    observer: &mut dyn FnMut(Progress<'_>),
+) -> Result<RunResult, RunError> {
+    cfg.validate()?;
+    let m = cfg.symmetry.sectors;
+    let (mut c, pole, mut q) = sector_model(cfg, m).map_err(RunError::Linear)?;
+    observer(Progress::Setup {
+        nodes: c.n_nodes(),
+        dofs: c.ndof(),
+    });
+    let opts = newton_options(cfg);
+    let t = cfg.shell.thickness;
+    let pz = 3 * c.reduced_node(pole) + 2;
+    let mut steps: Vec<StepResult>;
+    let mut onset: Option<Onset> = None;
+    let mut q_prev: Option<Vec<f64>> = None;
+    let z0;
+    if let Some(ck) = resume {
+        if !cfg.continues(&ck.config) {
+            return Err(RunError::Checkpoint(
+                "configuration differs (only [indent] depth and steps may change on resume)".into(),
+            ));
+        }
+        if ck.x.len() != c.full.ndof() {
+            return Err(RunError::Checkpoint(format!(
+                "state has {} values, the sector mesh's whole shell {}",
+                ck.x.len(),
+                c.full.ndof()
+            )));
+        }
+        q = c.restrict(&ck.x);
+        q_prev = ck.x_prev.as_ref().map(|x| c.restrict(x));
+        steps = ck.steps;
+        onset = ck.onset;
+        z0 = ck.z_inflated;
+    } else {
+        let mut newton = Newton::new(&c).map_err(RunError::Linear)?;
+        let st = newton.solve(&c, &mut q, &opts);
+        if !st.at_stable_equilibrium() {
+            return Err(RunError::Solver {
+                step: 0,
+                depth: 0.0,
+                stats: st,
+                lowest_eigenvalue: None,
+            });
+        }
+        let force = c.axial_force(newton.gradient(), pole);
+        let x = c.expand(&q);
+        let reference = InflatedReference::new(cfg, f64::NAN);
+        steps = vec![step_result(&c.full, &x, force, 0, 0.0, st, 1, &reference)];
+        z0 = q[pz];
+        let ck = checkpoint(cfg, &steps, z0, x, None, &None);
+        report(observer, &c, &ck);
+    }
+    c.full.fixed[3 * pole + 2] = true;
+    c.refresh_constraints();
+    let mut newton = Newton::new(&c).map_err(RunError::Linear)?;
+    let reference =
+        InflatedReference::new(cfg, steps.first().map(|s| s.volume).unwrap_or(f64::NAN));
+    let imprint = steps.first().map(|s| s.wrinkle_amplitude).unwrap_or(0.0);
+    let n_steps = cfg.indent.steps;
+    let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
+    let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
+    if let Some(last) = steps.last().filter(|s| s.step > 0) {
+        if first <= n_steps && target(first) <= last.depth {
+            return Err(RunError::Checkpoint(format!(
+                "the next load step ({first} of {n_steps}) targets δ = {:.6e} m, not beyond the last recorded δ = {:.6e} m: raise [indent] depth or lower steps",
+                target(first),
+                last.depth
+            )));
+        }
+    }
+    // tangent predictor for the first indentation step (no history for the secant yet)
+    let tangent = if q_prev.is_none() {
+        first_step_tangent(&c, &mut newton, &q, pz, 1e-3 * cfg.mesh.h_min)
+    } else {
+        None
+    };
+    let seed_amplitude = cfg.stability.switch_amplitude * t;
+    let mut stepping = LoadStepping::default();
+    let mut inc_hint = f64::INFINITY;
+    for k in first..=n_steps {
+        let d_goal = target(k);
+        let step_len = d_goal - target(k - 1);
+        let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
+        let mut inc = (d_goal - d_done).min(inc_hint);
+        let (mut solves, mut halvings) = (0, 0);
+        while d_done < d_goal - 1e-15 * d_goal {
+            let d = (d_done + inc).min(d_goal);
+            let d_try = if d_goal - d <= 1e-9 * step_len {
+                d_goal
+            } else {
+                d
+            };
+            let mut trial = q.clone();
+            if let (None, Some(tg)) = (&q_prev, &tangent) {
+                for dof in 0..trial.len() {
+                    if !c.fixed[dof] {
+                        trial[dof] += (d_try - d_done) * tg[dof];
+                    }
+                }
+            }
+            if let (Some(qp), Some(pd)) = (&q_prev, steps.len().checked_sub(2)) {
+                // secant predictor from the last two converged states
+                let span = d_done - steps[pd].depth;
+                if span > 0.0 {
+                    let a = (d_try - d_done) / span;
+                    for dof in 0..trial.len() {
+                        if !c.fixed[dof] {
+                            trial[dof] += a * (q[dof] - qp[dof]);
+                        }
+                    }
+                }
+            }
+            trial[pz] = z0 - d_try;
+            let seeded = onset.is_none();
+            if seeded {
+                if let Some(zone) = seed_zone(cfg, d_try) {
+                    let x = seed(&c.full, &c.expand(&trial), m, seed_amplitude, zone);
+                    trial = c.restrict(&x);
+                }
+            }
+            let mut st = newton.solve(&c, &mut trial, &opts);
+            solves += 1;
+            let solve = |observer: &mut dyn FnMut(Progress<'_>), kind, stats| {
+                observer(Progress::Solve {
+                    step: k,
+                    depth: d_try,
+                    kind,
+                    stats,
+                    lowest_eigenvalue: None,
+                })
+            };
+            solve(observer, "step", st);
+            let mut switched = false;
+            if !st.stable && matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated)
+            {
+                let (left, _) = leave_along_sector_mode(
+                    &c,
+                    &mut newton,
+                    &trial,
+                    seed_amplitude,
+                    &opts,
+                    &mut |_, sy: &NewtonStats| solve(observer, "switch", *sy),
+                );
+                solves += 1;
+                if let Some((y, sy)) = left {
+                    (trial, st, switched) = (y, sy, true);
+                }
+            }
+            if !st.at_stable_equilibrium() {
+                halvings += 1;
+                inc *= 0.5;
+                stepping.failed();
+                if halvings > cfg.solver.max_halvings {
+                    return Err(RunError::Solver {
+                        step: k,
+                        depth: d_done,
+                        stats: st,
+                        lowest_eigenvalue: None,
+                    });
+                }
+                continue;
+            }
+            // the newton gradient is that of the final state unless a switch moved it
+            let force = if switched {
+                let mut g = vec![0.0; c.ndof()];
+                let mut h = vec![0.0; c.pattern.nnz()];
+                c.assemble(&trial, &mut g, &mut h);
+                c.axial_force(&g, pole)
+            } else {
+                c.axial_force(newton.gradient(), pole)
+            };
+            let x = c.expand(&trial);
+            let mut r = step_result(&c.full, &x, force, k, d_try, st, solves, &reference);
+            r.switched = switched;
+            if onset.is_none() && r.wrinkle_amplitude - imprint > WRINKLED * t {
+                let below = steps.last().map(|s| s.depth).unwrap_or(0.0);
+                onset = Some(Onset {
+                    depth: d_try,
+                    stable_depth: below,
+                    stable_eigenvalue: None,
+                    beyond_depth: d_try,
+                    beyond_eigenvalue: None,
+                    m: r.wrinkle_m,
+                    method: "sector seed".into(),
+                    switched: false,
+                });
+            }
+            let used = d_try - d_done;
+            let least = step_len / f64::powi(2.0, cfg.solver.max_halvings as i32);
+            if used > 1e-6 * step_len {
+                inc_hint = stepping.next_increment(&r.stats, used, step_len).max(least);
+                inc = inc_hint;
+            }
+            d_done = d_try;
+            q_prev = Some(std::mem::replace(&mut q, trial));
+            steps.push(r);
+            if d_done >= d_goal - 1e-15 * d_goal {
+                let xp = q_prev.as_ref().map(|p| c.expand(p));
+                let ck = checkpoint(cfg, &steps, z0, x, xp, &onset);
+                report(observer, &c, &ck);
+            }
+        }
+    }
+    let x = c.expand(&q);
+    let xp = q_prev.as_ref().map(|p| c.expand(p));
+    let ck = checkpoint(cfg, &steps, z0, x.clone(), xp, &onset);
+    Ok(RunResult {
+        steps,
+        model: c.full,
+        x,
+        checkpoint: ck,
+        onset,
+    })
+}
+
+/// The seed's annulus (0.5 L_I, 1.2 L_O) of the tension field at depth `depth` \[m\] (None
+/// below its onset), kept inside 0.9 of the cap's edge.
+fn seed_zone(cfg: &SimConfig, depth: f64) -> Option<(f64, f64)> {
+    let mut at = cfg.clone();
+    at.indent.depth = depth;
+    let e = expected(&at)?;
+    let edge = cfg.shell.radius * cfg.mesh.cap_angle;
+    Some((0.5 * e.l_inner, (1.2 * e.l_outer).min(0.9 * edge)))
+}
+
+fn checkpoint(
+    cfg: &SimConfig,
+    steps: &[StepResult],
+    z_inflated: f64,
+    x: Vec<f64>,
+    x_prev: Option<Vec<f64>>,
+    onset: &Option<Onset>,
+) -> Checkpoint {
+    Checkpoint {
+        config: cfg.clone(),
+        steps: steps.to_vec(),
+        z_inflated,
+        x,
+        x_prev,
+        onset: onset.clone(),
+    }
+}
+
+fn report(observer: &mut dyn FnMut(Progress<'_>), c: &CyclicModel, ck: &Checkpoint) {
+    observer(Progress::Step {
+        result: &ck.steps[ck.steps.len() - 1],
+        model: &c.full,
+        checkpoint: ck,
+    });
+}
