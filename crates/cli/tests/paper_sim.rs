@@ -131,3 +131,64 @@ fn a_small_wrinkling_run_is_drawn_over_the_theory() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A sector run (`[symmetry] sectors = 10` on the same small example, about 4 s): simulated
+/// by the program, drawn by `paper --sim` with "m imposed" in its labels and a note saying
+/// that only multiples of 10 exist in it; its last hoop L_O within 10 % of the tension field.
+#[test]
+fn a_sector_run_is_drawn_and_labelled_m_imposed() {
+    let base = std::env::temp_dir().join(format!("shellindent-papersec-{}", std::process::id()));
+    let run_dir = base.join("c10");
+    std::fs::create_dir_all(&base).expect("temp folder");
+    let example = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/small_wrinkling.toml"
+    ))
+    .expect("example");
+    let cfg = base.join("c10.toml");
+    std::fs::write(&cfg, format!("{example}\n[symmetry]\nsectors = 10\n")).expect("config");
+    let out = run(&[
+        "simulate",
+        cfg.to_str().expect("utf-8"),
+        "--out",
+        run_dir.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(run_dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    assert_eq!(summary["config"]["symmetry"]["sectors"], 10);
+    assert_eq!(summary["onset"]["method"], "sector seed");
+    let fig = base.join("paper");
+    let out = run(&[
+        "paper",
+        "--sim",
+        run_dir.to_str().expect("utf-8"),
+        "--out",
+        fig.to_str().expect("utf-8"),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("sectors = 10") && err.contains("only multiples of 10"),
+        "{err}"
+    );
+    let hoop = points(&fig, "fig2", "m = 10k imposed: σ_{θθ} < 0", "");
+    assert!(hoop.len() >= 2, "{hoop:?}");
+    assert!(!points(&fig, "fig3", "m = 10k imposed", "").is_empty());
+    assert!(!points(&fig, "fig4", "m = 10k imposed", "").is_empty());
+    let (d_last, lo_last) = hoop[hoop.len() - 1];
+    let ft = run(&["ft", "--delta", &format!("{d_last}"), "--json"]);
+    let ft: serde_json::Value = serde_json::from_slice(&ft.stdout).expect("JSON");
+    let lo_ft = ft["l_outer"].as_f64().expect("L_O");
+    assert!(
+        (lo_last / lo_ft - 1.0).abs() < 0.10,
+        "L_O = {lo_last} at Δ = {d_last}, tension field {lo_ft}"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -149,6 +149,8 @@ struct RunInfo {
     sphere: bool,
     /// stability tracking was on (a run without it cannot find the onset)
     tracked: bool,
+    /// `[symmetry] sectors`: m imposed (only multiples of it exist), 0 for the whole shell
+    sectors: usize,
 }
 
 /// The run's configuration, from `summary.json` (a finished run) or else `checkpoint.json`
@@ -216,6 +218,7 @@ fn run_info(run: &Path) -> Result<RunInfo> {
         t_over_r: thickness / radius,
         sphere,
         tracked: cfg["stability"]["track"].as_bool().unwrap_or(true),
+        sectors: cfg["symmetry"]["sectors"].as_u64().unwrap_or(0) as usize,
     })
 }
 
@@ -252,6 +255,14 @@ pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
                 ((shapes[others % 4], Colour::palette(3 + others)), &[])
             }
         };
+        if info.sectors >= 2 {
+            eprintln!(
+                "note: the run {} is a sector run ([symmetry] sectors = {}): its wrinkle number is imposed, only multiples of {} exist in it",
+                run.display(),
+                info.sectors,
+                info.sectors
+            );
+        }
         if info.sphere {
             eprintln!(
                 "note: the run {} is a whole sphere on a point support: its δ is the approach of the two poles, each of which is indented by about half of it (mirror symmetry), so its points lie at about twice the Δ of one indentation; the paper's examples use a hemisphere clamped at the equator",
@@ -306,10 +317,18 @@ fn run_points(
             c => vec![c],
         })
         .collect();
+    // a sector run's m is imposed: said in every label of its points
+    let imposed = match info.sectors {
+        k if k >= 2 => format!(", m = {k}k imposed"),
+        _ => String::new(),
+    };
     let label = if show_name {
-        format!("τ = {tau:.1}, t/R = {:.0e} ({name})", info.t_over_r)
+        format!(
+            "τ = {tau:.1}, t/R = {:.0e}{imposed} ({name})",
+            info.t_over_r
+        )
     } else {
-        format!("τ = {tau:.1}, t/R = {:.0e}", info.t_over_r)
+        format!("τ = {tau:.1}, t/R = {:.0e}{imposed}", info.t_over_r)
     };
     let w = Table::read(&run.join("wrinkles.csv"))?;
     let mut pts = vec![];
@@ -440,9 +459,9 @@ fn run_points(
             (look.0, others[k % others.len()])
         });
         let sec = if show_name {
-            format!("τ = {tau:.1}, Δ = {delta:.1} ({name})")
+            format!("τ = {tau:.1}, Δ = {delta:.1}{imposed} ({name})")
         } else {
-            format!("τ = {tau:.1}, Δ = {delta:.1}")
+            format!("τ = {tau:.1}, Δ = {delta:.1}{imposed}")
         };
         let mut troughs = vec![];
         // about 45 markers a side over the axis (|x| ≤ 1.6), as the paper draws them
