@@ -87,6 +87,9 @@ fn sector_states_are_whole_shell_equilibria() {
     assert_eq!(onset.method, "sector seed");
     for (step, depth, force, x) in &states[1..] {
         let (r, f, pd) = whole_shell_check(&model, x, pole, arm);
+        eprintln!(
+            "step {step}: whole-shell residual {r:.2e}, F {f:.9e} vs sector {force:.9e} N, whole-shell Hessian positive definite {pd}"
+        );
         assert!(r < 1e-7, "step {step}: whole-shell residual {r:e}");
         assert!(
             (f - force).abs() < 1e-8 * force.abs(),
@@ -114,6 +117,7 @@ fn sector_states_are_whole_shell_equilibria() {
     let w = run(&whole, None, &mut |_| {}).expect("whole-shell run");
     let (fw, fs) = (w.steps[2].force, res.steps[2].force);
     assert!((w.steps[2].depth - res.steps[2].depth).abs() < 1e-12);
+    eprintln!("Δ_c {delta_c:.3}; below the onset: sector {fs} N, whole-shell run on the ordinary mesh {fw} N");
     assert!((fs / fw - 1.0).abs() < 0.01, "sector {fs} N, whole {fw} N");
 }
 
