@@ -9,6 +9,7 @@
 
 use shellindent_sim::pure_m::sector_model;
 use shellindent_sim::run::Checkpoint;
+use shellindent_sim::solver::EnergyProblem;
 use std::time::Instant;
 
 fn fail(msg: String) -> ! {
@@ -55,9 +56,10 @@ fn main() {
         .map(|sc| format!("{:.4}", sc.depth_to_dimensionless(last.depth)))
         .unwrap_or_default();
     println!(
-        "step {} (Δ = {delta}, m imposed {m}, dominant m {:?}, {} whole-shell nodes): stable on the whole shell {}{} ({:.0} s)",
+        "step {} (Δ = {delta}, m imposed {m}, dominant m {:?}, {} sector / {} whole-shell nodes): stable on the whole shell {}{} ({:.0} s)",
         last.step,
         last.wrinkle_m,
+        c.n_nodes(),
         c.full.n_nodes(),
         s.stable,
         s.lowest

@@ -24,7 +24,11 @@ use std::path::PathBuf;
 /// step_NNNN.vtu with a simulation.pvd index for ParaView, and checkpoint.json, from which
 /// an interrupted run resumes at its last converged load step. A finished run continues
 /// deeper from it when only [indent] depth and steps change (the next step's target must lie
-/// beyond the last recorded depth).
+/// beyond the last recorded depth). With `[symmetry] sectors = m` only one sector of an
+/// m-fold symmetric mesh is solved (m imposed: only azimuthal numbers that are multiples of m
+/// exist; about 1/m of the whole shell's cost per Newton iteration), the pattern seeded with
+/// m until it persists (the onset, method "sector seed"), "stable" meaning stable within
+/// the m-symmetric states; the outputs are the whole shell's.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// The configuration (TOML).
