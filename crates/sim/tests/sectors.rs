@@ -164,3 +164,16 @@ fn bad_sector_input_is_refused_in_one_line() {
     let e = run(&c, ck, &mut |_| {}).expect_err("refused").to_string();
     assert!(e.contains("configuration differs"), "{e}");
 }
+
+/// The τ = 26.2 sector example parses, with 7 sectors on the hemisphere.
+#[test]
+fn the_tau26_sector_example_parses() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/paper_tau26_sectors.toml"
+    ))
+    .expect("examples/paper_tau26_sectors.toml");
+    let cfg = SimConfig::from_toml_str(&text).expect("config");
+    assert_eq!(cfg.symmetry.sectors, 7);
+    assert!((cfg.mesh.cap_angle - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+}
