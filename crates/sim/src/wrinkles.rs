@@ -17,7 +17,12 @@
 //!   that coarse rings near a hemisphere's clamped edge carry at τ = 177, is not wrinkle);
 //! * **hoop stress**: where `σ̄_θθ(r) < 0` (the first and last zero crossings); the tension
 //!   field theory's wrinkled annulus is where the hoop stress has collapsed
-//!   (`σ_θθ = 0` to leading order, slightly compressive at finite bendability).
+//!   (`σ_θθ = 0` to leading order, slightly compressive at finite bendability). The widest
+//!   compressive band between the first ring and the last band inside a held edge
+//!   ([`hoop_zone`]): the point load's discrete near field is compressive over a few
+//!   elements (measured on the 50 µm pole fan of the τ = 26.2 hemisphere at Δ = 21:
+//!   σ̄_θθ = −85, −71, −35, −9 pR on the pole band and first three rings, to r = 3 h_min,
+//!   then +17 pR), which the first crossing took for L_I = 0.
 //!
 //! Cross-sections (fig. 4): `ζ(r)/δ` along the meridian through the crest (largest `ζ − ζ̄`)
 //! and the trough (smallest) of the ring with the largest envelope, interpolated linearly in
@@ -173,6 +178,33 @@ pub fn envelope_zone(env: &[(f64, f64)]) -> Option<(f64, f64)> {
     }
 }
 
+/// The compressive zone `(L_I, L_O)` of the averaged hoop stress (module doc) from the
+/// profile's samples `(r, σ̄_θθ)` ordered by r, the pole's first and the edge band's last:
+/// the widest band of consecutive compressive samples (crossings interpolated), the pole
+/// and the edge band left out (the pole fan has no hoop direction, a held edge's band is
+/// the clamp's); None where the hoop stress is nowhere compressive.
+pub fn hoop_zone(profile: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let inner = profile.get(1..profile.len().saturating_sub(1))?;
+    // the widest run of compressive samples
+    let mut best: Option<(usize, f64)> = None;
+    let mut i = 0;
+    while i < inner.len() {
+        if inner[i].1 >= 0.0 {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < inner.len() && inner[i].1 < 0.0 {
+            i += 1;
+        }
+        let width = inner[i - 1].0 - inner[start].0;
+        if best.is_none_or(|b| width > b.1) {
+            best = Some((start, width));
+        }
+    }
+    zone_about(inner, |v| -v, best?.0)
+}
+
 /// Measurements and per-ring profile of state `x`; `inflated_volume` is the volume after
 /// inflation, `inflation_strain` and `lift` describe the uniformly inflated reference (the
 /// lift is the rigid translation of a whole sphere resting on its south pole).
@@ -254,13 +286,8 @@ pub fn measure(
     }
     let env: Vec<(f64, f64)> = profile.iter().map(|p| (p.r, p.envelope)).collect();
     let zone_envelope = envelope_zone(&env);
-    // the hoop stress is read inside the shell, not in the last band at a held edge
-    let hoop: Vec<(f64, f64)> = profile
-        .iter()
-        .take(profile.len().saturating_sub(1))
-        .map(|p| (p.r, p.hoop))
-        .collect();
-    let zone_hoop = zone(&hoop, |v| -v);
+    let hoop: Vec<(f64, f64)> = profile.iter().map(|p| (p.r, p.hoop)).collect();
+    let zone_hoop = hoop_zone(&hoop);
     let measures = Measures {
         m,
         m_fraction: frac,
@@ -292,6 +319,34 @@ mod tests {
         // exact up to the chord error of the parabola between samples (≤ h²/8 · 2 / slope)
         assert!((a - 1.5).abs() < 5e-3 && (b - 2.5).abs() < 5e-3, "{a} {b}");
         assert!(zone(&s, |v| v - 2.0).is_none());
+    }
+
+    /// The pole's and the edge band's samples do not open or close the hoop zone.
+    #[test]
+    fn hoop_zone_leaves_out_the_pole_and_the_edge() {
+        // σ̄ = 2 − r (compressive beyond r = 2, to the edge band) and a compressive pole
+        let mut s: Vec<(f64, f64)> = (1..=30)
+            .map(|i| (i as f64 * 0.1, 2.0 - i as f64 * 0.1))
+            .collect();
+        s.insert(0, (0.0, -80.0));
+        let (a, b) = hoop_zone(&s).expect("zone");
+        assert!((a - 2.0).abs() < 1e-9 && (b - 2.9).abs() < 1e-9, "{a} {b}");
+        // a tensile annulus inside compression, the pole sample compressive
+        let t: Vec<(f64, f64)> = (0..=20)
+            .map(|i| {
+                let r = i as f64 * 0.1;
+                (r, if i == 0 { -80.0 } else { (r - 0.5) * (r - 1.5) })
+            })
+            .collect();
+        let (a, b) = hoop_zone(&t).expect("zone");
+        assert!((a - 0.5).abs() < 1e-3 && (b - 1.5).abs() < 1e-3, "{a} {b}");
+        // a narrow compressive near field at the first rings and the wide zone beyond
+        let mut u = t.clone();
+        u[1].1 = -70.0;
+        u[2].1 = -30.0;
+        let (a, b) = hoop_zone(&u).expect("zone");
+        assert!((a - 0.5).abs() < 1e-3 && (b - 1.5).abs() < 1e-3, "{a} {b}");
+        assert_eq!(hoop_zone(&s[..2]), None);
     }
 
     #[test]

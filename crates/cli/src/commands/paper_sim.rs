@@ -13,7 +13,8 @@
 //!   where the largest envelope exceeds twice that of the inflated state, the mesh's imprint;
 //!   recomputed from each step's `profile_NNNN.csv` by `shellindent_sim::wrinkles`, so runs
 //!   of older binaries are drawn by today's definition) and from the sign of the azimuthally
-//!   averaged hoop stress (`σ̄_θθ < 0`, grey, the same shape), as `wrinkles.csv` defines them;
+//!   averaged hoop stress (`σ̄_θθ < 0` between the first ring and the edge band, grey, the
+//!   same shape; also recomputed from the profile), as `wrinkles.csv` defines them;
 //! * fig. 3: `F/(pℓ_p²)` against Δ at every load step;
 //! * fig. 4: the sections `ζ/δ` against `r/(δR)^{1/2}` through a trough (drawn at r < 0)
 //!   and a crest (r > 0), as the paper draws them, at the wrinkled steps nearest the paper's
@@ -283,20 +284,29 @@ pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
     Ok(out)
 }
 
-/// The envelope's wrinkled zone (L_I, L_O) \[m\] of step `step` from its profile CSV, if
-/// the file is there.
-fn profile_envelope_zone(run: &Path, step: Option<f64>) -> Result<Option<(f64, f64)>> {
+/// The wrinkled zones (L_I, L_O) \[m\] of step `step` from its profile CSV, if the file is
+/// there: by the envelope and by the averaged hoop stress, each by the simulator's rule of
+/// today (`shellindent_sim::wrinkles`).
+fn profile_zones(run: &Path, step: Option<f64>) -> Result<Option<(Zone, Zone)>> {
     let Some(step) = step else { return Ok(None) };
     let path = run.join(format!("profile_{:04}.csv", step as usize));
     if !path.is_file() {
         return Ok(None);
     }
     let prof = Table::read(&path)?;
-    let env: Vec<(f64, f64)> = (0..prof.rows.len())
-        .filter_map(|k| Some((prof.get(k, "r (m)")?, prof.get(k, "envelope (m)")?)))
-        .collect();
-    Ok(shellindent_sim::wrinkles::envelope_zone(&env))
+    let column = |name: &str| -> Vec<(f64, f64)> {
+        (0..prof.rows.len())
+            .filter_map(|k| Some((prof.get(k, "r (m)")?, prof.get(k, name)?)))
+            .collect()
+    };
+    Ok(Some((
+        shellindent_sim::wrinkles::envelope_zone(&column("envelope (m)")),
+        shellindent_sim::wrinkles::hoop_zone(&column("hoop stress (N/m)")),
+    )))
 }
+
+/// A zone (L_I, L_O), if there is one.
+type Zone = Option<(f64, f64)>;
 
 fn run_points(
     run: &Path,
@@ -369,11 +379,16 @@ fn run_points(
         {
             env = (None, None);
         }
-        if env.0.is_some() && ends_step(i) {
-            // the step's own profile, by the simulator's definition of today (a run of an
-            // older binary took the outermost crossing of the level, not the band)
-            if let Some(z) = profile_envelope_zone(run, step_of(i))? {
-                env = (Some(z.0 / info.l_p), Some(z.1 / info.l_p));
+        let mut hoop = (w.get(i, "L_I hoop/l_p"), w.get(i, "L_O hoop/l_p"));
+        if ends_step(i) {
+            // the step's own profile, by the simulator's definitions of today (a run of an
+            // older binary took the outermost crossing of the envelope's level, not the band,
+            // and read the hoop stress of the pole's fan)
+            if let Some((ze, zh)) = profile_zones(run, step_of(i))? {
+                if let (Some(z), true) = (ze, env.0.is_some()) {
+                    env = (Some(z.0 / info.l_p), Some(z.1 / info.l_p));
+                }
+                hoop = (zh.map(|z| z.0 / info.l_p), zh.map(|z| z.1 / info.l_p));
             }
         }
         if let (Some(li), Some(lo)) = env {
@@ -382,7 +397,7 @@ fn run_points(
             pts.push(point("fig2", l, d, lo, look));
             wrinkled.push((i, d));
         }
-        if let (Some(li), Some(lo)) = (w.get(i, "L_I hoop/l_p"), w.get(i, "L_O hoop/l_p")) {
+        if let (Some(li), Some(lo)) = hoop {
             if env.0.is_some() {
                 let l = format!("{label}: σ_{{θθ}} < 0");
                 for y in [li, lo] {
