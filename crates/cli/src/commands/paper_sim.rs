@@ -13,7 +13,8 @@
 //!   where the largest envelope exceeds twice that of the inflated state, the mesh's imprint;
 //!   recomputed from each step's `profile_NNNN.csv` by `shellindent_sim::wrinkles`, so runs
 //!   of older binaries are drawn by today's definition) and from the sign of the azimuthally
-//!   averaged hoop stress (`σ̄_θθ < 0`, grey, the same shape), as `wrinkles.csv` defines them;
+//!   averaged hoop stress (`σ̄_θθ < 0` between the first ring and the edge band, grey, the
+//!   same shape; also recomputed from the profile), as `wrinkles.csv` defines them;
 //! * fig. 3: `F/(pℓ_p²)` against Δ at every load step;
 //! * fig. 4: the sections `ζ/δ` against `r/(δR)^{1/2}` through a trough (drawn at r < 0)
 //!   and a crest (r > 0), as the paper draws them, at the wrinkled steps nearest the paper's
@@ -149,6 +150,8 @@ struct RunInfo {
     sphere: bool,
     /// stability tracking was on (a run without it cannot find the onset)
     tracked: bool,
+    /// `[symmetry] sectors`: m imposed (only multiples of it exist), 0 for the whole shell
+    sectors: usize,
 }
 
 /// The run's configuration, from `summary.json` (a finished run) or else `checkpoint.json`
@@ -216,6 +219,7 @@ fn run_info(run: &Path) -> Result<RunInfo> {
         t_over_r: thickness / radius,
         sphere,
         tracked: cfg["stability"]["track"].as_bool().unwrap_or(true),
+        sectors: cfg["symmetry"]["sectors"].as_u64().unwrap_or(0) as usize,
     })
 }
 
@@ -252,6 +256,14 @@ pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
                 ((shapes[others % 4], Colour::palette(3 + others)), &[])
             }
         };
+        if info.sectors >= 2 {
+            eprintln!(
+                "note: the run {} is a sector run ([symmetry] sectors = {}): its wrinkle number is imposed, only multiples of {} exist in it",
+                run.display(),
+                info.sectors,
+                info.sectors
+            );
+        }
         if info.sphere {
             eprintln!(
                 "note: the run {} is a whole sphere on a point support: its δ is the approach of the two poles, each of which is indented by about half of it (mirror symmetry), so its points lie at about twice the Δ of one indentation; the paper's examples use a hemisphere clamped at the equator",
@@ -272,20 +284,29 @@ pub fn points(dir: &Path) -> Result<Vec<SimPoint>> {
     Ok(out)
 }
 
-/// The envelope's wrinkled zone (L_I, L_O) \[m\] of step `step` from its profile CSV, if
-/// the file is there.
-fn profile_envelope_zone(run: &Path, step: Option<f64>) -> Result<Option<(f64, f64)>> {
+/// The wrinkled zones (L_I, L_O) \[m\] of step `step` from its profile CSV, if the file is
+/// there: by the envelope and by the averaged hoop stress, each by the simulator's rule of
+/// today (`shellindent_sim::wrinkles`).
+fn profile_zones(run: &Path, step: Option<f64>) -> Result<Option<(Zone, Zone)>> {
     let Some(step) = step else { return Ok(None) };
     let path = run.join(format!("profile_{:04}.csv", step as usize));
     if !path.is_file() {
         return Ok(None);
     }
     let prof = Table::read(&path)?;
-    let env: Vec<(f64, f64)> = (0..prof.rows.len())
-        .filter_map(|k| Some((prof.get(k, "r (m)")?, prof.get(k, "envelope (m)")?)))
-        .collect();
-    Ok(shellindent_sim::wrinkles::envelope_zone(&env))
+    let column = |name: &str| -> Vec<(f64, f64)> {
+        (0..prof.rows.len())
+            .filter_map(|k| Some((prof.get(k, "r (m)")?, prof.get(k, name)?)))
+            .collect()
+    };
+    Ok(Some((
+        shellindent_sim::wrinkles::envelope_zone(&column("envelope (m)")),
+        shellindent_sim::wrinkles::hoop_zone(&column("hoop stress (N/m)")),
+    )))
 }
+
+/// A zone (L_I, L_O), if there is one.
+type Zone = Option<(f64, f64)>;
 
 fn run_points(
     run: &Path,
@@ -306,10 +327,18 @@ fn run_points(
             c => vec![c],
         })
         .collect();
+    // a sector run's m is imposed: said in every label of its points
+    let imposed = match info.sectors {
+        k if k >= 2 => format!(", m = {k}k imposed"),
+        _ => String::new(),
+    };
     let label = if show_name {
-        format!("τ = {tau:.1}, t/R = {:.0e} ({name})", info.t_over_r)
+        format!(
+            "τ = {tau:.1}, t/R = {:.0e}{imposed} ({name})",
+            info.t_over_r
+        )
     } else {
-        format!("τ = {tau:.1}, t/R = {:.0e}", info.t_over_r)
+        format!("τ = {tau:.1}, t/R = {:.0e}{imposed}", info.t_over_r)
     };
     let w = Table::read(&run.join("wrinkles.csv"))?;
     let mut pts = vec![];
@@ -350,11 +379,16 @@ fn run_points(
         {
             env = (None, None);
         }
-        if env.0.is_some() && ends_step(i) {
-            // the step's own profile, by the simulator's definition of today (a run of an
-            // older binary took the outermost crossing of the level, not the band)
-            if let Some(z) = profile_envelope_zone(run, step_of(i))? {
-                env = (Some(z.0 / info.l_p), Some(z.1 / info.l_p));
+        let mut hoop = (w.get(i, "L_I hoop/l_p"), w.get(i, "L_O hoop/l_p"));
+        if ends_step(i) {
+            // the step's own profile, by the simulator's definitions of today (a run of an
+            // older binary took the outermost crossing of the envelope's level, not the band,
+            // and read the hoop stress of the pole's fan)
+            if let Some((ze, zh)) = profile_zones(run, step_of(i))? {
+                if let (Some(z), true) = (ze, env.0.is_some()) {
+                    env = (Some(z.0 / info.l_p), Some(z.1 / info.l_p));
+                }
+                hoop = (zh.map(|z| z.0 / info.l_p), zh.map(|z| z.1 / info.l_p));
             }
         }
         if let (Some(li), Some(lo)) = env {
@@ -363,7 +397,7 @@ fn run_points(
             pts.push(point("fig2", l, d, lo, look));
             wrinkled.push((i, d));
         }
-        if let (Some(li), Some(lo)) = (w.get(i, "L_I hoop/l_p"), w.get(i, "L_O hoop/l_p")) {
+        if let (Some(li), Some(lo)) = hoop {
             if env.0.is_some() {
                 let l = format!("{label}: σ_{{θθ}} < 0");
                 for y in [li, lo] {
@@ -440,9 +474,9 @@ fn run_points(
             (look.0, others[k % others.len()])
         });
         let sec = if show_name {
-            format!("τ = {tau:.1}, Δ = {delta:.1} ({name})")
+            format!("τ = {tau:.1}, Δ = {delta:.1}{imposed} ({name})")
         } else {
-            format!("τ = {tau:.1}, Δ = {delta:.1}")
+            format!("τ = {tau:.1}, Δ = {delta:.1}{imposed}")
         };
         let mut troughs = vec![];
         // about 45 markers a side over the axis (|x| ≤ 1.6), as the paper draws them

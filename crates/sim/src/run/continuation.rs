@@ -7,7 +7,7 @@ use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
 use super::predictor::{first_step_tangent, tangent_with_held_factor, without_rotation};
-use super::setup::{newton_options, step_result};
+use super::setup::{indenter_force, newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
 };
@@ -33,12 +33,17 @@ const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
 /// Runs inflation and indentation; `resume` continues from a checkpoint of the same
-/// configuration. The observer sees every converged step.
+/// configuration. The observer sees every converged step. With `[symmetry] sectors` the
+/// path is that of [`super::sectors::run_sectors`] (one sector, m imposed).
 pub fn run(
     cfg: &SimConfig,
     resume: Option<Checkpoint>,
     observer: &mut dyn FnMut(Progress<'_>),
 ) -> Result<RunResult, RunError> {
+    if cfg.symmetry.sectors >= 2 {
+        cfg.validate()?;
+        return super::sectors::run_sectors(cfg, resume, observer);
+    }
     let (mut model, pole, mut x) = build_model(cfg)?;
     observer(Progress::Setup {
         nodes: model.n_nodes(),
@@ -117,8 +122,7 @@ pub fn run(
         let r = step_result(
             &model,
             &x,
-            newton.gradient(),
-            pole,
+            indenter_force(&model, &x, newton.gradient(), pole),
             0,
             0.0,
             st,
@@ -434,8 +438,7 @@ pub fn run(
                 let mut r = step_result(
                     &model,
                     &xt,
-                    newton.gradient(),
-                    pole,
+                    indenter_force(&model, &xt, newton.gradient(), pole),
                     k,
                     d_try,
                     st,

@@ -8,20 +8,22 @@
 //! expansion of x(δ ± Δδ)), and it costs one assembly and one triangular solve with the
 //! factor a solve ends with (the certificate of its final state).
 
+use crate::energy_problem::EnergyProblem;
 use crate::model::ShellModel;
 use crate::solver::{Newton, PhasePin};
 
 /// `dx/dδ` at the converged state `x` with the pole prescribed (the first load step: the
 /// inflated state's factor may be gone, so its Hessian is assembled and factorized here).
-pub(super) fn first_step_tangent(
-    model: &ShellModel,
+/// Generic over the problem: the whole shell, or one sector ([`super::sectors`]).
+pub(super) fn first_step_tangent<M: EnergyProblem>(
+    model: &M,
     newton: &mut Newton,
     x: &[f64],
     pole_z: usize,
     eps: f64,
 ) -> Option<Vec<f64>> {
     let mut g0 = vec![0.0; x.len()];
-    let mut h = vec![0.0; model.pattern.nnz()];
+    let mut h = vec![0.0; model.pattern().nnz()];
     model.assemble(x, &mut g0, &mut h);
     if !newton.fact.factorize(model, &h) {
         return None;
@@ -35,15 +37,15 @@ pub(super) fn first_step_tangent(
 /// (two assemblies and one triangular solve). Central, not forward: near the point load
 /// ∂g/∂δ changes by ~1 % over a pole motion of 1e-3 h_min (measured on the 0.3 rad cap of
 /// the test below: the forward difference put a 0.9 % error in dx/dδ, linear in eps).
-pub(super) fn tangent_with_held_factor(
-    model: &ShellModel,
+pub(super) fn tangent_with_held_factor<M: EnergyProblem>(
+    model: &M,
     newton: &mut Newton,
     x: &[f64],
     pole_z: usize,
     eps: f64,
 ) -> Vec<f64> {
     let n = x.len();
-    let mut h = vec![0.0; model.pattern.nnz()];
+    let mut h = vec![0.0; model.pattern().nnz()];
     let gradient_at = |dz: f64, h: &mut [f64]| {
         let mut xp = x.to_vec();
         xp[pole_z] += dz;
@@ -56,7 +58,7 @@ pub(super) fn tangent_with_held_factor(
     let shallower = gradient_at(eps, &mut h);
     let mut t: Vec<f64> = (0..n)
         .map(|d| {
-            if model.fixed[d] {
+            if model.fixed()[d] {
                 0.0
             } else {
                 -(deeper[d] - shallower[d]) / (2.0 * eps)
@@ -65,7 +67,7 @@ pub(super) fn tangent_with_held_factor(
         .collect();
     newton.fact.solve(&mut t);
     for (d, v) in t.iter_mut().enumerate() {
-        if model.fixed[d] || !v.is_finite() {
+        if model.fixed()[d] || !v.is_finite() {
             *v = 0.0;
         }
     }
