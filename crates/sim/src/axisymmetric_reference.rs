@@ -288,20 +288,7 @@ impl EnergyProblem for RingConstrained {
         for &(p, t, w) in &self.plan {
             hval[t as usize] += w * h[p as usize];
         }
-        let n = self.ndof();
-        let (mut s, mut k) = (0.0, 0usize);
-        for d in 0..n {
-            if !self.fixed[d] {
-                s += hval[self.pattern.diag(d)].abs();
-                k += 1;
-            }
-        }
-        let mean = if k > 0 { s / k as f64 } else { 1.0 };
-        for d in 0..n {
-            if self.fixed[d] {
-                hval[self.pattern.diag(d)] = mean;
-            }
-        }
+        let mean = self.pattern.fill_fixed_diagonal(&self.fixed, hval);
         (e, mean)
     }
     fn nested_dissection_order(&self) -> Vec<usize> {

@@ -329,19 +329,7 @@ impl ShellModel {
                 }
             }
         }
-        let (mut s, mut k) = (0.0, 0usize);
-        for d in 0..self.ndof() {
-            if !self.fixed[d] {
-                s += hval[self.pattern.diag(d)].abs();
-                k += 1;
-            }
-        }
-        let mean = if k > 0 { s / k as f64 } else { 1.0 };
-        for d in 0..self.ndof() {
-            if self.fixed[d] {
-                hval[self.pattern.diag(d)] = mean;
-            }
-        }
+        let mean = self.pattern.fill_fixed_diagonal(&self.fixed, hval);
         (energy, mean)
     }
 }

@@ -186,6 +186,22 @@ impl Pattern {
         }
     }
 
+    /// Puts the mean |diagonal| of the free DOFs on the diagonal of every `fixed` DOF (its
+    /// row and column stay empty), so that the factorization sees a well-scaled identity
+    /// block there; returns that mean (1 when no DOF is free).
+    pub(crate) fn fill_fixed_diagonal(&self, fixed: &[bool], hval: &mut [f64]) -> f64 {
+        let (mut s, mut k) = (0.0, 0usize);
+        for d in (0..self.n).filter(|&d| !fixed[d]) {
+            s += hval[self.diag(d)].abs();
+            k += 1;
+        }
+        let mean = if k > 0 { s / k as f64 } else { 1.0 };
+        for d in (0..self.n).filter(|&d| fixed[d]) {
+            hval[self.diag(d)] = mean;
+        }
+        mean
+    }
+
     /// Position of the diagonal entry of DOF `d`.
     #[inline]
     pub fn diag(&self, d: usize) -> usize {

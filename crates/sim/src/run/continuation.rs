@@ -143,17 +143,7 @@ pub fn run(
     };
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
-    let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
-    // a resumed run with another depth or step count: its next target must lie deeper
-    if let Some(last) = steps.last().filter(|s| s.step > 0) {
-        if first <= n_steps && target(first) <= last.depth {
-            return Err(RunError::Checkpoint(format!(
-                "the next load step ({first} of {n_steps}) targets δ = {:.6e} m, not beyond the last recorded δ = {:.6e} m: raise [indent] depth or lower steps",
-                target(first),
-                last.depth
-            )));
-        }
-    }
+    let first = first_load_step(cfg, &steps)?;
     let reference =
         InflatedReference::new(cfg, steps.first().map(|s| s.volume).unwrap_or(f64::NAN));
     let sc = &cfg.stability;
@@ -553,4 +543,22 @@ fn report_step(observer: &mut dyn FnMut(Progress<'_>), model: &ShellModel, ck: &
         model,
         checkpoint: ck,
     });
+}
+
+/// The load step a run starts with: 1, or the one after the last recorded. A resumed run
+/// with another depth or step count must target a depth beyond the last recorded one.
+pub(super) fn first_load_step(cfg: &SimConfig, steps: &[StepResult]) -> Result<usize, RunError> {
+    let n_steps = cfg.indent.steps;
+    let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
+    let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
+    if let Some(last) = steps.last().filter(|s| s.step > 0) {
+        if first <= n_steps && target(first) <= last.depth {
+            return Err(RunError::Checkpoint(format!(
+                "the next load step ({first} of {n_steps}) targets δ = {:.6e} m, not beyond the last recorded δ = {:.6e} m: raise [indent] depth or lower steps",
+                target(first),
+                last.depth
+            )));
+        }
+    }
+    Ok(first)
 }

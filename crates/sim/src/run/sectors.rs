@@ -106,16 +106,7 @@ pub fn run_sectors(
     let imprint = steps.first().map(|s| s.wrinkle_amplitude).unwrap_or(0.0);
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
-    let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
-    if let Some(last) = steps.last().filter(|s| s.step > 0) {
-        if first <= n_steps && target(first) <= last.depth {
-            return Err(RunError::Checkpoint(format!(
-                "the next load step ({first} of {n_steps}) targets δ = {:.6e} m, not beyond the last recorded δ = {:.6e} m: raise [indent] depth or lower steps",
-                target(first),
-                last.depth
-            )));
-        }
-    }
+    let first = super::continuation::first_load_step(cfg, &steps)?;
     // tangent predictor for the first indentation step (no history for the secant yet)
     let tangent = if q_prev.is_none() {
         first_step_tangent(&c, &mut newton, &q, pz, 1e-3 * cfg.mesh.h_min)
