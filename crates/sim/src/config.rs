@@ -2,6 +2,10 @@
 //! that names the offending key and value. Defaults are the paper's shell
 //! (Vella et al. 2015, "Numerical experiments": E = 70 GPa, ν = 0.3, R = 1 m, t = 0.3 mm,
 //! p = 0.1 MPa, i.e. τ ≈ 52.5).
+//!
+//! One file above the usual 600 lines on purpose: every TOML section, its keys' docs and
+//! units, their defaults and the accepted ranges in [`SimConfig::validate`] are read together
+//! here (the one reference for a configuration's meaning).
 
 use serde::{Deserialize, Serialize};
 
