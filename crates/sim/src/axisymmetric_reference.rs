@@ -355,12 +355,7 @@ pub fn axisymmetric_reference(
     }
     let zref = rc.sector.x_ref[3 * rp + 2];
     let mut newton = Newton::new(&rc)?;
-    let mut ends: Vec<f64> = (1..=cfg.indent.steps)
-        .map(|k| cfg.indent.depth * k as f64 / cfg.indent.steps as f64)
-        .collect();
-    ends.extend(record.iter().map(|&d| sc.depth_to_si(d)));
-    ends.sort_by(f64::total_cmp);
-    ends.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * cfg.indent.depth);
+    let ends = crate::pure_m::step_ends(cfg, &sc, record);
     let last_needed = record
         .iter()
         .map(|&d| sc.depth_to_si(d))

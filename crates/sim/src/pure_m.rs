@@ -31,6 +31,7 @@ use crate::seeding::seed;
 use crate::shell::Material;
 use crate::solver::{EnergyProblem, Newton, NewtonOptions, NewtonStats, NewtonStatus};
 use crate::wrinkles::{measure, Measures, RingProfile};
+use shellindent_theory::Scales;
 
 /// The sector model of a configuration with `m` sectors, the pole node and the initial guess
 /// (reduced), with the boundary conditions of [`crate::run::build_model`] for a cap.
@@ -193,13 +194,7 @@ pub fn load_pure_m(
     c.full.fixed[3 * pole + 2] = true;
     c.refresh_constraints();
     let mut newton = Newton::new(&c)?;
-    // step ends: the uniform steps and the recorded depths
-    let mut ends: Vec<f64> = (1..=cfg.indent.steps)
-        .map(|k| cfg.indent.depth * k as f64 / cfg.indent.steps as f64)
-        .collect();
-    ends.extend(record.iter().map(|&d| sc.depth_to_si(d)));
-    ends.sort_by(f64::total_cmp);
-    ends.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * cfg.indent.depth);
+    let ends = step_ends(cfg, &sc, record);
     let mut out = Vec::new();
     let mut d_done = 0.0;
     let mut iterations = st.iterations;
@@ -379,4 +374,16 @@ pub(crate) fn leave_along_sector_mode(
         }
     }
     (None, iterations)
+}
+
+/// The depths (m) where a load step ends: the configuration's uniform steps and the
+/// dimensionless depths `record` to be recorded, in order, without repeats.
+pub(crate) fn step_ends(cfg: &SimConfig, sc: &Scales, record: &[f64]) -> Vec<f64> {
+    let mut ends: Vec<f64> = (1..=cfg.indent.steps)
+        .map(|k| cfg.indent.depth * k as f64 / cfg.indent.steps as f64)
+        .collect();
+    ends.extend(record.iter().map(|&d| sc.depth_to_si(d)));
+    ends.sort_by(f64::total_cmp);
+    ends.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * cfg.indent.depth);
+    ends
 }
