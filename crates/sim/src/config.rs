@@ -183,6 +183,10 @@ pub struct SolverConfig {
     pub max_iter: usize,
     /// how many times a failed load increment may be halved
     pub max_halvings: usize,
+    /// how many times per load step a solve cut by `max_iter` is continued from its last
+    /// (lowest-energy) iterate at the same depth before the increment is halved
+    /// (`run::descent_continuation`; 0: halve at once, the behaviour before it existed)
+    pub max_continuations: usize,
     /// a solve whose residual stops decreasing (round-off floor) is accepted if the residual
     /// is below this value (relative to the same force scale as `rtol`)
     pub stagnation_rtol: f64,
@@ -226,6 +230,7 @@ impl Default for SolverConfig {
             rtol: 1e-9,
             max_iter: 50,
             max_halvings: 6,
+            max_continuations: 4,
             stagnation_rtol: 1e-6,
             cg_iterations: 20,
             phase_pinning: true,
@@ -547,6 +552,13 @@ impl SimConfig {
             return Err(bad(
                 "solver.cg_iterations",
                 self.solver.cg_iterations,
+                "an integer in [0, 1000]",
+            ));
+        }
+        if self.solver.max_continuations > 1000 {
+            return Err(bad(
+                "solver.max_continuations",
+                self.solver.max_continuations,
                 "an integer in [0, 1000]",
             ));
         }

@@ -53,6 +53,20 @@ pub struct FactorizationCauses {
     pub indefinite: u32,
 }
 
+impl FactorizationCauses {
+    /// Adds the counts of `other` (the solves of one load step taken together).
+    pub fn absorb(&mut self, other: &FactorizationCauses) {
+        self.certificate += other.certificate;
+        self.no_factor += other.no_factor;
+        self.stale += other.stale;
+        self.cg_limit += other.cg_limit;
+        self.negative_curvature += other.negative_curvature;
+        self.rejected += other.rejected;
+        self.shift += other.shift;
+        self.indefinite += other.indefinite;
+    }
+}
+
 /// One cause of a numeric factorization (a counter of [`FactorizationCauses`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FactorizationCause {

@@ -77,6 +77,10 @@ pub struct NewtonStats {
     /// (module [`phase_pinning`]: one negative LDLᵀ pivot and ⟨T₀, H⁻¹T₀⟩ < 0)
     #[serde(default)]
     pub stable_only_pinned: bool,
+    /// the energy of the final state minus that of the start \[J\] (≤ 0 for a descent, up to
+    /// the line search's round-off slack; 0 in records written before it was kept)
+    #[serde(default)]
+    pub energy_change: f64,
 }
 
 impl NewtonStats {
@@ -228,7 +232,9 @@ impl Newton {
             causes: FactorizationCauses::default(),
             pin_force: 0.0,
             stable_only_pinned: false,
+            energy_change: 0.0,
         };
+        let mut e_start = None;
         let n = x.len();
         let mut dir = vec![0.0; n];
         // with a pin: the projected gradient g − λ T₀ and P⁻¹T₀ for the factor held
@@ -267,6 +273,7 @@ impl Newton {
                 st.status = NewtonStatus::NonFinite;
                 return st;
             }
+            st.energy_change = e0 - *e_start.get_or_insert(e0);
             let end = if st.residual <= opt.rtol {
                 Some(NewtonStatus::Converged)
             } else {

@@ -35,6 +35,7 @@ const KEYS: &[(&str, &[&str])] = &[
             "rtol",
             "max_iter",
             "max_halvings",
+            "max_continuations",
             "stagnation_rtol",
             "cg_iterations",
         ],

@@ -123,7 +123,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             } => {
                 // one line per Newton solve: what a long run is doing
                 eprintln!(
-                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations: {}, {} CG iterations){}{}{}",
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations: {}, {} CG iterations, energy change {:.3e} J){}{}{}",
                     stats.status,
                     stats.iterations,
                     stats.residual,
@@ -131,6 +131,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     stats.factorizations,
                     stats.causes,
                     stats.cg_iterations,
+                    stats.energy_change,
                     if stats.pin_force > 0.0 {
                         format!(", phase pinned (multiplier force {:.2e})", stats.pin_force)
                     } else {

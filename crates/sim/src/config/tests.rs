@@ -57,6 +57,10 @@ fn errors_name_key_and_value() {
             "[stability]\nswitch_amplitude = nan\n",
             "stability.switch_amplitude",
         ),
+        (
+            "[solver]\nmax_continuations = 1001\n",
+            "solver.max_continuations",
+        ),
     ] {
         let e = SimConfig::from_toml_str(toml).expect_err(toml);
         assert!(
@@ -66,6 +70,12 @@ fn errors_name_key_and_value() {
     }
     let e = SimConfig::from_toml_str("[shell]\nyoungs = 1.0\n").expect_err("invalid");
     assert!(matches!(e, ConfigError::Parse(_)), "{e}");
+    // a count below zero is not an integer of the key's type: a parse error naming the key
+    let e = SimConfig::from_toml_str("[solver]\nmax_continuations = -1\n").expect_err("invalid");
+    assert!(
+        matches!(&e, ConfigError::Parse(m) if m.contains("max_continuations")),
+        "{e}"
+    );
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! eigenpairs tracked, the onset bracket bisected and the branch switched along the critical
 //! mode (see [`crate::stability`]).
 
+use super::descent_continuation::{DescentContinuation, CONTINUATION, CONTINUED};
 use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
@@ -92,12 +93,18 @@ pub fn run(
         let mut dp = p_full;
         let mut solves = 0;
         let mut last = None;
+        let mut cut = DescentContinuation::new(cfg.solver.max_continuations);
         while p_done < p_full || solves == 0 {
             let trial_p = (p_done + dp).min(p_full);
             model.pressure = trial_p;
-            let mut xt = x.clone();
+            let mut xt = cut.take().map(|c| c.1).unwrap_or_else(|| x.clone());
             let st = newton.solve(&model, &mut xt, &opts);
             solves += 1;
+            if cut.keep(&st, trial_p, &xt) {
+                // cut by max_iter: the same pressure again from its last iterate
+                continue;
+            }
+            let st = cut.finish(st);
             if st.status.is_success() || st.at_stable_equilibrium() {
                 x = xt;
                 p_done = trial_p;
@@ -111,7 +118,7 @@ pub fn run(
                     return Err(RunError::Solver {
                         step: 0,
                         depth: 0.0,
-                        stats: st,
+                        stats: Box::new(st),
                         lowest_eigenvalue: None,
                     });
                 }
@@ -182,7 +189,10 @@ pub fn run(
         let mut halvings = 0;
         let mut bisections = 0;
         let mut recorded = false;
+        // a solve cut by max_iter: the next attempt goes on from its last iterate
+        let mut cut = DescentContinuation::new(cfg.solver.max_continuations);
         while !recorded {
+            let continued = cut.take();
             // bisection of the onset bracket [last stable, first unstable state of the branch]
             let bracket = beyond.filter(|b| sc.track && onset_found.is_none() && b.0 > d_done);
             let jump_top = jumped
@@ -215,10 +225,11 @@ pub fn run(
                     }
                 }
             }
-            let d_try = match top {
-                Some(db) if db - d_done <= sc.onset_resolution * db => db,
-                Some(db) => 0.5 * (d_done + db),
-                None => {
+            let d_try = match (&continued, top) {
+                (Some((d, _)), _) => *d,
+                (None, Some(db)) if db - d_done <= sc.onset_resolution * db => db,
+                (None, Some(db)) => 0.5 * (d_done + db),
+                (None, None) => {
                     // snap to the target when only a rounding residue would be left
                     let d = (d_done + inc).min(d_goal);
                     if d_goal - d <= 1e-9 * (d_goal - target(k - 1)) {
@@ -228,9 +239,12 @@ pub fn run(
                     }
                 }
             };
-            let mut xt = x.clone();
+            let resumed = continued.is_some();
+            let mut xt = continued.map(|c| c.1).unwrap_or_else(|| x.clone());
             let tangent_now = tangent.as_ref().filter(|_| use_tangent || x_prev.is_none());
-            if let Some(tg) = tangent_now {
+            if resumed {
+                // the cut solve's last iterate, already at d_try: no predictor
+            } else if let Some(tg) = tangent_now {
                 for d in 0..xt.len() {
                     if !model.fixed[d] {
                         xt[d] += (d_try - d_done) * tg[d];
@@ -267,7 +281,7 @@ pub fn run(
                     .last()
                     .is_some_and(|s| s.wrinkle_amplitude > WRINKLED_RTOL_AMPLITUDE * thickness);
             let follow = NewtonOptions {
-                follow_saddle: sc.track && onset_found.is_none(),
+                follow_saddle: sc.track && onset_found.is_none() && !resumed,
                 ..(if developed { wrinkled_opts } else { opts })
             };
             let predictor = follow.follow_saddle.then(|| xt.clone());
@@ -296,6 +310,13 @@ pub fn run(
                     lowest_eigenvalue: lowest,
                 })
             };
+            if cut.keep(&st, d_try, &xt) {
+                // not an equilibrium: neither recorded nor analysed, the descent goes on
+                report(CONTINUED, st, None);
+                continue;
+            }
+            st = cut.finish(st);
+            let kind = if resumed { CONTINUATION } else { "step" };
             let mut switched = false;
             let mut stability: Option<Stability> = None;
             let mut accepted = st.at_stable_equilibrium();
@@ -304,7 +325,7 @@ pub fn run(
                 NewtonStatus::Converged | NewtonStatus::Stagnated | NewtonStatus::MaxIterations
             );
             if accepted || !sc.track || !near_equilibrium {
-                report("step", st, None);
+                report(kind, st, None);
             }
             let step_len = d_goal - target(k - 1);
             if !accepted && sc.track && near_equilibrium {
@@ -318,7 +339,7 @@ pub fn run(
                 }
                 if let Ok((stab, ep)) = analysis {
                     let lowest = stab.lowest();
-                    report("step", st, Some(lowest));
+                    report(kind, st, Some(lowest));
                     let on_branch = onset_found.is_none();
                     // a stagnated solve beside an unstable equilibrium is evidence of the
                     // instability at d_try too: without it the bisection would retry the same
@@ -380,7 +401,7 @@ pub fn run(
                                 depth: d_try,
                                 lowest_eigenvalue: lowest,
                                 tries: SWITCH_FACTORS.len(),
-                                stats: st2,
+                                stats: Box::new(st2),
                             });
                         }
                     }
@@ -500,7 +521,7 @@ pub fn run(
                     return Err(RunError::Solver {
                         step: k,
                         depth: d_done,
-                        stats: st,
+                        stats: Box::new(st),
                         lowest_eigenvalue: stability.map(|s| s.lowest()),
                     });
                 }

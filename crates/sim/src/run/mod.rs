@@ -14,6 +14,7 @@
 //! * [`sectors`]: the same path on one sector of an m-fold symmetric shell (m imposed).
 
 mod continuation;
+mod descent_continuation;
 mod load_stepping;
 mod mode_descent;
 mod onset;
@@ -150,8 +151,8 @@ pub enum RunError {
         step: usize,
         /// depth reached
         depth: f64,
-        /// last statistics
-        stats: NewtonStats,
+        /// last statistics (boxed: they are most of the error's size)
+        stats: Box<NewtonStats>,
         /// lowest eigenvalue at the last state tried, if computed
         lowest_eigenvalue: Option<f64>,
     },
@@ -167,8 +168,8 @@ pub enum RunError {
         lowest_eigenvalue: f64,
         /// perturbations tried
         tries: usize,
-        /// the last switch solve
-        stats: NewtonStats,
+        /// the last switch solve (boxed, as in `Solver`)
+        stats: Box<NewtonStats>,
     },
     /// factorization set-up failed
     #[error("linear algebra: {0}")]
@@ -274,6 +275,7 @@ mod tests {
                 causes: Default::default(),
                 pin_force: 0.0,
                 stable_only_pinned: false,
+                energy_change: 0.0,
             },
             solves: 1,
             stability: None,

@@ -25,6 +25,7 @@
 //! shell (`CyclicModel::full`, the expanded state), so `simulate` writes `wrinkles.csv`,
 //! the profiles and the VTU files as for a whole-shell run.
 
+use super::descent_continuation::{DescentContinuation, CONTINUATION, CONTINUED};
 use super::load_stepping::LoadStepping;
 use super::predictor::first_step_tangent;
 use super::setup::{newton_options, step_result};
@@ -86,7 +87,7 @@ pub fn run_sectors(
             return Err(RunError::Solver {
                 step: 0,
                 depth: 0.0,
-                stats: st,
+                stats: Box::new(st),
                 lowest_eigenvalue: None,
             });
         }
@@ -122,22 +123,28 @@ pub fn run_sectors(
         let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
         let mut inc = (d_goal - d_done).min(inc_hint);
         let (mut solves, mut halvings) = (0, 0);
+        // a solve cut by max_iter: the next attempt goes on from its last iterate
+        let mut cut = DescentContinuation::new(cfg.solver.max_continuations);
         while d_done < d_goal - 1e-15 * d_goal {
+            let continued = cut.take();
+            let resumed = continued.is_some();
             let d = (d_done + inc).min(d_goal);
-            let d_try = if d_goal - d <= 1e-9 * step_len {
-                d_goal
-            } else {
-                d
+            let d_try = match &continued {
+                Some((d, _)) => *d,
+                None if d_goal - d <= 1e-9 * step_len => d_goal,
+                None => d,
             };
-            let mut trial = q.clone();
-            if let (None, Some(tg)) = (&q_prev, &tangent) {
+            let mut trial = continued.map(|c| c.1).unwrap_or_else(|| q.clone());
+            if resumed {
+                // the cut solve's last iterate, already at d_try: no predictor, no seed
+            } else if let (None, Some(tg)) = (&q_prev, &tangent) {
                 for dof in 0..trial.len() {
                     if !c.fixed[dof] {
                         trial[dof] += (d_try - d_done) * tg[dof];
                     }
                 }
             }
-            if let (Some(qp), Some(pd)) = (&q_prev, steps.len().checked_sub(2)) {
+            if let (false, Some(qp), Some(pd)) = (resumed, &q_prev, steps.len().checked_sub(2)) {
                 // secant predictor from the last two converged states
                 let span = d_done - steps[pd].depth;
                 if span > 0.0 {
@@ -150,7 +157,7 @@ pub fn run_sectors(
                 }
             }
             trial[pz] = z0 - d_try;
-            let seeded = onset.is_none();
+            let seeded = onset.is_none() && !resumed;
             if seeded {
                 if let Some(zone) = seed_zone(cfg, d_try) {
                     let x = seed(&c.full, &c.expand(&trial), m, seed_amplitude, zone);
@@ -168,7 +175,13 @@ pub fn run_sectors(
                     lowest_eigenvalue: None,
                 })
             };
-            solve(observer, "step", st);
+            if cut.keep(&st, d_try, &trial) {
+                // not an equilibrium: neither recorded nor switched from, the descent goes on
+                solve(observer, CONTINUED, st);
+                continue;
+            }
+            st = cut.finish(st);
+            solve(observer, if resumed { CONTINUATION } else { "step" }, st);
             let mut switched = false;
             if !st.stable && matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated)
             {
@@ -193,7 +206,7 @@ pub fn run_sectors(
                     return Err(RunError::Solver {
                         step: k,
                         depth: d_done,
-                        stats: st,
+                        stats: Box::new(st),
                         lowest_eigenvalue: None,
                     });
                 }
