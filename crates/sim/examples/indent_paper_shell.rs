@@ -56,7 +56,7 @@ fn main() {
     );
     let res = run(&cfg, None, &mut |p| match p {
         Progress::Setup { nodes, dofs } => println!("# nodes {nodes}, dofs {dofs}"),
-        Progress::Solve { .. } => {}
+        Progress::Solve { .. } | Progress::Cut { .. } => {}
         Progress::Step {
             result: r,
             model,

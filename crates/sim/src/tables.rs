@@ -260,10 +260,24 @@ pub fn write_profiles(
     step: &StepResult,
     inflated_volume: f64,
 ) -> io::Result<()> {
+    let tag = format!("{:04}", step.step);
+    write_profiles_tagged(dir, cfg, model, x, step.depth, inflated_volume, &tag)
+}
+
+/// `profile_TAG.csv` and `spectrum_TAG.csv` of a state at `depth` \[m\] (also an iterate
+/// that is no equilibrium: a solve cut by `max_iter`, [`crate::run::Progress::Cut`]).
+pub fn write_profiles_tagged(
+    dir: &Path,
+    cfg: &SimConfig,
+    model: &ShellModel,
+    x: &[f64],
+    depth: f64,
+    inflated_volume: f64,
+    tag: &str,
+) -> io::Result<()> {
     let reference = InflatedReference::new(cfg, inflated_volume);
     let (_, profile) = measure(model, x, reference.strain, reference.lift, inflated_volume);
     let sc = scales(cfg);
-    let depth = step.depth;
     let pr = cfg.shell.pressure * cfg.shell.radius;
     let mut p = String::from(
         "r (m),rho,mean deflection (m),envelope (m),crest zeta/delta,trough zeta/delta,crest deflection (m),trough deflection (m),hoop stress (N/m),hoop stress/(pR)\n",
@@ -299,14 +313,8 @@ pub fn write_profiles(
             let _ = writeln!(sp, "{},{m},{}", num(r.r), num(*a));
         }
     }
-    write_atomic(
-        dir.join(format!("profile_{:04}.csv", step.step)),
-        p.as_bytes(),
-    )?;
-    write_atomic(
-        dir.join(format!("spectrum_{:04}.csv", step.step)),
-        sp.as_bytes(),
-    )
+    write_atomic(dir.join(format!("profile_{tag}.csv")), p.as_bytes())?;
+    write_atomic(dir.join(format!("spectrum_{tag}.csv")), sp.as_bytes())
 }
 
 #[cfg(test)]

@@ -104,6 +104,10 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let mut pvd: Vec<(f64, String)> = vec![];
     let mut io_error: Option<anyhow::Error> = None;
     let out = a.out.clone();
+    // the inflated state's volume (the reference of the profiles' measures)
+    let mut inflated_volume: Option<f64> = resume
+        .as_ref()
+        .and_then(|ck| ck.steps.first().map(|s| s.volume));
     let mut observer = |p: Progress<'_>| {
         if io_error.is_some() {
             return;
@@ -147,6 +151,29 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                         .unwrap_or_default()
                 );
             }
+            Progress::Cut {
+                step,
+                depth,
+                cut,
+                model,
+                x,
+            } => {
+                // the cut iterate's ring profile and spectrum: how a long descent changes
+                // the pattern (the next solve goes on from it; it is no equilibrium)
+                let tag = format!("{step:04}_cut{cut}");
+                let r = shellindent_sim::tables::write_profiles_tagged(
+                    &out,
+                    &cfg,
+                    model,
+                    x,
+                    depth,
+                    inflated_volume.unwrap_or(f64::NAN),
+                    &tag,
+                );
+                if let Err(e) = r {
+                    io_error = Some(e.into());
+                }
+            }
             Progress::Step {
                 result,
                 model,
@@ -170,6 +197,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                         checkpoint.onset.as_ref(),
                     )?;
                     let inflated = checkpoint.steps.first().map(|s| s.volume);
+                    inflated_volume = inflated;
                     shellindent_sim::tables::write_profiles(
                         &out,
                         &cfg,

@@ -313,6 +313,13 @@ pub fn run(
             if cut.keep(&st, d_try, &xt) {
                 // not an equilibrium: neither recorded nor analysed, the descent goes on
                 report(CONTINUED, st, None);
+                observer(Progress::Cut {
+                    step: k,
+                    depth: d_try,
+                    cut: cut.kept(),
+                    model: &model,
+                    x: &xt,
+                });
                 continue;
             }
             st = cut.finish(st);

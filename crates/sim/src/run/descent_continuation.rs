@@ -33,6 +33,8 @@ pub(super) struct DescentContinuation {
     start: Option<(f64, Vec<f64>)>,
     /// the cut solves of the chain so far, their counts summed
     spent: Option<NewtonStats>,
+    /// solves kept in this load step
+    kept: usize,
 }
 
 impl DescentContinuation {
@@ -42,6 +44,7 @@ impl DescentContinuation {
             left: max_continuations,
             start: None,
             spent: None,
+            kept: 0,
         }
     }
 
@@ -53,6 +56,7 @@ impl DescentContinuation {
             return false;
         }
         self.left -= 1;
+        self.kept += 1;
         self.start = Some((depth, x.to_vec()));
         self.spent = Some(match self.spent.take() {
             Some(s) => sum(s, stats),
@@ -75,6 +79,11 @@ impl DescentContinuation {
             },
             None => stats,
         }
+    }
+
+    /// How many solves of this load step were kept (cut and continued).
+    pub(super) fn kept(&self) -> usize {
+        self.kept
     }
 
     /// The kept start (depth, state) for the next attempt, if any (taken once).

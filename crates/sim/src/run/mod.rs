@@ -126,6 +126,21 @@ pub enum Progress<'a> {
         /// lowest eigenvalue at its final state, if computed \[Pa/m\]
         lowest_eigenvalue: Option<f64>,
     },
+    /// a solve cut by `solver.max_iter` whose last iterate the next attempt continues
+    /// (module `descent_continuation`): no equilibrium, handed over to be looked at (how the
+    /// pattern changes during a long descent); after the [`Progress::Solve`] of that solve
+    Cut {
+        /// load step
+        step: usize,
+        /// depth tried \[m\]
+        depth: f64,
+        /// how many solves of this load step have been cut so far (1, 2, …)
+        cut: usize,
+        /// the model (mesh, constraints, tip)
+        model: &'a ShellModel,
+        /// the cut solve's last iterate
+        x: &'a [f64],
+    },
     /// a step converged: its result, the model and a checkpoint holding the state (save it
     /// to resume from this step; write `checkpoint.x` with [`crate::output::write_vtu`])
     Step {

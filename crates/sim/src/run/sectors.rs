@@ -178,6 +178,14 @@ pub fn run_sectors(
             if cut.keep(&st, d_try, &trial) {
                 // not an equilibrium: neither recorded nor switched from, the descent goes on
                 solve(observer, CONTINUED, st);
+                let whole = c.expand(&trial);
+                observer(Progress::Cut {
+                    step: k,
+                    depth: d_try,
+                    cut: cut.kept(),
+                    model: &c.full,
+                    x: &whole,
+                });
                 continue;
             }
             st = cut.finish(st);
