@@ -170,8 +170,15 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     inflated_volume.unwrap_or(f64::NAN),
                     &tag,
                 );
+                // and the iterate itself (the latest cut of the run; for the example
+                // `state_modes DIR cut`)
+                let state = json!({"step": step, "depth": depth, "cut": cut, "x": x});
+                let r = r.map_err(anyhow::Error::from).and_then(|_| {
+                    write_atomic(&out.join("cut_state.json"), state.to_string().as_bytes())
+                        .map_err(anyhow::Error::from)
+                });
                 if let Err(e) = r {
-                    io_error = Some(e.into());
+                    io_error = Some(e);
                 }
             }
             Progress::Step {
