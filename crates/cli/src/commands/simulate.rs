@@ -174,7 +174,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 // `state_modes DIR cut`)
                 let state = json!({"step": step, "depth": depth, "cut": cut, "x": x});
                 let r = r.map_err(anyhow::Error::from).and_then(|_| {
-                    write_atomic(&out.join("cut_state.json"), state.to_string().as_bytes())
+                    write_atomic(out.join("cut_state.json"), state.to_string().as_bytes())
                         .map_err(anyhow::Error::from)
                 });
                 if let Err(e) = r {
