@@ -387,3 +387,68 @@ fn profiles_are_written_as_csv() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A solve cut by `max_iter` (2 iterations, no halving allowed) is continued from its last
+/// iterate: the run ends at the forces of the uncut run, its log names the cut solves, and
+/// each cut iterate leaves its profile and spectrum (and the latest its state) beside the
+/// recorded steps, which are only the converged ones.
+#[test]
+fn simulate_continues_a_cut_solve_and_shows_the_iterate() {
+    let dir = std::env::temp_dir().join(format!("shellindent-simcut-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/small_indentation.toml"
+    ))
+    .expect("example");
+    let forces = |name: &str, solver: &str| -> (Vec<f64>, String) {
+        let cfg = dir.join(format!("{name}.toml"));
+        std::fs::write(&cfg, format!("{base}\n[solver]\n{solver}")).expect("write");
+        let out_dir = dir.join(name);
+        let out = run(&[
+            "simulate",
+            cfg.to_str().expect("utf-8"),
+            "--out",
+            out_dir.to_str().expect("utf-8"),
+            "--fresh",
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert!(out.status.success(), "{name}: {err}");
+        let csv = std::fs::read_to_string(out_dir.join("force.csv")).expect("force.csv");
+        let f = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(2).expect("force").parse().expect("number"))
+            .collect();
+        (f, err)
+    };
+    let (uncut, _) = forces("uncut", "max_iter = 50\n");
+    // one iteration per solve: every solve of this run needs at least two
+    let (cut, log) = forces(
+        "cut",
+        "max_iter = 1\nmax_halvings = 0\nmax_continuations = 50\n",
+    );
+    assert_eq!(cut.len(), uncut.len());
+    // both runs stop below rtol = 1e-9 of pR² (1e-4 N per DOF), wherever the last Newton
+    // step lands (1e-14 … 8e-10 here): measured, the forces differ by 1.9e-7 of the largest,
+    // and two states of this mesh that meet rtol at 7e-10 and 3e-14 by 3e-6 (max_iter = 2);
+    // the iterate one iteration short (residual 1e-6) is not recorded
+    let scale = uncut.iter().fold(0.0f64, |a, f| a.max(f.abs()));
+    for (a, b) in cut.iter().zip(&uncut) {
+        assert!((a - b).abs() <= 1e-5 * scale, "F {a} vs {b} N");
+    }
+    assert!(log.contains("max_iter reached"), "{log}");
+    assert!(log.contains("continued step"), "{log}");
+    let cut_dir = dir.join("cut");
+    assert!(cut_dir.join("spectrum_0001_cut1.csv").exists());
+    assert!(cut_dir.join("profile_0001_cut1.csv").exists());
+    let state: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(cut_dir.join("cut_state.json")).expect("cut_state.json"),
+    )
+    .expect("json");
+    assert!(
+        state["x"].as_array().is_some_and(|x| !x.is_empty()),
+        "{state}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
