@@ -187,6 +187,9 @@ pub struct SolverConfig {
     /// (lowest-energy) iterate at the same depth before the increment is halved
     /// (`run::descent_continuation`; 0: halve at once, the behaviour before it existed)
     pub max_continuations: usize,
+    /// from the second cut of a load step on, push the continued start along the last cut
+    /// solve's net motion while the energy falls (`run::descent_continuation`)
+    pub extrapolate_cuts: bool,
     /// a solve whose residual stops decreasing (round-off floor) is accepted if the residual
     /// is below this value (relative to the same force scale as `rtol`)
     pub stagnation_rtol: f64,
@@ -231,6 +234,7 @@ impl Default for SolverConfig {
             max_iter: 50,
             max_halvings: 6,
             max_continuations: 4,
+            extrapolate_cuts: false,
             stagnation_rtol: 1e-6,
             cg_iterations: 20,
             phase_pinning: true,

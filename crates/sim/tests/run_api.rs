@@ -170,61 +170,80 @@ fn a_cut_solve_continues_to_the_uncut_equilibrium() {
     cut_cfg.solver.max_iter = 2;
     cut_cfg.solver.max_halvings = 0;
     cut_cfg.solver.max_continuations = 50;
-    let (mut continued, mut continuations) = (0, 0);
-    let cut = run(&cut_cfg, None, &mut |p| {
-        if let Progress::Solve { kind, stats, .. } = p {
-            if kind.starts_with("step (max_iter reached") {
-                continued += 1;
-                assert_eq!(
-                    stats.status,
-                    shellindent_sim::solver::NewtonStatus::MaxIterations
-                );
-                // a descent: the energy does not rise (beyond the line search's round-off)
-                assert!(stats.energy_change <= 1e-9, "{stats:?}");
+    // with one iteration per solve and the continued starts extrapolated along the descent
+    // (solver.extrapolate_cuts), where the energy falls
+    let mut extrapolated_cfg = cut_cfg.clone();
+    extrapolated_cfg.solver.max_iter = 1;
+    extrapolated_cfg.solver.extrapolate_cuts = true;
+    for cut_cfg in [cut_cfg.clone(), extrapolated_cfg] {
+        let (mut continued, mut continuations) = (0, 0);
+        let cut = run(&cut_cfg, None, &mut |p| {
+            if let Progress::Cut {
+                extrapolation: Some(e),
+                ..
+            } = p
+            {
+                assert!(e.factor >= 1.0 && e.energy_change < 0.0, "{e:?}");
             }
-            if kind == "continued step" {
-                continuations += 1;
+            if let Progress::Solve { kind, stats, .. } = p {
+                if kind.starts_with("step (max_iter reached") {
+                    continued += 1;
+                    assert_eq!(
+                        stats.status,
+                        shellindent_sim::solver::NewtonStatus::MaxIterations
+                    );
+                    // a descent: the energy does not rise (beyond the line search's round-off)
+                    assert!(stats.energy_change <= 1e-9, "{stats:?}");
+                }
+                if kind == "continued step" {
+                    continuations += 1;
+                }
             }
-        }
-    })
-    .unwrap_or_else(|e| panic!("cut run with continuations: {e}"));
-    assert!(
-        continued >= 2 && continuations >= 2,
-        "{continued} cut, {continuations} continued"
-    );
-    assert_eq!(cut.steps.len(), full.steps.len());
-    // forces to 1e-6 of the largest (the inflated state's is of round-off size, ~1e-10 N)
-    let scale = full.steps.iter().map(|s| s.force.abs()).fold(0.0, f64::max);
-    for (a, b) in cut.steps.iter().zip(&full.steps) {
-        assert!(a.stats.status.is_success(), "recorded: {:?}", a.stats);
-        assert_eq!(a.depth, b.depth);
-        // the record carries the whole chain's iterations: more than one solve's limit
-        assert!(a.stats.iterations > 2, "step {}: {:?}", a.step, a.stats);
+        })
+        .unwrap_or_else(|e| panic!("cut run with continuations: {e}"));
         assert!(
-            (a.force - b.force).abs() <= 1e-6 * scale,
-            "step {}: F {} vs {}",
-            a.step,
-            a.force,
-            b.force
+            continued >= 2 && continuations >= 2,
+            "{continued} cut, {continuations} continued"
+        );
+        assert_eq!(cut.steps.len(), full.steps.len());
+        // forces to 1e-6 of the largest (the inflated state's is of round-off size, ~1e-10 N)
+        let scale = full.steps.iter().map(|s| s.force.abs()).fold(0.0, f64::max);
+        for (a, b) in cut.steps.iter().zip(&full.steps) {
+            assert!(a.stats.status.is_success(), "recorded: {:?}", a.stats);
+            assert_eq!(a.depth, b.depth);
+            // the record carries the whole chain's iterations: more than one solve's limit
+            assert!(
+                a.stats.iterations > cut_cfg.solver.max_iter,
+                "step {}: {:?}",
+                a.step,
+                a.stats
+            );
+            assert!(
+                (a.force - b.force).abs() <= 1e-6 * scale,
+                "step {}: F {} vs {}",
+                a.step,
+                a.force,
+                b.force
+            );
+        }
+        // the states: the largest displacement difference against the largest displacement
+        let du = cut
+            .x
+            .iter()
+            .zip(&full.x)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let u = full
+            .x
+            .iter()
+            .zip(&full.model.x_ref)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            du <= 1e-6 * u,
+            "max |x_cut - x_full| = {du:e} m of max |u| = {u:e} m"
         );
     }
-    // the states: the largest displacement difference against the largest displacement
-    let du = cut
-        .x
-        .iter()
-        .zip(&full.x)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    let u = full
-        .x
-        .iter()
-        .zip(&full.model.x_ref)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    assert!(
-        du <= 1e-6 * u,
-        "max |x_cut - x_full| = {du:e} m of max |u| = {u:e} m"
-    );
     let mut none = cut_cfg.clone();
     none.solver.max_continuations = 0;
     assert!(

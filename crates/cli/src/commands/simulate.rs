@@ -157,7 +157,14 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 cut,
                 model,
                 x,
+                extrapolation,
             } => {
+                if let Some(e) = extrapolation {
+                    eprintln!(
+                        "simulate: step {step}/{total} δ = {depth:.5e} m, cut {cut}: the next start extrapolated {}× along the last cut solve's motion (max move {:.2e}, energy change {:.3e} J)",
+                        e.factor, e.max_move, e.energy_change
+                    );
+                }
                 // the cut iterate's ring profile and spectrum: how a long descent changes
                 // the pattern (the next solve goes on from it; it is no equilibrium)
                 let tag = format!("{step:04}_cut{cut}");

@@ -313,12 +313,18 @@ pub fn run(
             if cut.keep(&st, d_try, &xt) {
                 // not an equilibrium: neither recorded nor analysed, the descent goes on
                 report(CONTINUED, st, None);
+                let extrapolation = cfg
+                    .solver
+                    .extrapolate_cuts
+                    .then(|| cut.extrapolate(&model))
+                    .flatten();
                 observer(Progress::Cut {
                     step: k,
                     depth: d_try,
                     cut: cut.kept(),
                     model: &model,
                     x: &xt,
+                    extrapolation,
                 });
                 continue;
             }

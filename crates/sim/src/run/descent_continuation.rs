@@ -21,8 +21,17 @@
 //! chain's ([`DescentContinuation::finish`]): iterations, shifts, factorizations, CG
 //! iterations and the energy change summed, the status, residual and certificate its own;
 //! so the load stepping sees what the step cost.
+//!
+//! Extrapolation (`solver.extrapolate_cuts`). A descent that crawls (issue 10: the 66.5k-node
+//! τ = 52.5 step Δ 13 → 13.5, where an m = 5 subharmonic of the m = 10 pattern grows at a
+//! steady 1e-2 mm per iteration) moves along a valley that the Newton steps follow in short
+//! strides. From the second cut on, the next start is pushed along the net motion of the
+//! last cut solve, d = x_k − x_{k−1} (both at the same depth): x_k + α d with α doubled from
+//! 1 while the energy falls (at most [`MAX_DOUBLINGS`] doublings), the lowest kept. It only
+//! ever lowers the energy of the start, so the continued solve is the same descent from a
+//! lower point; nothing of it is recorded either.
 
-use crate::solver::{NewtonStats, NewtonStatus};
+use crate::solver::{EnergyProblem, NewtonStats, NewtonStatus};
 
 /// The continuation of cut descents within one load step (see the module documentation).
 #[derive(Debug)]
@@ -35,6 +44,24 @@ pub(super) struct DescentContinuation {
     spent: Option<NewtonStats>,
     /// solves kept in this load step
     kept: usize,
+    /// the cut iterate of the chain before the last one (whose net motion is extrapolated)
+    previous: Option<Vec<f64>>,
+    /// the chain's last cut iterate and its depth
+    last_cut: Option<(f64, Vec<f64>)>,
+}
+
+/// Doublings of the extrapolation factor α (1, 2, 4, …, 2^MAX_DOUBLINGS).
+pub(super) const MAX_DOUBLINGS: usize = 5;
+
+/// What an extrapolation of a cut descent did ([`DescentContinuation::extrapolate`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extrapolation {
+    /// the factor α of the last cut solve's net motion added to its last iterate
+    pub factor: f64,
+    /// the energy of the extrapolated start minus that of the cut iterate \[J\] (< 0)
+    pub energy_change: f64,
+    /// max |α d| over the DOFs \[m, or rad for edge angles\]
+    pub max_move: f64,
 }
 
 impl DescentContinuation {
@@ -45,6 +72,8 @@ impl DescentContinuation {
             start: None,
             spent: None,
             kept: 0,
+            previous: None,
+            last_cut: None,
         }
     }
 
@@ -57,6 +86,9 @@ impl DescentContinuation {
         }
         self.left -= 1;
         self.kept += 1;
+        // the cut iterate before this one, if this solve continued it (same chain)
+        self.previous = self.last_cut.take().map(|c| c.1);
+        self.last_cut = Some((depth, x.to_vec()));
         self.start = Some((depth, x.to_vec()));
         self.spent = Some(match self.spent.take() {
             Some(s) => sum(s, stats),
@@ -68,6 +100,8 @@ impl DescentContinuation {
     /// The statistics of a solve that was not kept, with the counts of the cut solves that
     /// led to it added (module documentation); the chain ends here.
     pub(super) fn finish(&mut self, stats: NewtonStats) -> NewtonStats {
+        self.previous = None;
+        self.last_cut = None;
         match self.spent.take() {
             Some(s) => NewtonStats {
                 status: stats.status,
@@ -79,6 +113,63 @@ impl DescentContinuation {
             },
             None => stats,
         }
+    }
+
+    /// Pushes the kept start along the last cut solve's net motion while the energy falls
+    /// (module documentation); `None` where there is no earlier cut iterate in the chain or
+    /// the first trial (α = 1) does not lower the energy: the start is then the cut iterate.
+    pub(super) fn extrapolate<M: EnergyProblem + ?Sized>(
+        &mut self,
+        model: &M,
+    ) -> Option<Extrapolation> {
+        self.extrapolate_with(model.fixed(), |x| model.energy(x).0)
+    }
+
+    /// [`DescentContinuation::extrapolate`] with the fixed-DOF mask and the energy given.
+    fn extrapolate_with(
+        &mut self,
+        fixed: &[bool],
+        energy: impl Fn(&[f64]) -> f64,
+    ) -> Option<Extrapolation> {
+        let prev = self.previous.as_ref()?;
+        let (_, x) = self.start.as_mut()?;
+        let d: Vec<f64> = x
+            .iter()
+            .zip(prev)
+            .enumerate()
+            .map(|(i, (a, b))| if fixed[i] { 0.0 } else { a - b })
+            .collect();
+        let e0 = energy(x);
+        let mut best = (0.0, e0);
+        let mut trial = vec![0.0; x.len()];
+        let mut alpha = 1.0;
+        for _ in 0..=MAX_DOUBLINGS {
+            for i in 0..x.len() {
+                trial[i] = x[i] + alpha * d[i];
+            }
+            let e = energy(&trial);
+            if !(e.is_finite() && e < best.1) {
+                break;
+            }
+            best = (alpha, e);
+            alpha *= 2.0;
+        }
+        if best.0 == 0.0 {
+            return None;
+        }
+        let max_move = d.iter().fold(0.0f64, |m, v| m.max(v.abs())) * best.0;
+        for i in 0..x.len() {
+            x[i] += best.0 * d[i];
+        }
+        // the next extrapolation follows the next solve's own motion, from this start
+        if let Some(lc) = self.last_cut.as_mut() {
+            lc.1.copy_from_slice(x);
+        }
+        Some(Extrapolation {
+            factor: best.0,
+            energy_change: best.1 - e0,
+            max_move,
+        })
     }
 
     /// How many solves of this load step were kept (cut and continued).
@@ -135,6 +226,35 @@ mod tests {
             stable_only_pinned: false,
             energy_change: -1.0,
         }
+    }
+
+    /// Along E = (x₀ − 10)² + x₁² with x₁ fixed at 3: cut iterates x₀ = 0 then 1, so d = 1;
+    /// the trials x₀ = 2, 3, 5, 9, 17 (α = 1, 2, 4, 8, 16) have E − 9 = 64, 49, 25, 1, 49: α = 8
+    /// is kept (x₀ = 9, ΔE = 1 − 81), the fixed DOF stays, and the next extrapolation follows
+    /// the next solve's motion from that start.
+    #[test]
+    fn extrapolation_goes_down_the_descent_while_the_energy_falls() {
+        let energy = |x: &[f64]| (x[0] - 10.0).powi(2) + x[1] * x[1];
+        let fixed = [false, true];
+        let cut = stats(NewtonStatus::MaxIterations);
+        let mut c = DescentContinuation::new(10);
+        assert!(c.keep(&cut, 0.1, &[0.0, 3.0]));
+        assert!(
+            c.extrapolate_with(&fixed, energy).is_none(),
+            "no earlier cut iterate"
+        );
+        assert!(c.keep(&cut, 0.1, &[1.0, 3.0]));
+        let e = c.extrapolate_with(&fixed, energy).expect("extrapolated");
+        assert_eq!((e.factor, e.energy_change, e.max_move), (8.0, -80.0, 8.0));
+        assert_eq!(c.take(), Some((0.1, vec![9.0, 3.0])));
+        // the next solve moves from 9 to 9.5: α = 1 gives 10 (E − 9 = 0), α = 2 gives 10.5
+        assert!(c.keep(&cut, 0.1, &[9.5, 3.0]));
+        let e = c.extrapolate_with(&fixed, energy).expect("extrapolated");
+        assert_eq!((e.factor, e.energy_change), (1.0, -0.25));
+        // past the minimum no trial lowers the energy: the start stays the cut iterate
+        assert!(c.keep(&cut, 0.1, &[10.5, 3.0]));
+        assert!(c.extrapolate_with(&fixed, energy).is_none());
+        assert_eq!(c.take(), Some((0.1, vec![10.5, 3.0])));
     }
 
     #[test]

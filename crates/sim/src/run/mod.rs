@@ -15,6 +15,7 @@
 
 mod continuation;
 mod descent_continuation;
+pub use descent_continuation::Extrapolation;
 mod load_stepping;
 mod mode_descent;
 mod onset;
@@ -140,6 +141,8 @@ pub enum Progress<'a> {
         model: &'a ShellModel,
         /// the cut solve's last iterate
         x: &'a [f64],
+        /// where the next start was pushed along the descent (`solver.extrapolate_cuts`)
+        extrapolation: Option<Extrapolation>,
     },
     /// a step converged: its result, the model and a checkpoint holding the state (save it
     /// to resume from this step; write `checkpoint.x` with [`crate::output::write_vtu`])

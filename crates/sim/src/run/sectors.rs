@@ -179,12 +179,18 @@ pub fn run_sectors(
                 // not an equilibrium: neither recorded nor switched from, the descent goes on
                 solve(observer, CONTINUED, st);
                 let whole = c.expand(&trial);
+                let extrapolation = cfg
+                    .solver
+                    .extrapolate_cuts
+                    .then(|| cut.extrapolate(&c))
+                    .flatten();
                 observer(Progress::Cut {
                     step: k,
                     depth: d_try,
                     cut: cut.kept(),
                     model: &c.full,
                     x: &whole,
+                    extrapolation,
                 });
                 continue;
             }
