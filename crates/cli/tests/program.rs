@@ -350,6 +350,98 @@ fn simulate_writes_its_outputs_and_resumes() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A run resumed with another `[indent]` spacing has its recorded steps renumbered onto the
+/// new one, with the files, tables and ParaView index to match; a spacing that would put a
+/// recorded step end inside a new step is refused with one line and leaves the folder as it
+/// was.
+#[test]
+fn simulate_resumed_onto_another_spacing_renumbers_its_steps() {
+    let dir = std::env::temp_dir().join(format!("shellindent-respace-{}", std::process::id()));
+    let out = dir.join("out");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let example = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/small_indentation.toml"
+    ))
+    .expect("example");
+    assert!(example.contains("depth = 2e-3\nsteps = 4"));
+    let simulate = |depth: &str, steps: usize| {
+        let cfg = dir.join(format!("cfg_{steps}.toml"));
+        let text = example.replace(
+            "depth = 2e-3\nsteps = 4",
+            &format!("depth = {depth}\nsteps = {steps}"),
+        );
+        std::fs::write(&cfg, text).expect("config");
+        run(&[
+            "simulate",
+            cfg.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+        ])
+    };
+    let column = |file: &str, name: &str| -> Vec<String> {
+        let text = std::fs::read_to_string(out.join(file)).expect(file);
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+        let c = header.iter().position(|h| *h == name).expect(name);
+        lines
+            .map(|l| l.split(',').nth(c).unwrap_or("").to_string())
+            .collect()
+    };
+    let ok = |o: Output| assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    ok(simulate("2e-3", 4));
+    let depths = column("force.csv", "depth (m)");
+    let profile_3 = std::fs::read(out.join("profile_0003.csv")).expect("profile 3");
+    // 0.5 mm steps onto 0.25 mm ones: step k is step 2k, nothing to solve
+    let o = simulate("2e-3", 8);
+    ok(o.clone());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("re-spaced"));
+    let steps = |f| column(f, "step").join(" ");
+    assert_eq!(steps("force.csv"), "0 2 4 6 8");
+    assert_eq!(
+        column("force.csv", "depth (m)"),
+        depths,
+        "recorded depths kept"
+    );
+    assert_eq!(steps("wrinkles.csv"), "0 2 4 6 8");
+    assert_eq!(
+        std::fs::read(out.join("profile_0006.csv")).ok(),
+        Some(profile_3)
+    );
+    assert!(!out.join("profile_0003.csv").exists() && !out.join("step_0001.vtu").exists());
+    // then deeper at the new spacing: steps 9 and 10 follow, each once
+    ok(simulate("2.5e-3", 10));
+    assert_eq!(steps("force.csv"), "0 2 4 6 8 9 10");
+    assert_eq!(steps("wrinkles.csv"), "0 2 4 6 8 9 10");
+    let pvd = std::fs::read_to_string(out.join("simulation.pvd")).expect("pvd");
+    let files: Vec<&str> = pvd
+        .lines()
+        .filter_map(|l| l.split("file=\"").nth(1)?.split('"').next())
+        .collect();
+    let expected: Vec<String> = [0, 2, 4, 6, 8, 9, 10]
+        .iter()
+        .map(|k| format!("step_{k:04}.vtu"))
+        .collect();
+    assert_eq!(files, expected);
+    for f in &expected {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // 4 steps to 3 mm would put the end of step 2 (0.5 mm) inside the first (0.75 mm),
+    // followed by a record in the second
+    let before = std::fs::read(out.join("checkpoint.json")).expect("checkpoint");
+    let o = simulate("3e-3", 4);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("cannot be re-spaced"), "{err}");
+    assert_eq!(
+        std::fs::read(out.join("checkpoint.json")).ok(),
+        Some(before)
+    );
+    assert_eq!(steps("force.csv"), "0 2 4 6 8 9 10");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn profiles_are_written_as_csv() {
     let dir = std::env::temp_dir().join(format!("shellindent-prof-{}", std::process::id()));

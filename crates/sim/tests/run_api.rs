@@ -79,13 +79,44 @@ fn checkpoint_resume_reproduces_run() {
     let mut other = cfg.clone();
     other.shell.pressure *= 2.0;
     assert!(run(&other, Some(resumed.checkpoint.clone()), &mut |_| {}).is_err());
-    // and so is a continuation whose next target is not beyond the last recorded depth
-    // (the half run ended at δ/2 after step 2; 8 steps to δ would target δ/8·3 next)
+    // a continuation onto another spacing renumbers the recorded steps: the half run's
+    // ends δ/4, δ/2 (steps 1, 2 of 2) are steps 2, 4 of 8 to δ, and steps 5..8 follow; the
+    // depths recorded are kept and the states at 3δ/4 and δ are the straight run's
     let mut finer = cfg.clone();
     finer.indent.steps = 8;
-    match run(&finer, Some(first.checkpoint.clone()), &mut |_| {}) {
-        Err(e) => assert!(e.to_string().contains("not beyond"), "{e}"),
-        Ok(_) => panic!("a continuation that does not go deeper is refused"),
+    let refined = run(&finer, Some(first.checkpoint.clone()), &mut |_| {})
+        .unwrap_or_else(|e| panic!("re-spaced resume: {e}"));
+    let numbers: Vec<usize> = refined.steps.iter().map(|s| s.step).collect();
+    assert_eq!(numbers, [0, 2, 4, 5, 6, 7, 8], "{:?}", refined.steps);
+    for (a, b) in refined.steps.iter().zip(&first.steps) {
+        assert_eq!(a.depth, b.depth);
+        assert_eq!(a.force, b.force);
+    }
+    for (k, full_k) in [(6, 3), (8, 4)] {
+        let a = refined.steps.iter().find(|s| s.step == k).expect("step");
+        let b = &full.steps[full_k];
+        assert!(
+            (a.depth - b.depth).abs() <= 1e-15 * b.depth,
+            "{} {}",
+            a.depth,
+            b.depth
+        );
+        assert!(agree(a.force, b.force), "{} vs {}", a.force, b.force);
+    }
+    // where a recorded step end would lie inside a new step followed by more records the
+    // mapping is refused (δ/4 inside the first of 3 steps to δ), and so is a depth below
+    // the last recorded one
+    let mut thirds = cfg.clone();
+    thirds.indent.steps = 3;
+    match run(&thirds, Some(full.checkpoint.clone()), &mut |_| {}) {
+        Err(e) => assert!(e.to_string().contains("cannot be re-spaced"), "{e}"),
+        Ok(_) => panic!("a step end inside a new step is refused"),
+    }
+    let mut shallower = cfg.clone();
+    shallower.indent.depth = cfg.indent.depth / 2.0;
+    match run(&shallower, Some(full.checkpoint.clone()), &mut |_| {}) {
+        Err(e) => assert!(e.to_string().contains("beyond [indent] depth"), "{e}"),
+        Ok(_) => panic!("a depth below the recorded one is refused"),
     }
 }
 

@@ -6,7 +6,8 @@ use serde_json::json;
 use shellindent_files::write_atomic;
 use shellindent_sim::config::{ConfigError, SimConfig};
 use shellindent_sim::output::{write_pvd, write_vtu};
-use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError};
+use shellindent_sim::run::respacing::{ends_its_step, respace};
+use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError, StepResult};
 use std::path::PathBuf;
 
 /// Simulate the inflation and point indentation of a thin elastic shell (geometrically
@@ -23,8 +24,10 @@ use std::path::PathBuf;
 /// (resolved configuration, version, onset of wrinkling Δ_c and m_c, solver statistics),
 /// step_NNNN.vtu with a simulation.pvd index for ParaView, and checkpoint.json, from which
 /// an interrupted run resumes at its last converged load step. A finished run continues
-/// deeper from it when only [indent] depth and steps change (the next step's target must lie
-/// beyond the last recorded depth); the [solver] controls may change on resume too. With `[symmetry] sectors = m` only one sector of an
+/// deeper from it when only [indent] depth and steps change, and another spacing renumbers
+/// the recorded steps onto the new one (depths kept; every recorded step end but the last
+/// must lie on a multiple of depth/steps; the files of step ends that become sub-steps go to
+/// before_respace/); the [solver] controls may change on resume too. With `[symmetry] sectors = m` only one sector of an
 /// m-fold symmetric mesh is solved (m imposed: only azimuthal numbers that are multiples of m
 /// exist; about 1/m of the whole shell's cost per Newton iteration), the pattern seeded with
 /// m until it persists (the onset, method "sector seed"), "stable" meaning stable within
@@ -77,21 +80,28 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 ck_path.display()
             );
         }
+        let mut ck = ck;
+        let continuing = (ck.config.indent != cfg.indent).then(|| ck.config.indent.clone());
+        respace_recorded_steps(&mut ck, &cfg, &a.out)?;
         if ck.config.solver != cfg.solver {
             eprintln!(
                 "the [solver] controls differ from the checkpoint's: the steps still to come use this configuration's"
             );
         }
-        if ck.config.indent != cfg.indent {
+        if let Some(before) = continuing {
             eprintln!(
                 "continuing the run to δ = {} m in {} load steps (the checkpoint's: δ = {} m in {})",
-                cfg.indent.depth, cfg.indent.steps, ck.config.indent.depth, ck.config.indent.steps
+                cfg.indent.depth, cfg.indent.steps, before.depth, before.steps
             );
         }
         // the last row's step number: a step reached in sub-steps has several rows
+        let last = ck.steps.last();
+        let inside = last
+            .is_some_and(|s| s.step > 0 && !ends_its_step(s, cfg.indent.depth, cfg.indent.steps));
         eprintln!(
-            "resuming after load step {} of {}",
-            ck.steps.last().map(|s| s.step).unwrap_or(0),
+            "resuming {} load step {} of {}",
+            if inside { "inside" } else { "after" },
+            last.map(|s| s.step).unwrap_or(0),
             cfg.indent.steps
         );
         Some(ck)
@@ -101,7 +111,11 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     use std::io::IsTerminal;
     let tty = std::io::stderr().is_terminal();
     let total = cfg.indent.steps;
-    let mut pvd: Vec<(f64, String)> = vec![];
+    // the ParaView index of the step ends already written (a resumed run adds to it)
+    let mut pvd: Vec<(f64, String)> = resume
+        .as_ref()
+        .map(|ck| recorded_vtu(&ck.steps, &a.out))
+        .unwrap_or_default();
     let mut io_error: Option<anyhow::Error> = None;
     let out = a.out.clone();
     let mut observer = |p: Progress<'_>| {
@@ -261,4 +275,52 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             }
         }
     }
+}
+
+/// The ParaView entries (δ, file) of the recorded step ends whose `step_NNNN.vtu` is in `out`.
+fn recorded_vtu(steps: &[StepResult], out: &std::path::Path) -> Vec<(f64, String)> {
+    steps
+        .iter()
+        .enumerate()
+        .filter(|(i, s)| steps.get(i + 1).is_none_or(|n| n.step != s.step))
+        .map(|(_, s)| (s.depth, format!("step_{:04}.vtu", s.step)))
+        .filter(|(_, name)| out.join(name).is_file())
+        .collect()
+}
+
+/// A checkpoint resumed with another `[indent]` spacing: its recorded steps renumbered onto
+/// the new one (`shellindent_sim::run::respacing`), the step files renamed to match and the
+/// tables, the ParaView index and the checkpoint rewritten before any solve, so the folder is
+/// consistent even if the run stops before its next step. One line where it cannot be done.
+fn respace_recorded_steps(
+    ck: &mut Checkpoint,
+    cfg: &SimConfig,
+    out: &std::path::Path,
+) -> Result<()> {
+    let plan = respace(&mut ck.steps, cfg.indent.depth, cfg.indent.steps)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", out.join("checkpoint.json").display()))?;
+    if plan.is_identity() {
+        return Ok(());
+    }
+    plan.move_step_files(out)
+        .with_context(|| format!("renaming the step files in {}", out.display()))?;
+    ck.config.indent = cfg.indent.clone();
+    shellindent_sim::tables::write_force(&out.join("force.csv"), &ck.steps)?;
+    shellindent_sim::tables::write_wrinkles(
+        &out.join("wrinkles.csv"),
+        cfg,
+        &ck.steps,
+        ck.onset.as_ref(),
+    )?;
+    write_pvd(&out.join("simulation.pvd"), &recorded_vtu(&ck.steps, out))?;
+    ck.save(&out.join("checkpoint.json"))?;
+    eprintln!(
+        "re-spaced the recorded load steps onto {} steps of {:.6e} m: {} step ends renumbered, {} now sub-steps (their files in {})",
+        cfg.indent.steps,
+        cfg.indent.depth / cfg.indent.steps as f64,
+        plan.renumbered.iter().filter(|(a, b)| a != b).count(),
+        plan.demoted.len(),
+        out.join(shellindent_sim::run::respacing::SUBSTEP_FOLDER).display()
+    );
+    Ok(())
 }

@@ -7,6 +7,7 @@ use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
 use super::predictor::{first_step_tangent, tangent_with_held_factor, without_rotation};
+use super::respacing::{ends_its_step, respace};
 use super::setup::{indenter_force, newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
@@ -81,6 +82,7 @@ pub fn run(
         x = ck.x;
         x_prev = ck.x_prev;
         steps = ck.steps;
+        respace(&mut steps, cfg.indent.depth, cfg.indent.steps)?;
         onset_found = ck.onset;
         z0 = ck.z_inflated;
         model.fixed[pole_z] = point;
@@ -143,7 +145,7 @@ pub fn run(
     };
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
-    let first = first_load_step(cfg, &steps)?;
+    let first = first_load_step(cfg, &steps);
     let reference =
         InflatedReference::new(cfg, steps.first().map(|s| s.volume).unwrap_or(f64::NAN));
     let sc = &cfg.stability;
@@ -545,20 +547,13 @@ fn report_step(observer: &mut dyn FnMut(Progress<'_>), model: &ShellModel, ck: &
     });
 }
 
-/// The load step a run starts with: 1, or the one after the last recorded. A resumed run
-/// with another depth or step count must target a depth beyond the last recorded one.
-pub(super) fn first_load_step(cfg: &SimConfig, steps: &[StepResult]) -> Result<usize, RunError> {
-    let n_steps = cfg.indent.steps;
-    let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
-    let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
-    if let Some(last) = steps.last().filter(|s| s.step > 0) {
-        if first <= n_steps && target(first) <= last.depth {
-            return Err(RunError::Checkpoint(format!(
-                "the next load step ({first} of {n_steps}) targets δ = {:.6e} m, not beyond the last recorded δ = {:.6e} m: raise [indent] depth or lower steps",
-                target(first),
-                last.depth
-            )));
-        }
+/// The load step a run starts with: 1, the one after the last recorded, or the last
+/// recorded itself where its last state lies inside it (a resumed run re-spaced onto other
+/// steps, [`super::respacing`], whose `respace` has refused states beyond the depth).
+pub(super) fn first_load_step(cfg: &SimConfig, steps: &[StepResult]) -> usize {
+    match steps.last().filter(|s| s.step > 0) {
+        None => 1,
+        Some(last) if ends_its_step(last, cfg.indent.depth, cfg.indent.steps) => last.step + 1,
+        Some(last) => last.step,
     }
-    Ok(first)
 }

@@ -11,6 +11,7 @@
 //! * `continuation`: the inflation and the load steps, with onset detection and branch
 //!   switching;
 //! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes;
+//! * [`respacing`]: a resumed run's recorded steps renumbered onto another `[indent]` spacing;
 //! * [`sectors`]: the same path on one sector of an m-fold symmetric shell (m imposed).
 
 mod continuation;
@@ -18,6 +19,7 @@ mod load_stepping;
 mod mode_descent;
 mod onset;
 mod predictor;
+pub mod respacing;
 pub mod sectors;
 mod setup;
 

@@ -77,6 +77,7 @@ pub fn run_sectors(
         q = c.restrict(&ck.x);
         q_prev = ck.x_prev.as_ref().map(|x| c.restrict(x));
         steps = ck.steps;
+        super::respacing::respace(&mut steps, cfg.indent.depth, cfg.indent.steps)?;
         onset = ck.onset;
         z0 = ck.z_inflated;
     } else {
@@ -106,7 +107,7 @@ pub fn run_sectors(
     let imprint = steps.first().map(|s| s.wrinkle_amplitude).unwrap_or(0.0);
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
-    let first = super::continuation::first_load_step(cfg, &steps)?;
+    let first = super::continuation::first_load_step(cfg, &steps);
     // tangent predictor for the first indentation step (no history for the secant yet)
     let tangent = if q_prev.is_none() {
         first_step_tangent(&c, &mut newton, &q, pz, 1e-3 * cfg.mesh.h_min)
