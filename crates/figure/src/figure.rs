@@ -17,6 +17,9 @@ pub enum Placement {
     TopRight,
     BottomLeft,
     BottomRight,
+    /// Outside the plot area, to its right, top-aligned (for a legend too long for any
+    /// corner): the plot area narrows by the legend's width. An inset there goes top right.
+    Right,
 }
 
 /// A small figure drawn inside a corner of the plot area of another.
@@ -114,6 +117,14 @@ impl Figure {
     pub fn legend(mut self, placement: Option<Placement>) -> Self {
         self.legend = placement;
         self
+    }
+
+    /// The width a legend at [`Placement::Right`] takes off the page (its box and the gap
+    /// beside it): add it to the width to keep the plot area's size. 0 without labelled
+    /// series.
+    pub fn legend_width(&self) -> f64 {
+        let m = crate::layout::Metrics::new(crate::layout::positive_or(self.font_size, 18.0));
+        crate::legend::legend_size(self, &m).map_or(0.0, |(w, _)| w + m.pad)
     }
 
     #[must_use]

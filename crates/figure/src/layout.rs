@@ -160,7 +160,9 @@ pub(crate) fn place(
             _ => frame.right() - margin - w,
         };
         let y = match p {
-            Placement::TopLeft | Placement::TopRight | Placement::Auto => frame.y + margin,
+            Placement::TopLeft | Placement::TopRight | Placement::Right | Placement::Auto => {
+                frame.y + margin
+            }
             _ => frame.bottom() - margin - h,
         };
         Rect { x, y, w, h }

@@ -68,41 +68,67 @@ pub(crate) fn draw_marker_label(
     rect_of(best)
 }
 
-/// Draws the legend of the labelled series of `fig` in a box at `placement`.
-pub(crate) fn draw_legend(
-    canvas: &mut Canvas,
-    fig: &Figure,
-    placement: Placement,
-    frame: &Rect,
-    (m, margin): (&Metrics, f64),
-    (samples, taken): (&[(f64, f64)], &[Rect]),
-) {
-    let entries: Vec<(usize, &Series)> = fig
-        .series
+/// The labelled series of `fig`, with their palette index.
+fn entries(fig: &Figure) -> Vec<(usize, &Series)> {
+    fig.series
         .iter()
         .enumerate()
         .filter(|(_, s)| !s.label.is_empty())
-        .collect();
+        .collect()
+}
+
+/// Width and height of the legend box of `fig` (None: no labelled series).
+pub(crate) fn legend_size(fig: &Figure, m: &Metrics) -> Option<(f64, f64)> {
+    let entries = entries(fig);
     if entries.is_empty() {
-        return;
+        return None;
     }
     let size = m.legend;
-    let row = 1.4 * size;
-    let sample = 2.2 * size;
-    let inner = 0.5 * size;
     let label_w = entries
         .iter()
         .map(|(_, s)| text::width(&s.label, size))
         .fold(0.0, f64::max);
-    let w = inner + sample + 0.5 * size + label_w + inner;
-    let h = entries.len() as f64 * row + 2.0 * 0.3 * size;
+    let (inner, sample) = (0.5 * size, 2.2 * size);
+    Some((
+        inner + sample + 0.5 * size + label_w + inner,
+        entries.len() as f64 * 1.4 * size + 2.0 * 0.3 * size,
+    ))
+}
+
+/// Draws the legend of the labelled series of `fig` in a box at `placement`: a corner of
+/// the `frame`, or for [`Placement::Right`] beside it, at the right edge of `outer`.
+pub(crate) fn draw_legend(
+    canvas: &mut Canvas,
+    fig: &Figure,
+    placement: Placement,
+    (frame, outer): (&Rect, &Rect),
+    (m, margin): (&Metrics, f64),
+    (samples, taken): (&[(f64, f64)], &[Rect]),
+) {
+    let Some((w, h)) = legend_size(fig, m) else {
+        return;
+    };
+    let entries = entries(fig);
+    let size = m.legend;
+    let row = 1.4 * size;
+    let sample = 2.2 * size;
+    let inner = 0.5 * size;
     let order = [
         Placement::TopLeft,
         Placement::TopRight,
         Placement::BottomRight,
         Placement::BottomLeft,
     ];
-    let r = place(placement, &order, frame, (w, h), margin, samples, taken);
+    let r = if placement == Placement::Right {
+        Rect {
+            x: outer.right() - m.pad - w,
+            y: frame.y,
+            w,
+            h,
+        }
+    } else {
+        place(placement, &order, frame, (w, h), margin, samples, taken)
+    };
     let _ = writeln!(
         canvas.body,
         "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" rx=\"{}\" fill=\"#ffffff\" fill-opacity=\"0.9\" \

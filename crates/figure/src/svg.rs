@@ -120,9 +120,20 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
     let xlabel = axis_title(&fig.x, xt.factor_exponent);
     let ylabel = axis_title(&fig.y, yt.factor_exponent);
 
-    // Margins from what has to fit around the frame.
+    // Margins from what has to fit around the frame; a legend to the right of it takes its
+    // width off the page first.
+    let beside = (depth == 0 && fig.legend == Some(Placement::Right))
+        .then(|| legend::legend_size(fig, &m))
+        .flatten();
+    let plot_outer = match beside {
+        Some((w, _)) => Rect {
+            w: (outer.w - w - m.pad).max(0.0),
+            ..outer
+        },
+        None => outer,
+    };
     let Some(frame) = layout::frame(
-        outer,
+        plot_outer,
         &m,
         (&xt, &yt),
         (&xlabel, &ylabel),
@@ -137,7 +148,14 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
     // Data, clipped to the frame.
     let Drawn { samples, marked } = series::draw_data(canvas, fig, &frame, to_page, &m);
     axes::draw_frame_and_ticks(canvas, &frame, (&xm, &ym), (&xt, &yt), &m);
-    axes::draw_axis_labels(canvas, &outer, &frame, &m, (&xlabel, &ylabel), &fig.title);
+    axes::draw_axis_labels(
+        canvas,
+        &plot_outer,
+        &frame,
+        &m,
+        (&xlabel, &ylabel),
+        &fig.title,
+    );
 
     // Things placed inside the frame, each avoiding data and what was placed before.
     let margin = 0.45 * m.legend;
@@ -194,7 +212,7 @@ fn draw_figure(canvas: &mut Canvas, fig: &Figure, outer: Rect, font: f64, depth:
             canvas,
             fig,
             placement,
-            &frame,
+            (&frame, &outer),
             (&m, margin),
             (&samples, &taken),
         );

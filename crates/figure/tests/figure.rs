@@ -558,3 +558,60 @@ fn random_figures_never_break_the_svg() {
         assert!(!svg.contains("NaN") && !svg.contains("inf"), "case {case}");
     }
 }
+
+/// A legend placed to the right lies outside the plot area: beside every drawn point of the
+/// data and inside the page, and the plot area is narrower by about its width.
+#[test]
+fn a_legend_to_the_right_covers_no_data() {
+    let fig = |placement| {
+        Figure::new("beside", Axis::linear("x"), Axis::linear("y"))
+            .with_series(
+                Series::line(
+                    "a long label for the data",
+                    (0..=50).map(|i| {
+                        let x = f64::from(i) / 5.0;
+                        (x, x.sin())
+                    }),
+                )
+                .colour(Colour::BLUE),
+            )
+            .with_series(Series::line("second", [(0.0, 0.0), (10.0, 1.0)]))
+            .size(900.0, 450.0)
+            .legend(Some(placement))
+    };
+    let legend_rect = |svg: &str| -> (f64, f64, f64, f64) {
+        let doc = roxmltree::Document::parse(svg).expect("well-formed");
+        let r = doc
+            .descendants()
+            .find(|n| n.tag_name().name() == "rect" && n.attribute("fill-opacity") == Some("0.9"))
+            .expect("the legend box");
+        let a = |k: &str| r.attribute(k).expect(k).parse::<f64>().expect(k);
+        (a("x"), a("y"), a("width"), a("height"))
+    };
+    let xs = |svg: &str| -> Vec<f64> {
+        let d = series_path(svg, Colour::BLUE);
+        let nums: Vec<f64> = d
+            .split(|c: char| c == 'M' || c == 'L' || c == ' ')
+            .filter(|t| !t.is_empty())
+            .map(|t| t.parse().expect("number"))
+            .collect();
+        nums.iter().step_by(2).copied().collect()
+    };
+    let right = to_svg(&fig(Placement::Right));
+    let (x, y, w, h) = legend_rect(&right);
+    let data = xs(&right);
+    assert!(data.len() > 40);
+    let data_right = data.iter().copied().fold(f64::MIN, f64::max);
+    assert!(data_right < x, "data up to {data_right}, legend from {x}");
+    assert!(x + w <= 900.0 && y >= 0.0 && y + h <= 450.0);
+    // inside a corner the data spans the whole width; beside it, that less the legend
+    let inside = to_svg(&fig(Placement::TopLeft));
+    let span = |v: &[f64]| v.iter().copied().fold(f64::MIN, f64::max) - v[0];
+    let (full, narrowed) = (span(&xs(&inside)), span(&data));
+    let taken = fig(Placement::Right).legend_width();
+    assert!(taken > w && taken < 1.2 * w, "{taken} {w}");
+    assert!(
+        (full - narrowed - taken).abs() < 0.1 * w,
+        "plot width {full} → {narrowed}, legend {taken}"
+    );
+}

@@ -12,10 +12,6 @@ pub fn figure(t: &Theory, sim: &[SimPoint]) -> Figure {
         .iter()
         .filter_map(|s| s.compressive_zone().map(|z| (s.delta, z)))
         .collect();
-    // With simulated series the legend (top left) grows by one line per series: the axis
-    // goes three decades higher and the figure a quarter taller, so that it stays above the
-    // simulated L_O (up to ~30 ℓ_p at Δ = 500) instead of covering it.
-    let with_runs = sim.iter().any(|p| p.figure == "fig2");
     let fig2 = Figure::new(
         "Fig. 2: the wrinkled zone",
         Axis::log10(if sim.iter().any(|p| p.figure == "fig2" && !p.in_legend) {
@@ -23,9 +19,8 @@ pub fn figure(t: &Theory, sim: &[SimPoint]) -> Figure {
         } else {
             "Δ = δR/ℓ_p^2"
         }),
-        Axis::log10("L_I/ℓ_p, L_O/ℓ_p").range(1e-2, if with_runs { 1e7 } else { 1e4 }),
+        Axis::log10("L_I/ℓ_p, L_O/ℓ_p").range(1e-2, 1e4),
     )
-    .size(600.0, if with_runs { 560.0 } else { 450.0 })
     .with_series(Series::line(
         "L_O, tension field",
         ft.iter().map(|s| (s.delta, s.l_outer)),

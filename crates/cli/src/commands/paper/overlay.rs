@@ -1,7 +1,7 @@
 //! The simulation points overlaid on the figures: read from the `--sim` CSV.
 
 use anyhow::{bail, Context, Result};
-use shellindent_figure::{Colour, Figure, MarkerShape, Series};
+use shellindent_figure::{Colour, Figure, MarkerShape, Placement, Series};
 use std::path::Path;
 
 /// The marker shape and colour of a simulation series.
@@ -94,7 +94,15 @@ pub fn with_sim(mut fig: Figure, sim: &[SimPoint], figure: &str) -> Figure {
         };
         fig = fig.with_series(series);
     }
-    fig
+    if labels.is_empty() {
+        return fig;
+    }
+    // the simulated series make the legend too long for a corner of the plot (it covered
+    // the simulated F of fig. 3 and the sections of fig. 4): beside it, the page widened
+    // so that the plot keeps its size
+    let fig = fig.legend(Some(Placement::Right));
+    let (w, h) = (fig.width + fig.legend_width(), fig.height);
+    fig.size(w, h)
 }
 
 /// All the simulation points in the format `read_sim` reads (`figure,label,x,y`).
