@@ -591,7 +591,7 @@ fn a_legend_to_the_right_covers_no_data() {
     let xs = |svg: &str| -> Vec<f64> {
         let d = series_path(svg, Colour::BLUE);
         let nums: Vec<f64> = d
-            .split(|c: char| c == 'M' || c == 'L' || c == ' ')
+            .split(['M', 'L', ' '])
             .filter(|t| !t.is_empty())
             .map(|t| t.parse().expect("number"))
             .collect();
