@@ -137,7 +137,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             } => {
                 // one line per Newton solve: what a long run is doing
                 eprintln!(
-                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations: {}, {} CG iterations){}{}{}",
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations: {}, {} CG iterations, energy change {:.3e} J){}{}{}",
                     stats.status,
                     stats.iterations,
                     stats.residual,
@@ -145,6 +145,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     stats.factorizations,
                     stats.causes,
                     stats.cg_iterations,
+                    stats.energy_change,
                     if stats.pin_force > 0.0 {
                         format!(", phase pinned (multiplier force {:.2e})", stats.pin_force)
                     } else {
