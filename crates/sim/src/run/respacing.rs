@@ -192,6 +192,7 @@ mod tests {
                 causes: Default::default(),
                 pin_force: 0.0,
                 stable_only_pinned: false,
+                energy_change: 0.0,
             },
             solves: 1,
             stability: None,
