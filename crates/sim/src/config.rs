@@ -258,6 +258,14 @@ pub struct StabilityConfig {
     /// narrow the onset bracket by halving the load increment until it is this fraction of
     /// the depth
     pub onset_resolution: f64,
+    /// compute the lowest eigenpairs at stable states of the axisymmetric branch before the
+    /// onset bracket is found, where the extrapolation of λ₁(δ) predicts the onset near
+    /// (their λ₁ in `wrinkles.csv`, and the extrapolated onset if the solver leaves the
+    /// branch by itself); false: only in the bracket, which the Cholesky certificate of
+    /// every accepted state finds as well (on the 66.5k-node τ = 52.5 mesh the lowest mode
+    /// of the stable states is an m = 11 mode at λ₁ = 1.872e6 Pa/m from Δ = 0.5 to 3.75,
+    /// which predicts nothing)
+    pub predict_onset: bool,
 }
 
 impl Default for StabilityConfig {
@@ -269,6 +277,7 @@ impl Default for StabilityConfig {
             switch_branch: true,
             switch_amplitude: 0.3,
             onset_resolution: 0.01,
+            predict_onset: true,
         }
     }
 }

@@ -53,6 +53,13 @@ pub struct EigenOptions {
     /// the factorizer already holds the Cholesky factor of `H` itself (σ = 0), as after a
     /// Newton solve that ended at a stable state: the first factorization is skipped
     pub factored_at_zero: bool,
+    /// a shift to try first (ignored with `factored_at_zero`): a negative σ below the lowest
+    /// eigenvalue expected, as 1.5 λ₁ of a nearby unstable state. Where `H − σM` does not
+    /// factorize there, σ moves down by decades from it. None: σ = 0, then decades of the
+    /// problem's scale (`−10⁻⁷ s, −10⁻⁶ s, …`, s = mean diag H / mean M) — at an unstable
+    /// state one failed numeric factorization per decade above λ₁ (four to five on the
+    /// τ = 52.5 meshes near the onset, where λ₁ ≈ −10⁷ … −10⁸ Pa/m)
+    pub first_shift: Option<f64>,
 }
 
 impl Default for EigenOptions {
@@ -62,6 +69,7 @@ impl Default for EigenOptions {
             max_steps: 200,
             tol: 1e-8,
             factored_at_zero: false,
+            first_shift: None,
         }
     }
 }
@@ -168,8 +176,13 @@ pub fn lowest_eigenpairs<M: crate::solver::EnergyProblem + ?Sized>(
     let mut shift = 0.0;
     let mut factorizations = 0;
     let mut ok = false;
+    let hint = opts
+        .first_shift
+        .filter(|s| !opts.factored_at_zero && s.is_finite() && *s < 0.0);
     for k in 0..16 {
-        if k > 0 {
+        if let Some(s0) = hint {
+            shift = s0 * 10f64.powi(k);
+        } else if k > 0 {
             shift = -scale * 1e-7 * 10f64.powi(k - 1);
         }
         for &d in &free {
@@ -382,6 +395,29 @@ mod tests {
                 assert_eq!(ep2.factorizations, 0);
                 for (a, b) in ep.values.iter().zip(&ep2.values) {
                     assert!((a - b).abs() < 1e-12 * scale, "{a} vs {b}");
+                }
+            }
+            if dense[0] < 0.0 {
+                // an unstable state: a first shift 1.5 λ₁ below the lowest eigenvalue (of the
+                // dense reference) factorizes at once and gives the same pairs; one above
+                // λ₁ (0.5 λ₁) fails and the decades below it are tried
+                for (hint, most) in [(1.5 * dense[0], 1), (0.5 * dense[0], 2)] {
+                    let hinted = EigenOptions {
+                        first_shift: Some(hint),
+                        ..opts
+                    };
+                    let ep3 =
+                        lowest_eigenpairs(&m, &mut fact, &h, &metric, &hinted).expect("lanczos");
+                    assert!(ep3.factorizations <= most, "{}", ep3.factorizations);
+                    assert!(ep3.factorizations < ep.factorizations);
+                    assert!(ep3.shift < dense[0] && ep3.shift >= 10.0 * hint);
+                    // the lowest pair to tol; the others converge to √tol in the residual
+                    // (measured at σ = 5 λ₁: pair 4 at residual 8e-7, its eigenvalue 1.7e-12
+                    // of the scale off)
+                    for (i, (a, b)) in ep3.values.iter().zip(&dense).enumerate() {
+                        let bound = if i == 0 { 1e-12 } else { 1e-10 };
+                        assert!((a - b).abs() < bound * scale, "pair {i}: {a} vs {b}");
+                    }
                 }
             }
             for (i, (l, r)) in ep.values.iter().zip(&dense).enumerate() {

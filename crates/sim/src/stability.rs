@@ -107,13 +107,44 @@ pub fn analyse(
     count: usize,
     factored_at_zero: bool,
 ) -> Result<(Stability, Eigenpairs), EigenError> {
+    analyse_from(model, fact, hval, metric, count, factored_at_zero, None)
+}
+
+/// [`analyse`] with a shift to try first (`EigenOptions::first_shift`): at an unstable
+/// state, 1.5 λ₁ of a nearby unstable state saves the failed factorizations of the decades
+/// above λ₁.
+pub fn analyse_from(
+    model: &ShellModel,
+    fact: &mut Factorizer,
+    hval: &[f64],
+    metric: &[f64],
+    count: usize,
+    factored_at_zero: bool,
+    first_shift: Option<f64>,
+) -> Result<(Stability, Eigenpairs), EigenError> {
     let opts = EigenOptions {
         count,
         max_steps: 300,
         tol: 1e-7,
         factored_at_zero,
+        first_shift,
     };
-    let ep = lowest_eigenpairs(model, fact, hval, metric, &opts)?;
+    let started = std::time::Instant::now();
+    let ep = lowest_eigenpairs(model, fact, hval, metric, &opts);
+    if std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some() {
+        match &ep {
+            Ok(e) => eprintln!(
+                "eigen: {} Lanczos steps, {} factorizations, shift {:.3e}, values {:?}, {:.1} s",
+                e.steps,
+                e.factorizations,
+                e.shift,
+                e.values,
+                started.elapsed().as_secs_f64()
+            ),
+            Err(e) => eprintln!("eigen: failed ({e})"),
+        }
+    }
+    let ep = ep?;
     let (m, frac) = ep
         .vectors
         .first()

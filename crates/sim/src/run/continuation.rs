@@ -15,7 +15,7 @@ use crate::config::{Predictor, SimConfig};
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus, PhasePin};
-use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability};
+use crate::stability::{analyse, analyse_from, eigen_worthwhile, scaled_mode, Onset, Stability};
 
 /// Wrinkle envelope (in units of the thickness) of the last accepted state above which the
 /// next solves hold the pattern's phase (with `solver.phase_pinning`, after the onset): the
@@ -29,6 +29,11 @@ const PIN_AMPLITUDE: f64 = 0.1;
 /// old rtol, while from 1 t on (2144-node dev run, Δ = 3.75…6: 1.0–1.7 t) F stays within
 /// 9e-7 and at 6–7 t (66.5k nodes, Δ = 12–13) within 4e-6 (a path difference).
 const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
+/// The first shift of an unstable state's eigen-solve, in units of λ₁ (< 0) of the last
+/// unstable state analysed: the onset bracket's bisection moves toward the onset, where λ₁
+/// is less negative, so the shifted Hessian factorizes at once (measured on the 66.5k-node
+/// τ = 52.5 mesh: λ₁ = −8.1e7, −3.4e7, −1.3e7 Pa/m at Δ = 4.0, 3.875, 3.81).
+const SHIFT_BELOW_UNSTABLE: f64 = 1.5;
 /// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
@@ -174,6 +179,8 @@ pub fn run(
     // load stepping that adapts to the Newton count (module `load_stepping`)
     let mut stepping = LoadStepping::default();
     let mut inc_hint = f64::INFINITY;
+    // the first shift of the next unstable state's eigen-solve (`EigenOptions::first_shift`)
+    let mut shift_hint: Option<f64> = None;
     for k in first..=n_steps {
         let d_goal = target(k);
         let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
@@ -312,12 +319,24 @@ pub fn run(
                 let mut g = vec![0.0; xt.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&xt, &mut g, &mut h);
-                let analysis = analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, false);
+                let analysis = analyse_from(
+                    &model,
+                    &mut newton.fact,
+                    &h,
+                    &metric,
+                    sc.eigenpairs,
+                    false,
+                    // on the branch only (a secondary instability's λ₁ is unrelated)
+                    shift_hint.filter(|_| onset_found.is_none()),
+                );
                 if analysis.is_err() {
                     report("step (eigen-solve failed)", st, None);
                 }
                 if let Ok((stab, ep)) = analysis {
                     let lowest = stab.lowest();
+                    if lowest < 0.0 {
+                        shift_hint = Some(SHIFT_BELOW_UNSTABLE * lowest);
+                    }
                     report("step", st, Some(lowest));
                     let on_branch = onset_found.is_none();
                     // a stagnated solve beside an unstable equilibrium is evidence of the
@@ -415,7 +434,7 @@ pub fn run(
                         && !switched
                         && (bracket.is_some()
                             || jump_top.is_some()
-                            || eigen_worthwhile(&analysed, d_try, step_len)));
+                            || (sc.predict_onset && eigen_worthwhile(&analysed, d_try, step_len))));
                 if sc.track && eigen {
                     // the solve ended at a stable state: its last factor is that of H
                     let h = newton.hessian().to_vec();
