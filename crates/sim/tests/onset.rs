@@ -176,6 +176,80 @@ fn small_cap_wrinkles_near_the_linear_stability_onset() {
     );
 }
 
+/// The eigen-solves before the onset bracket only predict where the onset lies; the
+/// Cholesky certificate of every accepted state finds the bracket as well. On the same small
+/// cap as above, `stability.predict_onset = false` follows the same path (the same accepted
+/// depths and forces), brackets and locates the same onset with the same critical mode, and
+/// spends fewer eigen-solves (none at stable states before the bracket).
+#[test]
+fn the_onset_bracket_alone_finds_the_same_onset() {
+    let mut cfg = SimConfig::default();
+    cfg.mesh.cap_angle = 0.15;
+    cfg.mesh.h_min = 5e-3;
+    cfg.mesh.r_fine = 0.1;
+    cfg.mesh.h_max = 1e-2;
+    let sc = scales(&cfg);
+    cfg.indent.depth = sc.depth_to_si(3.9);
+    cfg.indent.steps = 3;
+    cfg.stability.onset_resolution = 0.02;
+    cfg.stability.eigenpairs = 2;
+    let predicted = run(&cfg, None, &mut |_| {}).unwrap_or_else(|e| panic!("run: {e}"));
+    cfg.stability.predict_onset = false;
+    let bracket = run(&cfg, None, &mut |_| {}).unwrap_or_else(|e| panic!("run: {e}"));
+    let (a, b) = (
+        predicted.onset.clone().expect("onset"),
+        bracket.onset.clone().expect("onset"),
+    );
+    // the same bracket and mode; λ₁ at its stable end from the solve's held factor or from a
+    // factorization afresh (the same Hessian: measured 3e-12 apart, Lanczos round-off)
+    let close = |x: f64, y: f64, tol: f64| (x - y).abs() <= tol * x.abs().max(y.abs());
+    assert!(
+        a.stable_depth == b.stable_depth
+            && a.beyond_depth == b.beyond_depth
+            && a.m == b.m
+            && a.method == b.method
+            && a.switched == b.switched
+            && close(a.depth, b.depth, 1e-12)
+            && close(
+                a.stable_eigenvalue.unwrap(),
+                b.stable_eigenvalue.unwrap(),
+                1e-9
+            )
+            && close(
+                a.beyond_eigenvalue.unwrap(),
+                b.beyond_eigenvalue.unwrap(),
+                1e-9
+            ),
+        "the same onset: {a:?} / {b:?}"
+    );
+    // the same accepted depths; the forces within the solves' tolerance (measured 4e-11
+    // apart: the Newton solves after an eigen-solve on the held factor start otherwise)
+    assert_eq!(predicted.steps.len(), bracket.steps.len());
+    for (p, q) in predicted.steps.iter().zip(&bracket.steps) {
+        assert!(
+            p.depth == q.depth && close(p.force, q.force, 1e-9),
+            "the same path: {} N at {} m / {} N at {} m",
+            p.force,
+            p.depth,
+            q.force,
+            q.depth
+        );
+    }
+    let analysed = |r: &shellindent_sim::run::RunResult| {
+        r.steps.iter().filter(|s| s.stability.is_some()).count()
+    };
+    // the load steps 1 and 2 end below the onset bracket (in load step 3)
+    let bracket_from = cfg.indent.depth * 2.0 / 3.0;
+    let before = |r: &shellindent_sim::run::RunResult| {
+        r.steps
+            .iter()
+            .filter(|s| s.step > 0 && s.depth < bracket_from && s.stability.is_some())
+            .count()
+    };
+    assert!(before(&predicted) > 0 && before(&bracket) == 0);
+    assert!(analysed(&bracket) < analysed(&predicted));
+}
+
 /// The branch switch at a narrowed bracket that first fails (issue 10, session-4 bug): τ =
 /// 26.2 (p = 0.05 MPa) on a 0.21 rad cap, h = 3.5 mm to r = 0.10 m, 8 load steps to Δ = 5.6,
 /// switch amplitude 1 t. The bracket narrows to (10.924, 11.028) mm with an unstable branch
