@@ -203,6 +203,10 @@ fn the_onset_bracket_alone_finds_the_same_onset() {
     // the same bracket and mode; λ₁ at its stable end from the solve's held factor or from a
     // factorization afresh (the same Hessian: measured 3e-12 apart, Lanczos round-off)
     let close = |x: f64, y: f64, tol: f64| (x - y).abs() <= tol * x.abs().max(y.abs());
+    let both = |x: Option<f64>, y: Option<f64>| match (x, y) {
+        (Some(x), Some(y)) => close(x, y, 1e-9),
+        _ => false,
+    };
     assert!(
         a.stable_depth == b.stable_depth
             && a.beyond_depth == b.beyond_depth
@@ -210,16 +214,8 @@ fn the_onset_bracket_alone_finds_the_same_onset() {
             && a.method == b.method
             && a.switched == b.switched
             && close(a.depth, b.depth, 1e-12)
-            && close(
-                a.stable_eigenvalue.unwrap(),
-                b.stable_eigenvalue.unwrap(),
-                1e-9
-            )
-            && close(
-                a.beyond_eigenvalue.unwrap(),
-                b.beyond_eigenvalue.unwrap(),
-                1e-9
-            ),
+            && both(a.stable_eigenvalue, b.stable_eigenvalue)
+            && both(a.beyond_eigenvalue, b.beyond_eigenvalue),
         "the same onset: {a:?} / {b:?}"
     );
     // the same accepted depths; the forces within the solves' tolerance (measured 4e-11
