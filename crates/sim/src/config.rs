@@ -271,6 +271,13 @@ pub struct StabilityConfig {
     /// of the stable states is an m = 11 mode at λ₁ = 1.872e6 Pa/m from Δ = 0.5 to 3.75,
     /// which predicts nothing)
     pub predict_onset: bool,
+    /// relative residual to which the lowest eigenpair is converged (the others to its
+    /// square root), `‖A y − θ y‖_M ≤ tol θ` of the shift-invert Lanczos ([`crate::modes`]);
+    /// an eigenvalue is then within about tol² θ/gap (Kato–Temple). Looser than the default
+    /// 1e-7, Lanczos may stop before the lower member of a near-degenerate pair appears:
+    /// measured on a 2144-node τ = 52.5 cap at 1e-5, λ₁ = 6.6553e7 reported for 6.6525e7
+    /// (the cos/sin pair 0.04 % apart), in 15 Lanczos steps instead of 35
+    pub eigen_tolerance: f64,
 }
 
 impl Default for StabilityConfig {
@@ -283,6 +290,7 @@ impl Default for StabilityConfig {
             switch_amplitude: 0.3,
             onset_resolution: 0.01,
             predict_onset: true,
+            eigen_tolerance: crate::stability::EIGEN_TOLERANCE,
         }
     }
 }
@@ -600,6 +608,16 @@ impl SimConfig {
                 "stability.onset_resolution",
                 st.onset_resolution,
                 "a number in (0, 1)",
+            ));
+        }
+        if !(st.eigen_tolerance.is_finite()
+            && st.eigen_tolerance >= 1e-14
+            && st.eigen_tolerance <= 1e-2)
+        {
+            return Err(bad(
+                "stability.eigen_tolerance",
+                st.eigen_tolerance,
+                "a number in [1e-14, 1e-2]",
             ));
         }
         let im = &self.imperfection;

@@ -98,6 +98,11 @@ pub fn azimuthal_number(model: &ShellModel, v: &[f64]) -> Option<(usize, f64)> {
     ))
 }
 
+/// Residual tolerance of [`analyse`]'s eigen-solves (`EigenOptions::tol`).
+pub const EIGEN_TOLERANCE: f64 = 1e-7;
+/// Lanczos step limit of [`analyse`]'s eigen-solves.
+pub const EIGEN_MAX_STEPS: usize = 300;
+
 /// Lowest eigenpairs at a state with assembled Hessian `hval`, and their summary.
 pub fn analyse(
     model: &ShellModel,
@@ -107,30 +112,28 @@ pub fn analyse(
     count: usize,
     factored_at_zero: bool,
 ) -> Result<(Stability, Eigenpairs), EigenError> {
-    analyse_from(model, fact, hval, metric, count, factored_at_zero, None)
+    let opts = EigenOptions {
+        count,
+        max_steps: EIGEN_MAX_STEPS,
+        tol: EIGEN_TOLERANCE,
+        factored_at_zero,
+        first_shift: None,
+    };
+    analyse_with(model, fact, hval, metric, &opts)
 }
 
-/// [`analyse`] with a shift to try first (`EigenOptions::first_shift`): at an unstable
-/// state, 1.5 λ₁ of a nearby unstable state saves the failed factorizations of the decades
-/// above λ₁.
-pub fn analyse_from(
+/// [`analyse`] with the eigen-solve's options given: a shift to try first
+/// (`EigenOptions::first_shift`; at an unstable state 1.5 λ₁ of a nearby unstable state
+/// saves the failed factorizations of the decades above λ₁), another tolerance.
+pub fn analyse_with(
     model: &ShellModel,
     fact: &mut Factorizer,
     hval: &[f64],
     metric: &[f64],
-    count: usize,
-    factored_at_zero: bool,
-    first_shift: Option<f64>,
+    opts: &EigenOptions,
 ) -> Result<(Stability, Eigenpairs), EigenError> {
-    let opts = EigenOptions {
-        count,
-        max_steps: 300,
-        tol: 1e-7,
-        factored_at_zero,
-        first_shift,
-    };
     let started = std::time::Instant::now();
-    let ep = lowest_eigenpairs(model, fact, hval, metric, &opts);
+    let ep = lowest_eigenpairs(model, fact, hval, metric, opts);
     if std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some() {
         match &ep {
             Ok(e) => eprintln!(

@@ -61,6 +61,14 @@ fn errors_name_key_and_value() {
             "[solver]\nmax_continuations = 1001\n",
             "solver.max_continuations",
         ),
+        (
+            "[stability]\neigen_tolerance = 0.5\n",
+            "stability.eigen_tolerance",
+        ),
+        (
+            "[stability]\neigen_tolerance = nan\n",
+            "stability.eigen_tolerance",
+        ),
     ] {
         let e = SimConfig::from_toml_str(toml).expect_err(toml);
         assert!(

@@ -15,8 +15,11 @@ use super::{
 use crate::config::{Predictor, SimConfig};
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
+use crate::modes::EigenOptions;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus, PhasePin};
-use crate::stability::{analyse, analyse_from, eigen_worthwhile, scaled_mode, Onset, Stability};
+use crate::stability::{
+    analyse_with, eigen_worthwhile, scaled_mode, Onset, Stability, EIGEN_MAX_STEPS,
+};
 
 /// Wrinkle envelope (in units of the thickness) of the last accepted state above which the
 /// next solves hold the pattern's phase (with `solver.phase_pinning`, after the onset): the
@@ -162,6 +165,18 @@ pub fn run(
     let metric = lumped_metric(&model);
     let thickness = cfg.shell.thickness;
     let switch_amplitude = sc.switch_amplitude * thickness;
+    // the eigen-solves of the path (`[stability] eigenpairs`, `eigen_tolerance`)
+    let eig = EigenOptions {
+        count: sc.eigenpairs,
+        max_steps: EIGEN_MAX_STEPS,
+        tol: sc.eigen_tolerance,
+        factored_at_zero: false,
+        first_shift: None,
+    };
+    let held = EigenOptions {
+        factored_at_zero: true,
+        ..eig
+    };
     // stability of the last state (for a fresh run: the inflated state)
     if sc.track && sc.every_step {
         if let Some(last) = steps.last_mut() {
@@ -169,9 +184,7 @@ pub fn run(
                 let mut g = vec![0.0; x.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&x, &mut g, &mut h);
-                if let Ok((stab, _)) =
-                    analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, false)
-                {
+                if let Ok((stab, _)) = analyse_with(&model, &mut newton.fact, &h, &metric, &eig) {
                     last.stability = Some(stab);
                 }
             }
@@ -340,16 +353,12 @@ pub fn run(
                 let mut g = vec![0.0; xt.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&xt, &mut g, &mut h);
-                let analysis = analyse_from(
-                    &model,
-                    &mut newton.fact,
-                    &h,
-                    &metric,
-                    sc.eigenpairs,
-                    false,
+                let unstable = EigenOptions {
                     // on the branch only (a secondary instability's λ₁ is unrelated)
-                    shift_hint.filter(|_| onset_found.is_none()),
-                );
+                    first_shift: shift_hint.filter(|_| onset_found.is_none()),
+                    ..eig
+                };
+                let analysis = analyse_with(&model, &mut newton.fact, &h, &metric, &unstable);
                 if analysis.is_err() {
                     report("step (eigen-solve failed)", st, None);
                 }
@@ -370,8 +379,7 @@ pub fn run(
                         // the bracket's lower end needs its λ₁ (skipped far from the
                         // predicted onset): the last accepted state is `x`
                         if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
-                            last.stability =
-                                stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
+                            last.stability = stability_at(&model, &mut newton, &x, &metric, &eig);
                         }
                     }
                     let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
@@ -460,7 +468,7 @@ pub fn run(
                     // the solve ended at a stable state: its last factor is that of H
                     let h = newton.hessian().to_vec();
                     if let Ok((stab, _)) =
-                        analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, true)
+                        analyse_with(&model, &mut newton.fact, &h, &metric, &held)
                     {
                         stability = Some(stab);
                     }
@@ -488,8 +496,7 @@ pub fn run(
                 {
                     // jumped off the branch: narrow the interval below before accepting
                     if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
-                        last.stability =
-                            stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
+                        last.stability = stability_at(&model, &mut newton, &x, &metric, &eig);
                     }
                     if jumped.as_ref().is_none_or(|j| d_try < j.0) {
                         jumped = Some((d_try, xt, Box::new(r)));

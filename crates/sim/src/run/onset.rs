@@ -3,8 +3,9 @@
 
 use super::StepResult;
 use crate::model::ShellModel;
+use crate::modes::EigenOptions;
 use crate::solver::Newton;
-use crate::stability::{analyse, crossing, Onset, Stability};
+use crate::stability::{analyse_with, crossing, Onset, Stability};
 
 /// The lowest eigenpairs' summary at the state `x` (assembled and factorized anew).
 pub(super) fn stability_at(
@@ -12,12 +13,16 @@ pub(super) fn stability_at(
     newton: &mut Newton,
     x: &[f64],
     metric: &[f64],
-    count: usize,
+    opts: &EigenOptions,
 ) -> Option<Stability> {
     let mut g = vec![0.0; x.len()];
     let mut h = vec![0.0; model.pattern.nnz()];
     model.assemble(x, &mut g, &mut h);
-    analyse(model, &mut newton.fact, &h, metric, count, false)
+    let opts = EigenOptions {
+        factored_at_zero: false,
+        ..*opts
+    };
+    analyse_with(model, &mut newton.fact, &h, metric, &opts)
         .ok()
         .map(|(s, _)| s)
 }
