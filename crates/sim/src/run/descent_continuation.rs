@@ -29,7 +29,11 @@
 //! last cut solve, d = x_k − x_{k−1} (both at the same depth): x_k + α d with α doubled from
 //! 1 while the energy falls (at most [`MAX_DOUBLINGS`] doublings), the lowest kept. It only
 //! ever lowers the energy of the start, so the continued solve is the same descent from a
-//! lower point; nothing of it is recorded either.
+//! lower point; nothing of it is recorded either. Measured on that step (session 8, cuts of
+//! 13 iterations): the first trial already raised the energy at every cut (2–21), so the
+//! start stayed the cut iterate: the descent's path curves within one cut's motion (the
+//! m = 5 subharmonic grows, then m = 9 takes over from m = 10). Off by default. The plain
+//! continuation did the step: 279 iterations in 21 cuts, converged at m = 9.
 
 use crate::solver::{EnergyProblem, NewtonStats, NewtonStatus};
 
