@@ -98,6 +98,11 @@ pub fn azimuthal_number(model: &ShellModel, v: &[f64]) -> Option<(usize, f64)> {
     ))
 }
 
+/// Residual tolerance of [`analyse`]'s eigen-solves (`EigenOptions::tol`).
+pub const EIGEN_TOLERANCE: f64 = 1e-7;
+/// Lanczos step limit of [`analyse`]'s eigen-solves.
+pub const EIGEN_MAX_STEPS: usize = 300;
+
 /// Lowest eigenpairs at a state with assembled Hessian `hval`, and their summary.
 pub fn analyse(
     model: &ShellModel,
@@ -109,11 +114,40 @@ pub fn analyse(
 ) -> Result<(Stability, Eigenpairs), EigenError> {
     let opts = EigenOptions {
         count,
-        max_steps: 300,
-        tol: 1e-7,
+        max_steps: EIGEN_MAX_STEPS,
+        tol: EIGEN_TOLERANCE,
         factored_at_zero,
+        first_shift: None,
     };
-    let ep = lowest_eigenpairs(model, fact, hval, metric, &opts)?;
+    analyse_with(model, fact, hval, metric, &opts)
+}
+
+/// [`analyse`] with the eigen-solve's options given: a shift to try first
+/// (`EigenOptions::first_shift`; at an unstable state 1.5 λ₁ of a nearby unstable state
+/// saves the failed factorizations of the decades above λ₁), another tolerance.
+pub fn analyse_with(
+    model: &ShellModel,
+    fact: &mut Factorizer,
+    hval: &[f64],
+    metric: &[f64],
+    opts: &EigenOptions,
+) -> Result<(Stability, Eigenpairs), EigenError> {
+    let started = std::time::Instant::now();
+    let ep = lowest_eigenpairs(model, fact, hval, metric, opts);
+    if std::env::var_os("SHELLINDENT_NEWTON_TRACE").is_some() {
+        match &ep {
+            Ok(e) => eprintln!(
+                "eigen: {} Lanczos steps, {} factorizations, shift {:.3e}, values {:?}, {:.1} s",
+                e.steps,
+                e.factorizations,
+                e.shift,
+                e.values,
+                started.elapsed().as_secs_f64()
+            ),
+            Err(e) => eprintln!("eigen: failed ({e})"),
+        }
+    }
+    let ep = ep?;
     let (m, frac) = ep
         .vectors
         .first()

@@ -8,6 +8,7 @@ use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
 use super::onset::{locate_onset, stability_at};
 use super::predictor::{first_step_tangent, tangent_with_held_factor, without_rotation};
+use super::respacing::{ends_its_step, respace};
 use super::setup::{indenter_force, newton_options, step_result};
 use super::{
     build_model, Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult,
@@ -15,8 +16,11 @@ use super::{
 use crate::config::{Predictor, SimConfig};
 use crate::model::ShellModel;
 use crate::modes::lumped_metric;
+use crate::modes::EigenOptions;
 use crate::solver::{Newton, NewtonOptions, NewtonStatus, PhasePin};
-use crate::stability::{analyse, eigen_worthwhile, scaled_mode, Onset, Stability};
+use crate::stability::{
+    analyse_with, eigen_worthwhile, scaled_mode, Onset, Stability, EIGEN_MAX_STEPS,
+};
 
 /// Wrinkle envelope (in units of the thickness) of the last accepted state above which the
 /// next solves hold the pattern's phase (with `solver.phase_pinning`, after the onset): the
@@ -30,6 +34,11 @@ const PIN_AMPLITUDE: f64 = 0.1;
 /// old rtol, while from 1 t on (2144-node dev run, Δ = 3.75…6: 1.0–1.7 t) F stays within
 /// 9e-7 and at 6–7 t (66.5k nodes, Δ = 12–13) within 4e-6 (a path difference).
 const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
+/// The first shift of an unstable state's eigen-solve, in units of λ₁ (< 0) of the last
+/// unstable state analysed: the onset bracket's bisection moves toward the onset, where λ₁
+/// is less negative, so the shifted Hessian factorizes at once (measured on the 66.5k-node
+/// τ = 52.5 mesh: λ₁ = −8.1e7, −3.4e7, −1.3e7 Pa/m at Δ = 4.0, 3.875, 3.81).
+const SHIFT_BELOW_UNSTABLE: f64 = 1.5;
 /// Multiples of `switch_amplitude` tried along the critical mode at an unstable state.
 const SWITCH_FACTORS: [f64; 4] = [1.0, -1.0, 3.0, -3.0];
 
@@ -82,6 +91,7 @@ pub fn run(
         x = ck.x;
         x_prev = ck.x_prev;
         steps = ck.steps;
+        respace(&mut steps, cfg.indent.depth, cfg.indent.steps)?;
         onset_found = ck.onset;
         z0 = ck.z_inflated;
         model.fixed[pole_z] = point;
@@ -150,13 +160,25 @@ pub fn run(
     };
     let n_steps = cfg.indent.steps;
     let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
-    let first = first_load_step(cfg, &steps)?;
+    let first = first_load_step(cfg, &steps);
     let reference =
         InflatedReference::new(cfg, steps.first().map(|s| s.volume).unwrap_or(f64::NAN));
     let sc = &cfg.stability;
     let metric = lumped_metric(&model);
     let thickness = cfg.shell.thickness;
     let switch_amplitude = sc.switch_amplitude * thickness;
+    // the eigen-solves of the path (`[stability] eigenpairs`, `eigen_tolerance`)
+    let eig = EigenOptions {
+        count: sc.eigenpairs,
+        max_steps: EIGEN_MAX_STEPS,
+        tol: sc.eigen_tolerance,
+        factored_at_zero: false,
+        first_shift: None,
+    };
+    let held = EigenOptions {
+        factored_at_zero: true,
+        ..eig
+    };
     // stability of the last state (for a fresh run: the inflated state)
     if sc.track && sc.every_step {
         if let Some(last) = steps.last_mut() {
@@ -164,9 +186,7 @@ pub fn run(
                 let mut g = vec![0.0; x.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&x, &mut g, &mut h);
-                if let Ok((stab, _)) =
-                    analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, false)
-                {
+                if let Ok((stab, _)) = analyse_with(&model, &mut newton.fact, &h, &metric, &eig) {
                     last.stability = Some(stab);
                 }
             }
@@ -181,6 +201,8 @@ pub fn run(
     // load stepping that adapts to the Newton count (module `load_stepping`)
     let mut stepping = LoadStepping::default();
     let mut inc_hint = f64::INFINITY;
+    // the first shift of the next unstable state's eigen-solve (`EigenOptions::first_shift`)
+    let mut shift_hint: Option<f64> = None;
     for k in first..=n_steps {
         let d_goal = target(k);
         let mut d_done = steps.last().map(|s| s.depth).unwrap_or(0.0);
@@ -346,12 +368,20 @@ pub fn run(
                 let mut g = vec![0.0; xt.len()];
                 let mut h = vec![0.0; model.pattern.nnz()];
                 model.assemble(&xt, &mut g, &mut h);
-                let analysis = analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, false);
+                let unstable = EigenOptions {
+                    // on the branch only (a secondary instability's λ₁ is unrelated)
+                    first_shift: shift_hint.filter(|_| onset_found.is_none()),
+                    ..eig
+                };
+                let analysis = analyse_with(&model, &mut newton.fact, &h, &metric, &unstable);
                 if analysis.is_err() {
                     report("step (eigen-solve failed)", st, None);
                 }
                 if let Ok((stab, ep)) = analysis {
                     let lowest = stab.lowest();
+                    if lowest < 0.0 {
+                        shift_hint = Some(SHIFT_BELOW_UNSTABLE * lowest);
+                    }
                     report(kind, st, Some(lowest));
                     let on_branch = onset_found.is_none();
                     // a stagnated solve beside an unstable equilibrium is evidence of the
@@ -364,8 +394,7 @@ pub fn run(
                         // the bracket's lower end needs its λ₁ (skipped far from the
                         // predicted onset): the last accepted state is `x`
                         if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
-                            last.stability =
-                                stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
+                            last.stability = stability_at(&model, &mut newton, &x, &metric, &eig);
                         }
                     }
                     let narrow = (d_try - d_done) <= sc.onset_resolution * d_try;
@@ -449,12 +478,12 @@ pub fn run(
                         && !switched
                         && (bracket.is_some()
                             || jump_top.is_some()
-                            || eigen_worthwhile(&analysed, d_try, step_len)));
+                            || (sc.predict_onset && eigen_worthwhile(&analysed, d_try, step_len))));
                 if sc.track && eigen {
                     // the solve ended at a stable state: its last factor is that of H
                     let h = newton.hessian().to_vec();
                     if let Ok((stab, _)) =
-                        analyse(&model, &mut newton.fact, &h, &metric, sc.eigenpairs, true)
+                        analyse_with(&model, &mut newton.fact, &h, &metric, &held)
                     {
                         stability = Some(stab);
                     }
@@ -482,8 +511,7 @@ pub fn run(
                 {
                     // jumped off the branch: narrow the interval below before accepting
                     if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
-                        last.stability =
-                            stability_at(&model, &mut newton, &x, &metric, sc.eigenpairs);
+                        last.stability = stability_at(&model, &mut newton, &x, &metric, &eig);
                     }
                     if jumped.as_ref().is_none_or(|j| d_try < j.0) {
                         jumped = Some((d_try, xt, Box::new(r)));
@@ -579,20 +607,13 @@ fn report_step(observer: &mut dyn FnMut(Progress<'_>), model: &ShellModel, ck: &
     });
 }
 
-/// The load step a run starts with: 1, or the one after the last recorded. A resumed run
-/// with another depth or step count must target a depth beyond the last recorded one.
-pub(super) fn first_load_step(cfg: &SimConfig, steps: &[StepResult]) -> Result<usize, RunError> {
-    let n_steps = cfg.indent.steps;
-    let target = |k: usize| cfg.indent.depth * k as f64 / n_steps as f64;
-    let first = steps.last().map(|s| s.step + 1).unwrap_or(1);
-    if let Some(last) = steps.last().filter(|s| s.step > 0) {
-        if first <= n_steps && target(first) <= last.depth {
-            return Err(RunError::Checkpoint(format!(
-                "the next load step ({first} of {n_steps}) targets δ = {:.6e} m, not beyond the last recorded δ = {:.6e} m: raise [indent] depth or lower steps",
-                target(first),
-                last.depth
-            )));
-        }
+/// The load step a run starts with: 1, the one after the last recorded, or the last
+/// recorded itself where its last state lies inside it (a resumed run re-spaced onto other
+/// steps, [`super::respacing`], whose `respace` has refused states beyond the depth).
+pub(super) fn first_load_step(cfg: &SimConfig, steps: &[StepResult]) -> usize {
+    match steps.last().filter(|s| s.step > 0) {
+        None => 1,
+        Some(last) if ends_its_step(last, cfg.indent.depth, cfg.indent.steps) => last.step + 1,
+        Some(last) => last.step,
     }
-    Ok(first)
 }
