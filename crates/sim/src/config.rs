@@ -263,13 +263,15 @@ pub struct StabilityConfig {
     /// narrow the onset bracket by halving the load increment until it is this fraction of
     /// the depth
     pub onset_resolution: f64,
-    /// compute the lowest eigenpairs at stable states of the axisymmetric branch before the
-    /// onset bracket is found, where the extrapolation of λ₁(δ) predicts the onset near
-    /// (their λ₁ in `wrinkles.csv`, and the extrapolated onset if the solver leaves the
-    /// branch by itself); false: only in the bracket, which the Cholesky certificate of
-    /// every accepted state finds as well (on the 66.5k-node τ = 52.5 mesh the lowest mode
-    /// of the stable states is an m = 11 mode at λ₁ = 1.872e6 Pa/m from Δ = 0.5 to 3.75,
-    /// which predicts nothing)
+    /// compute the lowest eigenpairs along the axisymmetric branch: before the onset bracket
+    /// where the extrapolation of λ₁(δ) predicts the onset near, and at every state of the
+    /// bracket's bisection (their λ₁ in `wrinkles.csv`, and the extrapolated onset if the
+    /// solver leaves the branch by itself). false: the Cholesky certificate of every solve
+    /// alone finds and bisects the bracket, and the eigenpairs are computed at its two ends
+    /// once it is narrow (λ₁ for the interpolated Δ_c, the critical mode for the switch):
+    /// the same path and onset with fewer eigen-solves. On the 66.5k-node τ = 52.5 mesh the
+    /// lowest mode of the stable states is an m = 11 mode at λ₁ = 1.872e6 Pa/m from Δ = 0.5
+    /// to 3.75, which predicts nothing, at 85 Lanczos steps a state
     pub predict_onset: bool,
     /// relative residual to which the lowest eigenpair is converged (the others to its
     /// square root), `‖A y − θ y‖_M ≤ tol θ` of the shift-invert Lanczos ([`crate::modes`]);

@@ -6,7 +6,7 @@
 use super::descent_continuation::{DescentContinuation, CONTINUATION, CONTINUED};
 use super::load_stepping::LoadStepping;
 use super::mode_descent::lowest_along_mode;
-use super::onset::{locate_onset, stability_at};
+use super::onset::{complete_beyond, locate_onset, stability_at};
 use super::predictor::{first_step_tangent, tangent_with_held_factor, without_rotation};
 use super::setup::{indenter_force, newton_options, step_result};
 use super::{
@@ -192,6 +192,8 @@ pub fn run(
     }
     // an unstable state of the axisymmetric branch seen beyond the last stable one: (δ, λ₁)
     let mut beyond: Option<(f64, f64)> = None;
+    // its state, while its λ₁ is not computed (bisected on the certificate alone)
+    let mut beyond_state: Option<Vec<f64>> = None;
     // the first stable state off the branch reached before the onset was bracketed by an
     // unstable state of the branch (the solver jumped onto the wrinkled branch): its depth,
     // state and record; the interval below it is bisected as the bracket above is
@@ -227,6 +229,25 @@ pub fn run(
                 if db == dj && db - d_done <= sc.onset_resolution * db {
                     // the bracket below the jump is narrow: accept the state off the branch
                     if let Some((dj, xj, mut r)) = jumped.take() {
+                        // the bracket's lower end (the last accepted state) needs its λ₁
+                        if let Some(last) = steps
+                            .last_mut()
+                            .filter(|s| s.step > 0 && s.stability.is_none())
+                        {
+                            last.stability = stability_at(&model, &mut newton, &x, &metric, &eig);
+                        }
+                        let unstable = EigenOptions {
+                            first_shift: shift_hint,
+                            ..eig
+                        };
+                        complete_beyond(
+                            &model,
+                            &mut newton,
+                            &metric,
+                            &unstable,
+                            &mut beyond,
+                            &mut beyond_state,
+                        );
                         // no tangent of that state held: the secant from here
                         tangent = None;
                         x_prev = Some(std::mem::replace(&mut x, xj));
@@ -348,6 +369,25 @@ pub fn run(
                 report(kind, st, None);
             }
             let step_len = d_goal - target(k - 1);
+            let settled = matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated);
+            if !accepted
+                && sc.track
+                && !sc.predict_onset
+                && onset_found.is_none()
+                && settled
+                && !st.stable
+                && (d_try - d_done) > sc.onset_resolution * d_try
+                && bisections < 40
+            {
+                // the certificate says that the branch is unstable here: bisect on it alone
+                // (λ₁ and the critical mode serve only at the narrowed bracket: the
+                // interpolated onset and the switch)
+                report(kind, st, None);
+                beyond = Some((d_try, f64::NAN));
+                beyond_state = Some(xt);
+                bisections += 1;
+                continue;
+            }
             if !accepted && sc.track && near_equilibrium {
                 // is this (beside) an unstable equilibrium? its lowest mode says where to go
                 let mut g = vec![0.0; xt.len()];
@@ -370,12 +410,12 @@ pub fn run(
                     report(kind, st, Some(lowest));
                     let on_branch = onset_found.is_none();
                     // a stagnated solve beside an unstable equilibrium is evidence of the
-                    // instability at d_try too: without it the bisection would retry the same
-                    // depth (seen on a jittered ring mesh: 40 identical stagnated solves)
-                    let settled =
-                        matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated);
+                    // instability at d_try too (`settled`): without it the bisection would
+                    // retry the same depth (seen on a jittered ring mesh: 40 identical
+                    // stagnated solves)
                     if lowest < 0.0 && on_branch && settled {
                         beyond = Some((d_try, lowest));
+                        beyond_state = None;
                         // the bracket's lower end needs its λ₁ (skipped far from the
                         // predicted onset): the last accepted state is `x`
                         if let Some(last) = steps.last_mut().filter(|s| s.stability.is_none()) {
@@ -458,12 +498,15 @@ pub fn run(
                     .filter_map(|s| s.stability.as_ref().map(|st| (s.depth, st.lowest())))
                     .filter(|(_, l)| *l > 0.0)
                     .collect();
+                // (without `predict_onset`: none at stable states of the branch; the
+                // bracket's lower end is analysed once the bracket is narrow)
                 let eigen = sc.every_step
                     || (onset_found.is_none()
                         && !switched
+                        && sc.predict_onset
                         && (bracket.is_some()
                             || jump_top.is_some()
-                            || (sc.predict_onset && eigen_worthwhile(&analysed, d_try, step_len))));
+                            || eigen_worthwhile(&analysed, d_try, step_len)));
                 if sc.track && eigen {
                     // the solve ended at a stable state: its last factor is that of H
                     let h = newton.hessian().to_vec();
@@ -513,6 +556,28 @@ pub fn run(
                     }
                     t
                 });
+                if onset_found.is_none() && left {
+                    // the onset is located below: the bracket's lower end (the last accepted
+                    // state, `x`) needs its λ₁ (without `predict_onset` not yet computed)
+                    if let Some(last) = steps
+                        .last_mut()
+                        .filter(|s| s.step > 0 && s.stability.is_none())
+                    {
+                        last.stability = stability_at(&model, &mut newton, &x, &metric, &eig);
+                    }
+                    let unstable = EigenOptions {
+                        first_shift: shift_hint,
+                        ..eig
+                    };
+                    complete_beyond(
+                        &model,
+                        &mut newton,
+                        &metric,
+                        &unstable,
+                        &mut beyond,
+                        &mut beyond_state,
+                    );
+                }
                 x_prev = Some(std::mem::replace(&mut x, xt));
                 let used = d_try - d_done;
                 // a sub-step of the rounding residue left below a step's target says nothing

@@ -53,8 +53,12 @@ pub(super) fn locate_onset(
     let m = r.wrinkle_m;
     let n = stable.len();
     let same_mode = n >= 2 && m.is_some() && stable[n - 2].2 == m && last.2 == m;
+    // an unstable state bisected on its certificate alone has no λ₁ (NaN)
+    let beyond_eigenvalue = beyond.map(|b| b.1).filter(|l| l.is_finite());
     let (depth, method) = match beyond {
-        Some(b) if b.0 > last.0 => (crossing((last.0, last.1), b), "interpolated"),
+        Some(b) if b.0 > last.0 && b.1.is_finite() => {
+            (crossing((last.0, last.1), b), "interpolated")
+        }
         _ if same_mode => (
             crossing((stable[n - 2].0, stable[n - 2].1), (last.0, last.1)).min(r.depth),
             "extrapolated",
@@ -66,9 +70,29 @@ pub(super) fn locate_onset(
         stable_depth: last.0,
         stable_eigenvalue: (last.0 > 0.0).then_some(last.1),
         beyond_depth: beyond.map(|b| b.0).unwrap_or(r.depth),
-        beyond_eigenvalue: beyond.map(|b| b.1),
+        beyond_eigenvalue,
         m,
         method: method.into(),
         switched: r.switched,
+    }
+}
+
+/// The λ₁ of the bracket's unstable end where it was bisected on its certificate alone
+/// (NaN in `beyond`; its state kept in `state`): analysed now, with the first shift `opts`
+/// carries, that the onset can be interpolated.
+pub(super) fn complete_beyond(
+    model: &ShellModel,
+    newton: &mut Newton,
+    metric: &[f64],
+    opts: &EigenOptions,
+    beyond: &mut Option<(f64, f64)>,
+    state: &mut Option<Vec<f64>>,
+) {
+    if let (Some(b), Some(xb)) = (beyond.as_mut(), state.take()) {
+        if b.1.is_nan() {
+            if let Some(st) = stability_at(model, newton, &xb, metric, opts) {
+                b.1 = st.lowest();
+            }
+        }
     }
 }
