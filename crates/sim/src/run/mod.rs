@@ -11,14 +11,17 @@
 //! * `continuation`: the inflation and the load steps, with onset detection and branch
 //!   switching;
 //! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes;
+//! * [`respacing`]: a resumed run's recorded steps renumbered onto another `[indent]` spacing;
 //! * [`sectors`]: the same path on one sector of an m-fold symmetric shell (m imposed).
 
 mod continuation;
 mod descent_continuation;
+pub use descent_continuation::Extrapolation;
 mod load_stepping;
 mod mode_descent;
 mod onset;
 mod predictor;
+pub mod respacing;
 pub mod sectors;
 mod setup;
 
@@ -125,6 +128,23 @@ pub enum Progress<'a> {
         stats: NewtonStats,
         /// lowest eigenvalue at its final state, if computed \[Pa/m\]
         lowest_eigenvalue: Option<f64>,
+    },
+    /// a solve cut by `solver.max_iter` whose last iterate the next attempt continues
+    /// (module `descent_continuation`): no equilibrium, handed over to be looked at (how the
+    /// pattern changes during a long descent); after the [`Progress::Solve`] of that solve
+    Cut {
+        /// load step
+        step: usize,
+        /// depth tried \[m\]
+        depth: f64,
+        /// how many solves of this load step have been cut so far (1, 2, …)
+        cut: usize,
+        /// the model (mesh, constraints, tip)
+        model: &'a ShellModel,
+        /// the cut solve's last iterate
+        x: &'a [f64],
+        /// where the next start was pushed along the descent (`solver.extrapolate_cuts`)
+        extrapolation: Option<Extrapolation>,
     },
     /// a step converged: its result, the model and a checkpoint holding the state (save it
     /// to resume from this step; write `checkpoint.x` with [`crate::output::write_vtu`])
