@@ -218,12 +218,17 @@ fn the_onset_bracket_alone_finds_the_same_onset() {
             && both(a.beyond_eigenvalue, b.beyond_eigenvalue),
         "the same onset: {a:?} / {b:?}"
     );
-    // the same accepted depths; the forces within the solves' tolerance (measured 4e-11
-    // apart: the Newton solves after an eigen-solve on the held factor start otherwise)
+    // the same accepted depths; the forces within the solves' tolerance, relative to the
+    // path's largest force (measured 4e-11 apart: the Newton solves after an eigen-solve on
+    // the held factor start otherwise; the inflated state's force is round-off, ~1e-9 N)
     assert_eq!(predicted.steps.len(), bracket.steps.len());
+    let f_max = predicted
+        .steps
+        .iter()
+        .fold(0.0f64, |a, s| a.max(s.force.abs()));
     for (p, q) in predicted.steps.iter().zip(&bracket.steps) {
         assert!(
-            p.depth == q.depth && close(p.force, q.force, 1e-9),
+            p.depth == q.depth && (p.force - q.force).abs() <= 1e-9 * f_max,
             "the same path: {} N at {} m / {} N at {} m",
             p.force,
             p.depth,
