@@ -2,6 +2,12 @@
 //! depth δ imposed step by step with a secant (first: tangent) predictor; the lowest
 //! eigenpairs tracked, the onset bracket bisected and the branch switched along the critical
 //! mode (see [`crate::stability`]).
+//!
+//! One file above the usual 600 lines: [`run`] is the whole-shell loading path as one state
+//! machine (inflation, load steps and their halvings, cut solves continued, the onset bracket,
+//! the switch, secondary bifurcations), sharing the held factor and the predictor between
+//! them. Splitting it into those phases is owed (closing note of session 8); the sector run
+//! (`sectors.rs`) and the pieces named above are already their own modules.
 
 use super::descent_continuation::{DescentContinuation, CONTINUATION, CONTINUED};
 use super::load_stepping::LoadStepping;
