@@ -278,7 +278,8 @@ pub fn simulate(
             nodes = n;
             dofs = d;
         }
-        Progress::Solve { .. } => {}
+        // a cut solve's iterate is no equilibrium: nothing for the Python side to record
+        Progress::Solve { .. } | Progress::Cut { .. } => {}
         Progress::Step {
             result,
             model,
