@@ -45,10 +45,12 @@ fn main() {
             c.full.x_ref.len()
         ));
     }
-    c.full.fixed[3 * pole + 2] = true;
+    let last = ck.steps.last().unwrap_or_else(|| fail("no steps".into()));
+    // the indenter as the run held it: the pole prescribed, or the tip at the last depth
+    c.full.tip = shellindent_sim::run::sectors::tip_at(&ck.config, ck.z_inflated, last.depth);
+    c.full.fixed[3 * pole + 2] = c.full.tip.is_none();
     c.refresh_constraints();
     let q = c.restrict(&ck.x);
-    let last = ck.steps.last().unwrap_or_else(|| fail("no steps".into()));
     let s = c
         .full_stability(&q, eigen)
         .unwrap_or_else(|e| fail(format!("whole-shell stability: {e}")));

@@ -334,6 +334,7 @@ pub fn axisymmetric_reference(
     record: &[f64],
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<AxisymmetricReference>, String> {
+    crate::pure_m::point_indenter_only(cfg, "the axisymmetric reference")?;
     let (mut c, pole, mut q) = sector_model(cfg, m)?;
     let s = &cfg.shell;
     let sc = s.scales().map_err(|e| e.to_string())?;

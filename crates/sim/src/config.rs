@@ -668,8 +668,6 @@ impl SimConfig {
             "0 (the whole shell) or an integer in 2..=400"
         } else if sphere {
             "0 on the whole sphere (sectors need a cap, e.g. the hemisphere mesh.cap_angle = 1.5708)"
-        } else if self.indent.tip_radius != 0.0 {
-            "0 with a tip (sectors use the point indenter, indent.tip_radius = 0)"
         } else if self.imperfection.amplitude != 0.0 {
             "0 with an imperfection (a sector run seeds its own m-fold pattern: imperfection.amplitude = 0)"
         } else if self.mesh.ring_jitter != 0.0 || self.mesh.pole_ring_nodes != 0 {

@@ -38,6 +38,24 @@ impl Tip {
         Some((0.5 * k * gap * gap, g, h))
     }
 
+    /// Moves every free node of `x` (its first `n_nodes` nodes, coordinates first) that lies
+    /// inside the tip onto its surface, along the ray from the centre: a predictor that the
+    /// penalty does not push back (a point load's tangent puts the nodes about the pole
+    /// inside the sphere, its cone being steeper than the sphere near its lowest point).
+    pub fn push_out(&self, x: &mut [f64], n_nodes: usize, fixed: &[bool]) {
+        for i in 0..n_nodes {
+            let r: [f64; 3] = std::array::from_fn(|c| x[3 * i + c] - self.centre[c]);
+            let d = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+            if d < self.radius && d > 0.0 {
+                for c in 0..3 {
+                    if !fixed[3 * i + c] {
+                        x[3 * i + c] = self.centre[c] + self.radius * r[c] / d;
+                    }
+                }
+            }
+        }
+    }
+
     /// Force pushing the tip up (+z) exerted by the shell in state `x` \[N\].
     pub fn force(&self, x: &[f64]) -> f64 {
         (0..x.len() / 3)
@@ -80,5 +98,31 @@ mod tests {
         }
         assert!(errs[0] < 1e-4 && errs[0] / errs[1] > 3.0, "{errs:?}");
         assert!(tip.node_terms([5.0, 0.0, 0.0]).is_none());
+    }
+
+    /// `push_out` puts the free nodes inside the tip on its surface (no penalty left), leaves
+    /// the nodes outside and the fixed coordinates alone.
+    #[test]
+    fn pushed_out_nodes_lie_on_the_tip() {
+        let tip = Tip {
+            centre: [0.0, 0.0, 1.0],
+            radius: 0.5,
+            stiffness: 1.0,
+        };
+        let mut x = vec![0.1, 0.0, 0.8, 0.0, 0.3, 0.3, 0.2, 0.1, 0.9];
+        let fixed = [false, false, false, false, false, false, false, false, true];
+        tip.push_out(&mut x, 3, &fixed);
+        let d = ((x[0] - 0.0f64).powi(2) + x[1].powi(2) + (x[2] - 1.0).powi(2)).sqrt();
+        let w = tip
+            .node_terms([x[0], x[1], x[2]])
+            .map(|t| t.0)
+            .unwrap_or(0.0);
+        assert!((d - 0.5).abs() < 1e-15 && w < 1e-30, "{d} {w}");
+        assert!(
+            (x[0] / (1.0 - x[2]) - 0.5).abs() < 1e-14,
+            "along the ray: {x:?}"
+        );
+        assert_eq!(&x[3..6], &[0.0, 0.3, 0.3]);
+        assert_eq!(x[8], 0.9);
     }
 }

@@ -84,6 +84,18 @@ pub fn sector_model(cfg: &SimConfig, m: usize) -> Result<(CyclicModel, usize, Ve
     Ok((c, pole, q))
 }
 
+/// Refuses a rigid tip where only the point indenter is implemented (`what` names the
+/// computation): the pure-m loading and the axisymmetric reference prescribe the pole.
+pub(crate) fn point_indenter_only(cfg: &SimConfig, what: &str) -> Result<(), String> {
+    if cfg.indent.tip_radius != 0.0 {
+        return Err(format!(
+            "indent.tip_radius = {}: {what} uses the point indenter (expected 0; a sector run of `simulate` takes a tip)",
+            cfg.indent.tip_radius
+        ));
+    }
+    Ok(())
+}
+
 /// One recorded pure-m state.
 #[derive(Clone, Debug)]
 pub struct PureMState {
@@ -160,6 +172,7 @@ pub fn load_pure_m(
     opts: PureMOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<PureMState>, String> {
+    point_indenter_only(cfg, "pure-m loading")?;
     let (mut c, pole, mut q) = sector_model(cfg, m)?;
     let sc = cfg.shell.scales().map_err(|e| e.to_string())?;
     let d_final = sc.depth_to_dimensionless(cfg.indent.depth);

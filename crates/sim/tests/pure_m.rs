@@ -28,8 +28,13 @@ fn bad_input_is_refused_in_one_line() {
     one_line(sector_model(&c, 5).expect_err("refused"), "whole sphere");
     let mut c = cfg.clone();
     c.indent.tip_radius = 1e-3;
+    let opts_tip = PureMOptions {
+        seed_amplitude_t: 0.5,
+        full_check: false,
+        full_eigen: false,
+    };
     one_line(
-        sector_model(&c, 5).expect_err("refused"),
+        load_pure_m(&c, 5, &[1.0], opts_tip, &mut |_| {}).expect_err("refused"),
         "indent.tip_radius",
     );
     let mut c = cfg.clone();

@@ -139,9 +139,14 @@ fn bad_sector_input_is_refused_in_one_line() {
     let mut c = small(7);
     c.mesh.geometry = Geometry::Sphere;
     one_line(&c, "whole sphere");
-    let mut c = small(7);
-    c.indent.tip_radius = 1e-3;
-    one_line(&c, "tip_radius");
+    // a tip is carried (sector tests in tests/sector_tip.rs); bad radii are refused as for
+    // the whole shell
+    for a in [-1e-3, f64::NAN, 2.0] {
+        let mut c = small(7);
+        c.indent.tip_radius = a;
+        let e = run(&c, None, &mut |_| {}).expect_err("refused").to_string();
+        assert!(e.contains("indent.tip_radius") && !e.contains('\n'), "{e}");
+    }
     let mut c = small(7);
     c.imperfection.amplitude = 1e-5;
     one_line(&c, "imperfection");

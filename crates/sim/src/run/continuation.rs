@@ -159,8 +159,12 @@ pub fn run(
         model.fixed[pole_z] = point;
     }
     // tangent predictor for the first indentation step (no history for the secant yet)
-    let mut tangent = if point && x_prev.is_none() {
-        first_step_tangent(&model, &mut newton, &x, pole_z, 1e-3 * cfg.mesh.h_min)
+    // (with a tip: the point load's tangent, the pole held at the tip's lowest point)
+    let mut tangent = if x_prev.is_none() {
+        model.fixed[pole_z] = true;
+        let t = first_step_tangent(&model, &mut newton, &x, pole_z, 1e-3 * cfg.mesh.h_min);
+        model.fixed[pole_z] = point;
+        t
     } else {
         None
     };
@@ -314,14 +318,19 @@ pub fn run(
                     }
                 }
             }
-            if point {
+            if point || !resumed {
+                // prescribed for the point indenter; with a tip the pole's predictor
                 xt[pole_z] = z0 - d_try;
-            } else {
+            }
+            if !point {
                 model.tip = Some(crate::model::Tip {
                     centre: [0.0, 0.0, z0 + tip_radius - d_try],
                     radius: tip_radius,
                     stiffness: tip_stiffness,
                 });
+                if let (Some(tip), false) = (&model.tip, resumed) {
+                    tip.push_out(&mut xt, model.n_nodes(), &model.fixed);
+                }
             }
             // before the onset follow the axisymmetric branch even where it is unstable, so
             // that the loss of stability is seen (and not stumbled over)

@@ -21,6 +21,13 @@
 //!   [`crate::pure_m`];
 //! * no phase pinning (the rotation of the pattern stays a soft mode of the sector).
 //!
+//! The indenter is the point indenter (the pole node prescribed, `F = −∂E/∂z_pole`) or, with
+//! `indent.tip_radius = a > 0`, the rigid spherical tip of the whole-shell run (module
+//! [`crate::contact`]; centre at `z_pole,inflated + a − δ`, pole free, `F` the total contact
+//! force). The tip's penalty is axisymmetric, so a node orbit contributes orbit size × a
+//! master's term ([`CyclicModel`]). The first step's tangent predictor is the point load's
+//! (pole held at the tip's lowest point), a good guess while the contact zone is small.
+//!
 //! The records ([`StepResult`]), checkpoints and the observer's model are those of the whole
 //! shell (`CyclicModel::full`, the expanded state), so `simulate` writes `wrinkles.csv`,
 //! the profiles and the VTU files as for a whole-shell run.
@@ -31,6 +38,7 @@ use super::predictor::first_step_tangent;
 use super::setup::{newton_options, step_result};
 use super::{Checkpoint, InflatedReference, Progress, RunError, RunResult, StepResult};
 use crate::config::SimConfig;
+use crate::contact::Tip;
 use crate::cyclic_symmetry::CyclicModel;
 use crate::pure_m::{leave_along_sector_mode, sector_model};
 use crate::seeding::seed;
@@ -100,9 +108,11 @@ pub fn run_sectors(
         let ck = checkpoint(cfg, &steps, z0, x, None, &None);
         report(observer, &c, &ck);
     }
+    // the point indenter's constraint; with a tip it serves only the first step's tangent
     c.full.fixed[3 * pole + 2] = true;
     c.refresh_constraints();
     let mut newton = Newton::new(&c).map_err(RunError::Linear)?;
+    let tip_radius = cfg.indent.tip_radius;
     let reference =
         InflatedReference::new(cfg, steps.first().map(|s| s.volume).unwrap_or(f64::NAN));
     let imprint = steps.first().map(|s| s.wrinkle_amplitude).unwrap_or(0.0);
@@ -115,6 +125,12 @@ pub fn run_sectors(
     } else {
         None
     };
+    if tip_radius > 0.0 {
+        // the tip carries the load: the pole is free
+        c.full.fixed[3 * pole + 2] = false;
+        c.refresh_constraints();
+        newton = Newton::new(&c).map_err(RunError::Linear)?;
+    }
     let seed_amplitude = cfg.stability.switch_amplitude * t;
     let mut stepping = LoadStepping::default();
     let mut inc_hint = f64::INFINITY;
@@ -157,7 +173,16 @@ pub fn run_sectors(
                     }
                 }
             }
-            trial[pz] = z0 - d_try;
+            // the pole at the indenter's lowest point (prescribed for the point indenter, a
+            // predictor with a tip)
+            if tip_radius == 0.0 || !resumed {
+                trial[pz] = z0 - d_try;
+            }
+            c.full.tip = tip_at(cfg, z0, d_try);
+            if let (Some(tip), false) = (&c.full.tip, resumed) {
+                // master nodes are their own images: the reduced positions are the full ones
+                tip.push_out(&mut trial, c.n_nodes(), &c.fixed);
+            }
             let seeded = onset.is_none() && !resumed;
             if seeded {
                 if let Some(zone) = seed_zone(cfg, d_try) {
@@ -228,15 +253,17 @@ pub fn run_sectors(
                 continue;
             }
             // the newton gradient is that of the final state unless a switch moved it
-            let force = if switched {
-                let mut g = vec![0.0; c.ndof()];
-                let mut h = vec![0.0; c.pattern.nnz()];
-                c.assemble(&trial, &mut g, &mut h);
-                c.axial_force(&g, pole)
-            } else {
-                c.axial_force(newton.gradient(), pole)
-            };
             let x = c.expand(&trial);
+            let force = match &c.full.tip {
+                Some(tip) => tip.force(&x),
+                None if switched => {
+                    let mut g = vec![0.0; c.ndof()];
+                    let mut h = vec![0.0; c.pattern.nnz()];
+                    c.assemble(&trial, &mut g, &mut h);
+                    c.axial_force(&g, pole)
+                }
+                None => c.axial_force(newton.gradient(), pole),
+            };
             let mut r = step_result(&c.full, &x, force, k, d_try, st, solves, &reference);
             r.switched = switched;
             if onset.is_none() && r.wrinkle_amplitude - imprint > WRINKLED * t {
@@ -277,6 +304,18 @@ pub fn run_sectors(
         x,
         checkpoint: ck,
         onset,
+    })
+}
+
+/// The rigid spherical tip of `cfg` (None for the point indenter, `indent.tip_radius = 0`)
+/// at depth `depth` \[m\]: centre on the axis at `z_inflated + a − depth`, penalty
+/// `indent.tip_penalty` E t per node, as in the whole-shell run.
+pub fn tip_at(cfg: &SimConfig, z_inflated: f64, depth: f64) -> Option<Tip> {
+    let a = cfg.indent.tip_radius;
+    (a > 0.0).then_some(Tip {
+        centre: [0.0, 0.0, z_inflated + a - depth],
+        radius: a,
+        stiffness: cfg.indent.tip_penalty * cfg.shell.young * cfg.shell.thickness,
     })
 }
 
