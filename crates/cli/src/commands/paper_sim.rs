@@ -468,11 +468,10 @@ fn run_points(
         let delta = w.get(i, "Delta").unwrap_or(0.0);
         let prof = Table::read(&run.join(format!("profile_{step:04}.csv")))?;
         let scale = (depth * info.radius).sqrt();
-        let sec_look = paper_look(delta).unwrap_or(if k == 0 {
-            look
-        } else {
-            (look.0, others[k % others.len()])
-        });
+        // a depth the paper did not draw: the series' shape in a colour none of the paper's
+        // depths uses (the series' own colour may be one of them: τ = 26.2's vermilion is
+        // fig. 4's Δ = 6.1)
+        let sec_look = paper_look(delta).unwrap_or((look.0, others[k % others.len()]));
         let sec = if show_name {
             format!("τ = {tau:.1}, Δ = {delta:.1}{imposed} ({name})")
         } else {
