@@ -8,19 +8,28 @@
 //! as a small [`Checkpoint`] (JSON) and a run resumed from it.
 //!
 //! * `setup`: mesh, model, boundary conditions, imperfection and initial guess;
-//! * `continuation`: the inflation and the load steps, with onset detection and branch
-//!   switching;
+//! * `continuation`: the whole shell's loading path: resume or inflate, then the load steps;
+//! * `inflation`: the shell brought to its pressure (step 0);
+//! * `loading_path`: a load step's attempts (depth, predictor, solve) and their outcomes;
+//! * `onset_bracket`: the onset bracketed, bisected and its ends completed with their λ₁;
+//! * `branch_switch`: an unstable equilibrium left along its critical mode;
+//! * `recording`: an accepted state's tangent, eigenpairs, record and checkpoint;
 //! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes;
 //! * [`respacing`]: a resumed run's recorded steps renumbered onto another `[indent]` spacing;
 //! * [`sectors`]: the same path on one sector of an m-fold symmetric shell (m imposed).
 
+mod branch_switch;
 mod continuation;
 mod descent_continuation;
 pub use descent_continuation::Extrapolation;
+mod inflation;
 mod load_stepping;
+mod loading_path;
 mod mode_descent;
 mod onset;
+mod onset_bracket;
 mod predictor;
+mod recording;
 pub mod respacing;
 pub mod sectors;
 mod setup;
