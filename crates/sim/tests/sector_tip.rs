@@ -147,9 +147,15 @@ fn sector_tip_run_is_the_whole_shell_solution_with_that_tip() {
 
     // resumed from step 1
     let resumed = run(&cfg, first, &mut |_| {}).expect("resumed");
-    let fr = resumed.steps.last().expect("steps").force;
-    assert_eq!(resumed.steps.len(), res.steps.len());
-    assert!((fr / last.force - 1.0).abs() < 1e-8, "{fr} {}", last.force);
+    let end = resumed.steps.last().expect("steps");
+    assert!((end.depth - depth).abs() < 1e-12 && end.step == 2);
+    // (the resumed run may sub-step step 2 otherwise: the same equilibrium to the tolerance)
+    assert!(
+        (end.force / last.force - 1.0).abs() < 1e-8,
+        "{} {}",
+        end.force,
+        last.force
+    );
 }
 
 /// As the tip radius a → 0 the force at a fixed depth tends to the point indenter's. Away
