@@ -170,7 +170,7 @@ fn bad_sector_input_is_refused_in_one_line() {
     assert!(e.contains("configuration differs"), "{e}");
 }
 
-/// The τ = 26.2 sector example parses, with 7 sectors on the hemisphere.
+/// The τ = 26.2 sector example parses, with 7 sectors on the hemisphere and a rounded tip.
 #[test]
 fn the_tau26_sector_example_parses() {
     let text = std::fs::read_to_string(concat!(
@@ -181,4 +181,9 @@ fn the_tau26_sector_example_parses() {
     let cfg = SimConfig::from_toml_str(&text).expect("config");
     assert_eq!(cfg.symmetry.sectors, 7);
     assert!((cfg.mesh.cap_angle - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    // its tip: several pole elements wide, well below ℓ_p = R (pR/Et)^{1/2}
+    let s = &cfg.shell;
+    let l_p = s.radius * (s.pressure * s.radius / (s.young * s.thickness)).sqrt();
+    let a = cfg.indent.tip_radius;
+    assert!(a > 4.0 * cfg.mesh.h_min && a < 0.02 * l_p, "a = {a} m, ℓ_p = {l_p} m");
 }
