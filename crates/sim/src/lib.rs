@@ -16,6 +16,7 @@
 //!   spectra, the onset of wrinkling and branch switching;
 //! * [`seeding`]: equilibria seeded with a chosen wrinkle number (energy against m);
 //! * [`wrinkle_mesh`]: meshes sized for the expected wrinkles;
+//! * [`mesh_transfer`]: a state of one mesh carried onto another mesh of the same shell;
 //! * [`cyclic_symmetry`]: pure-m states on one sector of an m-fold symmetric mesh;
 //! * [`pure_m`]: pure-m wrinkled states loaded on the sector (energy against m);
 //! * [`dual`], [`dynamic_relaxation`], [`shell_relaxation`]: gradient-only evaluation and
@@ -33,6 +34,7 @@ pub mod energy_problem;
 pub mod inexact_newton;
 pub mod jet;
 pub mod mesh;
+pub mod mesh_transfer;
 pub mod midedge;
 pub mod model;
 pub mod modes;

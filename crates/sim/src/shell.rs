@@ -264,10 +264,18 @@ pub fn face_ref(x: &[[f64; 3]; 6], has: [bool; 3], theta: [f64; 3]) -> FaceRef {
 /// normal is the sphere normal `normalize(midpoint)` (sphere centred at the origin).
 pub fn reference_edge_angle(x: &[[f64; 3]; 6], has: [bool; 3], i: usize) -> f64 {
     let (a, b) = (x[(i + 1) % 3], x[(i + 2) % 3]);
+    edge_angle_toward(x, has, i, v3::normalize(v3::add(a, b)))
+}
+
+/// Signed angle `s θ` of mid-edge normal `i` of the face of stencil `x` such that the
+/// mid-edge normal `m_i = cos ψ n_f + sin ψ t_i`, `ψ = α/2 + s θ`, is the unit vector of the
+/// plane normal to the edge nearest to `target` (`ψ = atan2(target·t_i, target·n_f)`).
+pub fn edge_angle_toward(x: &[[f64; 3]; 6], has: [bool; 3], i: usize, target: [f64; 3]) -> f64 {
+    let (a, b) = (x[(i + 1) % 3], x[(i + 2) % 3]);
     let nf = unit_normal(x[0], x[1], x[2]);
     let e = v3::sub(b, a);
     let t = v3::normalize(v3::cross(e, nf));
-    let rhat = v3::normalize(v3::add(a, b));
+    let rhat = target;
     let psi = v3::dot(rhat, t).atan2(v3::dot(rhat, nf));
     let half = if has[i] {
         let ng = unit_normal(b, a, x[3 + i]);
