@@ -6,6 +6,7 @@ use serde_json::json;
 use shellindent_files::write_atomic;
 use shellindent_sim::config::{ConfigError, SimConfig};
 use shellindent_sim::output::{write_pvd, write_vtu};
+use shellindent_sim::run::mesh_transfer::carry;
 use shellindent_sim::run::respacing::{ends_its_step, respace};
 use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError, StepResult};
 use std::path::PathBuf;
@@ -42,6 +43,15 @@ pub struct SimulateArgs {
     /// Ignore a checkpoint in the output folder and start afresh.
     #[arg(long)]
     pub fresh: bool,
+    /// Start from the last state of the run in this folder (its checkpoint.json), carried
+    /// onto this configuration's mesh and solved there at its depth, then go on to [indent]
+    /// depth (mesh sequencing: the loading path walked on a coarse mesh, the fine mesh solved
+    /// where it ends). The shells must agree ([shell], mesh geometry, cap_angle and edge,
+    /// the indenter, the imperfection); the rows of force.csv and wrinkles.csv before the
+    /// carried state are the other run's (mesh_transfer.json says which). A checkpoint in the
+    /// output folder is resumed instead, unless --fresh.
+    #[arg(long, value_name = "DIR")]
+    pub from: Option<PathBuf>,
 }
 
 /// A configuration error as one line. TOML errors draw the offending line over several
@@ -107,6 +117,29 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         Some(ck)
     } else {
         None
+    };
+    // the run to carry onto this mesh (`--from`), where the folder holds no run to resume
+    let from = match (&a.from, &resume) {
+        (Some(dir), None) => {
+            let p = dir.join("checkpoint.json");
+            let ck = Checkpoint::load(&p).with_context(|| {
+                format!(
+                    "--from {}: cannot read its checkpoint {}",
+                    dir.display(),
+                    p.display()
+                )
+            })?;
+            Some((dir.clone(), ck))
+        }
+        (Some(dir), Some(_)) => {
+            eprintln!(
+                "{} holds its own checkpoint: resuming it (--from {} ignored; pass --fresh to carry that run's state again)",
+                ck_path.display(),
+                dir.display()
+            );
+            None
+        }
+        (None, _) => None,
     };
     use std::io::IsTerminal;
     let tty = std::io::stderr().is_terminal();
@@ -252,7 +285,43 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             }
         }
     };
-    let result = run_sim(&cfg, resume, &mut observer);
+    let result = match from {
+        Some((dir, old)) => {
+            let name = dir.display().to_string();
+            match carry(&old, &cfg, &name, &mut observer) {
+                Ok(c) => {
+                    let r = c.checkpoint.steps.last();
+                    let info = json!({
+                        "from": name,
+                        "step": r.map(|s| s.step),
+                        "depth_m": r.map(|s| s.depth),
+                        "rows_from_the_other_mesh": c.checkpoint.steps.len().saturating_sub(1),
+                        "nodes_from": c.nodes.0,
+                        "nodes": c.nodes.1,
+                        "worst_barycentric_coordinate": c.transfer.worst_coordinate,
+                    });
+                    write_atomic(
+                        a.out.join("mesh_transfer.json"),
+                        serde_json::to_string_pretty(&info)?.as_bytes(),
+                    )?;
+                    if let Some(r) = r {
+                        eprintln!(
+                            "carried the state at δ = {:.5e} m (load step {}) of {name} ({} nodes) onto this mesh ({} nodes): F = {:.5e} N, m = {}, stable",
+                            r.depth,
+                            r.step,
+                            c.nodes.0,
+                            c.nodes.1,
+                            r.force,
+                            r.wrinkle_m.map(|m| m.to_string()).unwrap_or("-".into())
+                        );
+                    }
+                    run_sim(&cfg, Some(c.checkpoint), &mut observer)
+                }
+                Err(e) => Err(e),
+            }
+        }
+        None => run_sim(&cfg, resume, &mut observer),
+    };
     if let Some(e) = io_error {
         return Err(e);
     }

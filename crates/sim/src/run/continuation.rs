@@ -31,7 +31,7 @@ use crate::stability::{
 /// Wrinkle envelope (in units of the thickness) of the last accepted state above which the
 /// next solves hold the pattern's phase (with `solver.phase_pinning`, after the onset): the
 /// switch's near-axisymmetric states carry only the mesh's imprint, no phase to hold.
-const PIN_AMPLITUDE: f64 = 0.1;
+pub(super) const PIN_AMPLITUDE: f64 = 0.1;
 /// Wrinkle envelope (in units of t) of the last accepted state from which the solves use
 /// `solver.wrinkled_rtol`. Nearer the onset the branch is soft along the amplitude (its
 /// stiffness vanishes at the bifurcation), and a residual of 1e-6 leaves the state off:
@@ -39,7 +39,7 @@ const PIN_AMPLITUDE: f64 = 0.1;
 /// residuals 7e-8 / 7e-7 had F 6e-5 / 1.2e-4 and the envelope 5 % / 3 % from the solves of the
 /// old rtol, while from 1 t on (2144-node dev run, Δ = 3.75…6: 1.0–1.7 t) F stays within
 /// 9e-7 and at 6–7 t (66.5k nodes, Δ = 12–13) within 4e-6 (a path difference).
-const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
+pub(super) const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
 /// The first shift of an unstable state's eigen-solve, in units of λ₁ (< 0) of the last
 /// unstable state analysed: the onset bracket's bisection moves toward the onset, where λ₁
 /// is less negative, so the shifted Hessian factorizes at once (measured on the 66.5k-node

@@ -11,6 +11,8 @@
 //! * `continuation`: the inflation and the load steps, with onset detection and branch
 //!   switching;
 //! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes;
+//! * [`mesh_transfer`]: a run's last state carried onto another mesh of the same shell and
+//!   solved there (mesh sequencing);
 //! * [`respacing`]: a resumed run's recorded steps renumbered onto another `[indent]` spacing;
 //! * [`sectors`]: the same path on one sector of an m-fold symmetric shell (m imposed).
 
@@ -18,6 +20,7 @@ mod continuation;
 mod descent_continuation;
 pub use descent_continuation::Extrapolation;
 mod load_stepping;
+pub mod mesh_transfer;
 mod mode_descent;
 mod onset;
 mod predictor;
