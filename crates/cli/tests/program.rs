@@ -544,3 +544,118 @@ fn simulate_continues_a_cut_solve_and_shows_the_iterate() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `simulate --from DIR`: the coarse run's last state (1 mm, on a mesh twice as coarse)
+/// carried onto the example's mesh and solved there, the run going on to 2 mm: its forces at
+/// 1 and 2 mm are the straight run's (within 1e-6: the meshes' differ by 1e-3), the folder
+/// says what was carried; another shell and a folder without a run are refused in one line.
+#[test]
+fn simulate_from_another_mesh_reaches_the_straight_runs_state() {
+    let dir = std::env::temp_dir().join(format!("shellindent-simfrom-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/small_indentation.toml"
+    ))
+    .expect("example");
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).expect("write");
+        p.to_str().expect("utf-8").to_string()
+    };
+    let fine = write("fine.toml", &base);
+    let coarse = write(
+        "coarse.toml",
+        &base
+            .replace("h_min = 2e-3", "h_min = 4e-3")
+            .replace("h_max = 2e-2", "h_max = 4e-2")
+            .replace("r_fine = 1e-2", "r_fine = 2e-2")
+            .replace("depth = 2e-3", "depth = 1e-3")
+            .replace("steps = 4", "steps = 2"),
+    );
+    let out = |name: &str| dir.join(name).to_str().expect("utf-8").to_string();
+    let sim = |args: &[&str]| {
+        let o = run(args);
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        (o.status.success(), err)
+    };
+    let forces = |name: &str| -> Vec<(f64, f64)> {
+        let csv = std::fs::read_to_string(dir.join(name).join("force.csv")).expect("force.csv");
+        csv.lines()
+            .skip(1)
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').map(|x| x.parse().expect("number")).collect();
+                (v[1], v[2])
+            })
+            .collect()
+    };
+    let (ok, err) = sim(&["simulate", &coarse, "--out", &out("coarse"), "--fresh"]);
+    assert!(ok, "{err}");
+    let (ok, err) = sim(&["simulate", &fine, "--out", &out("straight"), "--fresh"]);
+    assert!(ok, "{err}");
+    let (ok, log) = sim(&[
+        "simulate",
+        &fine,
+        "--out",
+        &out("carried"),
+        "--fresh",
+        "--from",
+        &out("coarse"),
+    ]);
+    assert!(ok, "{log}");
+    assert!(
+        log.contains("carried the state at δ = 1.00000e-3 m"),
+        "{log}"
+    );
+    let (c, s, k) = (forces("carried"), forces("straight"), forces("coarse"));
+    let at = |rows: &[(f64, f64)], d: f64| {
+        rows.iter()
+            .find(|r| (r.0 - d).abs() < 1e-12)
+            .map(|r| r.1)
+            .expect("depth")
+    };
+    for d in [1e-3, 2e-3] {
+        let (a, b) = (at(&c, d), at(&s, d));
+        assert!((a / b - 1.0).abs() < 1e-6, "δ = {d}: F {a} vs {b} N");
+    }
+    assert!(
+        (at(&k, 1e-3) / at(&s, 1e-3) - 1.0).abs() > 1e-4,
+        "{k:?} {s:?}"
+    );
+    let info: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("carried").join("mesh_transfer.json")).expect("json"),
+    )
+    .expect("json");
+    assert_eq!(info["step"], 2, "{info}");
+    assert!(
+        info["nodes"].as_u64() > info["nodes_from"].as_u64(),
+        "{info}"
+    );
+    // another shell, and a folder with no run
+    let other = write("other.toml", &format!("{base}\n[shell]\nradius = 2.0\n"));
+    let (ok, err) = sim(&[
+        "simulate",
+        &other,
+        "--out",
+        &out("other"),
+        "--fresh",
+        "--from",
+        &out("coarse"),
+    ]);
+    assert!(!ok && err.contains("shell.radius = 1 in"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let (ok, err) = sim(&[
+        "simulate",
+        &fine,
+        "--out",
+        &out("none"),
+        "--fresh",
+        "--from",
+        &out("nowhere"),
+    ]);
+    assert!(
+        !ok && err.contains("--from") && err.contains("checkpoint"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
