@@ -141,6 +141,13 @@ pub fn carry(
     // the new mesh's own inflated state: δ is measured from its pole (the meshes' inflated
     // poles differ by their discretization error, which is no small part of a load step's δ)
     let (inflated, inflation_solves) = inflate(&mut model, &mut newton, &mut x, cfg)?;
+    observer(Progress::Solve {
+        step: 0,
+        depth: 0.0,
+        kind: INFLATION,
+        stats: inflated,
+        lowest_eigenvalue: None,
+    });
     let z0 = x[pole_z];
     let first = step_result(
         &model,
@@ -278,6 +285,9 @@ fn inflate(
         }
     }
 }
+
+/// The kind of the inflation solve on the new mesh ([`Progress::Solve`]).
+pub const INFLATION: &str = "inflation on the new mesh";
 
 /// The kind of the solve of a carried state ([`Progress::Solve`]).
 pub const CARRIED: &str = "carried from another mesh";
