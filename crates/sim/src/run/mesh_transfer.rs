@@ -6,7 +6,7 @@
 //! costs a fraction of a fine one; the fine mesh solves only where the path ends. The state is
 //! carried by [`crate::mesh_transfer::carry_state`] (displacements interpolated in the
 //! reference configuration, edge angles toward the old mesh's normal field), then solved on
-//! the new mesh at the carried depth as a load step is solved ([`super::continuation`]: the
+//! the new mesh at the carried depth as a load step is solved ([`super::loading_path`]: the
 //! wrinkled branch's tolerance, the phase of the pattern held, a solve cut by `max_iter`
 //! continued, the unshifted Cholesky certificate of stability). Only a stable equilibrium is
 //! recorded. The result is a checkpoint of the new configuration: the old run's records up to
@@ -19,14 +19,14 @@
 //! Only meshes of the same shell carry: the same `[shell]`, geometry, cap angle, edge
 //! condition, indenter and imperfection; whole-shell runs (no `[symmetry] sectors`).
 
-use super::continuation::{PIN_AMPLITUDE, WRINKLED_RTOL_AMPLITUDE};
 use super::descent_continuation::{DescentContinuation, CONTINUED};
+use super::inflation::inflate;
+use super::loading_path::{PIN_AMPLITUDE, WRINKLED_RTOL_AMPLITUDE};
 use super::setup::{indenter_force, newton_options, step_result};
 use super::{build_model, Checkpoint, InflatedReference, Progress, RunError};
 use crate::config::SimConfig;
 use crate::mesh_transfer::{carry_state, TransferReport};
-use crate::model::ShellModel;
-use crate::solver::{Newton, NewtonOptions, NewtonStats, PhasePin};
+use crate::solver::{Newton, NewtonOptions, PhasePin};
 
 /// Relative tolerance on a carried depth beyond the new run's `[indent] depth`.
 const DEPTH_SLACK: f64 = 1e-9;
@@ -140,25 +140,22 @@ pub fn carry(
     let mut newton = Newton::new(&model).map_err(RunError::Linear)?;
     // the new mesh's own inflated state: δ is measured from its pole (the meshes' inflated
     // poles differ by their discretization error, which is no small part of a load step's δ)
-    let (inflated, inflation_solves) = inflate(&mut model, &mut newton, &mut x, cfg)?;
+    let first = inflate(
+        cfg,
+        &mut model,
+        &mut newton,
+        &newton_options(cfg),
+        pole,
+        &mut x,
+    )?;
     observer(Progress::Solve {
         step: 0,
         depth: 0.0,
         kind: INFLATION,
-        stats: inflated,
+        stats: first.stats,
         lowest_eigenvalue: None,
     });
     let z0 = x[pole_z];
-    let first = step_result(
-        &model,
-        &x,
-        indenter_force(&model, &x, newton.gradient(), pole),
-        0,
-        0.0,
-        inflated,
-        inflation_solves,
-        &InflatedReference::new(cfg, f64::NAN),
-    );
     let volume = first.volume;
     let transfer = carry_state(&old_model, &old.x, &model, &mut x);
     let nodes = (old_model.n_nodes(), model.n_nodes());
@@ -246,44 +243,6 @@ pub fn carry(
         nodes,
         transfer,
     })
-}
-
-/// The inflation of `model` at its pressure from `x` (the build's membrane guess), the
-/// pressure halved where a solve fails, as the run inflates ([`super::continuation`]):
-/// the last solve's statistics and the number of solves.
-fn inflate(
-    model: &mut ShellModel,
-    newton: &mut Newton,
-    x: &mut Vec<f64>,
-    cfg: &SimConfig,
-) -> Result<(NewtonStats, usize), RunError> {
-    let opts = newton_options(cfg);
-    let p_full = model.pressure;
-    let (mut p_done, mut dp, mut solves) = (0.0, p_full, 0);
-    loop {
-        let trial = (p_done + dp).min(p_full);
-        model.pressure = trial;
-        let mut xt = x.clone();
-        let st = newton.solve(model, &mut xt, &opts);
-        solves += 1;
-        if st.status.is_success() || st.at_stable_equilibrium() {
-            *x = xt;
-            p_done = trial;
-            if p_done >= p_full {
-                return Ok((st, solves));
-            }
-        } else {
-            dp *= 0.5;
-            if solves > 4 * cfg.solver.max_halvings + 4 {
-                return Err(RunError::Solver {
-                    step: 0,
-                    depth: 0.0,
-                    stats: Box::new(st),
-                    lowest_eigenvalue: None,
-                });
-            }
-        }
-    }
 }
 
 /// The kind of the inflation solve on the new mesh ([`Progress::Solve`]).
