@@ -8,20 +8,13 @@
 //! the homogeneous (spherical) barycentric coordinates `λ = [A B C]⁻¹ X`: `X = λ_A A + λ_B B +
 //! λ_C C` holds exactly (`Σλ = 1 + O(h²/R²)`; `λ/Σλ` are the flat barycentric coordinates of
 //! the ray's crossing point with the triangle's plane). The displacement is interpolated with
-//! them. Linear interpolation, `u(X) = Σ λ_J u_J`, would leave the new mesh's nodes inside
-//! an old triangle on one plane: the carried surface is the old one's facets, its curvature
-//! concentrated in kinks along the old edges, and its bending energy wrong at O(1) (measured
-//! on the 43k-node τ = 52.5 mesh at Δ = 10 from the 25.6k-node one: the solve from it took 14
-//! iterations with 10 shifts, 0.40 J of descent). So the displacement is reconstructed on each
-//! old triangle from its six-node stencil (its vertices and the three vertices across its
-//! edges, [`crate::shell`]): with the flat coordinates `μ = λ/Σλ` (the central projection onto
-//! the triangle's plane) and the scale `σ = Σλ` of each point, `u(X) = σ(X) Q(μ(X))` where
-//! `Q` is the quadratic in `(μ₁, μ₂)` through `u_k/σ_k` at the six stencil nodes. A
-//! displacement linear in the reference position, `u = G X` (the uniform inflation `εX`, an
-//! infinitesimal rotation, any homogeneous strain), is carried exactly (`u/σ = G X/σ` is
-//! linear in `μ`), a smooth one with an error of third order in the old mesh size, and the
-//! carried surface's curvature is consistent. Where a stencil lacks a vertex (the cap's edge)
-//! or its six nodes lie near a conic (the quadratic is not determined), linear interpolation.
+//! them, `u(X) = Σ λ_J u_J`, so a displacement linear in the reference position, `u = G X`
+//! (the uniform inflation `εX`, an infinitesimal rotation, any homogeneous strain), is carried
+//! exactly, and a smooth one with an error of second order in the old mesh size. (A quadratic
+//! through each old triangle's six-node stencil was tried, session 9, against the old facets'
+//! kinks: on the small cap of `tests/mesh_sequencing.rs` the carried solve then took 4
+//! iterations and −0.027 J instead of 3 and −0.019 J, and on the 66.5k-node τ = 52.5 mesh from
+//! the 18.7k one at Δ = 14 it descended −6.8 J in 50 iterations; left out.)
 //!
 //! # Edge angles
 //! The new mesh's angle `θ_e` of each edge (the rotation of its mid-edge normal away from the
@@ -170,59 +163,6 @@ fn midedge_normal(model: &ShellModel, x: &[f64], f: usize, i: usize) -> [f64; 3]
     std::array::from_fn(|d| c * nf[d] + s * t[d])
 }
 
-/// The coefficients, per coordinate, of the quadratic `Q(μ₁, μ₂)` (basis `1, μ₁, μ₂, μ₁²,
-/// μ₁μ₂, μ₂²`) through `u/σ` at the six stencil nodes of old triangle `t` (module
-/// documentation); `None` on a boundary triangle or where the six nodes nearly lie on a conic.
-fn stencil_quadratic(
-    old: &ShellModel,
-    loc: &Locator<'_>,
-    t: usize,
-    u: &dyn Fn(usize, usize) -> f64,
-) -> Option<[[f64; 6]; 3]> {
-    let st = old.topo.stencils[t];
-    if st.contains(&crate::shell::NONE) {
-        return None;
-    }
-    let mut a = [[0.0; 6]; 6];
-    let mut rhs = [[0.0; 3]; 6];
-    for (k, &v) in st.iter().enumerate() {
-        let l = loc.coordinates(t, old.mesh.nodes[v])?;
-        let sigma: f64 = l.iter().sum();
-        let (m1, m2) = (l[1] / sigma, l[2] / sigma);
-        a[k] = [1.0, m1, m2, m1 * m1, m1 * m2, m2 * m2];
-        for c in 0..3 {
-            rhs[k][c] = u(v, c) / sigma;
-        }
-    }
-    // Gaussian elimination with partial pivoting; a pivot below 1e-6 (the entries are O(1))
-    // means a nearly singular set of nodes
-    for col in 0..6 {
-        let piv = (col..6).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[piv][col].abs() < 1e-6 {
-            return None;
-        }
-        a.swap(col, piv);
-        rhs.swap(col, piv);
-        for r in col + 1..6 {
-            let f = a[r][col] / a[col][col];
-            for k in col..6 {
-                a[r][k] -= f * a[col][k];
-            }
-            for c in 0..3 {
-                rhs[r][c] -= f * rhs[col][c];
-            }
-        }
-    }
-    let mut q = [[0.0; 6]; 3];
-    for row in (0..6).rev() {
-        for c in 0..3 {
-            let s: f64 = (row + 1..6).map(|k| a[row][k] * q[c][k]).sum();
-            q[c][row] = (rhs[row][c] - s) / a[row][row];
-        }
-    }
-    Some(q)
-}
-
 /// How far the carried state's points lay outside the old mesh.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TransferReport {
@@ -248,24 +188,15 @@ pub fn carry_state(
         l
     };
     let u_old = |i: usize, c: usize| x_old[3 * i + c] - old.x_ref[3 * i + c];
-    let mut quadratic: Vec<Option<Option<[[f64; 6]; 3]>>> = vec![None; old.mesh.tris.len()];
     let nn = new.n_nodes();
     for i in 0..nn {
         let p = new.mesh.nodes[i];
         let l = locate(p);
         let tri = old.mesh.tris[l.tri];
-        let q =
-            *quadratic[l.tri].get_or_insert_with(|| stencil_quadratic(old, &loc, l.tri, &u_old));
-        let sigma: f64 = l.lambda.iter().sum();
-        let (m1, m2) = (l.lambda[1] / sigma, l.lambda[2] / sigma);
-        let basis = [1.0, m1, m2, m1 * m1, m1 * m2, m2 * m2];
         for c in 0..3 {
             let d = 3 * i + c;
             if !new.fixed[d] {
-                let u: f64 = match &q {
-                    Some(q) => sigma * (0..6).map(|k| q[c][k] * basis[k]).sum::<f64>(),
-                    None => (0..3).map(|j| l.lambda[j] * u_old(tri[j], c)).sum(),
-                };
+                let u: f64 = (0..3).map(|j| l.lambda[j] * u_old(tri[j], c)).sum();
                 x_new[d] = new.x_ref[d] + u;
             }
         }

@@ -96,25 +96,16 @@ fn a_linear_displacement_is_carried_exactly() {
 /// whose angles are the reference angles of the new mesh) against the exact values on the
 /// new mesh, for old meshes of size h, h/2, h/4: both fall at second order.
 #[test]
-fn a_smooth_state_is_carried_at_second_order_and_third_inside() {
+fn a_smooth_state_is_carried_at_second_order() {
     let fine = cap(0.005);
     let rot = rotation(0.3);
     let mut errs = vec![];
-    let mut inner_errs = vec![];
     for h in [0.04, 0.02, 0.01] {
         let coarse = cap(h);
         let x = state(&coarse, smooth, |_| 0.0);
         let mut y = fine.x_ref.clone();
         carry_state(&coarse, &x, &fine, &mut y);
-        let exact = state(&fine, smooth, |_| 0.0);
-        let (dx, _) = max_diff(&fine, &y, &exact);
-        // away from the cap's edge (whose triangles are interpolated linearly)
-        let di = (0..fine.n_nodes())
-            .filter(|&i| fine.mesh.nodes[i][2] > (0.8 * CAP).cos())
-            .flat_map(|i| (0..3).map(move |c| 3 * i + c))
-            .map(|d| (y[d] - exact[d]).abs())
-            .fold(0.0, f64::max);
-        inner_errs.push(di);
+        let (dx, _) = max_diff(&fine, &y, &state(&fine, smooth, |_| 0.0));
         let x = state(&coarse, &rot, |_| 0.0);
         let mut y = fine.x_ref.clone();
         carry_state(&coarse, &x, &fine, &mut y);
@@ -123,11 +114,7 @@ fn a_smooth_state_is_carried_at_second_order_and_third_inside() {
         assert!(rx <= 1e-13, "a rotation is linear: {rx:e}");
         errs.push((dx, dt));
     }
-    println!("errors (positions m, angles rad) at h = 0.04, 0.02, 0.01: {errs:?}; positions inside 0.8 of the cap {inner_errs:?}");
-    // the quadratic reconstruction: third order inside
-    for w in inner_errs.windows(2) {
-        assert!(w[0] / w[1] > 6.0, "{inner_errs:?}");
-    }
+    println!("errors (positions m, angles rad) at h = 0.04, 0.02, 0.01: {errs:?}");
     for w in errs.windows(2) {
         let (px, pt) = (w[0].0 / w[1].0, w[0].1 / w[1].1);
         assert!(px > 3.0 && pt > 3.0, "ratios {px} {pt}: {errs:?}");
