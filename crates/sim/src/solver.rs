@@ -81,6 +81,11 @@ pub struct NewtonStats {
     /// the line search's round-off slack; 0 in records written before it was kept)
     #[serde(default)]
     pub energy_change: f64,
+    /// the residual of the start (as `residual`; 0 in records written before it was kept):
+    /// with `residual`, what the solve did to it ([`crate::run`]: a solve cut by `max_iter`
+    /// is continued only where that was worth it)
+    #[serde(default)]
+    pub start_residual: f64,
 }
 
 impl NewtonStats {
@@ -233,6 +238,7 @@ impl Newton {
             pin_force: 0.0,
             stable_only_pinned: false,
             energy_change: 0.0,
+            start_residual: 0.0,
         };
         let mut e_start = None;
         let n = x.len();
@@ -272,6 +278,9 @@ impl Newton {
             if !e0.is_finite() || !st.residual.is_finite() {
                 st.status = NewtonStatus::NonFinite;
                 return st;
+            }
+            if e_start.is_none() {
+                st.start_residual = st.residual;
             }
             st.energy_change = e0 - *e_start.get_or_insert(e0);
             let end = if st.residual <= opt.rtol {

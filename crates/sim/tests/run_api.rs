@@ -282,3 +282,63 @@ fn a_cut_solve_continues_to_the_uncut_equilibrium() {
         "without continuations the cut run fails"
     );
 }
+
+/// A solve cut by `max_iter` far from any equilibrium is not continued (module
+/// `run::descent_continuation`: its residual above 1e-2 of the force scale and not fallen a
+/// hundredfold), and the log says why; the step halves instead, the solves cut nearer the
+/// equilibrium are continued, and the run ends at the uncut run's force. One load step of
+/// 15 mm on the small cap with one Newton iteration per solve: measured, the first solve ends
+/// at residual 2.9e-2 and is refused, the half step (7.5 mm) and then 15 mm are reached by
+/// continued cuts.
+#[test]
+fn a_cut_solve_far_from_equilibrium_is_not_continued() {
+    let mut cfg = small_paper_shell();
+    cfg.indent.depth = 1.5e-2;
+    cfg.indent.steps = 1;
+    let full = run(&cfg, None, &mut |_| {}).expect("uncut run");
+    cfg.solver.max_iter = 1;
+    cfg.solver.max_continuations = 200;
+    let (mut refused, mut continued) = (Vec::new(), 0);
+    let cut = run(&cfg, None, &mut |p| {
+        if let Progress::Solve {
+            kind, stats, depth, ..
+        } = p
+        {
+            if kind.contains("not continued") {
+                refused.push((kind, depth, stats));
+            }
+            if kind.starts_with("step (max_iter reached: the next solve continues") {
+                continued += 1;
+            }
+        }
+    })
+    .expect("cut run");
+    assert!(
+        !refused.is_empty() && continued > 0,
+        "{continued} continued"
+    );
+    for (kind, depth, st) in &refused {
+        // the rule's inputs, checked here: a fall of the energy, a residual neither near
+        // equilibrium nor fallen a hundredfold
+        assert!(kind.contains("the residual neither fell"), "{kind}");
+        assert!(st.energy_change < 0.0, "{st:?}");
+        assert!(
+            st.residual > 1e-2 && st.residual > 1e-2 * st.start_residual,
+            "{st:?}"
+        );
+        assert!(*depth > full.steps[0].depth);
+    }
+    // the step was halved below its target, then reached it
+    assert!(cut.steps.len() > full.steps.len(), "a sub-step recorded");
+    let (a, b) = (
+        cut.steps.last().expect("cut run steps"),
+        full.steps.last().expect("uncut run steps"),
+    );
+    assert_eq!(a.depth, b.depth);
+    assert!(
+        (a.force - b.force).abs() <= 1e-6 * b.force.abs(),
+        "F {} vs {}",
+        a.force,
+        b.force
+    );
+}

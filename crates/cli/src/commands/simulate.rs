@@ -8,6 +8,7 @@ use shellindent_sim::config::{ConfigError, SimConfig};
 use shellindent_sim::output::{write_pvd, write_vtu};
 use shellindent_sim::run::respacing::{ends_its_step, respace};
 use shellindent_sim::run::{run as run_sim, Checkpoint, Progress, RunError, StepResult};
+use shellindent_sim::solver::NewtonStatus;
 use std::path::PathBuf;
 
 /// Simulate the inflation and point indentation of a thin elastic shell (geometrically
@@ -141,10 +142,16 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             } => {
                 // one line per Newton solve: what a long run is doing
                 eprintln!(
-                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}, {} shifts, {} factorizations: {}, {} CG iterations, energy change {:.3e} J){}{}{}",
+                    "simulate: step {step}/{total} δ = {depth:.5e} m, {kind}: {:?} after {} iterations (residual {:.2e}{}, {} shifts, {} factorizations: {}, {} CG iterations, energy change {:.3e} J){}{}{}",
                     stats.status,
                     stats.iterations,
                     stats.residual,
+                    // a cut solve: what it did to the residual (whether it is continued)
+                    if stats.status == NewtonStatus::MaxIterations {
+                        format!(" from {:.2e}", stats.start_residual)
+                    } else {
+                        String::new()
+                    },
                     stats.shifts,
                     stats.factorizations,
                     stats.causes,

@@ -22,6 +22,30 @@
 //! iterations and the energy change summed, the status, residual and certificate its own;
 //! so the load stepping sees what the step cost.
 //!
+//! Which cut solves ([`worth_continuing`]). Only those whose descent is going somewhere: the
+//! energy fell during the cut solve, and its residual (relative to the force scale, as
+//! `rtol`) either ends at most [`NEAR_EQUILIBRIUM`] = 1e-2 or fell a hundredfold during the
+//! solve ([`FELL_BY`]). Chosen from the measured traces of session 8
+//! (`SHELLINDENT_NEWTON_TRACE`; the runs' rtol 1e-6):
+//!
+//! * continued and converged: the 66.5k-node τ = 52.5 step Δ 13 → 13.5 (21 cuts of 13
+//!   iterations, 279 in all): the energy fell in every cut (−64 J in the first, −8.3e-5 J in
+//!   the 21st); the residual rose during 8 of them (up to 19.6× its start, 4.6e-6 → 9.0e-5)
+//!   and ended at 4.6e-6 … 1.8e-4 (4.6 … 182 rtol). The τ = 378 step 85 (cut at 200):
+//!   1.5e-4 → 6.7e-6, −11.4 J. And the tests' one-iteration cuts (rtol 1e-9): the inflation's
+//!   first iterate rises 3.2e-4 → 1.0e-3 (1e6 rtol) while the energy falls by 13 J, and
+//!   converges when continued — so a bound in units of rtol would refuse what converges;
+//! * hopeless: the τ = 26.2 7-fold sector step from Δ = 21.07 (the point load's near field):
+//!   from 2.38 and 18.9 at the start, the residual never came below 0.29 and 3.8 (0.12 and
+//!   0.20 of the start) at any iteration of its 70 and 35, and rose to 1e2 … 1e5 while the
+//!   energy stalled (−5.5 J in the first 25 iterations, |ΔE| < 1e-5 J per iteration after):
+//!   wherever `max_iter` had cut it, it is refused (session 8's rule continued it).
+//!
+//! Between the two: 55× above the largest end residual continued in session 8's runs, 29×
+//! below the smallest of the hopeless ones. A refused cut falls back to the halving, and is
+//! reported with the reason as the solve's kind ([`REFUSED_ENERGY`], [`REFUSED_RESIDUAL`],
+//! [`REFUSED_BUDGET`]).
+//!
 //! Extrapolation (`solver.extrapolate_cuts`). A descent that crawls (issue 10: the 66.5k-node
 //! τ = 52.5 step Δ 13 → 13.5, where an m = 5 subharmonic of the m = 10 pattern grows at a
 //! steady 1e-2 mm per iteration) moves along a valley that the Newton steps follow in short
@@ -52,6 +76,33 @@ pub(super) struct DescentContinuation {
     previous: Option<Vec<f64>>,
     /// the chain's last cut iterate and its depth
     last_cut: Option<(f64, Vec<f64>)>,
+    /// why the last solve cut by max_iter was not kept (a [`super::Progress::Solve`] kind)
+    refused: Option<&'static str>,
+}
+
+/// A cut solve whose residual fell to this fraction of its start during the solve is
+/// continued (module documentation: the hopeless τ = 26.2 solves came to 0.12 at best).
+pub(super) const FELL_BY: f64 = 1e-2;
+/// A cut solve whose residual (relative to the force scale, as rtol) ends at most this is
+/// continued whatever the residual did during the solve (module documentation: the cut
+/// solves that converged ended at 1.8e-4 at most in session 8's runs and 1e-3 in the tests,
+/// the hopeless ones never came below 0.29).
+pub(super) const NEAR_EQUILIBRIUM: f64 = 1e-2;
+
+/// Whether a solve cut by `max_iter` is worth continuing: the energy fell during it, and its
+/// residual fell by [`FELL_BY`] or ends at most [`NEAR_EQUILIBRIUM`] (module documentation).
+/// Otherwise the reason, as a [`super::Progress::Solve`] kind.
+pub(super) fn worth_continuing(stats: &NewtonStats) -> Result<(), &'static str> {
+    // (a NaN energy change is no fall)
+    let fell = stats.energy_change < 0.0;
+    if !fell {
+        return Err(REFUSED_ENERGY);
+    }
+    if stats.residual <= FELL_BY * stats.start_residual || stats.residual <= NEAR_EQUILIBRIUM {
+        Ok(())
+    } else {
+        Err(REFUSED_RESIDUAL)
+    }
 }
 
 /// Doublings of the extrapolation factor α (1, 2, 4, …, 2^MAX_DOUBLINGS).
@@ -78,14 +129,25 @@ impl DescentContinuation {
             kept: 0,
             previous: None,
             last_cut: None,
+            refused: None,
         }
     }
 
     /// Keeps the solve's last iterate `x` at `depth` as the next attempt's start if the
-    /// solve hit the iteration limit and a continuation is left; true if kept.
+    /// solve hit the iteration limit, a continuation is left and it is
+    /// [`worth_continuing`]; true if kept. Where not: why, in [`DescentContinuation::refusal`].
     pub(super) fn keep(&mut self, stats: &NewtonStats, depth: f64, x: &[f64]) -> bool {
         self.start = None;
-        if stats.status != NewtonStatus::MaxIterations || self.left == 0 || !x_finite(x) {
+        self.refused = None;
+        if stats.status != NewtonStatus::MaxIterations || !x_finite(x) {
+            return false;
+        }
+        if self.left == 0 {
+            self.refused = Some(REFUSED_BUDGET);
+            return false;
+        }
+        if let Err(why) = worth_continuing(stats) {
+            self.refused = Some(why);
             return false;
         }
         self.left -= 1;
@@ -176,6 +238,12 @@ impl DescentContinuation {
         })
     }
 
+    /// Why the last solve cut by max_iter was not continued, if it was not: the kind to
+    /// report it with.
+    pub(super) fn refusal(&self) -> Option<&'static str> {
+        self.refused
+    }
+
     /// How many solves of this load step were kept (cut and continued).
     pub(super) fn kept(&self) -> usize {
         self.kept
@@ -211,6 +279,15 @@ pub(super) const CONTINUED: &str =
     "step (max_iter reached: the next solve continues from its last iterate, same depth)";
 /// The `kind` of a solve that started from a cut solve's last iterate.
 pub(super) const CONTINUATION: &str = "continued step";
+/// The `kind` of a cut solve not continued: its energy did not fall.
+pub(super) const REFUSED_ENERGY: &str =
+    "step (max_iter reached, not continued: the energy did not fall during the solve)";
+/// The `kind` of a cut solve not continued: its residual neither fell nor is small.
+pub(super) const REFUSED_RESIDUAL: &str =
+    "step (max_iter reached, not continued: the residual neither fell a hundredfold during the solve nor ends below 1e-2 of the force scale)";
+/// The `kind` of a cut solve not continued: `solver.max_continuations` spent.
+pub(super) const REFUSED_BUDGET: &str =
+    "step (max_iter reached, not continued: solver.max_continuations spent in this load step)";
 
 #[cfg(test)]
 mod tests {
@@ -229,6 +306,7 @@ mod tests {
             pin_force: 0.0,
             stable_only_pinned: false,
             energy_change: -1.0,
+            start_residual: 1.0,
         }
     }
 
@@ -292,6 +370,76 @@ mod tests {
         assert!(c.keep(&stats(NewtonStatus::MaxIterations), 0.2, &x));
         // the budget spent: refused, and no stale start left for the attempt after the halving
         assert!(!c.keep(&stats(NewtonStatus::MaxIterations), 0.2, &x));
+        assert_eq!(c.refusal(), Some(REFUSED_BUDGET));
         assert!(c.take().is_none());
+    }
+
+    /// A cut solve with the given start and end residual and energy change.
+    fn cut(start_residual: f64, residual: f64, energy_change: f64) -> NewtonStats {
+        NewtonStats {
+            start_residual,
+            residual,
+            energy_change,
+            ..stats(NewtonStatus::MaxIterations)
+        }
+    }
+
+    /// The cut solves of session 8 that were continued and converged (module
+    /// documentation, from their Newton traces) are still continued: the τ = 52.5 crawl's
+    /// first cut (fell 4000-fold), its worst rise (19.6× its start, 90 rtol), its highest end
+    /// (182 rtol), its last (6.9 rtol, −8.3e-5 J); τ = 378's cut at 200 iterations; the
+    /// tests' first inflation iterate.
+    #[test]
+    fn the_cut_solves_that_converged_are_continued() {
+        for st in [
+            cut(1.919e-2, 4.562e-6, -64.36),
+            cut(4.562e-6, 8.955e-5, -6.453e-4),
+            cut(1.086e-4, 1.824e-4, -1.619e-2),
+            cut(7.735e-6, 6.900e-6, -8.282e-5),
+            cut(1.532e-4, 6.691e-6, -11.37),
+            // the tests' inflation cut at one iteration (`run_api`, the CLI): rose 3.2×
+            cut(3.245e-4, 1.040e-3, -12.97),
+        ] {
+            assert_eq!(worth_continuing(&st), Ok(()), "{st:?}");
+            let mut c = DescentContinuation::new(4);
+            assert!(c.keep(&st, 0.1, &[1.0]));
+            assert_eq!(c.refusal(), None);
+        }
+        // far from equilibrium, but fallen a hundredfold: progress
+        assert_eq!(worth_continuing(&cut(10.0, 0.05, -1.0)), Ok(()));
+        assert_eq!(
+            worth_continuing(&cut(10.0, 0.2, -1.0)),
+            Err(REFUSED_RESIDUAL)
+        );
+    }
+
+    /// The τ = 26.2 sector solves of session 8 (module documentation) are refused wherever
+    /// max_iter had cut them: at their best iterate (0.29 from 2.38, 3.8 from 18.9: 0.12 and
+    /// 0.20 of the start), at iteration 60 (377), at the end of the trace (1.4e5), though
+    /// their energy fell; and a cut whose energy did not fall is refused with its own reason,
+    /// even at a small residual.
+    #[test]
+    fn hopeless_cut_solves_are_refused_with_the_reason() {
+        for st in [
+            cut(2.378, 0.2914, -3.27),
+            cut(18.88, 3.804, -2.095),
+            cut(2.378, 377.5, -5.51),
+            cut(18.88, 1.414e5, -2.10),
+        ] {
+            assert_eq!(worth_continuing(&st), Err(REFUSED_RESIDUAL), "{st:?}");
+            let mut c = DescentContinuation::new(4);
+            assert!(!c.keep(&st, 0.1, &[1.0]));
+            assert_eq!(c.refusal(), Some(REFUSED_RESIDUAL));
+            assert!(c.take().is_none(), "no start kept");
+        }
+        for de in [0.0, 2e-8, f64::NAN] {
+            let st = cut(1e-4, 2e-6, de);
+            assert_eq!(worth_continuing(&st), Err(REFUSED_ENERGY), "ΔE {de}");
+        }
+        // a refusal is forgotten by the next solve
+        let mut c = DescentContinuation::new(4);
+        assert!(!c.keep(&cut(2.378, 377.5, -5.51), 0.1, &[1.0]));
+        assert!(!c.keep(&stats(NewtonStatus::Converged), 0.1, &[1.0]));
+        assert_eq!(c.refusal(), None);
     }
 }

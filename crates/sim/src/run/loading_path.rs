@@ -356,7 +356,11 @@ impl<'c> LoadPath<'c> {
             return Ok(false);
         }
         st = s.cut.finish(st);
-        let kind = if resumed { CONTINUATION } else { "step" };
+        // (a cut solve not continued: why, [`super::descent_continuation`])
+        let kind = s
+            .cut
+            .refusal()
+            .unwrap_or(if resumed { CONTINUATION } else { "step" });
         let mut switched = false;
         let mut stability: Option<Stability> = None;
         let mut accepted = st.at_stable_equilibrium();
@@ -393,12 +397,16 @@ impl<'c> LoadPath<'c> {
                 let lowest = stab.lowest();
                 let on_branch = self.onset.is_none();
                 let narrow = (d_try - s.d_done) <= sc.onset_resolution * d_try;
-                if lowest < 0.0 && on_branch && !narrow && s.bisections < 40 {
+                let wide = lowest < 0.0 && on_branch && !narrow && s.bisections < 40;
+                if wide && settled {
                     // narrow the bracket of the onset before switching
                     s.bisections += 1;
                     return Ok(false);
                 }
-                if lowest < 0.0 && sc.switch_branch {
+                // (a solve cut by max_iter and not continued beside an unstable state of the
+                // branch moves no end of the bracket: the increment is halved, where the same
+                // depth retried would give the same solve again)
+                if lowest < 0.0 && sc.switch_branch && !wide {
                     let last_chance = on_branch && narrow;
                     let switch = self.switch_branch(
                         s,

@@ -305,6 +305,7 @@ mod tests {
                 pin_force: 0.0,
                 stable_only_pinned: false,
                 energy_change: 0.0,
+                start_residual: 0.0,
             },
             solves: 1,
             stability: None,

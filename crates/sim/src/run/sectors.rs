@@ -196,7 +196,10 @@ pub fn run_sectors(
                 continue;
             }
             st = cut.finish(st);
-            solve(observer, if resumed { CONTINUATION } else { "step" }, st);
+            let kind = cut
+                .refusal()
+                .unwrap_or(if resumed { CONTINUATION } else { "step" });
+            solve(observer, kind, st);
             let mut switched = false;
             if !st.stable && matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated)
             {
