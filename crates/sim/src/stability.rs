@@ -14,6 +14,13 @@
 //! the load increment (error O((δ_b − δ_a)²) for a smooth λ₁). Without an unstable state of
 //! the branch (the solver left it) δ_c is extrapolated linearly from the last two stable
 //! states.
+//!
+//! The interpolation follows the critical mode: at the stable end λ_a is that mode's own
+//! eigenvalue, the Rayleigh quotient `vᵀ H(δ_a) v / vᵀ M v` of the unstable end's lowest
+//! eigenvector `v` (one Hessian product; exact to second order in the change of the mode
+//! across the bracket), not the stable end's λ₁, which may belong to another mode (on the
+//! 66.5k-node τ = 52.5 mesh an m = 11 mode at 1.872e6 Pa/m while the critical mode is m = 10:
+//! the crossing of λ₁ was interpolated at Δ 3.758 where the m = 10 values put it at 3.775).
 
 use crate::model::ShellModel;
 use crate::modes::{lowest_eigenpairs, EigenError, EigenOptions, Eigenpairs};
@@ -53,6 +60,11 @@ pub struct Onset {
     pub stable_depth: f64,
     /// λ₁ at `stable_depth` \[Pa/m\] (None: no stable indented state was tracked)
     pub stable_eigenvalue: Option<f64>,
+    /// the eigenvalue of the critical mode at `stable_depth`: the Rayleigh quotient there of
+    /// the unstable end's lowest eigenvector \[Pa/m\] (None where not computed); the
+    /// interpolation uses it instead of λ₁, which may belong to another mode
+    #[serde(default)]
+    pub stable_critical_eigenvalue: Option<f64>,
     /// the first depth beyond (unstable state of the branch, or where the solver left it)
     pub beyond_depth: f64,
     /// λ₁ there, if an unstable state of the branch was solved \[Pa/m\]

@@ -291,3 +291,74 @@ fn switch_retries_the_other_sign_instead_of_the_same_depth() {
         assert!(s.stats.stable, "{s:?}");
     }
 }
+
+/// The onset interpolated across a coarse bracket follows the critical mode (issue 10, s9):
+/// on the 2144-node cap of `examples/small_wrinkling.toml`, 9 load steps to δ = 16.065 mm
+/// with `onset_resolution` 0.12, the bracket is the last two load steps, 14.28 … 16.065 mm,
+/// and λ₁ at its stable end belongs to an m = 1 mode (6.7e7 Pa/m) while the critical mode is
+/// m = 10. The truth: the same path bisected with a resolution 10× finer (resumed after step
+/// 8). Interpolating the critical mode's own eigenvalue at the stable end (the Rayleigh
+/// quotient of the unstable end's mode) must land closer to it than interpolating λ₁, and
+/// inside the bracket. Ignored: about a minute and a half on the loaded 2-core machine.
+/// `cargo test -p shellindent-sim --release --test onset critical_mode -- --ignored --nocapture`
+#[test]
+#[ignore]
+fn a_coarse_bracket_interpolates_the_critical_mode() {
+    let mut cfg = SimConfig::default();
+    cfg.mesh.cap_angle = 0.15;
+    cfg.mesh.h_min = 5e-3;
+    cfg.mesh.h_max = 1e-2;
+    cfg.mesh.r_fine = 0.1;
+    cfg.indent.depth = 1.6065e-2;
+    cfg.indent.steps = 9;
+    cfg.stability.eigenpairs = 2;
+    cfg.stability.onset_resolution = 0.12;
+    let mut after_8 = None;
+    let coarse = run(&cfg, None, &mut |p| {
+        if let shellindent_sim::run::Progress::Step { checkpoint, .. } = p {
+            if checkpoint.steps.last().is_some_and(|s| s.step == 8) {
+                after_8 = Some(checkpoint.clone());
+            }
+        }
+    })
+    .unwrap_or_else(|e| panic!("coarse run: {e}"));
+    let mut fine_cfg = cfg.clone();
+    fine_cfg.stability.onset_resolution = 0.012;
+    // nothing before step 9 depends on the resolution: the fine run resumes after step 8
+    let mut ck = after_8.expect("checkpoint after step 8");
+    ck.config = fine_cfg.clone();
+    let fine = run(&fine_cfg, Some(ck), &mut |_| {}).unwrap_or_else(|e| panic!("fine run: {e}"));
+    let (c, f) = (
+        coarse.onset.expect("coarse onset"),
+        fine.onset.expect("fine onset"),
+    );
+    println!("coarse {c:?}\nfine {f:?}");
+    assert_eq!(c.method, "interpolated");
+    let lowest_mode = coarse
+        .steps
+        .iter()
+        .find(|s| s.depth == c.stable_depth)
+        .and_then(|s| s.stability.as_ref())
+        .and_then(|s| s.mode_m);
+    assert!(
+        lowest_mode.is_some() && lowest_mode != c.m,
+        "{lowest_mode:?} vs m_c {:?}",
+        c.m
+    );
+    let (la, lb) = (
+        c.stable_eigenvalue.expect("λ₁ at the stable end"),
+        c.beyond_eigenvalue.expect("λ₁ at the unstable end"),
+    );
+    let old = shellindent_sim::stability::crossing((c.stable_depth, la), (c.beyond_depth, lb));
+    let critical = c
+        .stable_critical_eigenvalue
+        .expect("the critical mode's eigenvalue");
+    println!(
+        "old {old:.6e} m, new {:.6e} m, fine {:.6e} m; λ₁ {la:.3e}, critical {critical:.3e} Pa/m",
+        c.depth, f.depth
+    );
+    assert!(critical > 0.0);
+    assert!((c.depth - f.depth).abs() < (old - f.depth).abs());
+    assert!(c.stable_depth <= c.depth && c.depth <= c.beyond_depth);
+    assert!(f.beyond_depth - f.stable_depth < c.beyond_depth - c.stable_depth);
+}

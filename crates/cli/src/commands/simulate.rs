@@ -276,6 +276,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     "switched_branch": o.switched,
                     "last_stable_depth_m": o.stable_depth,
                     "last_stable_eigenvalue_Pa_per_m": o.stable_eigenvalue,
+                    "last_stable_critical_eigenvalue_Pa_per_m": o.stable_critical_eigenvalue,
                     "beyond_depth_m": o.beyond_depth,
                     "beyond_eigenvalue_Pa_per_m": o.beyond_eigenvalue,
                 })

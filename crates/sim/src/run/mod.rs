@@ -360,6 +360,7 @@ mod tests {
             depth: d(3.8),
             stable_depth: d(3.75),
             stable_eigenvalue: Some(1e6),
+            stable_critical_eigenvalue: None,
             beyond_depth: d(3.81),
             beyond_eigenvalue: Some(-1e7),
             m: Some(10),

@@ -13,7 +13,7 @@
 //! way, and the jump's state accepted once it is narrow.
 
 use super::loading_path::{report_solve, LoadPath, LoadStep};
-use super::onset::{complete_beyond, locate_onset, stability_at};
+use super::onset::{complete_beyond, locate_onset, mode_eigenvalue, stability_at};
 use super::{Progress, StepResult};
 use crate::modes::{EigenOptions, Eigenpairs};
 use crate::solver::NewtonStats;
@@ -47,6 +47,11 @@ pub(super) struct OnsetBracket {
     pub(super) jumped: Option<Jump>,
     /// the first shift of the next unstable state's eigen-solve (`EigenOptions::first_shift`)
     pub(super) shift_hint: Option<f64>,
+    /// the lowest eigenvector at the unstable end `beyond` (the critical mode), where computed
+    pub(super) critical_mode: Option<Vec<f64>>,
+    /// the critical mode's eigenvalue at the stable end (its depth and value), once the
+    /// bracket's ends are completed ([`LoadPath::complete_bracket_ends`])
+    pub(super) stable_critical: Option<(f64, f64)>,
 }
 
 impl OnsetBracket {
@@ -74,6 +79,7 @@ impl OnsetBracket {
     pub(super) fn unstable_by_certificate(&mut self, depth: f64, state: Vec<f64>) {
         self.beyond = Some((depth, f64::NAN));
         self.beyond_state = Some(state);
+        self.critical_mode = None;
     }
 }
 
@@ -82,7 +88,8 @@ impl LoadPath<'_> {
     /// lower end (the last accepted state, `x`) if the record has none (without
     /// `predict_onset` stable states are not analysed), then λ₁ of the upper end if it was
     /// bisected on the certificate alone, with the first shift hinted by the last unstable
-    /// state ([`complete_beyond`]).
+    /// state ([`complete_beyond`]); then the eigenvalue of the unstable end's critical mode at
+    /// the lower end, for the interpolation of the onset ([`crate::stability`], "Onset").
     pub(super) fn complete_bracket_ends(&mut self) {
         if let Some(last) = self
             .steps
@@ -108,7 +115,17 @@ impl LoadPath<'_> {
             &unstable,
             &mut self.bracket.beyond,
             &mut self.bracket.beyond_state,
+            &mut self.bracket.critical_mode,
         );
+        let lower = self
+            .steps
+            .last()
+            .filter(|s| s.step > 0 && s.stability.as_ref().is_some_and(|st| st.lowest() > 0.0))
+            .map(|s| s.depth);
+        if let (Some(d), Some(v)) = (lower, self.bracket.critical_mode.as_ref()) {
+            let l = mode_eigenvalue(&self.model, &self.x, &self.metric, v);
+            self.bracket.stable_critical = Some((d, l));
+        }
     }
 
     /// λ₁ of the bracket's lower end (the last accepted state, `x`, the inflated one
@@ -145,7 +162,12 @@ impl LoadPath<'_> {
         self.x_prev = Some(std::mem::replace(&mut self.x, state));
         s.d_done = depth;
         record.step = s.k;
-        let o = locate_onset(&self.steps, self.bracket.beyond, &record);
+        let o = locate_onset(
+            &self.steps,
+            self.bracket.beyond,
+            self.bracket.stable_critical,
+            &record,
+        );
         self.steps.push(*record);
         self.onset = Some(o);
         if s.d_done < s.d_goal - 1e-15 * s.d_goal.abs().max(1e-300) {
@@ -201,6 +223,7 @@ impl LoadPath<'_> {
         if lowest < 0.0 && on_branch && settled {
             self.bracket.beyond = Some((d_try, lowest));
             self.bracket.beyond_state = None;
+            self.bracket.critical_mode = ep.vectors.first().cloned();
             self.analyse_lower_end();
         }
         Some((stab, ep))

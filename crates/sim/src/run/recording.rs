@@ -153,7 +153,12 @@ impl LoadPath<'_> {
         }
         s.d_done = d_try;
         let onset = if self.onset.is_none() && left {
-            Some(locate_onset(&self.steps, self.bracket.beyond, &r))
+            Some(locate_onset(
+                &self.steps,
+                self.bracket.beyond,
+                self.bracket.stable_critical,
+                &r,
+            ))
         } else {
             None
         };

@@ -248,6 +248,7 @@ pub fn run_sectors(
                     depth: d_try,
                     stable_depth: below,
                     stable_eigenvalue: None,
+                    stable_critical_eigenvalue: None,
                     beyond_depth: d_try,
                     beyond_eigenvalue: None,
                     m: r.wrinkle_m,
