@@ -71,8 +71,12 @@ pub fn run(
         (ck.steps, None, None, x[pole_z])
     };
     // tangent predictor for the first indentation step (no history for the secant yet)
-    let tangent = if point && x_prev.is_none() {
-        first_step_tangent(&model, &mut newton, &x, pole_z, 1e-3 * cfg.mesh.h_min)
+    // (with a tip: the point load's tangent, the pole held at the tip's lowest point)
+    let tangent = if x_prev.is_none() {
+        model.fixed[pole_z] = true;
+        let t = first_step_tangent(&model, &mut newton, &x, pole_z, 1e-3 * cfg.mesh.h_min);
+        model.fixed[pole_z] = point;
+        t
     } else {
         None
     };

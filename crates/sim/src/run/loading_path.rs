@@ -301,7 +301,7 @@ impl<'c> LoadPath<'c> {
             // (a cut solve's last iterate is already at d_try: no predictor)
             self.predict(&mut xt, d_try, s.d_done);
         }
-        self.impose_depth(&mut xt, d_try);
+        self.impose_depth(&mut xt, d_try, resumed);
         let thickness = cfg.shell.thickness;
         // before the onset follow the axisymmetric branch even where it is unstable, so
         // that the loss of stability is seen (and not stumbled over)
@@ -486,17 +486,18 @@ impl<'c> LoadPath<'c> {
         }
     }
 
-    /// The depth `d_try` imposed: the pole moved (point indenter) or the tip placed.
-    fn impose_depth(&mut self, xt: &mut [f64], d_try: f64) {
-        let ind = &self.cfg.indent;
-        if self.point {
+    /// The depth `d_try` imposed: the pole moved (point indenter) or the tip placed. With a
+    /// tip the predictor (not a cut solve's iterate, `resumed`) also has its pole at the
+    /// tip's lowest point and its nodes inside the tip pushed onto it.
+    fn impose_depth(&mut self, xt: &mut [f64], d_try: f64, resumed: bool) {
+        if self.point || !resumed {
             xt[self.pole_z] = self.z0 - d_try;
-        } else {
-            self.model.tip = Some(crate::model::Tip {
-                centre: [0.0, 0.0, self.z0 + ind.tip_radius - d_try],
-                radius: ind.tip_radius,
-                stiffness: ind.tip_penalty * self.cfg.shell.young * self.cfg.shell.thickness,
-            });
+        }
+        if !self.point {
+            self.model.tip = super::sectors::tip_at(self.cfg, self.z0, d_try);
+            if let (Some(tip), false) = (&self.model.tip, resumed) {
+                tip.push_out(xt, self.model.n_nodes(), &self.model.fixed);
+            }
         }
     }
 }
