@@ -297,12 +297,13 @@ fn switch_retries_the_other_sign_instead_of_the_same_depth() {
 /// with `onset_resolution` 0.12, the bracket is the last two load steps, 14.28 … 16.065 mm,
 /// and λ₁ at its stable end belongs to an m = 1 mode (6.7e7 Pa/m) while the critical mode is
 /// m = 10. The truth: the same path bisected with a resolution 10× finer (resumed after step
-/// 8). Interpolating the critical mode's own eigenvalue at the stable end (the Rayleigh
-/// quotient of the unstable end's mode) must land closer to it than interpolating λ₁, and
-/// inside the bracket. Ignored: about a minute and a half on the loaded 2-core machine.
-/// `cargo test -p shellindent-sim --release --test onset critical_mode -- --ignored --nocapture`
+/// 8; that run leaves the branch at 15.84 mm, its onset extrapolated from its last two
+/// stable states, both of the critical mode). Interpolating the critical mode's own
+/// eigenvalue at the stable end (the Rayleigh quotient of the unstable end's mode) must land
+/// closer to it than interpolating λ₁, and inside the bracket. Measured (22 s at load 9):
+/// λ₁ 6.65e7, the critical mode's 2.26e8 Pa/m at 14.28 mm; Δ_c old 15.542, new 15.871, fine
+/// 15.800 mm.
 #[test]
-#[ignore]
 fn a_coarse_bracket_interpolates_the_critical_mode() {
     let mut cfg = SimConfig::default();
     cfg.mesh.cap_angle = 0.15;
