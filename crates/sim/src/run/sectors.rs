@@ -221,7 +221,10 @@ pub fn run_sectors(
                 continue;
             }
             st = cut.finish(st);
-            solve(observer, if resumed { CONTINUATION } else { "step" }, st);
+            let kind = cut
+                .refusal()
+                .unwrap_or(if resumed { CONTINUATION } else { "step" });
+            solve(observer, kind, st);
             let mut switched = false;
             if !st.stable && matches!(st.status, NewtonStatus::Converged | NewtonStatus::Stagnated)
             {
@@ -272,6 +275,7 @@ pub fn run_sectors(
                     depth: d_try,
                     stable_depth: below,
                     stable_eigenvalue: None,
+                    stable_critical_eigenvalue: None,
                     beyond_depth: d_try,
                     beyond_eigenvalue: None,
                     m: r.wrinkle_m,
