@@ -42,7 +42,7 @@ pub(super) const PIN_AMPLITUDE: f64 = 0.1;
 /// residuals 7e-8 / 7e-7 had F 6e-5 / 1.2e-4 and the envelope 5 % / 3 % from the solves of the
 /// old rtol, while from 1 t on (2144-node dev run, Δ = 3.75…6: 1.0–1.7 t) F stays within
 /// 9e-7 and at 6–7 t (66.5k nodes, Δ = 12–13) within 4e-6 (a path difference).
-const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
+pub(super) const WRINKLED_RTOL_AMPLITUDE: f64 = 1.0;
 
 /// The state the phases of the whole shell's loading path share.
 pub(super) struct LoadPath<'c> {
@@ -356,7 +356,11 @@ impl<'c> LoadPath<'c> {
             return Ok(false);
         }
         st = s.cut.finish(st);
-        let kind = if resumed { CONTINUATION } else { "step" };
+        // (a cut solve not continued: why, [`super::descent_continuation`])
+        let kind = s
+            .cut
+            .refusal()
+            .unwrap_or(if resumed { CONTINUATION } else { "step" });
         let mut switched = false;
         let mut stability: Option<Stability> = None;
         let mut accepted = st.at_stable_equilibrium();
@@ -393,12 +397,16 @@ impl<'c> LoadPath<'c> {
                 let lowest = stab.lowest();
                 let on_branch = self.onset.is_none();
                 let narrow = (d_try - s.d_done) <= sc.onset_resolution * d_try;
-                if lowest < 0.0 && on_branch && !narrow && s.bisections < 40 {
+                let wide = lowest < 0.0 && on_branch && !narrow && s.bisections < 40;
+                if wide && settled {
                     // narrow the bracket of the onset before switching
                     s.bisections += 1;
                     return Ok(false);
                 }
-                if lowest < 0.0 && sc.switch_branch {
+                // (a solve cut by max_iter and not continued beside an unstable state of the
+                // branch moves no end of the bracket: the increment is halved, where the same
+                // depth retried would give the same solve again)
+                if lowest < 0.0 && sc.switch_branch && !wide {
                     let last_chance = on_branch && narrow;
                     let switch = self.switch_branch(
                         s,

@@ -15,6 +15,8 @@
 //! * `branch_switch`: an unstable equilibrium left along its critical mode;
 //! * `recording`: an accepted state's tangent, eigenpairs, record and checkpoint;
 //! * `mode_descent`: how far along the unstable mode a switch off the wrinkled branch goes;
+//! * [`mesh_transfer`]: a run's last state carried onto another mesh of the same shell and
+//!   solved there (mesh sequencing);
 //! * [`respacing`]: a resumed run's recorded steps renumbered onto another `[indent]` spacing;
 //! * [`sectors`]: the same path on one sector of an m-fold symmetric shell (m imposed).
 
@@ -25,6 +27,7 @@ pub use descent_continuation::Extrapolation;
 mod inflation;
 mod load_stepping;
 mod loading_path;
+pub mod mesh_transfer;
 mod mode_descent;
 mod onset;
 mod onset_bracket;
@@ -305,6 +308,7 @@ mod tests {
                 pin_force: 0.0,
                 stable_only_pinned: false,
                 energy_change: 0.0,
+                start_residual: 0.0,
             },
             solves: 1,
             stability: None,
@@ -359,6 +363,7 @@ mod tests {
             depth: d(3.8),
             stable_depth: d(3.75),
             stable_eigenvalue: Some(1e6),
+            stable_critical_eigenvalue: None,
             beyond_depth: d(3.81),
             beyond_eigenvalue: Some(-1e7),
             m: Some(10),
