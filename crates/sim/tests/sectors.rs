@@ -185,5 +185,8 @@ fn the_tau26_sector_example_parses() {
     let s = &cfg.shell;
     let l_p = s.radius * (s.pressure * s.radius / (s.young * s.thickness)).sqrt();
     let a = cfg.indent.tip_radius;
-    assert!(a > 4.0 * cfg.mesh.h_min && a < 0.02 * l_p, "a = {a} m, ℓ_p = {l_p} m");
+    assert!(
+        a > 4.0 * cfg.mesh.h_min && a < 0.02 * l_p,
+        "a = {a} m, ℓ_p = {l_p} m"
+    );
 }
